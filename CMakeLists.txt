@@ -1,0 +1,50 @@
+cmake_minimum_required(VERSION 3.18)
+project(netfrac VERSION 0.1.0 LANGUAGES C)
+
+set(CMAKE_C_STANDARD 11)
+set(CMAKE_C_STANDARD_REQUIRED ON)
+set(CMAKE_C_EXTENSIONS ON) # POSIX: mkstemp, rename, clock_gettime
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+set(CMAKE_C_FLAGS_RELEASE "-O2 -g")
+add_compile_options(-Wall -Wextra -Wshadow -Wno-unused-parameter)
+
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(INIH REQUIRED IMPORTED_TARGET inih)
+pkg_check_modules(CJSON REQUIRED IMPORTED_TARGET libcjson)
+pkg_check_modules(CMOCKA IMPORTED_TARGET cmocka)
+find_package(OpenMP)
+# Debian ships no CMake or pkg-config file for CHOLMOD: find it by hand.
+find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
+find_library(CHOLMOD_LIBRARY cholmod REQUIRED)
+find_library(SUITESPARSECONFIG_LIBRARY suitesparseconfig REQUIRED)
+
+add_library(netfrac_core STATIC
+  src/status.c
+  src/strand.c
+  src/network.c
+  src/lattice.c
+  src/unitcell.c
+  src/assembly.c
+  src/linsolve.c
+  src/newton.c
+  src/puretest.c
+  src/config.c
+  src/io.c
+)
+target_include_directories(netfrac_core PUBLIC include PRIVATE src ${CHOLMOD_INCLUDE_DIR})
+target_link_libraries(netfrac_core PUBLIC PkgConfig::INIH PkgConfig::CJSON
+  ${CHOLMOD_LIBRARY} ${SUITESPARSECONFIG_LIBRARY} m)
+if(OpenMP_C_FOUND)
+  target_link_libraries(netfrac_core PUBLIC OpenMP::OpenMP_C)
+endif()
+
+add_executable(netfrac src/cli/main.c)
+target_link_libraries(netfrac PRIVATE netfrac_core)
+set_target_properties(netfrac PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+
+include(CTest)
+if(BUILD_TESTING)
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,28 @@
+/* io.h - result files. Every file is written to a temporary name in the
+ * output directory and renamed into place only when complete, so a failed
+ * run leaves no half-written results. */
+#ifndef NETFRAC_IO_H
+#define NETFRAC_IO_H
+
+#include "netfrac/config.h"
+#include "netfrac/puretest.h"
+#include "netfrac/strand.h"
+
+/* Create dir (and parents) if missing. */
+int nf_io_mkdir_p(const char *dir);
+
+/* DIR/results.json: {"netfrac": version, "case": <every key>, "derived":
+ * {K1, K2, Lx, L0, L_f, f_f, k0, ...}, "results": {gamma0, M, gamma0_over_M,
+ * alpha, h_c_over_h0, U_strand, lake_thomas_ratio, nodes, strands, load_steps,
+ * newton_iterations, factorizations, wall_time_s, outcome, ...}}; and the
+ * curves DIR/notched.csv (h,force,stretch_max) and DIR/unnotched.csv (h,s)
+ * when given. */
+int nf_io_write_run(const char *dir, const nf_case *c, const nf_strand *s,
+                    const nf_puretest_result *r, const nf_curve *notched,
+                    const nf_curve *unnotched);
+
+/* Tabulate the strand law as CSV (L,f,k,u) with n rows from L0 (or 0 when
+ * prestressed) to L_f, to fp. */
+int nf_io_write_strand_csv(const nf_strand *s, int64_t n, FILE *fp);
+
+#endif

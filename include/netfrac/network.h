@@ -1,0 +1,49 @@
+/* network.h - nodes, strands and the pure-shear sample they form.
+ *
+ * A network is what a lattice generator builds: reference node positions,
+ * strands between node pairs, and the role of each node in the pure-shear
+ * test (methods.md §3). It owns its arrays. Strand state that changes during
+ * a run (broken flags) lives here too, so the pattern of the stiffness matrix
+ * never changes when strands break.
+ */
+#ifndef NETFRAC_NETWORK_H
+#define NETFRAC_NETWORK_H
+
+#include <stdint.h>
+
+/* Node roles (bit flags) for the pure-shear boundary conditions. */
+enum {
+    NF_NODE_BOTTOM = 1, /* clamped: x, y fixed */
+    NF_NODE_TOP = 2,    /* x fixed, y moved with the grip to height h */
+    NF_NODE_LEFT = 4,   /* x fixed, y free */
+    NF_NODE_RIGHT = 8   /* x fixed, y free */
+};
+
+typedef struct nf_network {
+    int dim;            /* spatial dimension, 2 (3 reserved) */
+    int64_t n_nodes;
+    int64_t n_strands;
+    double *X;          /* reference positions, size dim*n_nodes [length] */
+    uint8_t *role;      /* NF_NODE_* flags, size n_nodes */
+    int64_t *ends;      /* strand s joins ends[2s] and ends[2s+1], size 2*n_strands */
+    int32_t *level;     /* coarse-graining level: spans 2^level spacings, size n_strands */
+    uint8_t *broken;    /* 1 = removed (notch or rupture), size n_strands */
+    uint8_t *crossing;  /* 1 = crosses the crack plane y = h0/2, size n_strands */
+    double L0;          /* lattice spacing = strand initial length [length] */
+    double h0, w0;      /* sample height and width [length] */
+    double y_crack;     /* crack plane height [length] */
+    int64_t n_notched;  /* strands removed to make the notch */
+} nf_network;
+
+/* Allocate a network with room for n_nodes and n_strands (counts set, arrays
+ * zeroed). Returns NF_ENOMEM on failure with *out = NULL. */
+int nf_network_create(int dim, int64_t n_nodes, int64_t n_strands, nf_network **out);
+void nf_network_destroy(nf_network **net);
+
+/* Deep copy. */
+int nf_network_copy(const nf_network *src, nf_network **out);
+
+/* Reference length of strand s. */
+double nf_network_strand_length0(const nf_network *net, int64_t s);
+
+#endif

@@ -1,0 +1,79 @@
+/* puretest.h - the pure-shear fracture test (methods.md §3): the notched
+ * sample is loaded to the critical height h_c at which the first strand
+ * reaches L_f; the un-notched twin is loaded to h_c and its work per unit
+ * width is the intrinsic fracture energy gamma0. */
+#ifndef NETFRAC_PURETEST_H
+#define NETFRAC_PURETEST_H
+
+#include <stdint.h>
+
+#include "netfrac/config.h"
+#include "netfrac/strand.h"
+
+/* How a test ended. > 0: an answer; < 0: no answer (the message says why). */
+typedef enum nf_outcome {
+    NF_OUTCOME_NONE = 0,
+    NF_OUTCOME_RUPTURE = 1,          /* h_c located to solver.hc_tol */
+    NF_OUTCOME_BROKEN_AT_H0 = 2,     /* prestressed notch already breaks at h0 */
+    NF_OUTCOME_NO_RUPTURE = -1,      /* reached solver.h_max_over_h0 intact */
+    NF_OUTCOME_DIVERGED = -2,        /* load step cut below solver.dh_min */
+    NF_OUTCOME_NO_STABLE_MINIMUM = -3 /* could not reach a positive definite state */
+} nf_outcome;
+const char *nf_outcome_name(int outcome);
+
+/* A growing table of loading states. Columns: h [length], force [force]
+ * (total on the top grip), s = force/w0 [force/length], stretch_max =
+ * longest intact strand / L_f [-]. */
+typedef struct nf_curve {
+    int64_t n, cap;
+    double *h, *force, *s, *stretch_max; /* size cap each */
+} nf_curve;
+int nf_curve_push(nf_curve *c, double h, double force, double s, double stretch_max);
+void nf_curve_free(nf_curve *c);
+
+/* Work counters and where the time went [s]. */
+typedef struct nf_solver_stats {
+    int64_t load_steps;        /* accepted load steps (incl. h_c refinement) */
+    int64_t newton_iterations;
+    int64_t factorizations;    /* numeric Cholesky factorisations */
+    int64_t analyses;          /* symbolic analyses */
+    int64_t shifted;           /* factorisations that needed a shift */
+    int64_t step_cuts;         /* load steps halved after a failure */
+    int64_t saddle_escapes;    /* converged points rejected as not minima */
+    double t_assembly, t_factor, t_solve, t_linesearch, t_total;
+} nf_solver_stats;
+
+typedef struct nf_puretest_result {
+    int outcome;                /* nf_outcome */
+    char message[512];          /* human-readable outcome detail */
+    /* sample */
+    int64_t nodes, strands, dofs, notched_strands;
+    double h0, w0;              /* [length] */
+    double M, M_counted;        /* [1/length] closed form, counted */
+    /* notched sample */
+    double h_c, h_c_over_h0;    /* critical height [length] */
+    double h_c_rel_uncertainty; /* bracket width / h_c at the end */
+    int64_t critical_strand;    /* index of the first strand to reach L_f */
+    double critical_x, critical_y; /* its midpoint in the reference [length] */
+    /* un-notched sample */
+    double gamma0;              /* (U(h_c) - U(h0))/w0 [force/length] */
+    double gamma0_integrated;   /* trapezoid of s dh, a check [force/length] */
+    double gamma0_cell;         /* periodic unit cell: h0 * W(h_c/h0) */
+    /* the law */
+    double U_strand, gamma0_over_M, alpha, lake_thomas_ratio;
+    nf_solver_stats notched_stats, unnotched_stats;
+    double wall_time_s;
+} nf_puretest_result;
+
+/* Progress callback: phase ("notched", "un-notched"), current h/h0, and the
+ * longest strand / L_f. May be NULL. Called from the calling thread. */
+typedef void (*nf_progress_fn)(void *ctx, const char *phase, double h_over_h0,
+                               double stretch_max);
+
+/* Run both samples. Returns NF_OK when the test ran (look at r->outcome),
+ * negative on an error (out of memory, internal). Curves may be NULL. */
+int nf_puretest_run(const nf_case *c, const nf_strand *s, nf_puretest_result *r,
+                    nf_curve *notched, nf_curve *unnotched, nf_progress_fn progress,
+                    void *ctx);
+
+#endif

@@ -1,0 +1,1 @@
+/* lattice.c - placeholder, being written. */

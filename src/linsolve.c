@@ -1,0 +1,1 @@
+/* linsolve.c - placeholder, being written. */

@@ -1,0 +1,1 @@
+/* network.c - placeholder, being written. */

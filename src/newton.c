@@ -1,0 +1,1 @@
+/* newton.c - placeholder, being written. */

@@ -1,0 +1,1 @@
+/* puretest.c - placeholder, being written. */

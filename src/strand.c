@@ -1,0 +1,1 @@
+/* strand.c - placeholder, being written. */

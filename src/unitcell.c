@@ -1,0 +1,1 @@
+/* unitcell.c - placeholder, being written. */
