@@ -22,7 +22,7 @@ test: build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
 
 bench: build
-	bash bench/core_table.sh
+	python3 bench/core_table.py
 
 format:
 	clang-format -i include/netfrac/*.h src/*.c src/*.h src/cli/*.c tests/*.c

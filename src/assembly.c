@@ -1,1 +1,350 @@
-/* assembly.c - placeholder, being written. */
+/* assembly.c - energy, gradient and Hessian of a strand network
+ * (assembly.h; methods.md §4).
+ *
+ * Two passes per evaluation: the strand laws are evaluated for every strand
+ * in parallel (the m-FJC inversion is the expensive part), then the results
+ * are scattered into the gradient and into the fixed CSC pattern serially
+ * (the scatter is memory-bound and a serial pass needs no colouring).
+ */
+#include "netfrac/assembly.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "netfrac/status.h"
+
+/* Node adjacency (both directions, self included), CSR. */
+typedef struct adjacency {
+    int64_t *p; /* size n_nodes+1 */
+    int64_t *j; /* size p[n_nodes] */
+} adjacency;
+
+static int cmp_i64(const void *a, const void *b) {
+    int64_t x = *(const int64_t *)a, y = *(const int64_t *)b;
+    return (x > y) - (x < y);
+}
+
+static int adjacency_build(const nf_network *net, adjacency *adj) {
+    int64_t n = net->n_nodes;
+    adj->p = calloc((size_t)n + 1, sizeof *adj->p);
+    int64_t *fill = calloc((size_t)n, sizeof *fill);
+    if (!adj->p || !fill) goto oom;
+    for (int64_t i = 0; i < n; i++) adj->p[i + 1] = 1; /* self */
+    for (int64_t s = 0; s < net->n_strands; s++) {
+        adj->p[net->ends[2 * s] + 1]++;
+        adj->p[net->ends[2 * s + 1] + 1]++;
+    }
+    for (int64_t i = 0; i < n; i++) adj->p[i + 1] += adj->p[i];
+    adj->j = malloc((size_t)adj->p[n] * sizeof *adj->j);
+    if (!adj->j) goto oom;
+    for (int64_t i = 0; i < n; i++) adj->j[adj->p[i] + fill[i]++] = i;
+    for (int64_t s = 0; s < net->n_strands; s++) {
+        int64_t a = net->ends[2 * s], b = net->ends[2 * s + 1];
+        adj->j[adj->p[a] + fill[a]++] = b;
+        adj->j[adj->p[b] + fill[b]++] = a;
+    }
+    /* sort and drop repeats in place; p is rewritten compactly */
+    int64_t w = 0;
+    for (int64_t i = 0; i < n; i++) {
+        int64_t lo = adj->p[i], hi = lo + fill[i];
+        qsort(adj->j + lo, (size_t)(hi - lo), sizeof *adj->j, cmp_i64);
+        adj->p[i] = w;
+        for (int64_t k = lo; k < hi; k++)
+            if (k == lo || adj->j[k] != adj->j[k - 1]) adj->j[w++] = adj->j[k];
+    }
+    adj->p[n] = w;
+    free(fill);
+    return NF_OK;
+oom:
+    free(fill);
+    free(adj->p);
+    adj->p = NULL;
+    return nf_error(NF_ENOMEM, "out of memory building the node adjacency of %lld nodes",
+                    (long long)n);
+}
+
+/* Position of row r in column c of the pattern (must exist). */
+static int64_t find_slot(const nf_system *sys, int64_t r, int64_t c) {
+    int64_t lo = sys->Ap[c], hi = sys->Ap[c + 1] - 1;
+    while (lo <= hi) {
+        int64_t mid = (lo + hi) / 2;
+        if (sys->Ai[mid] == r) return mid;
+        if (sys->Ai[mid] < r) lo = mid + 1;
+        else hi = mid - 1;
+    }
+    return -1;
+}
+
+static int64_t upper_slot(const nf_system *sys, int64_t a, int64_t b) {
+    if (a < 0 || b < 0) return -1;
+    return a <= b ? find_slot(sys, a, b) : find_slot(sys, b, a);
+}
+
+int nf_system_create(const nf_network *net, const nf_strand *law, int threads,
+                     nf_system **out) {
+    *out = NULL;
+    const int d = net->dim;
+    nf_system *sys = calloc(1, sizeof *sys);
+    adjacency adj = {0};
+    if (!sys) return nf_error(NF_ENOMEM, "out of memory creating the system");
+    sys->net = net;
+    sys->law = law;
+    sys->dim = d;
+    sys->threads = threads > 0 ? threads : 1;
+    sys->n_full = (int64_t)d * net->n_nodes;
+    const int64_t nS = net->n_strands;
+    sys->dof = malloc((size_t)sys->n_full * sizeof *sys->dof);
+    sys->g = calloc((size_t)sys->n_full, sizeof *sys->g);
+    sys->f_strand = calloc((size_t)nS + 1, sizeof *sys->f_strand);
+    sys->L_strand = calloc((size_t)nS + 1, sizeof *sys->L_strand);
+    sys->k_strand = calloc((size_t)nS + 1, sizeof *sys->k_strand);
+    sys->level_scale = malloc(((size_t)nS + 1) * sizeof *sys->level_scale);
+    sys->slot = malloc(((size_t)nS * NF_SLOTS(d) + 1) * sizeof *sys->slot);
+    if (!sys->dof || !sys->g || !sys->f_strand || !sys->L_strand || !sys->k_strand || !sys->level_scale ||
+        !sys->slot)
+        goto oom;
+
+    /* dof map: x fixed on every grip and side; y fixed on bottom and top */
+    int64_t nf = 0, ntop = 0;
+    for (int64_t i = 0; i < net->n_nodes; i++) {
+        uint8_t r = net->role[i];
+        for (int p = 0; p < d; p++) {
+            int fixed = (p == 0 && r) || (p == 1 && (r & (NF_NODE_BOTTOM | NF_NODE_TOP)));
+            sys->dof[d * i + p] = fixed ? -1 : nf++;
+        }
+        if (r & NF_NODE_TOP) ntop++;
+    }
+    sys->n_free = nf;
+    sys->free_coord = malloc(((size_t)nf + 1) * sizeof *sys->free_coord);
+    sys->top_y = malloc(((size_t)ntop + 1) * sizeof *sys->top_y);
+    if (!sys->free_coord || !sys->top_y) goto oom;
+    for (int64_t c = 0; c < sys->n_full; c++)
+        if (sys->dof[c] >= 0) sys->free_coord[sys->dof[c]] = c;
+    for (int64_t i = 0; i < net->n_nodes; i++)
+        if (net->role[i] & NF_NODE_TOP) sys->top_y[sys->n_top_y++] = d * i + 1;
+    for (int64_t s = 0; s < nS; s++) sys->level_scale[s] = ldexp(1.0, net->level[s]);
+
+    /* pattern: column c (node j, component q) holds the free rows r <= c of
+       every neighbour node; node-major dof order keeps rows sorted */
+    NF_TRY(adjacency_build(net, &adj));
+    sys->Ap = calloc((size_t)nf + 1, sizeof *sys->Ap);
+    if (!sys->Ap) goto oom;
+    for (int pass = 0; pass < 2; pass++) {
+        int64_t nnz = 0;
+        for (int64_t j = 0; j < net->n_nodes; j++)
+            for (int q = 0; q < d; q++) {
+                int64_t c = sys->dof[d * j + q];
+                if (c < 0) continue;
+                if (pass == 1) sys->Ap[c] = nnz;
+                for (int64_t k = adj.p[j]; k < adj.p[j + 1]; k++)
+                    for (int p = 0; p < d; p++) {
+                        int64_t r = sys->dof[d * adj.j[k] + p];
+                        if (r < 0 || r > c) continue;
+                        if (pass == 1) sys->Ai[nnz] = r;
+                        nnz++;
+                    }
+            }
+        if (pass == 0) {
+            sys->nnz = nnz;
+            sys->Ai = malloc(((size_t)nnz + 1) * sizeof *sys->Ai);
+            sys->Ax = calloc((size_t)nnz + 1, sizeof *sys->Ax);
+            if (!sys->Ai || !sys->Ax) goto oom;
+        }
+    }
+    sys->Ap[nf] = sys->nnz;
+    free(adj.p);
+    free(adj.j);
+    adj.p = adj.j = NULL;
+
+    for (int64_t s = 0; s < nS; s++) {
+        int64_t *sl = sys->slot + s * NF_SLOTS(d);
+        const int64_t *di = sys->dof + d * net->ends[2 * s];
+        const int64_t *dj = sys->dof + d * net->ends[2 * s + 1];
+        int m = 0;
+        for (int p = 0; p < d; p++)
+            for (int q = p; q < d; q++) sl[m++] = upper_slot(sys, di[p], di[q]);
+        for (int p = 0; p < d; p++)
+            for (int q = p; q < d; q++) sl[m++] = upper_slot(sys, dj[p], dj[q]);
+        for (int p = 0; p < d; p++)
+            for (int q = 0; q < d; q++) sl[m++] = upper_slot(sys, di[p], dj[q]);
+    }
+    *out = sys;
+    return NF_OK;
+oom:
+    free(adj.p);
+    free(adj.j);
+    nf_system_destroy(&sys);
+    return nf_error(NF_ENOMEM, "out of memory assembling a system of %lld nodes",
+                    (long long)net->n_nodes);
+}
+
+void nf_system_destroy(nf_system **p) {
+    if (!p || !*p) return;
+    nf_system *s = *p;
+    free(s->dof);
+    free(s->free_coord);
+    free(s->Ap);
+    free(s->Ai);
+    free(s->Ax);
+    free(s->slot);
+    free(s->level_scale);
+    free(s->top_y);
+    free(s->g);
+    free(s->f_strand);
+    free(s->L_strand);
+    free(s->k_strand);
+    free(s);
+    *p = NULL;
+}
+
+void nf_system_apply_grip(const nf_system *sys, double h, double *x) {
+    const nf_network *net = sys->net;
+    for (int64_t c = 0; c < sys->n_full; c++)
+        if (sys->dof[c] < 0) x[c] = net->X[c];
+    for (int64_t k = 0; k < sys->n_top_y; k++) x[sys->top_y[k]] += h - net->h0;
+}
+
+/* Force, stiffness and energy of strand s at length L, with the coarse-level
+ * scaling F(L) = m^(d-1) f(L/m) (methods.md §5). */
+static inline void strand_law(const nf_system *sys, int64_t s, double L, double *f,
+                              double *k, double *u) {
+    double m = sys->level_scale[s];
+    if (m == 1.0) {
+        nf_strand_eval(sys->law, L, f, k, u);
+        return;
+    }
+    double fm, km, um;
+    nf_strand_eval(sys->law, L / m, &fm, &km, &um);
+    double md2 = sys->dim == 2 ? 1.0 : m; /* m^(d-2) */
+    if (f) *f = fm * m * md2;             /* m^(d-1) f */
+    if (k) *k = km * md2;                 /* m^(d-2) f' */
+    if (u) *u = um * m * m * md2;         /* m^d u */
+}
+
+static inline double strand_vector(const nf_system *sys, const double *x, int64_t s,
+                                   double *n) {
+    const int d = sys->dim;
+    const double *xi = x + d * sys->net->ends[2 * s];
+    const double *xj = x + d * sys->net->ends[2 * s + 1];
+    double L2 = 0;
+    for (int p = 0; p < d; p++) {
+        n[p] = xj[p] - xi[p];
+        L2 += n[p] * n[p];
+    }
+    double L = sqrt(L2);
+    for (int p = 0; p < d; p++) n[p] /= L;
+    return L;
+}
+
+void nf_system_eval(nf_system *sys, const double *x, int what, double *U) {
+    const nf_network *net = sys->net;
+    const int d = sys->dim;
+    const int64_t nS = net->n_strands;
+    double energy = 0.0;
+    int need_f = what & (NF_EVAL_GRADIENT | NF_EVAL_HESSIAN);
+    int need_k = what & NF_EVAL_HESSIAN;
+
+    /* pass 1: laws, in parallel */
+#pragma omp parallel for schedule(static) reduction(+ : energy) num_threads(sys->threads)
+    for (int64_t s = 0; s < nS; s++) {
+        if (net->broken[s]) {
+            sys->f_strand[s] = 0.0;
+            continue;
+        }
+        double n[3];
+        double L = strand_vector(sys, x, s, n);
+        double f, k, u;
+        strand_law(sys, s, L, need_f ? &f : NULL, need_k ? &k : NULL, &u);
+        energy += u;
+        if (need_f) sys->f_strand[s] = f;
+        if (need_k) sys->k_strand[s] = k;
+        sys->L_strand[s] = L;
+    }
+    if (U) *U = energy;
+    if (!need_f) return;
+
+    /* pass 2: scatter */
+    if (what & NF_EVAL_GRADIENT) memset(sys->g, 0, (size_t)sys->n_full * sizeof *sys->g);
+    if (what & NF_EVAL_HESSIAN) memset(sys->Ax, 0, (size_t)sys->nnz * sizeof *sys->Ax);
+    for (int64_t s = 0; s < nS; s++) {
+        if (net->broken[s]) continue;
+        double n[3];
+        double L = strand_vector(sys, x, s, n);
+        double f = sys->f_strand[s];
+        int64_t i = net->ends[2 * s], j = net->ends[2 * s + 1];
+        if (what & NF_EVAL_GRADIENT)
+            for (int p = 0; p < d; p++) {
+                sys->g[d * i + p] -= f * n[p]; /* dU/dx_i = -f n */
+                sys->g[d * j + p] += f * n[p]; /* dU/dx_j = +f n */
+            }
+        if (!(what & NF_EVAL_HESSIAN)) continue;
+        double k = sys->k_strand[s];
+        double t = f / L;
+        double B[3][3];
+        for (int p = 0; p < d; p++)
+            for (int q = 0; q < d; q++)
+                B[p][q] = (k - t) * n[p] * n[q] + (p == q ? t : 0.0); /* k nn' + f/L (I-nn') */
+        const int64_t *sl = sys->slot + s * NF_SLOTS(d);
+        int m = 0;
+        for (int rep = 0; rep < 2; rep++)
+            for (int p = 0; p < d; p++)
+                for (int q = p; q < d; q++, m++)
+                    if (sl[m] >= 0) sys->Ax[sl[m]] += B[p][q];
+        for (int p = 0; p < d; p++)
+            for (int q = 0; q < d; q++, m++)
+                if (sl[m] >= 0) sys->Ax[sl[m]] -= B[p][q];
+    }
+}
+
+double nf_system_energy_along(const nf_system *sys, const double *x, const double *dx,
+                              double t) {
+    const nf_network *net = sys->net;
+    const int d = sys->dim;
+    double energy = 0.0;
+#pragma omp parallel for schedule(static) reduction(+ : energy) num_threads(sys->threads)
+    for (int64_t s = 0; s < net->n_strands; s++) {
+        if (net->broken[s]) continue;
+        int64_t i = net->ends[2 * s], j = net->ends[2 * s + 1];
+        double L2 = 0;
+        for (int p = 0; p < d; p++) {
+            int64_t ci = d * i + p, cj = d * j + p;
+            double xi = x[ci] + (sys->dof[ci] >= 0 ? t * dx[sys->dof[ci]] : 0.0);
+            double xj = x[cj] + (sys->dof[cj] >= 0 ? t * dx[sys->dof[cj]] : 0.0);
+            L2 += (xj - xi) * (xj - xi);
+        }
+        double u;
+        strand_law(sys, s, sqrt(L2), NULL, NULL, &u);
+        energy += u;
+    }
+    return energy;
+}
+
+double nf_system_grip_force(const nf_system *sys) {
+    double F = 0.0;
+    for (int64_t k = 0; k < sys->n_top_y; k++) F += sys->g[sys->top_y[k]];
+    return F;
+}
+
+double nf_system_stretch_max(const nf_system *sys, int64_t *which, double *coarse_max) {
+    const nf_network *net = sys->net;
+    nf_strand_info info;
+    nf_strand_get_info(sys->law, &info);
+    double best = 0.0, cbest = 0.0;
+    int64_t arg = -1;
+    for (int64_t s = 0; s < net->n_strands; s++) {
+        if (net->broken[s]) continue;
+        double r = sys->L_strand[s] / (sys->level_scale[s] * info.L_f);
+        if (net->level[s] == 0) {
+            if (r > best) {
+                best = r;
+                arg = s;
+            }
+        } else if (r > cbest) {
+            cbest = r;
+        }
+    }
+    if (which) *which = arg;
+    if (coarse_max) *coarse_max = cbest;
+    return best;
+}

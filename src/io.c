@@ -1,1 +1,325 @@
-/* io.c - placeholder, being written. */
+/* io.c - result files: results.json, case.ini, the load curves, the strand
+ * table (io.h).
+ *
+ * Method. Every file of a run is first written in full to a temporary name
+ * in the output directory (mkstemp: DIR/.NAME.XXXXXX); only when all of them
+ * are complete are they renamed into place, results.json last, so a reader
+ * that sees results.json sees a complete run. On any failure every temporary
+ * is removed, files already renamed by this call are removed too, and
+ * NF_EIO names the path. No fsync: a crash may lose a run, never mix two.
+ *
+ * nf__io_fail_at (tests only): when > 0, the k-th fallible file step (create,
+ * close, rename) of this module fails as if the disk did, so tests can drive
+ * every cleanup path.
+ */
+#include "netfrac/io.h"
+
+#include <cjson/cJSON.h>
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include "netfrac/status.h"
+#include "netfrac/version.h"
+
+int nf__io_fail_at = 0;
+
+/* Fault injection: 1 if this step must fail. */
+static int injected_failure(void) {
+    if (nf__io_fail_at > 0 && --nf__io_fail_at == 0) {
+        errno = EIO;
+        return 1;
+    }
+    return 0;
+}
+
+int nf_io_mkdir_p(const char *dir) {
+    char buf[NF_PATH_MAX];
+    struct stat st;
+    size_t n = strlen(dir);
+    if (n == 0) return nf_error(NF_EINVAL, "output directory: empty path");
+    if (n >= sizeof buf)
+        return nf_error(NF_EINVAL, "output directory '%s': path too long", dir);
+    memcpy(buf, dir, n + 1);
+    for (char *p = buf + 1; *p; p++) {
+        if (*p != '/') continue;
+        *p = '\0';
+        if (mkdir(buf, 0777) != 0 && errno != EEXIST)
+            return nf_error(NF_EIO, "cannot create directory '%s': %s", buf,
+                            strerror(errno));
+        *p = '/';
+    }
+    if (mkdir(buf, 0777) != 0 && errno != EEXIST)
+        return nf_error(NF_EIO, "cannot create directory '%s': %s", buf, strerror(errno));
+    if (stat(buf, &st) != 0 || !S_ISDIR(st.st_mode))
+        return nf_error(NF_EIO, "output directory '%s' exists and is not a directory",
+                        buf);
+    return NF_OK;
+}
+
+/* ---- temporary files ------------------------------------------------------ */
+
+typedef struct out_file {
+    char tmp[NF_PATH_MAX]; /* "" once removed or renamed */
+    char final[NF_PATH_MAX];
+    int renamed;
+} out_file;
+
+/* Create DIR/.NAME.XXXXXX and open it for writing. */
+static int open_temp(const char *dir, const char *name, out_file *f, FILE **fp) {
+    *fp = NULL;
+    f->renamed = 0;
+    f->tmp[0] = '\0';
+    if (snprintf(f->final, sizeof f->final, "%s/%s", dir, name) >= (int)sizeof f->final)
+        return nf_error(NF_EIO, "output path '%s/%s' too long", dir, name);
+    snprintf(f->tmp, sizeof f->tmp, "%s/.%s.XXXXXX", dir, name);
+    int fd = injected_failure() ? -1 : mkstemp(f->tmp);
+    if (fd < 0) {
+        int e = errno;
+        f->tmp[0] = '\0';
+        return nf_error(NF_EIO, "cannot create '%s' (temporary in '%s'): %s", f->final,
+                        dir, strerror(e));
+    }
+    fchmod(fd, 0644); /* mkstemp makes 0600; results are for reading */
+    *fp = fdopen(fd, "w");
+    if (!*fp) {
+        int e = errno;
+        close(fd);
+        return nf_error(NF_EIO, "cannot write '%s': %s", f->final, strerror(e));
+    }
+    return NF_OK;
+}
+
+/* Close a temporary, reporting any write error on it. */
+static int close_temp(out_file *f, FILE *fp) {
+    int bad = ferror(fp);
+    int e = errno;
+    if (fclose(fp) != 0) {
+        bad = 1;
+        e = errno;
+    }
+    if (!bad && injected_failure()) {
+        bad = 1;
+        e = errno;
+    }
+    if (bad) return nf_error(NF_EIO, "cannot write '%s': %s", f->final, strerror(e));
+    return NF_OK;
+}
+
+static int rename_temp(out_file *f) {
+    if (injected_failure() || rename(f->tmp, f->final) != 0)
+        return nf_error(NF_EIO, "cannot rename '%s' to '%s': %s", f->tmp, f->final,
+                        strerror(errno));
+    f->tmp[0] = '\0';
+    f->renamed = 1;
+    return NF_OK;
+}
+
+/* ---- results.json ------------------------------------------------------------ */
+
+/* Add helpers: a NULL object or a failed add sets *oom. */
+static void add_num(cJSON *o, const char *name, double v, int *oom) {
+    if (!(isfinite(v) ? cJSON_AddNumberToObject(o, name, v)
+                      : cJSON_AddNullToObject(o, name)))
+        *oom = 1;
+}
+static void add_int(cJSON *o, const char *name, int64_t v, int *oom) {
+    if (!cJSON_AddNumberToObject(o, name, (double)v)) *oom = 1; /* exact below 2^53 */
+}
+static void add_str(cJSON *o, const char *name, const char *v, int *oom) {
+    if (!cJSON_AddStringToObject(o, name, v)) *oom = 1;
+}
+
+static void add_stats(cJSON *o, const char *name, const nf_solver_stats *st, int *oom) {
+    cJSON *s = cJSON_AddObjectToObject(o, name);
+    if (!s) *oom = 1;
+    add_int(s, "load_steps", st->load_steps, oom);
+    add_int(s, "newton_iterations", st->newton_iterations, oom);
+    add_int(s, "factorizations", st->factorizations, oom);
+    add_int(s, "analyses", st->analyses, oom);
+    add_int(s, "shifted", st->shifted, oom);
+    add_int(s, "step_cuts", st->step_cuts, oom);
+    add_int(s, "saddle_escapes", st->saddle_escapes, oom);
+    add_num(s, "t_assembly", st->t_assembly, oom);
+    add_num(s, "t_factor", st->t_factor, oom);
+    add_num(s, "t_solve", st->t_solve, oom);
+    add_num(s, "t_linesearch", st->t_linesearch, oom);
+    add_num(s, "t_total", st->t_total, oom);
+}
+
+/* The whole results document; NULL on out of memory. */
+static cJSON *results_json(const nf_case *c, const nf_strand *s,
+                           const nf_puretest_result *r) {
+    int oom = 0;
+    cJSON *root = cJSON_CreateObject();
+    if (!root) return NULL;
+    add_str(root, "netfrac", NF_VERSION, &oom);
+    cJSON *cj = nf_case_to_json(c);
+    if (!cj || !cJSON_AddItemToObject(root, "case", cj)) {
+        cJSON_Delete(cj);
+        oom = 1;
+    }
+    int reference = c->strand.reference;
+    if (s) {
+        nf_strand_info in;
+        nf_strand_get_info(s, &in);
+        reference = in.reference;
+        cJSON *d = cJSON_AddObjectToObject(root, "derived");
+        if (!d) oom = 1;
+        add_str(d, "law", nf_case_law_name(in.law), &oom);
+        add_str(d, "reference", nf_case_reference_name(in.reference), &oom);
+        add_num(d, "f_f", in.f_f, &oom);
+        add_num(d, "L_f", in.L_f, &oom);
+        add_num(d, "L0", in.L0, &oom);
+        add_num(d, "K1", in.K1, &oom);
+        add_num(d, "K2", in.K2, &oom);
+        add_num(d, "Lx", in.Lx, &oom);
+        add_num(d, "k_lin", in.k_lin, &oom);
+        add_num(d, "k0", in.k0, &oom);
+        add_num(d, "f_L0", in.f_L0, &oom);
+        add_num(d, "U_strand", in.U_strand, &oom);
+        add_int(d, "table_points", in.table_points, &oom);
+    } else if (!cJSON_AddNullToObject(root, "derived")) {
+        oom = 1;
+    }
+    cJSON *o = cJSON_AddObjectToObject(root, "results");
+    if (!o) oom = 1;
+    const nf_solver_stats *a = &r->notched_stats, *b = &r->unnotched_stats;
+    add_num(o, "gamma0", r->gamma0, &oom);
+    add_num(o, "M", r->M, &oom);
+    add_num(o, "gamma0_over_M", r->gamma0_over_M, &oom);
+    add_num(o, "alpha", r->alpha, &oom);
+    add_num(o, "h_c_over_h0", r->h_c_over_h0, &oom);
+    add_num(o, "U_strand", r->U_strand, &oom);
+    add_num(o, "lake_thomas_ratio", r->lake_thomas_ratio, &oom);
+    add_int(o, "nodes", r->nodes, &oom);
+    add_int(o, "strands", r->strands, &oom);
+    add_int(o, "load_steps", a->load_steps + b->load_steps, &oom);
+    add_int(o, "newton_iterations", a->newton_iterations + b->newton_iterations, &oom);
+    add_int(o, "factorizations", a->factorizations + b->factorizations, &oom);
+    add_num(o, "wall_time_s", r->wall_time_s, &oom);
+    add_str(o, "outcome", nf_outcome_name(r->outcome), &oom);
+    add_int(o, "outcome_code", r->outcome, &oom);
+    add_str(o, "message", r->message, &oom);
+    add_num(o, "h_c", r->h_c, &oom);
+    add_num(o, "h0", r->h0, &oom);
+    add_num(o, "w0", r->w0, &oom);
+    add_num(o, "M_counted", r->M_counted, &oom);
+    add_num(o, "gamma0_integrated", r->gamma0_integrated, &oom);
+    add_num(o, "gamma0_cell", r->gamma0_cell, &oom);
+    add_int(o, "dofs", r->dofs, &oom);
+    add_int(o, "notched_strands", r->notched_strands, &oom);
+    add_num(o, "h_c_rel_uncertainty", r->h_c_rel_uncertainty, &oom);
+    add_int(o, "critical_strand", r->critical_strand, &oom);
+    add_num(o, "critical_x", r->critical_x, &oom);
+    add_num(o, "critical_y", r->critical_y, &oom);
+    cJSON *sv = cJSON_AddObjectToObject(o, "solver");
+    if (!sv) oom = 1;
+    add_stats(sv, "notched", a, &oom);
+    add_stats(sv, "unnotched", b, &oom);
+    add_str(root, "reference_state", nf_case_reference_name(reference), &oom);
+    if (oom) {
+        cJSON_Delete(root);
+        return NULL;
+    }
+    return root;
+}
+
+/* ---- the run ---------------------------------------------------------------- */
+
+enum { F_CASE, F_NOTCHED, F_UNNOTCHED, F_RESULTS, F_COUNT };
+
+int nf_io_write_run(const char *dir, const nf_case *c, const nf_strand *s,
+                    const nf_puretest_result *r, const nf_curve *notched,
+                    const nf_curve *unnotched) {
+    static const char *const names[F_COUNT] = {"case.ini", "notched.csv", "unnotched.csv",
+                                               "results.json"};
+    out_file *f = calloc(F_COUNT, sizeof *f);
+    const nf_curve *curve[F_COUNT] = {NULL, notched, unnotched, NULL};
+    char *text = NULL;
+    cJSON *root = NULL;
+    FILE *fp = NULL;
+    int rc;
+    if (!f) return nf_error(NF_ENOMEM, "writing results: out of memory");
+    rc = nf_io_mkdir_p(dir);
+    if (rc < 0) goto done;
+    root = results_json(c, s, r);
+    text = root ? cJSON_Print(root) : NULL;
+    if (!text) {
+        rc = nf_error(NF_ENOMEM, "writing results.json: out of memory");
+        goto done;
+    }
+    for (int i = 0; i < F_COUNT; i++) {
+        if ((i == F_NOTCHED || i == F_UNNOTCHED) && !curve[i]) continue;
+        rc = open_temp(dir, names[i], &f[i], &fp);
+        if (rc < 0) goto done;
+        if (i == F_CASE) {
+            rc = nf_case_write_ini(c, fp);
+        } else if (i == F_RESULTS) {
+            fputs(text, fp);
+            fputc('\n', fp);
+        } else if (i == F_NOTCHED) {
+            fprintf(fp, "h,force,stretch_max\n");
+            for (int64_t j = 0; j < notched->n; j++)
+                fprintf(fp, "%.17g,%.17g,%.17g\n", notched->h[j], notched->force[j],
+                        notched->stretch_max[j]);
+        } else {
+            fprintf(fp, "h,s\n");
+            for (int64_t j = 0; j < unnotched->n; j++)
+                fprintf(fp, "%.17g,%.17g\n", unnotched->h[j], unnotched->s[j]);
+        }
+        int rc2 = close_temp(&f[i], fp);
+        fp = NULL;
+        if (rc < 0) rc = nf_error(NF_EIO, "cannot write '%s'", f[i].final);
+        if (rc2 < 0) rc = rc2;
+        if (rc < 0) goto done;
+    }
+    for (int i = 0; i < F_COUNT; i++) { /* results.json is last */
+        if (!f[i].tmp[0]) continue;
+        rc = rename_temp(&f[i]);
+        if (rc < 0) goto done;
+    }
+done:
+    if (rc < 0) {
+        for (int i = 0; i < F_COUNT; i++) {
+            if (f[i].tmp[0]) unlink(f[i].tmp);
+            if (f[i].renamed) unlink(f[i].final);
+        }
+    }
+    free(f);
+    cJSON_free(text);
+    cJSON_Delete(root);
+    return rc;
+}
+
+/* ---- the strand table ----------------------------------------------------------- */
+
+/* Prestressed tables start just above L = 0, where the law is singular. */
+#define NF_IO_PRESTRESSED_L_START 1e-6 /* times L_f */
+
+int nf_io_write_strand_csv(const nf_strand *s, int64_t n, FILE *fp) {
+    nf_strand_info in;
+    if (n < 2)
+        return nf_error(NF_EINVAL,
+                        "strand table: points = %lld (expected an integer >= 2)",
+                        (long long)n);
+    nf_strand_get_info(s, &in);
+    double L_start =
+        in.reference == NF_REF_STRESS_FREE ? in.L0 : NF_IO_PRESTRESSED_L_START * in.L_f;
+    fprintf(fp, "L,f,k,u\n");
+    for (int64_t i = 0; i < n; i++) {
+        double L = i == n - 1
+                       ? in.L_f
+                       : L_start + (in.L_f - L_start) * (double)i / (double)(n - 1);
+        double f = NAN, k = NAN, u = NAN;
+        nf_strand_eval(s, L, &f, &k, &u);
+        fprintf(fp, "%.17g,%.17g,%.17g,%.17g\n", L, f, k, u);
+    }
+    if (fflush(fp) != 0 || ferror(fp))
+        return nf_error(NF_EIO, "writing the strand table: %s", strerror(errno));
+    return NF_OK;
+}

@@ -1,1 +1,205 @@
-/* newton.c - placeholder, being written. */
+/* newton.c - damped, shifted Newton for one equilibrium (newton.h;
+ * methods.md §4).
+ *
+ * Every factorisation is of H + sigma I with sigma >= sigma_0, a neutral
+ * shift of 1e-10 of the mean diagonal stiffness: modes softer than that
+ * (exactly floppy mechanisms with zero force, e.g. an unloaded honeycomb
+ * region) are treated as neutral rather than unstable, and they get no
+ * gradient so the tiny shift does not move the answer. */
+#include "netfrac/newton.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "netfrac/status.h"
+
+#define NEUTRAL_SHIFT 1e-10  /* relative to the mean diagonal: "zero" stiffness */
+#define FIRST_SHIFT 1e-6     /* first shift tried when H is indefinite (relative) */
+#define MAX_SHIFT_TRIES 24   /* x10 each: from 1e-6 to 1e18 of the diagonal */
+#define ARMIJO 1e-4          /* sufficient decrease constant */
+#define MAX_BACKTRACK 40
+#define ENERGY_ROUNDOFF 1e-13 /* energy changes below this (relative) are noise */
+
+struct nf_newton {
+    nf_system *sys;
+    nf_linsolve *ls;
+    double *gf; /* gradient over free coordinates, size n_free */
+    double *dx; /* Newton step, size n_free */
+};
+
+double nf_clock(void) {
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+const char *nf_newton_reason_name(int reason) {
+    switch (reason) {
+    case NF_NEWTON_CONVERGED: return "converged";
+    case NF_NEWTON_MAX_ITER: return "maximum iterations";
+    case NF_NEWTON_NO_DESCENT: return "no descent";
+    case NF_NEWTON_UNSTABLE: return "no stable minimum";
+    default: return "none";
+    }
+}
+
+int nf_newton_create(nf_system *sys, nf_newton **out) {
+    *out = NULL;
+    nf_newton *nw = calloc(1, sizeof *nw);
+    if (!nw) return nf_error(NF_ENOMEM, "out of memory creating the Newton solver");
+    nw->sys = sys;
+    size_t n = (size_t)sys->n_free + 1;
+    nw->gf = malloc(n * sizeof *nw->gf);
+    nw->dx = malloc(n * sizeof *nw->dx);
+    if (!nw->gf || !nw->dx) {
+        nf_newton_destroy(&nw);
+        return nf_error(NF_ENOMEM, "out of memory creating the Newton solver");
+    }
+    int rc = nf_linsolve_create(sys->n_free, sys->Ap, sys->Ai, sys->Ax, &nw->ls);
+    if (rc < 0) {
+        nf_newton_destroy(&nw);
+        return rc;
+    }
+    *out = nw;
+    return NF_OK;
+}
+
+void nf_newton_destroy(nf_newton **p) {
+    if (!p || !*p) return;
+    nf_newton *nw = *p;
+    nf_linsolve_destroy(&nw->ls);
+    free(nw->gf);
+    free(nw->dx);
+    free(nw);
+    *p = NULL;
+}
+
+/* Mean of the diagonal of the assembled Hessian (the diagonal is the last
+ * entry of each sorted upper-triangular column). */
+static double mean_diagonal(const nf_system *sys) {
+    double sum = 0.0;
+    for (int64_t c = 0; c < sys->n_free; c++) sum += fabs(sys->Ax[sys->Ap[c + 1] - 1]);
+    return sys->n_free > 0 ? sum / (double)sys->n_free : 1.0;
+}
+
+/* Factorise H + sigma I with the smallest sigma >= sigma0 from the ladder
+ * sigma0, FIRST_SHIFT*d, 10x... that works. *sigma is the one used. */
+static int factor_shifted(nf_newton *nw, double dscale, double *sigma, nf_solver_stats *st) {
+    double t0 = nf_clock();
+    double s = NEUTRAL_SHIFT * dscale;
+    int posdef = 0;
+    for (int tries = 0; tries <= MAX_SHIFT_TRIES; tries++) {
+        int rc = nf_linsolve_factor(nw->ls, s, &posdef);
+        st->factorizations++;
+        if (rc < 0) return rc;
+        if (posdef) break;
+        s = tries == 0 ? FIRST_SHIFT * dscale : 10.0 * s;
+    }
+    st->t_factor += nf_clock() - t0;
+    if (!posdef)
+        return nf_error(NF_ESOLVER, "Hessian not positive definite even with shift %g", s);
+    if (s > NEUTRAL_SHIFT * dscale) st->shifted++;
+    *sigma = s;
+    return NF_OK;
+}
+
+/* Deterministic pseudo-random perturbation of the free coordinates. */
+static void perturb(const nf_system *sys, double *x, double size, int64_t seed) {
+    uint64_t r = 0x9E3779B97F4A7C15ull ^ (uint64_t)seed;
+    for (int64_t k = 0; k < sys->n_free; k++) {
+        r = r * 6364136223846793005ull + 1442695040888963407ull;
+        double u = (double)(r >> 11) * (1.0 / 9007199254740992.0); /* [0,1) */
+        x[sys->free_coord[k]] += size * (2.0 * u - 1.0);
+    }
+}
+
+int nf_newton_solve(nf_newton *nw, double *x, const nf_newton_params *p,
+                    nf_solver_stats *st, nf_newton_report *rep) {
+    nf_system *sys = nw->sys;
+    const int64_t n = sys->n_free;
+    memset(rep, 0, sizeof *rep);
+    double t_start = nf_clock();
+    double U = 0.0;
+    for (int64_t it = 0;; it++) {
+        double t0 = nf_clock();
+        nf_system_eval(sys, x, NF_EVAL_ENERGY | NF_EVAL_GRADIENT | NF_EVAL_HESSIAN, &U);
+        st->t_assembly += nf_clock() - t0;
+        double gmax = 0.0;
+        for (int64_t k = 0; k < n; k++) {
+            nw->gf[k] = sys->g[sys->free_coord[k]];
+            gmax = fmax(gmax, fabs(nw->gf[k]));
+        }
+        rep->residual = gmax;
+        rep->energy = U;
+        if (!isfinite(U) || !isfinite(gmax)) {
+            rep->reason = NF_NEWTON_NO_DESCENT;
+            break;
+        }
+        if (it >= p->max_iter) {
+            rep->reason = NF_NEWTON_MAX_ITER;
+            break;
+        }
+        double sigma = 0.0;
+        int rc = factor_shifted(nw, mean_diagonal(sys), &sigma, st);
+        if (rc < 0) return rc;
+        int stable = sigma <= NEUTRAL_SHIFT * mean_diagonal(sys);
+        t0 = nf_clock();
+        for (int64_t k = 0; k < n; k++) nw->dx[k] = -nw->gf[k];
+        NF_TRY(nf_linsolve_solve(nw->ls, nw->dx, nw->dx)); /* dx = -(H+sI)\g */
+        st->t_solve += nf_clock() - t0;
+        double dmax = 0.0, slope = 0.0;
+        for (int64_t k = 0; k < n; k++) {
+            dmax = fmax(dmax, fabs(nw->dx[k]));
+            slope += nw->gf[k] * nw->dx[k];
+        }
+        st->newton_iterations++;
+        rep->iterations++;
+        if (gmax <= p->tol_residual && dmax <= p->tol_step) {
+            if (stable) {
+                for (int64_t k = 0; k < n; k++) x[sys->free_coord[k]] += nw->dx[k];
+                rep->step = dmax;
+                rep->reason = NF_NEWTON_CONVERGED;
+                break;
+            }
+            /* a stationary point that is not a minimum: leave it */
+            if (rep->escapes >= p->max_escapes) {
+                rep->reason = NF_NEWTON_UNSTABLE;
+                break;
+            }
+            rep->escapes++;
+            st->saddle_escapes++;
+            perturb(sys, x, p->escape_size, rep->escapes);
+            continue;
+        }
+        /* Armijo backtracking on the energy */
+        t0 = nf_clock();
+        double t = 1.0;
+        int accepted = 0;
+        for (int b = 0; b < MAX_BACKTRACK; b++, t *= 0.5) {
+            double Ut = nf_system_energy_along(sys, x, nw->dx, t);
+            if (!isfinite(Ut)) continue;
+            if (Ut <= U + ARMIJO * t * slope ||
+                fabs(Ut - U) <= ENERGY_ROUNDOFF * fabs(U) + 1e-300) {
+                accepted = 1;
+                break;
+            }
+        }
+        st->t_linesearch += nf_clock() - t0;
+        if (!accepted) {
+            rep->reason = NF_NEWTON_NO_DESCENT;
+            break;
+        }
+        for (int64_t k = 0; k < n; k++) x[sys->free_coord[k]] += t * nw->dx[k];
+        rep->step = t * dmax;
+    }
+    /* leave g, f, L consistent with the returned x */
+    if (rep->reason == NF_NEWTON_CONVERGED) {
+        double t0 = nf_clock();
+        nf_system_eval(sys, x, NF_EVAL_ENERGY | NF_EVAL_GRADIENT, &rep->energy);
+        st->t_assembly += nf_clock() - t0;
+    }
+    st->t_total += nf_clock() - t_start;
+    return NF_OK;
+}

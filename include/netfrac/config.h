@@ -17,6 +17,7 @@
 #include "netfrac/strand.h"
 
 #define NF_PATH_MAX 4096
+#define NF_CASE_KEYS_MAX 64 /* room in nf_case.given; the table has fewer keys */
 
 typedef struct nf_case {
     char name[256];                /* [case] name: label for outputs */
@@ -26,6 +27,9 @@ typedef struct nf_case {
     nf_solver_params solver;       /* [solver] */
     int64_t write_curves;          /* [output] curves = true|false */
     int64_t write_vtk;             /* [output] vtk = true|false */
+    /* 1 = key i of the table was set explicitly (file or --set); drives the
+     * default resolution of [strand] (see nf_case_strand_params). */
+    unsigned char given[NF_CASE_KEYS_MAX];
 } nf_case;
 
 /* Defaults: the built-in default case (runs in seconds). */
@@ -47,6 +51,27 @@ int nf_case_write_ini(const nf_case *c, FILE *fp);
 
 /* Print the key table: section, key, default, unit, allowed, meaning. */
 void nf_case_print_keys(FILE *fp);
+
+/* The strand parameters to pass to nf_strand_create, with defaults resolved:
+ * a [strand] default is dropped (NAN) when it does not belong to the chosen
+ * parametrisation. Giving K1, K2 or Lx drops the nonlinearity and Lx_over_Lf
+ * defaults and L_f; giving L0 drops stretch_f; law = linear drops
+ * nonlinearity and Lx_over_Lf; law = table drops nonlinearity, Lx_over_Lf,
+ * L_f, stretch_f and f_f. Keys set explicitly are never dropped. A key counts
+ * as set when c->given says so or when its value differs from the default
+ * (so code that fills c->strand directly also works). out->table points into
+ * c->table_path (NULL if none): c must outlive out. c->strand already holds
+ * this resolution after nf_case_default/read_file/set. Always NF_OK. */
+int nf_case_strand_params(const nf_case *c, nf_strand_params *out);
+
+/* Was "section.key" set explicitly (case file or --set)? 0 also for unknown
+ * keys. */
+int nf_case_is_given(const nf_case *c, const char *section_key);
+
+/* Names used in case files and outputs: "mfjc", "linear", "table";
+ * "stress-free", "prestressed". "?" when out of range. */
+const char *nf_case_law_name(int law);
+const char *nf_case_reference_name(int reference);
 
 /* Opaque cJSON object of every key (sections as objects); caller frees with
  * cJSON_Delete. Returns NULL on out of memory. */

@@ -52,4 +52,30 @@ int nf_lattice_build(const nf_lattice_params *p, nf_network **out);
  * counted M of a built sample. */
 double nf_lattice_M_counted(const nf_network *net);
 
+/* The periodic cell of a lattice kind rotated by angle [degrees]: lattice
+ * vectors, basis atoms and the bonds of one cell, each bond once. Bond b joins
+ * basis atom bond_from[b] of cell (i, j) to basis atom bond_to[b] of cell
+ * (i + bond_di[b], j + bond_dj[b]); d[b] is its vector (length L0). The cell
+ * of the built sample is this cell, placed as documented in lattice.c. */
+#define NF_LATTICE_MAX_BASIS 2
+#define NF_LATTICE_MAX_BONDS 3
+typedef struct nf_lattice_cell {
+    int n_basis;                            /* atoms per cell */
+    int n_bonds;                            /* bonds per cell */
+    double a1[2], a2[2];                    /* lattice vectors [length] */
+    double basis[NF_LATTICE_MAX_BASIS][2];  /* atom offsets in the cell [length] */
+    int bond_from[NF_LATTICE_MAX_BONDS];    /* basis atom in cell (i, j) */
+    int bond_to[NF_LATTICE_MAX_BONDS];      /* basis atom in the neighbour cell */
+    int bond_di[NF_LATTICE_MAX_BONDS];      /* neighbour cell offset along a1 */
+    int bond_dj[NF_LATTICE_MAX_BONDS];      /* neighbour cell offset along a2 */
+    double d[NF_LATTICE_MAX_BONDS][2];      /* bond vectors, from -> to [length] */
+    double area;                            /* cell area [length^2] */
+} nf_lattice_cell;
+/* Fill *cell for kind (an invalid kind gives n_basis = 0). */
+void nf_lattice_cell_get(nf_lattice_kind kind, double L0, double angle,
+                         nf_lattice_cell *cell);
+/* In-row node spacing at angle 0 [length]: L0 (triangular, square),
+ * sqrt(3) L0 (hexagonal). Also the width of the LEFT/RIGHT role bands. */
+double nf_lattice_row_spacing(nf_lattice_kind kind, double L0);
+
 #endif

@@ -8,6 +8,7 @@
 #include <stdint.h>
 
 #include "netfrac/config.h"
+#include "netfrac/newton.h"
 #include "netfrac/strand.h"
 
 /* How a test ended. > 0: an answer; < 0: no answer (the message says why). */
@@ -31,17 +32,7 @@ typedef struct nf_curve {
 int nf_curve_push(nf_curve *c, double h, double force, double s, double stretch_max);
 void nf_curve_free(nf_curve *c);
 
-/* Work counters and where the time went [s]. */
-typedef struct nf_solver_stats {
-    int64_t load_steps;        /* accepted load steps (incl. h_c refinement) */
-    int64_t newton_iterations;
-    int64_t factorizations;    /* numeric Cholesky factorisations */
-    int64_t analyses;          /* symbolic analyses */
-    int64_t shifted;           /* factorisations that needed a shift */
-    int64_t step_cuts;         /* load steps halved after a failure */
-    int64_t saddle_escapes;    /* converged points rejected as not minima */
-    double t_assembly, t_factor, t_solve, t_linesearch, t_total;
-} nf_solver_stats;
+/* nf_solver_stats (work counters, timings) is in newton.h. */
 
 typedef struct nf_puretest_result {
     int outcome;                /* nf_outcome */

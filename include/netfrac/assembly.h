@@ -1,0 +1,83 @@
+/* assembly.h - total strand energy, its gradient and Hessian on a network
+ * with the pure-shear boundary conditions (methods.md §4).
+ *
+ *   U = sum_s u_s(L_s),  dU/dx_j = f n  (n = (x_j - x_i)/L),
+ *   Hessian block of a strand  B = k n n^T + (f/L)(I - n n^T),
+ *   [H_ii, H_jj, H_ij] += [B, B, -B].
+ * A strand of coarse level l spans m = 2^l spacings and carries
+ * F(L) = m^(d-1) f(L/m) (methods.md §5).
+ *
+ * The unknowns are the free node coordinates (dof map from the node roles).
+ * The Hessian's sparsity pattern (upper triangle, compressed columns) is
+ * built once from every strand, broken ones included: rupture writes
+ * explicit zeros and never changes the pattern.
+ */
+#ifndef NETFRAC_ASSEMBLY_H
+#define NETFRAC_ASSEMBLY_H
+
+#include <stdint.h>
+
+#include "netfrac/network.h"
+#include "netfrac/strand.h"
+
+typedef struct nf_system {
+    const nf_network *net; /* not owned */
+    const nf_strand *law;  /* the fine strand law, not owned */
+    int dim;
+    int64_t n_full;        /* dim * n_nodes */
+    int64_t n_free;        /* unknowns */
+    int64_t *dof;          /* free index of each coordinate or -1, size n_full */
+    int64_t *free_coord;   /* coordinate of each unknown, size n_free */
+    /* Hessian pattern, upper triangle, CSC, sorted rows */
+    int64_t *Ap;           /* size n_free+1 */
+    int64_t *Ai;           /* size nnz */
+    double *Ax;            /* size nnz */
+    int64_t nnz;
+    int64_t *slot;         /* position in Ax of each block entry, -1 if absent;
+                              size n_strands * NF_SLOTS(dim) */
+    double *level_scale;   /* m = 2^level per strand, size n_strands */
+    int64_t n_top_y;       /* coordinates moved by the grip */
+    int64_t *top_y;        /* size n_top_y */
+    double *g;             /* gradient workspace over all coordinates, size n_full */
+    double *f_strand;      /* force of each strand at the last evaluation, size n_strands */
+    double *L_strand;      /* length of each strand at the last evaluation, size n_strands */
+    double *k_strand;      /* stiffness df/dL at the last Hessian evaluation, size n_strands */
+    int threads;           /* OpenMP threads for assembly (1 = serial) */
+} nf_system;
+
+/* Entries per strand: two diagonal blocks (upper triangle) + one full block. */
+#define NF_SLOTS(dim) ((dim) * ((dim) + 1) + (dim) * (dim))
+
+/* Build the dof map and the Hessian pattern of net with the pure-shear roles.
+ * The system keeps pointers to net and law; they must outlive it. */
+int nf_system_create(const nf_network *net, const nf_strand *law, int threads,
+                     nf_system **out);
+void nf_system_destroy(nf_system **sys);
+
+/* Put the grip at height h: prescribed coordinates of x (size n_full) set to
+ * their reference values, top y moved by h - h0. Free coordinates untouched. */
+void nf_system_apply_grip(const nf_system *sys, double h, double *x);
+
+/* What to compute. */
+enum { NF_EVAL_ENERGY = 1, NF_EVAL_GRADIENT = 2, NF_EVAL_HESSIAN = 4 };
+
+/* Evaluate at x (size n_full). Energy returned in *U (if NF_EVAL_ENERGY),
+ * gradient over all coordinates in sys->g (reactions included), Hessian
+ * values in sys->Ax. Strand forces/lengths are stored in f_strand/L_strand
+ * when the gradient is asked for. */
+void nf_system_eval(nf_system *sys, const double *x, int what, double *U);
+
+/* Energy only at x + t*dx over the free coordinates (dx size n_free), for the
+ * line search; does not touch sys->g. */
+double nf_system_energy_along(const nf_system *sys, const double *x, const double *dx,
+                              double t);
+
+/* Total force on the grip (sum of the top-y reactions) from sys->g [force]. */
+double nf_system_grip_force(const nf_system *sys);
+
+/* Largest L/L_f among intact strands of level 0 from L_strand (call after a
+ * gradient evaluation); its index in *which (may be NULL). Coarse strands:
+ * the largest (L/m)/L_f in *coarse_max (may be NULL). */
+double nf_system_stretch_max(const nf_system *sys, int64_t *which, double *coarse_max);
+
+#endif

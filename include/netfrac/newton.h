@@ -1,0 +1,73 @@
+/* newton.h - one equilibrium: minimise the total strand energy over the free
+ * coordinates at a fixed grip (methods.md §4).
+ *
+ * Damped Newton: solve (H + sigma I) dx = -g, sigma = 0 when H is positive
+ * definite, else raised tenfold from a small multiple of the mean diagonal
+ * until the factorisation succeeds (a shifted, Levenberg-type step that
+ * always descends); Armijo backtracking on the energy. A point with a small
+ * gradient is accepted only if H itself factorises (a stable minimum); a
+ * saddle (e.g. a buckling flank) is left by a small deterministic
+ * perturbation and minimised again.
+ *
+ * Non-convergence is an outcome (reason < 0), not an error. */
+#ifndef NETFRAC_NEWTON_H
+#define NETFRAC_NEWTON_H
+
+#include <stdint.h>
+
+#include "netfrac/assembly.h"
+#include "netfrac/linsolve.h"
+
+/* Work counters and where the time went [s]. */
+typedef struct nf_solver_stats {
+    int64_t load_steps;        /* accepted load steps (incl. h_c refinement) */
+    int64_t newton_iterations;
+    int64_t factorizations;    /* numeric Cholesky factorisations */
+    int64_t analyses;          /* symbolic analyses */
+    int64_t shifted;           /* factorisations that needed a shift */
+    int64_t step_cuts;         /* load steps halved after a failure */
+    int64_t saddle_escapes;    /* converged points rejected as not minima */
+    double t_assembly, t_factor, t_solve, t_linesearch, t_total;
+} nf_solver_stats;
+
+typedef enum nf_newton_reason {
+    NF_NEWTON_CONVERGED = 1,
+    NF_NEWTON_MAX_ITER = -1,    /* no convergence within max_iter */
+    NF_NEWTON_NO_DESCENT = -2,  /* line search could not lower the energy */
+    NF_NEWTON_UNSTABLE = -3     /* kept converging to non-minima */
+} nf_newton_reason;
+const char *nf_newton_reason_name(int reason);
+
+typedef struct nf_newton_params {
+    double tol_step;     /* accept when max|dx| < tol_step [length] */
+    double tol_residual; /* ... and max|g| < tol_residual [force] */
+    int64_t max_iter;
+    int64_t max_escapes; /* saddle escapes before giving up */
+    double escape_size;  /* perturbation amplitude for an escape [length] */
+} nf_newton_params;
+
+typedef struct nf_newton_report {
+    int reason;          /* nf_newton_reason */
+    int64_t iterations;
+    double residual;     /* max|g| over free coordinates at the end [force] */
+    double step;         /* last max|dx| [length] */
+    double energy;       /* total energy at the end [force*length] */
+    int64_t escapes;
+} nf_newton_report;
+
+typedef struct nf_newton nf_newton; /* workspace, allocated once */
+
+int nf_newton_create(nf_system *sys, nf_newton **out);
+void nf_newton_destroy(nf_newton **nw);
+
+/* Minimise from x (size n_full; prescribed coordinates already set by
+ * nf_system_apply_grip). On return x holds the last iterate; on convergence
+ * sys->g, sys->f_strand, sys->L_strand are those of x. Returns NF_OK (see
+ * rep->reason) or a negative status on an error. */
+int nf_newton_solve(nf_newton *nw, double *x, const nf_newton_params *p,
+                    nf_solver_stats *stats, nf_newton_report *rep);
+
+/* Seconds on a monotonic clock. */
+double nf_clock(void);
+
+#endif

@@ -1,0 +1,60 @@
+#!/usr/bin/env bash
+# bad_input.sh - every bad input is refused: non-zero exit, a message on
+# stderr naming the key and the bad value, and no results.json.
+# usage: bash bad_input.sh PATH/TO/netfrac TESTS/DATA/DIR
+set -u
+NF=${1:?usage: bad_input.sh NETFRAC DATA_DIR}
+DATA=${2:?usage: bad_input.sh NETFRAC DATA_DIR}
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+pass=0
+failed=0
+
+# expect NAME KEY VALUE -- ARGS...: `netfrac run ARGS --out DIR` must fail
+# with KEY and VALUE in stderr and leave no DIR/results.json.
+expect() {
+    local name=$1 key=$2 value=$3
+    shift 4
+    local out="$tmp/out_$name" why=""
+    "$NF" run "$@" --out "$out" >"$tmp/stdout" 2>"$tmp/stderr"
+    local rc=$?
+    [ "$rc" -ne 0 ] || why="exit code 0"
+    grep -qF -- "$key" "$tmp/stderr" || why="${why:+$why; }stderr lacks '$key'"
+    grep -qF -- "$value" "$tmp/stderr" || why="${why:+$why; }stderr lacks '$value'"
+    [ ! -e "$out/results.json" ] || why="${why:+$why; }$out/results.json exists"
+    if [ -z "$why" ]; then
+        pass=$((pass + 1))
+        echo "ok    $name (exit $rc)"
+    else
+        failed=$((failed + 1))
+        echo "FAIL  $name: $why"
+        sed 's/^/      stderr: /' "$tmp/stderr"
+    fi
+}
+
+printf '# decreasing force in row 4\nlength,force\n1,0\n2,0.5\n3,0.4\n4,1\n' >"$tmp/nonmonotone.csv"
+printf '[strand]\nf_f = 2\n[network]\nlatice = square\n' >"$tmp/typo.ini"
+
+expect unknown_key        strand.foo        strand.foo     -- --set strand.foo=1
+expect unknown_key_file   network.latice    typo.ini       -- "$tmp/typo.ini"
+expect unknown_section    '[mesh]'          mesh.size      -- --set mesh.size=3
+expect unknown_lattice    network.lattice   kagome         -- --set network.lattice=kagome
+expect L0_negative        strand.L0         "'-1'"         -- --set strand.L0=-1
+expect L0_zero            strand.L0         "'0'"          -- --set strand.L0=0
+expect stretch_f_one      strand.stretch_f  "'1'"          -- --set strand.stretch_f=1
+expect stretch_f_half     strand.stretch_f  "'0.5'"        -- --set strand.stretch_f=0.5
+expect nonlinearity_zero  strand.nonlinearity "'0'"        -- --set strand.nonlinearity=0
+expect nonlinearity_neg   strand.nonlinearity "'-2'"       -- --set strand.nonlinearity=-2
+expect malformed_number   strand.f_f        "'1.0x'"       -- --set strand.f_f=1.0x
+expect malformed_in_file  strand.f_f        "1.0x"         -- "$DATA/case_bad_number.ini"
+expect layers_too_few     network.layers    "'3'"          -- --set network.layers=3
+expect missing_table      strand.table      missing.csv    -- --set strand.law=table \
+                                                              --set "strand.table=$tmp/missing.csv"
+expect nonmonotone_table  strand.table      nonmonotone.csv -- --set strand.law=table \
+                                                              --set "strand.table=$tmp/nonmonotone.csv"
+expect missing_case_file  "case file"       nowhere.ini    -- "$tmp/nowhere.ini"
+expect L0_and_stretch_f   strand.L0         strand.stretch_f -- --set strand.L0=0.1 \
+                                                              --set strand.stretch_f=8
+
+echo "$pass passed, $failed failed"
+[ "$failed" -eq 0 ]

@@ -1,0 +1,56 @@
+#!/usr/bin/env bash
+# run_default.sh - the default case on a small sample runs end to end:
+# exit 0, results.json with gamma0 > 0 and alpha > 0, the curves, and
+# `netfrac strand` tabulates the default law.
+# usage: bash run_default.sh PATH/TO/netfrac TESTS/DATA/DIR
+set -u
+NF=${1:?usage: run_default.sh NETFRAC DATA_DIR}
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+pass=0
+failed=0
+ok() { pass=$((pass + 1)); echo "ok    $1"; }
+bad() { failed=$((failed + 1)); echo "FAIL  $1"; }
+
+if "$NF" run --set network.layers=8 --out "$tmp/out" >"$tmp/stdout" 2>"$tmp/stderr"; then
+    ok "run exits 0"
+else
+    bad "run exits $?"
+    sed 's/^/      stderr: /' "$tmp/stderr"
+fi
+grep -q "gamma0" "$tmp/stdout" && ok "summary names gamma0" || bad "summary lacks gamma0"
+for f in results.json case.ini notched.csv unnotched.csv; do
+    [ -s "$tmp/out/$f" ] && ok "$f written" || bad "$f missing"
+done
+if python3 - "$tmp/out/results.json" <<'PY'; then
+import json, sys
+r = json.load(open(sys.argv[1]))
+res = r["results"]
+assert res["gamma0"] > 0, res["gamma0"]
+assert res["alpha"] > 0, res["alpha"]
+assert res["h_c_over_h0"] > 1, res["h_c_over_h0"]
+assert r["case"]["network"]["layers"] == 8
+assert r["reference_state"] in ("stress-free", "prestressed")
+PY
+    ok "results.json: gamma0 > 0, alpha > 0"
+else
+    bad "results.json checks"
+fi
+head -1 "$tmp/out/notched.csv" | grep -qx "h,force,stretch_max" && ok "notched.csv header" \
+    || bad "notched.csv header"
+head -1 "$tmp/out/unnotched.csv" | grep -qx "h,s" && ok "unnotched.csv header" \
+    || bad "unnotched.csv header"
+ls -A "$tmp/out" | grep -q '^\.' && bad "temporary files left" || ok "no temporary files"
+
+# the echoed case reruns (provenance): same key values
+if "$NF" strand "$tmp/out/case.ini" --points 11 >"$tmp/strand.csv" 2>"$tmp/stderr" &&
+    [ "$(wc -l <"$tmp/strand.csv")" -eq 12 ] &&
+    head -1 "$tmp/strand.csv" | grep -qx "L,f,k,u"; then
+    ok "strand from the echoed case.ini"
+else
+    bad "strand from the echoed case.ini"
+    sed 's/^/      stderr: /' "$tmp/stderr"
+fi
+
+echo "$pass passed, $failed failed"
+[ "$failed" -eq 0 ]

@@ -1,0 +1,213 @@
+/* test_assembly.c - energy, gradient and Hessian of a small random network
+ * against finite differences; rigid-motion invariance; fixed pattern. */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+
+#include <cmocka.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "netfrac/assembly.h"
+#include "netfrac/network.h"
+#include "netfrac/status.h"
+#include "netfrac/strand.h"
+
+#define FD_STEP 1e-6     /* central difference step relative to L0 */
+#define FD_TOL 1e-6      /* FD truncation O(h^2 f''') + round-off, relative */
+#define RIGID_TOL 1e-11  /* energy under a rigid motion, relative */
+
+static nf_strand *make_law(nf_reference ref, double nonlinearity) {
+    nf_strand_params p;
+    nf_strand_params_init(&p);
+    p.law = NF_LAW_MFJC;
+    p.reference = ref;
+    p.f_f = 1.0;
+    p.L_f = 1.0;
+    p.nonlinearity = nonlinearity;
+    p.Lx_over_Lf = 0.5;
+    p.stretch_f = 6.0;
+    nf_strand *s = NULL;
+    assert_int_equal(nf_strand_create(&p, &s), NF_OK);
+    return s;
+}
+
+/* A 4 x 4 grid of nodes, jittered, with all pairs closer than 1.5 L0 joined
+ * (diagonals included); bottom row clamped, top row gripped, one side node. */
+static nf_network *random_network(double L0, unsigned seed) {
+    const int nx = 4, ny = 4;
+    int64_t n = nx * ny;
+    srand(seed);
+    double X[32];
+    for (int j = 0; j < ny; j++)
+        for (int i = 0; i < nx; i++) {
+            X[2 * (j * nx + i)] = L0 * (i + 0.3 * (rand() / (double)RAND_MAX - 0.5));
+            X[2 * (j * nx + i) + 1] = L0 * (j + 0.3 * (rand() / (double)RAND_MAX - 0.5));
+        }
+    int64_t ends[200];
+    int64_t m = 0;
+    for (int64_t a = 0; a < n; a++)
+        for (int64_t b = a + 1; b < n; b++) {
+            double dx = X[2 * b] - X[2 * a], dy = X[2 * b + 1] - X[2 * a + 1];
+            if (sqrt(dx * dx + dy * dy) < 1.5 * L0) ends[2 * m] = a, ends[2 * m + 1] = b, m++;
+        }
+    nf_network *net = NULL;
+    assert_int_equal(nf_network_create(2, n, m, &net), NF_OK);
+    memcpy(net->X, X, sizeof(double) * 2 * n);
+    memcpy(net->ends, ends, sizeof(int64_t) * 2 * m);
+    for (int i = 0; i < nx; i++) {
+        net->role[i] = NF_NODE_BOTTOM;
+        net->role[(ny - 1) * nx + i] = NF_NODE_TOP;
+    }
+    net->role[nx] = NF_NODE_LEFT;
+    net->L0 = L0;
+    net->h0 = (ny - 1) * L0;
+    net->w0 = (nx - 1) * L0;
+    return net;
+}
+
+/* Deformed, stretched positions: strands in tension and compression. */
+static void deform(const nf_network *net, double *x, double scale) {
+    for (int64_t c = 0; c < 2 * net->n_nodes; c++)
+        x[c] = net->X[c] * (c % 2 ? 1.8 : 1.1) + scale * 0.05 * sin(3.0 * c + 1.0);
+}
+
+static void check_derivatives(nf_reference ref, double nonlinearity) {
+    const double L0 = 1.0 / 6.0;
+    nf_strand *law = make_law(ref, nonlinearity);
+    nf_network *net = random_network(L0, 7);
+    net->broken[3] = 1; /* a removed strand must contribute nothing */
+    nf_system *sys = NULL;
+    assert_int_equal(nf_system_create(net, law, 1, &sys), NF_OK);
+    int64_t n = sys->n_full, nf = sys->n_free;
+    double *x = malloc(sizeof(double) * n), *g = malloc(sizeof(double) * n);
+    deform(net, x, L0);
+    double U;
+    nf_system_eval(sys, x, NF_EVAL_ENERGY | NF_EVAL_GRADIENT | NF_EVAL_HESSIAN, &U);
+    memcpy(g, sys->g, sizeof(double) * n);
+    /* dense copy of the Hessian from the upper CSC */
+    double *H = calloc((size_t)(nf * nf), sizeof(double));
+    for (int64_t c = 0; c < nf; c++)
+        for (int64_t k = sys->Ap[c]; k < sys->Ap[c + 1]; k++) {
+            H[sys->Ai[k] * nf + c] = sys->Ax[k];
+            H[c * nf + sys->Ai[k]] = sys->Ax[k];
+        }
+    double h = FD_STEP * L0, gscale = 0, hscale = 0;
+    for (int64_t c = 0; c < n; c++) gscale = fmax(gscale, fabs(g[c]));
+    for (int64_t k = 0; k < nf * nf; k++) hscale = fmax(hscale, fabs(H[k]));
+    double *gp = malloc(sizeof(double) * n), *gm = malloc(sizeof(double) * n);
+    for (int64_t c = 0; c < n; c++) {
+        double xc = x[c], Up, Um;
+        x[c] = xc + h;
+        nf_system_eval(sys, x, NF_EVAL_ENERGY | NF_EVAL_GRADIENT, &Up);
+        memcpy(gp, sys->g, sizeof(double) * n);
+        x[c] = xc - h;
+        nf_system_eval(sys, x, NF_EVAL_ENERGY | NF_EVAL_GRADIENT, &Um);
+        memcpy(gm, sys->g, sizeof(double) * n);
+        x[c] = xc;
+        /* gradient (all coordinates, reactions included) vs energy */
+        assert_true(fabs((Up - Um) / (2 * h) - g[c]) <= FD_TOL * gscale);
+        int64_t col = sys->dof[c];
+        if (col < 0) continue;
+        for (int64_t r = 0; r < nf; r++) {
+            double fd = (gp[sys->free_coord[r]] - gm[sys->free_coord[r]]) / (2 * h);
+            if (fabs(fd - H[r * nf + col]) > FD_TOL * hscale)
+                fail_msg("H[%lld][%lld] = %.12g, finite difference %.12g", (long long)r,
+                         (long long)col, H[r * nf + col], fd);
+        }
+    }
+    /* internal forces balance: sum of the gradient over all nodes is zero */
+    double fx = 0, fy = 0;
+    for (int64_t i = 0; i < net->n_nodes; i++) fx += g[2 * i], fy += g[2 * i + 1];
+    assert_true(fabs(fx) <= 1e-12 * gscale * n && fabs(fy) <= 1e-12 * gscale * n);
+    /* rigid rotation + translation leaves the energy unchanged */
+    double th = 0.7, *xr = malloc(sizeof(double) * n);
+    for (int64_t i = 0; i < net->n_nodes; i++) {
+        xr[2 * i] = cos(th) * x[2 * i] - sin(th) * x[2 * i + 1] + 3.0;
+        xr[2 * i + 1] = sin(th) * x[2 * i] + cos(th) * x[2 * i + 1] - 2.0;
+    }
+    double Ur;
+    nf_system_eval(sys, xr, NF_EVAL_ENERGY, &Ur);
+    assert_true(fabs(Ur - U) <= RIGID_TOL * fabs(U));
+    /* energy_along agrees with eval */
+    double *dx = calloc((size_t)nf, sizeof(double));
+    for (int64_t k = 0; k < nf; k++) dx[k] = 0.01 * L0 * cos(k);
+    double Ua = nf_system_energy_along(sys, x, dx, 0.5);
+    for (int64_t k = 0; k < nf; k++) x[sys->free_coord[k]] += 0.5 * dx[k];
+    double Ue;
+    nf_system_eval(sys, x, NF_EVAL_ENERGY, &Ue);
+    assert_true(fabs(Ua - Ue) <= 1e-13 * fabs(Ue));
+    free(dx), free(xr), free(gp), free(gm), free(H), free(x), free(g);
+    nf_system_destroy(&sys);
+    assert_null(sys);
+    nf_network_destroy(&net);
+    nf_strand_destroy(&law);
+}
+
+static void test_derivatives_stress_free(void **st) {
+    (void)st;
+    check_derivatives(NF_REF_STRESS_FREE, 100.0);
+    check_derivatives(NF_REF_STRESS_FREE, 1.0);
+}
+
+static void test_derivatives_prestressed(void **st) {
+    (void)st;
+    check_derivatives(NF_REF_PRESTRESSED, 1e4);
+}
+
+/* Breaking strands must not change the pattern: same nnz, values become 0. */
+static void test_pattern_fixed_under_rupture(void **st) {
+    (void)st;
+    nf_strand *law = make_law(NF_REF_STRESS_FREE, 10.0);
+    nf_network *net = random_network(1.0, 3);
+    nf_system *sys = NULL;
+    assert_int_equal(nf_system_create(net, law, 1, &sys), NF_OK);
+    int64_t nnz = sys->nnz;
+    double *x = malloc(sizeof(double) * sys->n_full);
+    deform(net, x, 1.0);
+    for (int64_t s = 0; s < net->n_strands; s++) net->broken[s] = 1;
+    double U;
+    nf_system_eval(sys, x, NF_EVAL_ENERGY | NF_EVAL_GRADIENT | NF_EVAL_HESSIAN, &U);
+    assert_int_equal(sys->nnz, nnz);
+    assert_true(U == 0.0);
+    for (int64_t k = 0; k < sys->nnz; k++) assert_true(sys->Ax[k] == 0.0);
+    free(x);
+    nf_system_destroy(&sys);
+    nf_network_destroy(&net);
+    nf_strand_destroy(&law);
+}
+
+/* The grip moves exactly the top y coordinates. */
+static void test_grip(void **st) {
+    (void)st;
+    nf_strand *law = make_law(NF_REF_STRESS_FREE, 10.0);
+    nf_network *net = random_network(1.0, 5);
+    nf_system *sys = NULL;
+    assert_int_equal(nf_system_create(net, law, 1, &sys), NF_OK);
+    double *x = malloc(sizeof(double) * sys->n_full);
+    memcpy(x, net->X, sizeof(double) * sys->n_full);
+    nf_system_apply_grip(sys, net->h0 + 0.25, x);
+    for (int64_t i = 0; i < net->n_nodes; i++) {
+        double dy = x[2 * i + 1] - net->X[2 * i + 1];
+        assert_true(fabs(dy - ((net->role[i] & NF_NODE_TOP) ? 0.25 : 0.0)) < 1e-15);
+        assert_true(x[2 * i] == net->X[2 * i]);
+    }
+    assert_int_equal(sys->n_top_y, 4);
+    assert_int_equal(sys->n_free, 2 * 16 - 2 * 8 - 1);
+    free(x);
+    nf_system_destroy(&sys);
+    nf_network_destroy(&net);
+    nf_strand_destroy(&law);
+}
+
+int main(void) {
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_derivatives_stress_free),
+        cmocka_unit_test(test_derivatives_prestressed),
+        cmocka_unit_test(test_pattern_fixed_under_rupture),
+        cmocka_unit_test(test_grip),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
