@@ -14,6 +14,9 @@
 
 #include "netfrac/status.h"
 
+/* Below this many strands a parallel region costs more than it saves. */
+#define PARALLEL_MIN_STRANDS 20000
+
 /* Node adjacency (both directions, self included), CSR. */
 typedef struct adjacency {
     int64_t *p; /* size n_nodes+1 */
@@ -246,7 +249,8 @@ void nf_system_eval(nf_system *sys, const double *x, int what, double *U) {
     int need_k = what & NF_EVAL_HESSIAN;
 
     /* pass 1: laws, in parallel */
-#pragma omp parallel for schedule(static) reduction(+ : energy) num_threads(sys->threads)
+#pragma omp parallel for schedule(static) reduction(+ : energy) num_threads(sys->threads) \
+    if (sys->threads > 1 && net->n_strands > PARALLEL_MIN_STRANDS)
     for (int64_t s = 0; s < nS; s++) {
         if (net->broken[s]) {
             sys->f_strand[s] = 0.0;
@@ -302,7 +306,8 @@ double nf_system_energy_along(const nf_system *sys, const double *x, const doubl
     const nf_network *net = sys->net;
     const int d = sys->dim;
     double energy = 0.0;
-#pragma omp parallel for schedule(static) reduction(+ : energy) num_threads(sys->threads)
+#pragma omp parallel for schedule(static) reduction(+ : energy) num_threads(sys->threads) \
+    if (sys->threads > 1 && net->n_strands > PARALLEL_MIN_STRANDS)
     for (int64_t s = 0; s < net->n_strands; s++) {
         if (net->broken[s]) continue;
         int64_t i = net->ends[2 * s], j = net->ends[2 * s + 1];

@@ -143,7 +143,7 @@ static const key_def keys[] = {
        "Newton iterations per load step before the step is cut"),
     KD("solver", "dh_initial", solver.dh_initial, "0.01", "-", GT(0),
        "first load step / h0"),
-    KD("solver", "dh_max", solver.dh_max, "0.05", "-", GT(0), "largest load step / h0"),
+    KD("solver", "dh_max", solver.dh_max, "0.25", "-", GT(0), "largest load step / h0"),
     KD("solver", "dh_min", solver.dh_min, "1e-7", "-", GT(0),
        "smallest load step / h0 before giving up"),
     KD("solver", "hc_tol", solver.hc_tol, "1e-8", "-", OC(0, 1e-6),

@@ -4,15 +4,37 @@
  * pick a simplicial LDL' that factors indefinite matrices without a word,
  * and Newton must know when the Hessian is not positive definite. The
  * symbolic analysis (fill-reducing ordering, elimination tree, supernodes)
- * is done once; each factor call is numeric only. */
+ * is done once; each factor call is numeric only.
+ *
+ * Threads. CHOLMOD's supernodal kernels open OpenMP teams of a fixed size
+ * (4, whatever OMP_NUM_THREADS says); on a 2-core machine the team's futex
+ * traffic made a factorisation 1.5x slower (bench_factor, triangular, 160
+ * layers: 0.33 s vs 0.22 s), so teams are made dynamic. A threaded BLAS did
+ * not pay at these supernode sizes (0.22 s with 1 or 2 OpenBLAS threads) and
+ * oversubscribes the cores beside the OpenMP team, so OpenBLAS is set to one
+ * thread unless OPENBLAS_NUM_THREADS says otherwise. */
 #include "netfrac/linsolve.h"
 
 #include <stdlib.h>
 #include <string.h>
 
 #include <suitesparse/cholmod.h>
+#ifdef _OPENMP
+#include <omp.h>
+#endif
 
 #include "netfrac/status.h"
+
+/* OpenBLAS's thread control, if OpenBLAS is the BLAS behind CHOLMOD. */
+extern void openblas_set_num_threads(int) __attribute__((weak));
+
+static void set_thread_policy(void) {
+#ifdef _OPENMP
+    omp_set_dynamic(1);
+#endif
+    if (openblas_set_num_threads && !getenv("OPENBLAS_NUM_THREADS"))
+        openblas_set_num_threads(1);
+}
 
 struct nf_linsolve {
     cholmod_common c;
@@ -28,9 +50,10 @@ int nf_linsolve_create(int64_t n, const int64_t *Ap, const int64_t *Ai, double *
     *out = NULL;
     nf_linsolve *ls = calloc(1, sizeof *ls);
     if (!ls) return nf_error(NF_ENOMEM, "out of memory creating the linear solver");
+    set_thread_policy();
     cholmod_l_start(&ls->c);
     ls->started = 1;
-    ls->c.supernodal = CHOLMOD_SUPERNODAL;
+    ls->c.supernodal = CHOLMOD_AUTO;
     ls->c.final_ll = 1;
     ls->c.quick_return_if_not_posdef = 1;
     ls->c.print = 0;

@@ -62,7 +62,7 @@ static void test_defaults(void **state) {
     assert_true(c.solver.residual_tol == 1e-9);
     assert_int_equal(c.solver.max_newton, 30);
     assert_true(c.solver.dh_initial == 0.01);
-    assert_true(c.solver.dh_max == 0.05);
+    assert_true(c.solver.dh_max == 0.25);
     assert_true(c.solver.dh_min == 1e-7);
     assert_true(c.solver.hc_tol == 1e-8);
     assert_true(c.solver.h_max_over_h0 == 20.0);

@@ -2,17 +2,17 @@
  * inversion to round-off, the series/closed-form switch, derivatives by finite
  * differences, energies by quadrature, both parametrisations, both references,
  * the linear and the table law, and the rejection of bad parameters. */
-#include <cmocka.h>
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
 
+#include <cmocka.h>
+
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <unistd.h>
 
 #include "netfrac/status.h"
 #include "netfrac/strand.h"
@@ -308,15 +308,14 @@ static void test_mfjc_energy_quadrature(void **state) {
     for (int ir = 0; ir < 4; ir++) {
         for (int ix = 0; ix < 8; ix++) {
             mfjc m = {1.5, 1.5 * rs[ir], 0.8};
-            double f = xs[ix] * m.K1, q = mfjc_q(f, &m), ff, u;
-            nf_mfjc_force(q, m.K1, m.K2, m.Lx, &ff, NULL, &u);
+            double f = xs[ix] * m.K1, q = mfjc_q(f, &m), u;
+            nf_mfjc_force(q, m.K1, m.K2, m.Lx, NULL, NULL, &u);
             /* panels graded toward f = 0 cover the decades of x */
             double comp = quad(mfjc_q, &m, 0.0, f, 80, xs[ix] > 10.0 ? 1.25 : 1.0);
             double uq = f * q - comp;
             if (rel(u, uq) > TOL_QUAD)
                 fail_msg("r = %g x = %g: u = %.17g, quadrature %.17g", rs[ir], xs[ix], u,
                          uq);
-            (void)ff;
         }
     }
 }

@@ -1,0 +1,71 @@
+/* bench_factor.c - time one assembly, one numeric factorisation and one
+ * solve of the notched-sample Hessian, against each other in the same run.
+ * Usage: bench_factor [lattice] [layers] [repeats] */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "netfrac/assembly.h"
+#include "netfrac/config.h"
+#include "netfrac/lattice.h"
+#include "netfrac/linsolve.h"
+#include "netfrac/newton.h"
+#include "netfrac/status.h"
+
+int main(int argc, char **argv) {
+    nf_case c;
+    nf_case_default(&c);
+    if (argc > 1) {
+        char buf[128];
+        snprintf(buf, sizeof buf, "network.lattice=%s", argv[1]);
+        if (nf_case_set(&c, buf)) return fprintf(stderr, "%s\n", nf_error_message()), 2;
+    }
+    c.lattice.layers = argc > 2 ? atoll(argv[2]) : 80;
+    int reps = argc > 3 ? atoi(argv[3]) : 10;
+    nf_strand_params sp;
+    nf_strand *law = NULL;
+    if (nf_case_strand_params(&c, &sp) || nf_strand_create(&sp, &law))
+        return fprintf(stderr, "%s\n", nf_error_message()), 1;
+    nf_strand_info info;
+    nf_strand_get_info(law, &info);
+    c.lattice.L0 = info.L0;
+    nf_network *net = NULL;
+    nf_system *sys = NULL;
+    nf_linsolve *ls = NULL;
+    if (nf_lattice_build(&c.lattice, &net) || nf_system_create(net, law, 1, &sys))
+        return fprintf(stderr, "%s\n", nf_error_message()), 1;
+    double t0 = nf_clock();
+    if (nf_linsolve_create(sys->n_free, sys->Ap, sys->Ai, sys->Ax, &ls))
+        return fprintf(stderr, "%s\n", nf_error_message()), 1;
+    double t_an = nf_clock() - t0;
+    double *x = malloc(sizeof(double) * sys->n_full), *b = malloc(sizeof(double) * sys->n_free);
+    const double lambda = 1.5;
+    for (int64_t k = 0; k < sys->n_full; k++) x[k] = net->X[k] * (k % 2 ? lambda : 1.0);
+    double U, t_as = 0, t_f = 0, t_s = 0;
+    int posdef = 0;
+    for (int r = 0; r < reps; r++) {
+        t0 = nf_clock();
+        nf_system_eval(sys, x, NF_EVAL_ENERGY | NF_EVAL_GRADIENT | NF_EVAL_HESSIAN, &U);
+        t_as += nf_clock() - t0;
+        t0 = nf_clock();
+        nf_linsolve_factor(ls, 0.0, &posdef);
+        t_f += nf_clock() - t0;
+        for (int64_t k = 0; k < sys->n_free; k++) b[k] = sys->g[sys->free_coord[k]];
+        t0 = nf_clock();
+        nf_linsolve_solve(ls, b, b);
+        t_s += nf_clock() - t0;
+    }
+    printf("%s layers=%lld nodes=%lld dofs=%lld nnz(H)=%lld nnz(L)=%lld ordering=%s posdef=%d\n",
+           nf_lattice_name(c.lattice.kind), (long long)c.lattice.layers,
+           (long long)net->n_nodes, (long long)sys->n_free, (long long)sys->nnz,
+           (long long)nf_linsolve_factor_nnz(ls), nf_linsolve_ordering(ls), posdef);
+    printf("analysis %.4f s; per call: assembly %.5f s, factorisation %.5f s, solve %.5f s; "
+           "factorisation/assembly = %.2f\n",
+           t_an, t_as / reps, t_f / reps, t_s / reps, t_f / t_as);
+    nf_linsolve_destroy(&ls);
+    nf_system_destroy(&sys);
+    nf_network_destroy(&net);
+    nf_strand_destroy(&law);
+    free(x), free(b);
+    return 0;
+}
