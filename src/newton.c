@@ -21,6 +21,7 @@
 #define ARMIJO 1e-4          /* sufficient decrease constant */
 #define MAX_BACKTRACK 40
 #define ENERGY_ROUNDOFF 1e-13 /* energy changes below this (relative) are noise */
+#define NEAR_CONVERGED 1e3   /* residual within this factor of tol: test stability */
 
 struct nf_newton {
     nf_system *sys;
@@ -84,18 +85,20 @@ static double mean_diagonal(const nf_system *sys) {
     return sys->n_free > 0 ? sum / (double)sys->n_free : 1.0;
 }
 
-/* Factorise H + sigma I with the smallest sigma >= sigma0 from the ladder
- * sigma0, FIRST_SHIFT*d, 10x... that works. *sigma is the one used. */
-static int factor_shifted(nf_newton *nw, double dscale, double *sigma, nf_solver_stats *st) {
+/* Factorise H + sigma I with the first sigma of the ladder that works:
+ * start (the neutral shift, or a guess from the previous iteration), then
+ * FIRST_SHIFT*d or 10x start, and 10x from there. *sigma is the one used. */
+static int factor_shifted(nf_newton *nw, double dscale, double start, double *sigma,
+                          nf_solver_stats *st) {
     double t0 = nf_clock();
-    double s = NEUTRAL_SHIFT * dscale;
+    double s = fmax(start, NEUTRAL_SHIFT * dscale);
     int posdef = 0;
     for (int tries = 0; tries <= MAX_SHIFT_TRIES; tries++) {
         int rc = nf_linsolve_factor(nw->ls, s, &posdef);
         st->factorizations++;
         if (rc < 0) return rc;
         if (posdef) break;
-        s = tries == 0 ? FIRST_SHIFT * dscale : 10.0 * s;
+        s = fmax(FIRST_SHIFT * dscale, 10.0 * s);
     }
     st->t_factor += nf_clock() - t0;
     if (!posdef)
@@ -121,7 +124,7 @@ int nf_newton_solve(nf_newton *nw, double *x, const nf_newton_params *p,
     const int64_t n = sys->n_free;
     memset(rep, 0, sizeof *rep);
     double t_start = nf_clock();
-    double U = 0.0;
+    double U = 0.0, sigma = 0.0;
     for (int64_t it = 0;; it++) {
         double t0 = nf_clock();
         nf_system_eval(sys, x, NF_EVAL_ENERGY | NF_EVAL_GRADIENT | NF_EVAL_HESSIAN, &U);
@@ -141,10 +144,16 @@ int nf_newton_solve(nf_newton *nw, double *x, const nf_newton_params *p,
             rep->reason = NF_NEWTON_MAX_ITER;
             break;
         }
-        double sigma = 0.0;
-        int rc = factor_shifted(nw, mean_diagonal(sys), &sigma, st);
+        /* far from convergence after a shifted step, start the ladder near
+           the last shift; close to it, always try the neutral shift first,
+           since only that proves a stable minimum */
+        double dscale = mean_diagonal(sys);
+        double start = (sigma > NEUTRAL_SHIFT * dscale && gmax > NEAR_CONVERGED * p->tol_residual)
+                           ? 0.1 * sigma
+                           : 0.0;
+        int rc = factor_shifted(nw, dscale, start, &sigma, st);
         if (rc < 0) return rc;
-        int stable = sigma <= NEUTRAL_SHIFT * mean_diagonal(sys);
+        int stable = sigma <= NEUTRAL_SHIFT * dscale;
         t0 = nf_clock();
         for (int64_t k = 0; k < n; k++) nw->dx[k] = -nw->gf[k];
         NF_TRY(nf_linsolve_solve(nw->ls, nw->dx, nw->dx)); /* dx = -(H+sI)\g */
@@ -184,6 +193,18 @@ int nf_newton_solve(nf_newton *nw, double *x, const nf_newton_params *p,
                 fabs(Ut - U) <= ENERGY_ROUNDOFF * fabs(U) + 1e-300) {
                 accepted = 1;
                 break;
+            }
+        }
+        /* A shifted step near a saddle is a short step along the direction of
+           negative curvature; expanding it while the energy keeps falling
+           leaves the saddle in a few iterations instead of creeping away
+           geometrically. */
+        if (accepted && t == 1.0 && !stable) {
+            double Ubest = nf_system_energy_along(sys, x, nw->dx, 1.0);
+            for (double tt = 2.0; tt * dmax <= p->max_expand; tt *= 2.0) {
+                double Ut = nf_system_energy_along(sys, x, nw->dx, tt);
+                if (!(Ut < Ubest)) break;
+                Ubest = Ut, t = tt;
             }
         }
         st->t_linesearch += nf_clock() - t0;

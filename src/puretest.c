@@ -128,6 +128,7 @@ static int sample_create(const nf_case *c, const nf_strand *law, double notch, i
     s->np.max_iter = c->solver.max_newton;
     s->np.max_escapes = 5;
     s->np.escape_size = 1e-3 * info.L0;
+    s->np.max_expand = 0.1 * info.L0;
     return NF_OK;
 fail:
     sample_free(s);

@@ -75,7 +75,7 @@ static void test_affine_patch(void **st) {
         if (cc % 2) x[cc] *= 1.0 + 0.5 * (lambda - 1.0);
     }
     nf_system_apply_grip(sys, lambda * net->h0, x);
-    nf_newton_params np = {1e-10 * L0, 1e-9, 30, 5, 1e-3 * L0};
+    nf_newton_params np = {1e-10 * L0, 1e-9, 30, 5, 1e-3 * L0, 0.1 * L0};
     nf_solver_stats stats = {0};
     nf_newton_report rep;
     assert_int_equal(nf_newton_solve(nw, x, &np, &stats, &rep), NF_OK);

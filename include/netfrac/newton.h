@@ -44,6 +44,7 @@ typedef struct nf_newton_params {
     int64_t max_iter;
     int64_t max_escapes; /* saddle escapes before giving up */
     double escape_size;  /* perturbation amplitude for an escape [length] */
+    double max_expand;   /* longest expanded step along negative curvature [length] */
 } nf_newton_params;
 
 typedef struct nf_newton_report {
