@@ -1,8 +1,9 @@
 /* linsolve.c - CHOLMOD behind one handle (linsolve.h).
  *
- * CHOLMOD is configured for supernodal LL' (final_ll = 1): its default may
- * pick a simplicial LDL' that factors indefinite matrices without a word,
- * and Newton must know when the Hessian is not positive definite. The
+ * CHOLMOD is configured for LL' (final_ll = 1; simplicial or supernodal as
+ * CHOLMOD judges by the flop count): its default simplicial LDL' factors
+ * indefinite matrices without a word, and Newton must know when the Hessian
+ * is not positive definite (test_linsolve fails without final_ll). The
  * symbolic analysis (fill-reducing ordering, elimination tree, supernodes)
  * is done once; each factor call is numeric only.
  *

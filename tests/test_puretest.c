@@ -181,11 +181,30 @@ static void test_prestressed(void **st) {
     assert_true(r.h_c_over_h0 > 1.0 && r.alpha > 0);
 }
 
+/* Size convergence: alpha of the triangular lattice settles as the sample
+ * grows (8 -> 16 -> 32 layers: each change smaller than the one before). */
+static void test_size_convergence(void **st) {
+    (void)st;
+    double alpha[3];
+    const int64_t layers[3] = {8, 16, 32};
+    for (int j = 0; j < 3; j++) {
+        nf_case c;
+        small_case(&c, NF_LATTICE_TRIANGULAR, layers[j], 1.0);
+        nf_puretest_result r;
+        run_case(&c, &r);
+        alpha[j] = r.alpha;
+    }
+    print_message("alpha = %.6f, %.6f, %.6f at 8, 16, 32 layers\n", alpha[0], alpha[1],
+                  alpha[2]);
+    assert_true(fabs(alpha[2] - alpha[1]) < 0.75 * fabs(alpha[1] - alpha[0]));
+    assert_true(fabs(alpha[2] / alpha[1] - 1.0) < 0.05);
+}
+
 int main(void) {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_affine_patch),   cmocka_unit_test(test_unit_invariance),
         cmocka_unit_test(test_hc_tolerance),   cmocka_unit_test(test_sample_vs_cell),
-        cmocka_unit_test(test_prestressed),
+        cmocka_unit_test(test_prestressed),    cmocka_unit_test(test_size_convergence),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

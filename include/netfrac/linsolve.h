@@ -3,7 +3,7 @@
  * numerically at every iteration (methods.md §4). The CHOLMOD state lives
  * behind this one opaque handle.
  *
- * The factorisation is forced to LL' (supernodal), so an indefinite matrix
+ * The factorisation is forced to LL' (final_ll), so an indefinite matrix
  * is reported instead of silently factored as LDL'. Not positive definite is
  * an outcome (posdef = 0), not an error. */
 #ifndef NETFRAC_LINSOLVE_H
