@@ -154,7 +154,7 @@ static const key_def keys[] = {
        "worker threads (0 = all cores)"),
 
     KB("output", "curves", write_curves, "true", "write notched.csv, unnotched.csv"),
-    KB("output", "vtk", write_vtk, "false", "write the network as VTK"),
+    KB("output", "vtk", write_vtk, "false", "write critical.vtu: the notched sample at h_c (ParaView)"),
 };
 #define NKEYS ((int)(sizeof keys / sizeof keys[0]))
 _Static_assert(sizeof keys / sizeof keys[0] <= NF_CASE_KEYS_MAX, "nf_case.given");

@@ -231,13 +231,78 @@ static cJSON *results_json(const nf_case *c, const nf_strand *s,
 
 /* ---- the run ---------------------------------------------------------------- */
 
-enum { F_CASE, F_NOTCHED, F_UNNOTCHED, F_RESULTS, F_COUNT };
+/* ---- VTK ------------------------------------------------------------------- */
+
+int nf_io_write_vtu(const nf_state *st, const nf_strand *law, FILE *fp) {
+    const nf_network *net = st->net;
+    const int d = net->dim;
+    nf_strand_info in;
+    nf_strand_get_info(law, &in);
+    fprintf(fp, "<?xml version=\"1.0\"?>\n"
+                "<VTKFile type=\"UnstructuredGrid\" version=\"0.1\" "
+                "byte_order=\"LittleEndian\">\n<UnstructuredGrid>\n"
+                "<FieldData><DataArray type=\"Float64\" Name=\"h\" "
+                "NumberOfTuples=\"1\" format=\"ascii\">%.17g</DataArray></FieldData>\n"
+                "<Piece NumberOfPoints=\"%lld\" NumberOfCells=\"%lld\">\n",
+            st->h, (long long)net->n_nodes, (long long)net->n_strands);
+    fprintf(fp, "<Points><DataArray type=\"Float64\" NumberOfComponents=\"3\" "
+                "format=\"ascii\">\n");
+    for (int64_t i = 0; i < net->n_nodes; i++)
+        fprintf(fp, "%.12g %.12g %.12g\n", st->x[d * i], st->x[d * i + 1],
+                d == 3 ? st->x[d * i + 2] : 0.0);
+    fprintf(fp, "</DataArray></Points>\n<Cells>\n"
+                "<DataArray type=\"Int64\" Name=\"connectivity\" format=\"ascii\">\n");
+    for (int64_t k = 0; k < net->n_strands; k++)
+        fprintf(fp, "%lld %lld\n", (long long)net->ends[2 * k],
+                (long long)net->ends[2 * k + 1]);
+    fprintf(fp, "</DataArray>\n<DataArray type=\"Int64\" Name=\"offsets\" "
+                "format=\"ascii\">\n");
+    for (int64_t k = 0; k < net->n_strands; k++) fprintf(fp, "%lld\n", (long long)(2 * k + 2));
+    fprintf(fp, "</DataArray>\n<DataArray type=\"UInt8\" Name=\"types\" "
+                "format=\"ascii\">\n");
+    for (int64_t k = 0; k < net->n_strands; k++) fputs("3\n", fp); /* VTK_LINE */
+    fprintf(fp, "</DataArray>\n</Cells>\n<CellData Scalars=\"energy\">\n");
+    static const char *const field[3] = {"force", "stretch", "energy"};
+    for (int q = 0; q < 3; q++) {
+        fprintf(fp, "<DataArray type=\"Float64\" Name=\"%s\" format=\"ascii\">\n",
+                field[q]);
+        for (int64_t k = 0; k < net->n_strands; k++) {
+            const double *a = st->x + d * net->ends[2 * k];
+            const double *b = st->x + d * net->ends[2 * k + 1];
+            double L2 = 0.0;
+            for (int p = 0; p < d; p++) L2 += (b[p] - a[p]) * (b[p] - a[p]);
+            double m = ldexp(1.0, net->level[k]), L = sqrt(L2), f = 0.0, u = 0.0;
+            double md1 = d == 2 ? m : m * m; /* m^(d-1): F(L) = m^(d-1) f(L/m) */
+            if (!net->broken[k]) nf_strand_eval(law, L / m, &f, NULL, &u);
+            double v = q == 0 ? f * md1 : q == 1 ? L / (m * in.L_f) : u * md1 * m;
+            fprintf(fp, "%.9g\n", v);
+        }
+        fprintf(fp, "</DataArray>\n");
+    }
+    fprintf(fp, "<DataArray type=\"UInt8\" Name=\"broken\" format=\"ascii\">\n");
+    for (int64_t k = 0; k < net->n_strands; k++) fprintf(fp, "%d\n", net->broken[k] ? 1 : 0);
+    fprintf(fp, "</DataArray>\n<DataArray type=\"Int32\" Name=\"level\" "
+                "format=\"ascii\">\n");
+    for (int64_t k = 0; k < net->n_strands; k++) fprintf(fp, "%d\n", (int)net->level[k]);
+    fprintf(fp, "</DataArray>\n</CellData>\n<PointData Vectors=\"displacement\">\n"
+                "<DataArray type=\"Float64\" Name=\"displacement\" "
+                "NumberOfComponents=\"3\" format=\"ascii\">\n");
+    for (int64_t i = 0; i < net->n_nodes; i++)
+        fprintf(fp, "%.12g %.12g %.12g\n", st->x[d * i] - net->X[d * i],
+                st->x[d * i + 1] - net->X[d * i + 1],
+                d == 3 ? st->x[d * i + 2] - net->X[d * i + 2] : 0.0);
+    fprintf(fp, "</DataArray>\n</PointData>\n</Piece>\n</UnstructuredGrid>\n</VTKFile>\n");
+    if (ferror(fp)) return nf_error(NF_EIO, "writing the VTU file: %s", strerror(errno));
+    return NF_OK;
+}
+
+enum { F_CASE, F_NOTCHED, F_UNNOTCHED, F_VTU, F_RESULTS, F_COUNT };
 
 int nf_io_write_run(const char *dir, const nf_case *c, const nf_strand *s,
                     const nf_puretest_result *r, const nf_curve *notched,
-                    const nf_curve *unnotched) {
+                    const nf_curve *unnotched, const nf_state *critical) {
     static const char *const names[F_COUNT] = {"case.ini", "notched.csv", "unnotched.csv",
-                                               "results.json"};
+                                               "critical.vtu", "results.json"};
     out_file *f = calloc(F_COUNT, sizeof *f);
     const nf_curve *curve[F_COUNT] = {NULL, notched, unnotched, NULL};
     char *text = NULL;
@@ -255,10 +320,13 @@ int nf_io_write_run(const char *dir, const nf_case *c, const nf_strand *s,
     }
     for (int i = 0; i < F_COUNT; i++) {
         if ((i == F_NOTCHED || i == F_UNNOTCHED) && !curve[i]) continue;
+        if (i == F_VTU && !(critical && critical->net)) continue;
         rc = open_temp(dir, names[i], &f[i], &fp);
         if (rc < 0) goto done;
         if (i == F_CASE) {
             rc = nf_case_write_ini(c, fp);
+        } else if (i == F_VTU) {
+            rc = nf_io_write_vtu(critical, s, fp);
         } else if (i == F_RESULTS) {
             fputs(text, fp);
             fputc('\n', fp);

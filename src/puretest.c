@@ -60,6 +60,13 @@ int nf_curve_push(nf_curve *c, double h, double force, double s, double stretch_
     return NF_OK;
 }
 
+void nf_state_free(nf_state *st) {
+    if (!st) return;
+    nf_network_destroy(&st->net);
+    free(st->x);
+    memset(st, 0, sizeof *st);
+}
+
 void nf_curve_free(nf_curve *c) {
     if (!c) return;
     free(c->h), free(c->force), free(c->s), free(c->stretch_max);
@@ -93,6 +100,22 @@ static void sample_free(sample *s) {
     nf_network_destroy(&s->net);
     free(s->x), free(s->x_prev), free(s->x_try);
     memset(s, 0, sizeof *s);
+}
+
+/* Copy the current state of a sample into out. */
+static int state_take(const sample *s, nf_state *out) {
+    nf_state_free(out);
+    int rc = nf_network_copy(s->net, &out->net);
+    if (rc < 0) return rc;
+    size_t bytes = (size_t)s->sys->n_full * sizeof(double);
+    out->x = malloc(bytes);
+    if (!out->x) {
+        nf_state_free(out);
+        return nf_error(NF_ENOMEM, "out of memory copying the critical state");
+    }
+    memcpy(out->x, s->x, bytes);
+    out->h = s->h;
+    return NF_OK;
 }
 
 static int sample_create(const nf_case *c, const nf_strand *law, double notch, int threads,
@@ -287,6 +310,7 @@ static int refine(driver *d, sample *s, double *h_c, double *rel_width, int *out
     *rel_width = (b - a) / *h_c;
     /* leave the sample at the state just above h_c (its critical strand) */
     memcpy(s->x, xb, bytes);
+    s->h = b, s->stretch = rb + 1.0;
     free(xa), free(xb);
     return NF_OK;
 }
@@ -311,7 +335,7 @@ static double trapezoid(const nf_curve *c, double h0, double s0) {
 
 int nf_puretest_run(const nf_case *c, const nf_strand *law, nf_puretest_result *r,
                     nf_curve *notched_curve, nf_curve *unnotched_curve,
-                    nf_progress_fn progress, void *ctx) {
+                    nf_state *critical, nf_progress_fn progress, void *ctx) {
     double t_start = nf_clock();
     memset(r, 0, sizeof *r);
     nf_strand_info info;
@@ -385,6 +409,7 @@ int nf_puretest_run(const nf_case *c, const nf_strand *law, nf_puretest_result *
         r->critical_y = 0.5 * (N.net->X[2 * e[0] + 1] + N.net->X[2 * e[1] + 1]);
     }
     r->notched_stats = N.st;
+    if (critical && (rc = state_take(&N, critical)) < 0) goto done;
     sample_free(&N);
 
     /* the un-notched twin, loaded to exactly h_c */

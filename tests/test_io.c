@@ -144,7 +144,7 @@ static void test_write_run(void **state) {
     char path[256];
     int hidden;
     assert_int_equal(
-        nf_io_write_run(f->dir, &f->c, f->s, &f->r, &f->notched, &f->unnotched), NF_OK);
+        nf_io_write_run(f->dir, &f->c, f->s, &f->r, &f->notched, &f->unnotched, NULL), NF_OK);
     assert_int_equal(count_entries(f->dir, &hidden), 4); /* json, ini, 2 csv */
     assert_int_equal(hidden, 0);                         /* no temporaries left */
 
@@ -249,7 +249,7 @@ static void test_write_run(void **state) {
 
     /* a second run replaces the files, still no temporaries */
     f->r.gamma0 = 2.5;
-    assert_int_equal(nf_io_write_run(f->dir, &f->c, f->s, &f->r, NULL, NULL), NF_OK);
+    assert_int_equal(nf_io_write_run(f->dir, &f->c, f->s, &f->r, NULL, NULL, NULL), NF_OK);
     assert_int_equal(count_entries(f->dir, &hidden), 4);
     assert_int_equal(hidden, 0);
 }
@@ -258,7 +258,7 @@ static void test_without_curves(void **state) {
     fixture *f = *state;
     char sub[128];
     snprintf(sub, sizeof sub, "%s/a/b", f->dir); /* created with parents */
-    assert_int_equal(nf_io_write_run(sub, &f->c, f->s, &f->r, NULL, NULL), NF_OK);
+    assert_int_equal(nf_io_write_run(sub, &f->c, f->s, &f->r, NULL, NULL, NULL), NF_OK);
     assert_int_equal(count_entries(sub, NULL), 2); /* results.json, case.ini */
     empty_dir(sub);
     rmdir(sub);
@@ -277,12 +277,12 @@ static void test_unwritable(void **state) {
     fclose(fp);
     snprintf(dir, sizeof dir, "%s/out", file); /* a directory under a file */
     nf_error_clear();
-    assert_int_equal(nf_io_write_run(dir, &f->c, f->s, &f->r, &f->notched, &f->unnotched),
+    assert_int_equal(nf_io_write_run(dir, &f->c, f->s, &f->r, &f->notched, &f->unnotched, NULL),
                      NF_EIO);
     assert_non_null(strstr(nf_error_message(), file));
     assert_int_equal(count_entries(f->dir, NULL), 1); /* only plainfile */
     /* the output directory names an existing file */
-    assert_int_equal(nf_io_write_run(file, &f->c, f->s, &f->r, NULL, NULL), NF_EIO);
+    assert_int_equal(nf_io_write_run(file, &f->c, f->s, &f->r, NULL, NULL, NULL), NF_EIO);
     assert_non_null(strstr(nf_error_message(), file));
     remove(file);
 
@@ -290,7 +290,7 @@ static void test_unwritable(void **state) {
         snprintf(dir, sizeof dir, "%s/ro", f->dir);
         assert_int_equal(mkdir(dir, 0500), 0);
         assert_int_equal(
-            nf_io_write_run(dir, &f->c, f->s, &f->r, &f->notched, &f->unnotched), NF_EIO);
+            nf_io_write_run(dir, &f->c, f->s, &f->r, &f->notched, &f->unnotched, NULL), NF_EIO);
         assert_non_null(strstr(nf_error_message(), dir));
         assert_int_equal(count_entries(dir, NULL), 0);
         rmdir(dir);
@@ -304,7 +304,7 @@ static void test_injected_failures(void **state) {
     for (k = 1; k < 100; k++) {
         empty_dir(f->dir);
         nf__io_fail_at = k;
-        int rc = nf_io_write_run(f->dir, &f->c, f->s, &f->r, &f->notched, &f->unnotched);
+        int rc = nf_io_write_run(f->dir, &f->c, f->s, &f->r, &f->notched, &f->unnotched, NULL);
         if (rc == NF_OK) break;
         assert_int_equal(rc, NF_EIO);
         assert_int_equal(count_entries(f->dir, NULL), 0); /* nothing, not even temps */

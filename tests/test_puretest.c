@@ -45,7 +45,7 @@ static nf_strand *case_law(nf_case *c) {
 
 static void run_case(nf_case *c, nf_puretest_result *r) {
     nf_strand *s = case_law(c);
-    int rc = nf_puretest_run(c, s, r, NULL, NULL, NULL, NULL);
+    int rc = nf_puretest_run(c, s, r, NULL, NULL, NULL, NULL, NULL);
     if (rc != NF_OK) fail_msg("%s", nf_error_message());
     if (r->outcome != NF_OUTCOME_RUPTURE) fail_msg("outcome %d: %s", r->outcome, r->message);
     nf_strand_destroy(&s);

@@ -16,10 +16,17 @@ int nf_io_mkdir_p(const char *dir);
  * alpha, h_c_over_h0, U_strand, lake_thomas_ratio, nodes, strands, load_steps,
  * newton_iterations, factorizations, wall_time_s, outcome, ...}}; and the
  * curves DIR/notched.csv (h,force,stretch_max) and DIR/unnotched.csv (h,s)
- * when given. */
+ * when given, and DIR/critical.vtu (the notched sample at h_c) when critical
+ * is not NULL. */
 int nf_io_write_run(const char *dir, const nf_case *c, const nf_strand *s,
                     const nf_puretest_result *r, const nf_curve *notched,
-                    const nf_curve *unnotched);
+                    const nf_curve *unnotched, const nf_state *critical);
+
+/* A network state as a VTK XML unstructured grid (.vtu, ParaView): points at
+ * the deformed positions with the displacement as point data; one line cell
+ * per strand with cell data force [force], stretch L/L_f (coarse strands:
+ * (L/m)/L_f), energy [force*length], broken (0/1) and level. */
+int nf_io_write_vtu(const nf_state *st, const nf_strand *s, FILE *fp);
 
 /* Tabulate the strand law as CSV (L,f,k,u) with n rows from L0 (or 0 when
  * prestressed) to L_f, to fp. */

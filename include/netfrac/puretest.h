@@ -56,15 +56,26 @@ typedef struct nf_puretest_result {
     double wall_time_s;
 } nf_puretest_result;
 
+/* A state of a sample: its network (an owned copy, broken flags as at that
+ * state), node positions (size dim*n_nodes [length]) and grip height h. */
+typedef struct nf_state {
+    nf_network *net;
+    double *x;
+    double h;
+} nf_state;
+void nf_state_free(nf_state *st);
+
 /* Progress callback: phase ("notched", "un-notched"), current h/h0, and the
  * longest strand / L_f. May be NULL. Called from the calling thread. */
 typedef void (*nf_progress_fn)(void *ctx, const char *phase, double h_over_h0,
                                double stretch_max);
 
 /* Run both samples. Returns NF_OK when the test ran (look at r->outcome),
- * negative on an error (out of memory, internal). Curves may be NULL. */
+ * negative on an error (out of memory, internal). Curves may be NULL.
+ * critical (may be NULL) receives the notched sample at h_c (the bracket
+ * state whose critical strand has just reached L_f) when outcome > 0. */
 int nf_puretest_run(const nf_case *c, const nf_strand *s, nf_puretest_result *r,
-                    nf_curve *notched, nf_curve *unnotched, nf_progress_fn progress,
-                    void *ctx);
+                    nf_curve *notched, nf_curve *unnotched, nf_state *critical,
+                    nf_progress_fn progress, void *ctx);
 
 #endif

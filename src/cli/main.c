@@ -240,6 +240,7 @@ static void print_summary(const nf_case *c, const nf_strand_info *in,
     printf("  reference state    %s\n", nf_case_reference_name(in->reference));
     printf("outputs: %s/results.json, %s/case.ini", out, out);
     if (c->write_curves) printf(", %s/notched.csv, %s/unnotched.csv", out, out);
+    if (c->write_vtk) printf(", %s/critical.vtu", out);
     printf("\n");
 }
 
@@ -250,6 +251,7 @@ static int cmd_run(int argc, char **argv) {
     nf_strand_info info;
     nf_puretest_result r;
     nf_curve notched = {0}, unnotched = {0};
+    nf_state critical = {0};
     progress_ctx pc = {isatty(STDERR_FILENO), 0};
     int code = parse_args("run", argc, argv, 1, 1, 0, &a);
     if (code || a.help) {
@@ -262,12 +264,10 @@ static int cmd_run(int argc, char **argv) {
         code = fail(rc);
         goto done;
     }
-    if (c.write_vtk)
-        fprintf(stderr, "netfrac: note: output.vtk = true is not implemented yet; no VTK "
-                        "file will be written\n");
     memset(&r, 0, sizeof r);
     rc = nf_puretest_run(&c, s, &r, c.write_curves ? &notched : NULL,
-                         c.write_curves ? &unnotched : NULL, progress, &pc);
+                         c.write_curves ? &unnotched : NULL, c.write_vtk ? &critical : NULL,
+                         progress, &pc);
     if (pc.shown) fprintf(stderr, "\r\033[K");
     if (rc < 0) {
         code = fail(rc);
@@ -284,7 +284,7 @@ static int cmd_run(int argc, char **argv) {
         goto done;
     }
     rc = nf_io_write_run(a.out, &c, s, &r, c.write_curves ? &notched : NULL,
-                         c.write_curves ? &unnotched : NULL);
+                         c.write_curves ? &unnotched : NULL, c.write_vtk ? &critical : NULL);
     if (rc < 0) {
         code = fail(rc);
         goto done;
@@ -295,6 +295,7 @@ static int cmd_run(int argc, char **argv) {
 done:
     nf_curve_free(&notched);
     nf_curve_free(&unnotched);
+    nf_state_free(&critical);
     nf_strand_destroy(&s);
     free(a.sets);
     return code;
