@@ -102,9 +102,8 @@ int nf_system_create(const nf_network *net, const nf_strand *law, int threads,
     sys->f_strand = calloc((size_t)nS + 1, sizeof *sys->f_strand);
     sys->L_strand = calloc((size_t)nS + 1, sizeof *sys->L_strand);
     sys->k_strand = calloc((size_t)nS + 1, sizeof *sys->k_strand);
-    sys->level_scale = malloc(((size_t)nS + 1) * sizeof *sys->level_scale);
     sys->slot = malloc(((size_t)nS * NF_SLOTS(d) + 1) * sizeof *sys->slot);
-    if (!sys->dof || !sys->g || !sys->f_strand || !sys->L_strand || !sys->k_strand || !sys->level_scale ||
+    if (!sys->dof || !sys->g || !sys->f_strand || !sys->L_strand || !sys->k_strand ||
         !sys->slot)
         goto oom;
 
@@ -126,7 +125,6 @@ int nf_system_create(const nf_network *net, const nf_strand *law, int threads,
         if (sys->dof[c] >= 0) sys->free_coord[sys->dof[c]] = c;
     for (int64_t i = 0; i < net->n_nodes; i++)
         if (net->role[i] & NF_NODE_TOP) sys->top_y[sys->n_top_y++] = d * i + 1;
-    for (int64_t s = 0; s < nS; s++) sys->level_scale[s] = ldexp(1.0, net->level[s]);
 
     /* pattern: column c (node j, component q) holds the free rows r <= c of
        every neighbour node; node-major dof order keeps rows sorted */
@@ -191,7 +189,6 @@ void nf_system_destroy(nf_system **p) {
     free(s->Ai);
     free(s->Ax);
     free(s->slot);
-    free(s->level_scale);
     free(s->top_y);
     free(s->g);
     free(s->f_strand);
@@ -208,21 +205,55 @@ void nf_system_apply_grip(const nf_system *sys, double h, double *x) {
     for (int64_t k = 0; k < sys->n_top_y; k++) x[sys->top_y[k]] += h - net->h0;
 }
 
-/* Force, stiffness and energy of strand s at length L, with the coarse-level
- * scaling F(L) = m^(d-1) f(L/m) (methods.md §5). */
+/* Force, stiffness and energy of strand s at length L: m in series, w in
+ * parallel, F(L) = w f(L/m), K = (w/m) f'(L/m), U = w m u(L/m)
+ * (methods.md §5). */
 static inline void strand_law(const nf_system *sys, int64_t s, double L, double *f,
                               double *k, double *u) {
-    double m = sys->level_scale[s];
-    if (m == 1.0) {
+    const double m = sys->net->span[s], w = sys->net->weight[s];
+    if (m == 1.0 && w == 1.0) {
         nf_strand_eval(sys->law, L, f, k, u);
         return;
     }
     double fm, km, um;
     nf_strand_eval(sys->law, L / m, &fm, &km, &um);
-    double md2 = sys->dim == 2 ? 1.0 : m; /* m^(d-2) */
-    if (f) *f = fm * m * md2;             /* m^(d-1) f */
-    if (k) *k = km * md2;                 /* m^(d-2) f' */
-    if (u) *u = um * m * m * md2;         /* m^d u */
+    if (f) *f = w * fm;
+    if (k) *k = (w / m) * km;
+    if (u) *u = w * m * um;
+}
+
+int nf_system_spring_on(nf_system *sys, int64_t i, int64_t j, double k, double rest) {
+    const nf_network *net = sys->net;
+    int shared = 0;
+    for (int64_t s = 0; s < net->n_strands && !shared; s++) {
+        int64_t a = net->ends[2 * s], b = net->ends[2 * s + 1];
+        shared = (a == i && b == j) || (a == j && b == i);
+    }
+    if (!shared || !(k > 0) || !(rest > 0))
+        return nf_error(NF_EINVAL,
+                        "artificial spring between nodes %lld and %lld (k = %g, rest = %g): "
+                        "the nodes must share a strand, k > 0, rest > 0",
+                        (long long)i, (long long)j, k, rest);
+    sys->spring.active = 1;
+    sys->spring.i = i, sys->spring.j = j;
+    sys->spring.k = k, sys->spring.rest = rest;
+    return NF_OK;
+}
+
+void nf_system_spring_off(nf_system *sys) {
+    sys->spring.active = 0;
+}
+
+/* The Hessian slots of the node pair (i, j): those of the first strand
+ * joining them. Its blocks are symmetric, so the strand's direction does not
+ * matter. */
+static const int64_t *pair_slots(const nf_system *sys, int64_t i, int64_t j) {
+    const nf_network *net = sys->net;
+    for (int64_t s = 0; s < net->n_strands; s++) {
+        int64_t a = net->ends[2 * s], b = net->ends[2 * s + 1];
+        if ((a == i && b == j) || (a == j && b == i)) return sys->slot + s * NF_SLOTS(sys->dim);
+    }
+    return NULL;
 }
 
 static inline double strand_vector(const nf_system *sys, const double *x, int64_t s,
@@ -265,6 +296,21 @@ void nf_system_eval(nf_system *sys, const double *x, int what, double *U) {
         if (need_k) sys->k_strand[s] = k;
         sys->L_strand[s] = L;
     }
+    double sp_n[3] = {0, 0, 0}, sp_L = 0;
+    if (sys->spring.active) {
+        const double *xi = x + d * sys->spring.i, *xj = x + d * sys->spring.j;
+        double L2 = 0;
+        for (int p = 0; p < d; p++) {
+            sp_n[p] = xj[p] - xi[p];
+            L2 += sp_n[p] * sp_n[p];
+        }
+        sp_L = sqrt(L2);
+        for (int p = 0; p < d; p++) sp_n[p] /= sp_L;
+        double e = sp_L - sys->spring.rest;
+        energy += 0.5 * sys->spring.k * e * e;
+        sys->spring.L = sp_L;
+        sys->spring.f = sys->spring.k * e;
+    }
     if (U) *U = energy;
     if (!need_f) return;
 
@@ -299,6 +345,30 @@ void nf_system_eval(nf_system *sys, const double *x, int what, double *U) {
             for (int q = 0; q < d; q++, m++)
                 if (sl[m] >= 0) sys->Ax[sl[m]] -= B[p][q];
     }
+    if (sys->spring.active) {
+        const int64_t i = sys->spring.i, j = sys->spring.j;
+        const double f = sys->spring.f, k = sys->spring.k, t = f / sp_L;
+        if (what & NF_EVAL_GRADIENT)
+            for (int p = 0; p < d; p++) {
+                sys->g[d * i + p] -= f * sp_n[p];
+                sys->g[d * j + p] += f * sp_n[p];
+            }
+        if (what & NF_EVAL_HESSIAN) {
+            const int64_t *sl = pair_slots(sys, i, j);
+            double B[3][3];
+            for (int p = 0; p < d; p++)
+                for (int q = 0; q < d; q++)
+                    B[p][q] = (k - t) * sp_n[p] * sp_n[q] + (p == q ? t : 0.0);
+            int m = 0;
+            for (int rep = 0; rep < 2; rep++)
+                for (int p = 0; p < d; p++)
+                    for (int q = p; q < d; q++, m++)
+                        if (sl[m] >= 0) sys->Ax[sl[m]] += B[p][q];
+            for (int p = 0; p < d; p++)
+                for (int q = 0; q < d; q++, m++)
+                    if (sl[m] >= 0) sys->Ax[sl[m]] -= B[p][q];
+        }
+    }
 }
 
 double nf_system_energy_along(const nf_system *sys, const double *x, const double *dx,
@@ -322,6 +392,17 @@ double nf_system_energy_along(const nf_system *sys, const double *x, const doubl
         strand_law(sys, s, sqrt(L2), NULL, NULL, &u);
         energy += u;
     }
+    if (sys->spring.active) {
+        double L2 = 0;
+        for (int p = 0; p < d; p++) {
+            int64_t ci = d * sys->spring.i + p, cj = d * sys->spring.j + p;
+            double xi = x[ci] + (sys->dof[ci] >= 0 ? t * dx[sys->dof[ci]] : 0.0);
+            double xj = x[cj] + (sys->dof[cj] >= 0 ? t * dx[sys->dof[cj]] : 0.0);
+            L2 += (xj - xi) * (xj - xi);
+        }
+        double e = sqrt(L2) - sys->spring.rest;
+        energy += 0.5 * sys->spring.k * e * e;
+    }
     return energy;
 }
 
@@ -339,7 +420,7 @@ double nf_system_stretch_max(const nf_system *sys, int64_t *which, double *coars
     int64_t arg = -1;
     for (int64_t s = 0; s < net->n_strands; s++) {
         if (net->broken[s]) continue;
-        double r = sys->L_strand[s] / (sys->level_scale[s] * info.L_f);
+        double r = sys->L_strand[s] / (net->span[s] * info.L_f);
         if (net->level[s] == 0) {
             if (r > best) {
                 best = r;

@@ -271,10 +271,9 @@ int nf_io_write_vtu(const nf_state *st, const nf_strand *law, FILE *fp) {
             const double *b = st->x + d * net->ends[2 * k + 1];
             double L2 = 0.0;
             for (int p = 0; p < d; p++) L2 += (b[p] - a[p]) * (b[p] - a[p]);
-            double m = ldexp(1.0, net->level[k]), L = sqrt(L2), f = 0.0, u = 0.0;
-            double md1 = d == 2 ? m : m * m; /* m^(d-1): F(L) = m^(d-1) f(L/m) */
+            double m = net->span[k], w = net->weight[k], L = sqrt(L2), f = 0.0, u = 0.0;
             if (!net->broken[k]) nf_strand_eval(law, L / m, &f, NULL, &u);
-            double v = q == 0 ? f * md1 : q == 1 ? L / (m * in.L_f) : u * md1 * m;
+            double v = q == 0 ? w * f : q == 1 ? L / (m * in.L_f) : w * m * u; /* F = w f(L/m) */
             fprintf(fp, "%.9g\n", v);
         }
         fprintf(fp, "</DataArray>\n");

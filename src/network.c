@@ -32,11 +32,14 @@ int nf_network_create(int dim, int64_t n_nodes, int64_t n_strands, nf_network **
     net->role = calloc(nn, sizeof *net->role);
     net->ends = calloc(2 * ns, sizeof *net->ends);
     net->level = calloc(ns, sizeof *net->level);
+    net->span = malloc(ns * sizeof *net->span);
+    net->weight = malloc(ns * sizeof *net->weight);
     net->broken = calloc(ns, sizeof *net->broken);
     net->crossing = calloc(ns, sizeof *net->crossing);
-    if (!net->X || !net->role || !net->ends || !net->level || !net->broken ||
-        !net->crossing)
+    if (!net->X || !net->role || !net->ends || !net->level || !net->span || !net->weight ||
+        !net->broken || !net->crossing)
         goto oom;
+    for (size_t s = 0; s < ns; s++) net->span[s] = net->weight[s] = 1.0; /* fine strands */
     *out = net;
     return NF_OK;
 oom:
@@ -52,6 +55,8 @@ void nf_network_destroy(nf_network **net) {
     free(p->role);
     free(p->ends);
     free(p->level);
+    free(p->span);
+    free(p->weight);
     free(p->broken);
     free(p->crossing);
     free(p);
@@ -69,6 +74,8 @@ int nf_network_copy(const nf_network *src, nf_network **out) {
     if (ns) {
         memcpy(d->ends, src->ends, 2 * ns * sizeof *d->ends);
         memcpy(d->level, src->level, ns * sizeof *d->level);
+        memcpy(d->span, src->span, ns * sizeof *d->span);
+        memcpy(d->weight, src->weight, ns * sizeof *d->weight);
         memcpy(d->broken, src->broken, ns * sizeof *d->broken);
         memcpy(d->crossing, src->crossing, ns * sizeof *d->crossing);
     }

@@ -74,16 +74,21 @@ static void deform(const nf_network *net, double *x, double scale) {
         x[c] = net->X[c] * (c % 2 ? 1.8 : 1.1) + scale * 0.05 * sin(3.0 * c + 1.0);
 }
 
-static void check_derivatives(nf_reference ref, double nonlinearity) {
+static void check_derivatives(nf_reference ref, double nonlinearity, int spring) {
     const double L0 = 1.0 / 6.0;
     nf_strand *law = make_law(ref, nonlinearity);
     nf_network *net = random_network(L0, 7);
     net->broken[3] = 1; /* a removed strand must contribute nothing */
+    net->span[1] = net->weight[1] = 2.0; /* a coarse strand, F = 2 f(L/2) */
+    net->span[2] = 2.0, net->weight[2] = 0.75; /* an interface strand */
     nf_system *sys = NULL;
     assert_int_equal(nf_system_create(net, law, 1, &sys), NF_OK);
     int64_t n = sys->n_full, nf = sys->n_free;
     double *x = malloc(sizeof(double) * n), *g = malloc(sizeof(double) * n);
     deform(net, x, L0);
+    if (spring) /* the artificial spring of the force-decay protocol, on strand 3 */
+        assert_int_equal(nf_system_spring_on(sys, net->ends[7], net->ends[6], 50.0, 0.8 * L0),
+                         NF_OK);
     double U;
     nf_system_eval(sys, x, NF_EVAL_ENERGY | NF_EVAL_GRADIENT | NF_EVAL_HESSIAN, &U);
     memcpy(g, sys->g, sizeof(double) * n);
@@ -148,13 +153,13 @@ static void check_derivatives(nf_reference ref, double nonlinearity) {
 
 static void test_derivatives_stress_free(void **st) {
     (void)st;
-    check_derivatives(NF_REF_STRESS_FREE, 100.0);
-    check_derivatives(NF_REF_STRESS_FREE, 1.0);
+    check_derivatives(NF_REF_STRESS_FREE, 100.0, 0);
+    check_derivatives(NF_REF_STRESS_FREE, 1.0, 1);
 }
 
 static void test_derivatives_prestressed(void **st) {
     (void)st;
-    check_derivatives(NF_REF_PRESTRESSED, 1e4);
+    check_derivatives(NF_REF_PRESTRESSED, 1e4, 1);
 }
 
 /* Breaking strands must not change the pattern: same nnz, values become 0. */

@@ -4,8 +4,10 @@
  *   U = sum_s u_s(L_s),  dU/dx_j = f n  (n = (x_j - x_i)/L),
  *   Hessian block of a strand  B = k n n^T + (f/L)(I - n n^T),
  *   [H_ii, H_jj, H_ij] += [B, B, -B].
- * A strand of coarse level l spans m = 2^l spacings and carries
- * F(L) = m^(d-1) f(L/m) (methods.md §5).
+ * A strand of span m and weight w (network.h) carries F(L) = w f(L/m): a
+ * coarse strand of level l in the bulk has m = 2^l, w = m^(d-1)
+ * (methods.md §5). One artificial linear spring between two nodes can be
+ * added (the force-decay protocol, methods.md §6).
  *
  * The unknowns are the free node coordinates (dof map from the node roles).
  * The Hessian's sparsity pattern (upper triangle, compressed columns) is
@@ -35,7 +37,13 @@ typedef struct nf_system {
     int64_t nnz;
     int64_t *slot;         /* position in Ax of each block entry, -1 if absent;
                               size n_strands * NF_SLOTS(dim) */
-    double *level_scale;   /* m = 2^level per strand, size n_strands */
+    struct {
+        int active;
+        int64_t i, j;      /* its two nodes */
+        double k;          /* stiffness [force/length] */
+        double rest;       /* rest length [length] */
+        double L, f;       /* length and tension at the last evaluation */
+    } spring;
     int64_t n_top_y;       /* coordinates moved by the grip */
     int64_t *top_y;        /* size n_top_y */
     double *g;             /* gradient workspace over all coordinates, size n_full */
@@ -71,6 +79,12 @@ void nf_system_eval(nf_system *sys, const double *x, int what, double *U);
  * line search; does not touch sys->g. */
 double nf_system_energy_along(const nf_system *sys, const double *x, const double *dx,
                               double t);
+
+/* Add (or move) the artificial spring u = k/2 (L - rest)^2 between nodes i
+ * and j; both must already share a strand (so the pattern holds the pair).
+ * Returns NF_EINVAL otherwise. nf_system_spring_off() removes it. */
+int nf_system_spring_on(nf_system *sys, int64_t i, int64_t j, double k, double rest);
+void nf_system_spring_off(nf_system *sys);
 
 /* Total force on the grip (sum of the top-y reactions) from sys->g [force]. */
 double nf_system_grip_force(const nf_system *sys);
