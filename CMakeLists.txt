@@ -14,6 +14,7 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(INIH REQUIRED IMPORTED_TARGET inih)
 pkg_check_modules(CJSON REQUIRED IMPORTED_TARGET libcjson)
 pkg_check_modules(CMOCKA IMPORTED_TARGET cmocka)
+pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot)
 find_package(OpenMP)
 # Debian ships no CMake or pkg-config file for CHOLMOD: find it by hand.
 find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
@@ -32,9 +33,10 @@ add_library(netfrac_core STATIC
   src/puretest.c
   src/config.c
   src/io.c
+  src/plot.c
 )
 target_include_directories(netfrac_core PUBLIC include PRIVATE src ${CHOLMOD_INCLUDE_DIR})
-target_link_libraries(netfrac_core PUBLIC PkgConfig::INIH PkgConfig::CJSON
+target_link_libraries(netfrac_core PUBLIC PkgConfig::INIH PkgConfig::CJSON PkgConfig::PLPLOT
   ${CHOLMOD_LIBRARY} ${SUITESPARSECONFIG_LIBRARY} m)
 if(OpenMP_C_FOUND)
   target_link_libraries(netfrac_core PUBLIC OpenMP::OpenMP_C)

@@ -17,7 +17,8 @@
 /* Below this many strands a parallel region costs more than it saves. */
 #define PARALLEL_MIN_STRANDS 20000
 
-/* Node adjacency (both directions, self included), CSR. */
+/* Node adjacency (every pair of nodes met in one strand's terms, self
+ * included), CSR. */
 typedef struct adjacency {
     int64_t *p; /* size n_nodes+1 */
     int64_t *j; /* size p[n_nodes] */
@@ -28,24 +29,29 @@ static int cmp_i64(const void *a, const void *b) {
     return (x > y) - (x < y);
 }
 
-static int adjacency_build(const nf_network *net, adjacency *adj) {
+static int adjacency_build(const nf_system *sys, adjacency *adj) {
+    const nf_network *net = sys->net;
     int64_t n = net->n_nodes;
     adj->p = calloc((size_t)n + 1, sizeof *adj->p);
     int64_t *fill = calloc((size_t)n, sizeof *fill);
     if (!adj->p || !fill) goto oom;
     for (int64_t i = 0; i < n; i++) adj->p[i + 1] = 1; /* self */
     for (int64_t s = 0; s < net->n_strands; s++) {
-        adj->p[net->ends[2 * s] + 1]++;
-        adj->p[net->ends[2 * s + 1] + 1]++;
+        int64_t t0 = sys->term_ptr[s], t1 = sys->term_ptr[s + 1];
+        for (int64_t k = t0; k < t1; k++) adj->p[sys->term_node[k] + 1] += t1 - t0 - 1;
     }
     for (int64_t i = 0; i < n; i++) adj->p[i + 1] += adj->p[i];
-    adj->j = malloc((size_t)adj->p[n] * sizeof *adj->j);
+    adj->j = malloc(((size_t)adj->p[n] + 1) * sizeof *adj->j);
     if (!adj->j) goto oom;
     for (int64_t i = 0; i < n; i++) adj->j[adj->p[i] + fill[i]++] = i;
     for (int64_t s = 0; s < net->n_strands; s++) {
-        int64_t a = net->ends[2 * s], b = net->ends[2 * s + 1];
-        adj->j[adj->p[a] + fill[a]++] = b;
-        adj->j[adj->p[b] + fill[b]++] = a;
+        int64_t t0 = sys->term_ptr[s], t1 = sys->term_ptr[s + 1];
+        for (int64_t k = t0; k < t1; k++)
+            for (int64_t l = t0; l < t1; l++) {
+                if (l == k) continue;
+                int64_t a = sys->term_node[k];
+                adj->j[adj->p[a] + fill[a]++] = sys->term_node[l];
+            }
     }
     /* sort and drop repeats in place; p is rewritten compactly */
     int64_t w = 0;
@@ -84,12 +90,95 @@ static int64_t upper_slot(const nf_system *sys, int64_t a, int64_t b) {
     return a <= b ? find_slot(sys, a, b) : find_slot(sys, b, a);
 }
 
+/* Expansion of node i over free (non-hanging) nodes: append (node, coef)
+ * pairs scaled by c to out (at most cap entries); returns the new count or
+ * -1 if the chain of masters is too deep or cyclic. */
+#define MAX_EXPANSION 16 /* hanging chains of a 2:1 balanced tree stay far below */
+static int expand(const nf_network *net, int64_t i, double c, int64_t *node, double *coef,
+                  int count, int depth) {
+    if (depth > 8) return -1;
+    if (net->master[2 * i] < 0) {
+        for (int k = 0; k < count; k++)
+            if (node[k] == i) {
+                coef[k] += c;
+                return count;
+            }
+        if (count >= MAX_EXPANSION) return -1;
+        node[count] = i, coef[count] = c;
+        return count + 1;
+    }
+    count = expand(net, net->master[2 * i], 0.5 * c, node, coef, count, depth + 1);
+    if (count < 0) return -1;
+    return expand(net, net->master[2 * i + 1], 0.5 * c, node, coef, count, depth + 1);
+}
+
+/* Terms of every strand and the expansions of the hanging nodes. */
+static int build_terms(nf_system *sys) {
+    const nf_network *net = sys->net;
+    const int64_t nS = net->n_strands;
+    int64_t node[MAX_EXPANSION];
+    double coef[MAX_EXPANSION];
+    int64_t cap = 2 * nS + 1, nt = 0;
+    sys->term_ptr = malloc(((size_t)nS + 1) * sizeof *sys->term_ptr);
+    sys->term_node = malloc((size_t)cap * sizeof *sys->term_node);
+    sys->term_coef = malloc((size_t)cap * sizeof *sys->term_coef);
+    if (!sys->term_ptr || !sys->term_node || !sys->term_coef) goto oom;
+    for (int64_t s = 0; s < nS; s++) {
+        int c = expand(net, net->ends[2 * s], -1.0, node, coef, 0, 0);
+        if (c >= 0) c = expand(net, net->ends[2 * s + 1], 1.0, node, coef, c, 0);
+        if (c < 0)
+            return nf_error(NF_EINTERNAL, "strand %lld: hanging-node chain too deep",
+                            (long long)s);
+        sys->term_ptr[s] = nt;
+        if (nt + c > cap) {
+            cap = 2 * cap + c;
+            int64_t *tn = realloc(sys->term_node, (size_t)cap * sizeof *tn);
+            if (!tn) goto oom;
+            sys->term_node = tn;
+            double *tc = realloc(sys->term_coef, (size_t)cap * sizeof *tc);
+            if (!tc) goto oom;
+            sys->term_coef = tc;
+        }
+        for (int k = 0; k < c; k++) {
+            if (coef[k] == 0.0) continue; /* cancelled (cannot happen for a real strand) */
+            sys->term_node[nt] = node[k], sys->term_coef[nt] = coef[k], nt++;
+        }
+    }
+    sys->term_ptr[nS] = nt;
+    /* hanging nodes */
+    int64_t nh = 0;
+    for (int64_t i = 0; i < net->n_nodes; i++) nh += net->master[2 * i] >= 0;
+    sys->n_hanging = nh;
+    sys->hang_node = malloc(((size_t)nh + 1) * sizeof *sys->hang_node);
+    sys->hang_ptr = malloc(((size_t)nh + 1) * sizeof *sys->hang_ptr);
+    sys->hang_master = malloc(((size_t)nh * MAX_EXPANSION + 1) * sizeof *sys->hang_master);
+    sys->hang_coef = malloc(((size_t)nh * MAX_EXPANSION + 1) * sizeof *sys->hang_coef);
+    if (!sys->hang_node || !sys->hang_ptr || !sys->hang_master || !sys->hang_coef) goto oom;
+    int64_t h = 0, ne = 0;
+    for (int64_t i = 0; i < net->n_nodes; i++) {
+        if (net->master[2 * i] < 0) continue;
+        int c = expand(net, i, 1.0, node, coef, 0, 0);
+        if (c < 0)
+            return nf_error(NF_EINTERNAL, "node %lld: hanging-node chain too deep",
+                            (long long)i);
+        sys->hang_node[h] = i;
+        sys->hang_ptr[h] = ne;
+        for (int k = 0; k < c; k++) sys->hang_master[ne] = node[k], sys->hang_coef[ne++] = coef[k];
+        h++;
+    }
+    sys->hang_ptr[nh] = ne;
+    return NF_OK;
+oom:
+    return nf_error(NF_ENOMEM, "out of memory building the strand terms");
+}
+
 int nf_system_create(const nf_network *net, const nf_strand *law, int threads,
                      nf_system **out) {
     *out = NULL;
     const int d = net->dim;
     nf_system *sys = calloc(1, sizeof *sys);
     adjacency adj = {0};
+    int rc = NF_OK;
     if (!sys) return nf_error(NF_ENOMEM, "out of memory creating the system");
     sys->net = net;
     sys->law = law;
@@ -102,20 +191,21 @@ int nf_system_create(const nf_network *net, const nf_strand *law, int threads,
     sys->f_strand = calloc((size_t)nS + 1, sizeof *sys->f_strand);
     sys->L_strand = calloc((size_t)nS + 1, sizeof *sys->L_strand);
     sys->k_strand = calloc((size_t)nS + 1, sizeof *sys->k_strand);
-    sys->slot = malloc(((size_t)nS * NF_SLOTS(d) + 1) * sizeof *sys->slot);
-    if (!sys->dof || !sys->g || !sys->f_strand || !sys->L_strand || !sys->k_strand ||
-        !sys->slot)
-        goto oom;
+    if (!sys->dof || !sys->g || !sys->f_strand || !sys->L_strand || !sys->k_strand) goto oom;
+    if ((rc = build_terms(sys)) < 0) goto fail;
 
-    /* dof map: x fixed on every grip and side; y fixed on bottom and top */
+    /* dof map: x fixed on every grip and side; y fixed on bottom and top;
+       hanging nodes follow their masters */
     int64_t nf = 0, ntop = 0;
     for (int64_t i = 0; i < net->n_nodes; i++) {
         uint8_t r = net->role[i];
+        int hanging = net->master[2 * i] >= 0;
         for (int p = 0; p < d; p++) {
-            int fixed = (p == 0 && r) || (p == 1 && (r & (NF_NODE_BOTTOM | NF_NODE_TOP)));
+            int fixed = hanging || (p == 0 && r) ||
+                        (p == 1 && (r & (NF_NODE_BOTTOM | NF_NODE_TOP)));
             sys->dof[d * i + p] = fixed ? -1 : nf++;
         }
-        if (r & NF_NODE_TOP) ntop++;
+        if ((r & NF_NODE_TOP) && !hanging) ntop++;
     }
     sys->n_free = nf;
     sys->free_coord = malloc(((size_t)nf + 1) * sizeof *sys->free_coord);
@@ -124,11 +214,12 @@ int nf_system_create(const nf_network *net, const nf_strand *law, int threads,
     for (int64_t c = 0; c < sys->n_full; c++)
         if (sys->dof[c] >= 0) sys->free_coord[sys->dof[c]] = c;
     for (int64_t i = 0; i < net->n_nodes; i++)
-        if (net->role[i] & NF_NODE_TOP) sys->top_y[sys->n_top_y++] = d * i + 1;
+        if ((net->role[i] & NF_NODE_TOP) && net->master[2 * i] < 0)
+            sys->top_y[sys->n_top_y++] = d * i + 1;
 
     /* pattern: column c (node j, component q) holds the free rows r <= c of
        every neighbour node; node-major dof order keeps rows sorted */
-    NF_TRY(adjacency_build(net, &adj));
+    if ((rc = adjacency_build(sys, &adj)) < 0) goto fail;
     sys->Ap = calloc((size_t)nf + 1, sizeof *sys->Ap);
     if (!sys->Ap) goto oom;
     for (int pass = 0; pass < 2; pass++) {
@@ -158,26 +249,41 @@ int nf_system_create(const nf_network *net, const nf_strand *law, int threads,
     free(adj.j);
     adj.p = adj.j = NULL;
 
+    /* slots: for every term pair k <= l of a strand, its block entries */
+    sys->slot_ptr = malloc(((size_t)nS + 1) * sizeof *sys->slot_ptr);
+    if (!sys->slot_ptr) goto oom;
+    int64_t nslot = 0;
     for (int64_t s = 0; s < nS; s++) {
-        int64_t *sl = sys->slot + s * NF_SLOTS(d);
-        const int64_t *di = sys->dof + d * net->ends[2 * s];
-        const int64_t *dj = sys->dof + d * net->ends[2 * s + 1];
-        int m = 0;
-        for (int p = 0; p < d; p++)
-            for (int q = p; q < d; q++) sl[m++] = upper_slot(sys, di[p], di[q]);
-        for (int p = 0; p < d; p++)
-            for (int q = p; q < d; q++) sl[m++] = upper_slot(sys, dj[p], dj[q]);
-        for (int p = 0; p < d; p++)
-            for (int q = 0; q < d; q++) sl[m++] = upper_slot(sys, di[p], dj[q]);
+        int64_t T = sys->term_ptr[s + 1] - sys->term_ptr[s];
+        sys->slot_ptr[s] = nslot;
+        nslot += T * d * (d + 1) / 2 + T * (T - 1) / 2 * d * d;
+    }
+    sys->slot_ptr[nS] = nslot;
+    sys->slot = malloc(((size_t)nslot + 1) * sizeof *sys->slot);
+    if (!sys->slot) goto oom;
+    for (int64_t s = 0; s < nS; s++) {
+        int64_t *sl = sys->slot + sys->slot_ptr[s];
+        int64_t t0 = sys->term_ptr[s], t1 = sys->term_ptr[s + 1];
+        int64_t m = 0;
+        for (int64_t k = t0; k < t1; k++)
+            for (int64_t l = k; l < t1; l++) {
+                const int64_t *dk = sys->dof + d * sys->term_node[k];
+                const int64_t *dl = sys->dof + d * sys->term_node[l];
+                for (int p = 0; p < d; p++)
+                    for (int q = (k == l ? p : 0); q < d; q++)
+                        sl[m++] = upper_slot(sys, dk[p], dl[q]);
+            }
     }
     *out = sys;
     return NF_OK;
 oom:
+    rc = nf_error(NF_ENOMEM, "out of memory assembling a system of %lld nodes",
+                  (long long)net->n_nodes);
+fail:
     free(adj.p);
     free(adj.j);
     nf_system_destroy(&sys);
-    return nf_error(NF_ENOMEM, "out of memory assembling a system of %lld nodes",
-                    (long long)net->n_nodes);
+    return rc;
 }
 
 void nf_system_destroy(nf_system **p) {
@@ -188,7 +294,15 @@ void nf_system_destroy(nf_system **p) {
     free(s->Ap);
     free(s->Ai);
     free(s->Ax);
+    free(s->term_ptr);
+    free(s->term_node);
+    free(s->term_coef);
+    free(s->slot_ptr);
     free(s->slot);
+    free(s->hang_node);
+    free(s->hang_ptr);
+    free(s->hang_master);
+    free(s->hang_coef);
     free(s->top_y);
     free(s->g);
     free(s->f_strand);
@@ -203,6 +317,18 @@ void nf_system_apply_grip(const nf_system *sys, double h, double *x) {
     for (int64_t c = 0; c < sys->n_full; c++)
         if (sys->dof[c] < 0) x[c] = net->X[c];
     for (int64_t k = 0; k < sys->n_top_y; k++) x[sys->top_y[k]] += h - net->h0;
+    nf_system_place_hanging(sys, x);
+}
+
+void nf_system_place_hanging(const nf_system *sys, double *x) {
+    const int d = sys->dim;
+    for (int64_t h = 0; h < sys->n_hanging; h++) {
+        double *xh = x + d * sys->hang_node[h];
+        for (int p = 0; p < d; p++) xh[p] = 0.0;
+        for (int64_t e = sys->hang_ptr[h]; e < sys->hang_ptr[h + 1]; e++)
+            for (int p = 0; p < d; p++)
+                xh[p] += sys->hang_coef[e] * x[d * sys->hang_master[e] + p];
+    }
 }
 
 /* Force, stiffness and energy of strand s at length L: m in series, w in
@@ -222,17 +348,25 @@ static inline void strand_law(const nf_system *sys, int64_t s, double L, double 
     if (u) *u = w * m * um;
 }
 
-int nf_system_spring_on(nf_system *sys, int64_t i, int64_t j, double k, double rest) {
+/* The first strand joining nodes i and j with exactly the two terms i, j:
+ * the artificial spring uses its Hessian slots (its blocks are symmetric, so
+ * the strand's direction does not matter). -1 if there is none. */
+static int64_t pair_strand(const nf_system *sys, int64_t i, int64_t j) {
     const nf_network *net = sys->net;
-    int shared = 0;
-    for (int64_t s = 0; s < net->n_strands && !shared; s++) {
+    for (int64_t s = 0; s < net->n_strands; s++) {
         int64_t a = net->ends[2 * s], b = net->ends[2 * s + 1];
-        shared = (a == i && b == j) || (a == j && b == i);
+        if (((a == i && b == j) || (a == j && b == i)) &&
+            sys->term_ptr[s + 1] - sys->term_ptr[s] == 2)
+            return s;
     }
-    if (!shared || !(k > 0) || !(rest > 0))
+    return -1;
+}
+
+int nf_system_spring_on(nf_system *sys, int64_t i, int64_t j, double k, double rest) {
+    if (pair_strand(sys, i, j) < 0 || !(k > 0) || !(rest > 0))
         return nf_error(NF_EINVAL,
                         "artificial spring between nodes %lld and %lld (k = %g, rest = %g): "
-                        "the nodes must share a strand, k > 0, rest > 0",
+                        "the nodes must share a strand (neither hanging), k > 0, rest > 0",
                         (long long)i, (long long)j, k, rest);
     sys->spring.active = 1;
     sys->spring.i = i, sys->spring.j = j;
@@ -244,28 +378,18 @@ void nf_system_spring_off(nf_system *sys) {
     sys->spring.active = 0;
 }
 
-/* The Hessian slots of the node pair (i, j): those of the first strand
- * joining them. Its blocks are symmetric, so the strand's direction does not
- * matter. */
-static const int64_t *pair_slots(const nf_system *sys, int64_t i, int64_t j) {
-    const nf_network *net = sys->net;
-    for (int64_t s = 0; s < net->n_strands; s++) {
-        int64_t a = net->ends[2 * s], b = net->ends[2 * s + 1];
-        if ((a == i && b == j) || (a == j && b == i)) return sys->slot + s * NF_SLOTS(sys->dim);
-    }
-    return NULL;
-}
 
+/* Unit vector n and length L of strand s at x: Delta = sum_k a_k x_k. */
 static inline double strand_vector(const nf_system *sys, const double *x, int64_t s,
                                    double *n) {
     const int d = sys->dim;
-    const double *xi = x + d * sys->net->ends[2 * s];
-    const double *xj = x + d * sys->net->ends[2 * s + 1];
-    double L2 = 0;
-    for (int p = 0; p < d; p++) {
-        n[p] = xj[p] - xi[p];
-        L2 += n[p] * n[p];
+    for (int p = 0; p < d; p++) n[p] = 0.0;
+    for (int64_t k = sys->term_ptr[s]; k < sys->term_ptr[s + 1]; k++) {
+        const double *xk = x + d * sys->term_node[k];
+        for (int p = 0; p < d; p++) n[p] += sys->term_coef[k] * xk[p];
     }
+    double L2 = 0;
+    for (int p = 0; p < d; p++) L2 += n[p] * n[p];
     double L = sqrt(L2);
     for (int p = 0; p < d; p++) n[p] /= L;
     return L;
@@ -322,11 +446,11 @@ void nf_system_eval(nf_system *sys, const double *x, int what, double *U) {
         double n[3];
         double L = strand_vector(sys, x, s, n);
         double f = sys->f_strand[s];
-        int64_t i = net->ends[2 * s], j = net->ends[2 * s + 1];
+        const int64_t t0 = sys->term_ptr[s], t1 = sys->term_ptr[s + 1];
         if (what & NF_EVAL_GRADIENT)
-            for (int p = 0; p < d; p++) {
-                sys->g[d * i + p] -= f * n[p]; /* dU/dx_i = -f n */
-                sys->g[d * j + p] += f * n[p]; /* dU/dx_j = +f n */
+            for (int64_t k = t0; k < t1; k++) {
+                double *gk = sys->g + d * sys->term_node[k];
+                for (int p = 0; p < d; p++) gk[p] += sys->term_coef[k] * f * n[p]; /* a_k f n */
             }
         if (!(what & NF_EVAL_HESSIAN)) continue;
         double k = sys->k_strand[s];
@@ -335,15 +459,15 @@ void nf_system_eval(nf_system *sys, const double *x, int what, double *U) {
         for (int p = 0; p < d; p++)
             for (int q = 0; q < d; q++)
                 B[p][q] = (k - t) * n[p] * n[q] + (p == q ? t : 0.0); /* k nn' + f/L (I-nn') */
-        const int64_t *sl = sys->slot + s * NF_SLOTS(d);
-        int m = 0;
-        for (int rep = 0; rep < 2; rep++)
-            for (int p = 0; p < d; p++)
-                for (int q = p; q < d; q++, m++)
-                    if (sl[m] >= 0) sys->Ax[sl[m]] += B[p][q];
-        for (int p = 0; p < d; p++)
-            for (int q = 0; q < d; q++, m++)
-                if (sl[m] >= 0) sys->Ax[sl[m]] -= B[p][q];
+        const int64_t *sl = sys->slot + sys->slot_ptr[s];
+        int64_t m = 0;
+        for (int64_t a = t0; a < t1; a++)
+            for (int64_t b = a; b < t1; b++) {
+                double c = sys->term_coef[a] * sys->term_coef[b]; /* a_k a_l B */
+                for (int p = 0; p < d; p++)
+                    for (int q = (a == b ? p : 0); q < d; q++, m++)
+                        if (sl[m] >= 0) sys->Ax[sl[m]] += c * B[p][q];
+            }
     }
     if (sys->spring.active) {
         const int64_t i = sys->spring.i, j = sys->spring.j;
@@ -354,19 +478,23 @@ void nf_system_eval(nf_system *sys, const double *x, int what, double *U) {
                 sys->g[d * j + p] += f * sp_n[p];
             }
         if (what & NF_EVAL_HESSIAN) {
-            const int64_t *sl = pair_slots(sys, i, j);
+            /* the pair's strand has the terms (i, -1), (j, +1) in some order:
+               its slots hold [B, -B; -B, B] in the same layout */
+            int64_t s = pair_strand(sys, i, j);
+            const int64_t *sl = sys->slot + sys->slot_ptr[s];
+            const int64_t t0 = sys->term_ptr[s];
             double B[3][3];
             for (int p = 0; p < d; p++)
                 for (int q = 0; q < d; q++)
                     B[p][q] = (k - t) * sp_n[p] * sp_n[q] + (p == q ? t : 0.0);
-            int m = 0;
-            for (int rep = 0; rep < 2; rep++)
-                for (int p = 0; p < d; p++)
-                    for (int q = p; q < d; q++, m++)
-                        if (sl[m] >= 0) sys->Ax[sl[m]] += B[p][q];
-            for (int p = 0; p < d; p++)
-                for (int q = 0; q < d; q++, m++)
-                    if (sl[m] >= 0) sys->Ax[sl[m]] -= B[p][q];
+            int64_t m = 0;
+            for (int64_t a = t0; a < t0 + 2; a++)
+                for (int64_t b = a; b < t0 + 2; b++) {
+                    double c = a == b ? 1.0 : -1.0;
+                    for (int p = 0; p < d; p++)
+                        for (int q = (a == b ? p : 0); q < d; q++, m++)
+                            if (sl[m] >= 0) sys->Ax[sl[m]] += c * B[p][q];
+                }
         }
     }
 }
@@ -380,15 +508,15 @@ double nf_system_energy_along(const nf_system *sys, const double *x, const doubl
     if (sys->threads > 1 && net->n_strands > PARALLEL_MIN_STRANDS)
     for (int64_t s = 0; s < net->n_strands; s++) {
         if (net->broken[s]) continue;
-        int64_t i = net->ends[2 * s], j = net->ends[2 * s + 1];
-        double L2 = 0;
-        for (int p = 0; p < d; p++) {
-            int64_t ci = d * i + p, cj = d * j + p;
-            double xi = x[ci] + (sys->dof[ci] >= 0 ? t * dx[sys->dof[ci]] : 0.0);
-            double xj = x[cj] + (sys->dof[cj] >= 0 ? t * dx[sys->dof[cj]] : 0.0);
-            L2 += (xj - xi) * (xj - xi);
+        double v[3] = {0, 0, 0};
+        for (int64_t k = sys->term_ptr[s]; k < sys->term_ptr[s + 1]; k++) {
+            const int64_t *dk = sys->dof + d * sys->term_node[k];
+            const double *xk = x + d * sys->term_node[k];
+            for (int p = 0; p < d; p++)
+                v[p] += sys->term_coef[k] * (xk[p] + (dk[p] >= 0 ? t * dx[dk[p]] : 0.0));
         }
-        double u;
+        double u, L2 = 0;
+        for (int p = 0; p < d; p++) L2 += v[p] * v[p];
         strand_law(sys, s, sqrt(L2), NULL, NULL, &u);
         energy += u;
     }

@@ -155,11 +155,25 @@ static const key_def keys[] = {
 
     KB("output", "curves", write_curves, "true", "write notched.csv, unnotched.csv"),
     KB("output", "vtk", write_vtk, "false", "write critical.vtu: the notched sample at h_c (ParaView)"),
+
+    KD("decay", "stiffness", decay.stiffness, "1000", "-", GT(0),
+       "spring stiffness / the bridging strand's dF/dL at h_c"),
+    KD("decay", "force_tol", decay.force_tol, "1e-3", "-", OO(0, 1),
+       "stop when the spring force < force_tol * f_f"),
+    KD("decay", "max_distance", decay.max_distance, "10", "-", GT(1),
+       "... or the strand ends are max_distance * L_f apart"),
+    KD("decay", "df_max", decay.df_max, "0.02", "-", OC(0, 0.5),
+       "target force change per step / max(F, 0.05 f_f)"),
+    KD("decay", "step_max", decay.step_max, "0.05", "-", GT(0),
+       "largest step of the spring's rest length / L_f"),
+    KD("decay", "step_min", decay.step_min, "1e-9", "-", GT(0),
+       "smallest step / L_f before giving up"),
 };
 #define NKEYS ((int)(sizeof keys / sizeof keys[0]))
 _Static_assert(sizeof keys / sizeof keys[0] <= NF_CASE_KEYS_MAX, "nf_case.given");
 
-static const char *const sections[] = {"case", "strand", "network", "solver", "output"};
+static const char *const sections[] = {"case", "strand", "network", "solver", "output",
+                                       "decay"};
 #define NSECTIONS ((int)(sizeof sections / sizeof sections[0]))
 
 /* ---- small helpers ------------------------------------------------------ */
@@ -788,6 +802,13 @@ int nf_case_validate(const nf_case *c) {
                         "solver.dh_initial = '%s': must lie in [solver.dh_min, "
                         "solver.dh_max] = [%s, %s]",
                         a, b, d);
+    }
+    if (!(c->decay.step_min <= c->decay.step_max)) {
+        fmt_double(c->decay.step_min, a, sizeof a);
+        fmt_double(c->decay.step_max, b, sizeof b);
+        return nf_error(NF_EINVAL,
+                        "decay.step_min = '%s': must not exceed decay.step_max = '%s'", a,
+                        b);
     }
     /* Values set directly in C bypass the per-key checks: repeat them. */
     for (int i = 0; i < NKEYS; i++) {

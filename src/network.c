@@ -30,16 +30,18 @@ int nf_network_create(int dim, int64_t n_nodes, int64_t n_strands, nf_network **
     size_t ns = (size_t)(n_strands > 0 ? n_strands : 1);
     net->X = calloc((size_t)dim * nn, sizeof *net->X);
     net->role = calloc(nn, sizeof *net->role);
+    net->master = malloc(2 * nn * sizeof *net->master);
     net->ends = calloc(2 * ns, sizeof *net->ends);
     net->level = calloc(ns, sizeof *net->level);
     net->span = malloc(ns * sizeof *net->span);
     net->weight = malloc(ns * sizeof *net->weight);
     net->broken = calloc(ns, sizeof *net->broken);
     net->crossing = calloc(ns, sizeof *net->crossing);
-    if (!net->X || !net->role || !net->ends || !net->level || !net->span || !net->weight ||
+    if (!net->X || !net->role || !net->master || !net->ends || !net->level || !net->span || !net->weight ||
         !net->broken || !net->crossing)
         goto oom;
     for (size_t s = 0; s < ns; s++) net->span[s] = net->weight[s] = 1.0; /* fine strands */
+    for (size_t i = 0; i < 2 * nn; i++) net->master[i] = -1;             /* no hanging */
     *out = net;
     return NF_OK;
 oom:
@@ -53,6 +55,7 @@ void nf_network_destroy(nf_network **net) {
     nf_network *p = *net;
     free(p->X);
     free(p->role);
+    free(p->master);
     free(p->ends);
     free(p->level);
     free(p->span);
@@ -70,6 +73,7 @@ int nf_network_copy(const nf_network *src, nf_network **out) {
     if (nn) {
         memcpy(d->X, src->X, (size_t)src->dim * nn * sizeof *d->X);
         memcpy(d->role, src->role, nn * sizeof *d->role);
+        memcpy(d->master, src->master, 2 * nn * sizeof *d->master);
     }
     if (ns) {
         memcpy(d->ends, src->ends, 2 * ns * sizeof *d->ends);

@@ -74,13 +74,17 @@ static void deform(const nf_network *net, double *x, double scale) {
         x[c] = net->X[c] * (c % 2 ? 1.8 : 1.1) + scale * 0.05 * sin(3.0 * c + 1.0);
 }
 
-static void check_derivatives(nf_reference ref, double nonlinearity, int spring) {
+static void check_derivatives(nf_reference ref, double nonlinearity, int spring, int hang) {
     const double L0 = 1.0 / 6.0;
     nf_strand *law = make_law(ref, nonlinearity);
     nf_network *net = random_network(L0, 7);
     net->broken[3] = 1; /* a removed strand must contribute nothing */
     net->span[1] = net->weight[1] = 2.0; /* a coarse strand, F = 2 f(L/2) */
     net->span[2] = 2.0, net->weight[2] = 0.75; /* an interface strand */
+    if (hang) { /* node 9 hangs between 8 and 10, node 10 between 6 and 14 (a chain) */
+        net->master[18] = 8, net->master[19] = 10;
+        net->master[20] = 6, net->master[21] = 14;
+    }
     nf_system *sys = NULL;
     assert_int_equal(nf_system_create(net, law, 1, &sys), NF_OK);
     int64_t n = sys->n_full, nf = sys->n_free;
@@ -144,6 +148,22 @@ static void check_derivatives(nf_reference ref, double nonlinearity, int spring)
     double Ue;
     nf_system_eval(sys, x, NF_EVAL_ENERGY, &Ue);
     assert_true(fabs(Ua - Ue) <= 1e-13 * fabs(Ue));
+    if (hang) { /* the same network with the hanging nodes placed by hand */
+        nf_network *plain = NULL;
+        nf_system *psys = NULL;
+        assert_int_equal(nf_network_copy(net, &plain), NF_OK);
+        for (int64_t i = 0; i < 2 * plain->n_nodes; i++) plain->master[i] = -1;
+        assert_int_equal(nf_system_create(plain, law, 1, &psys), NF_OK);
+        nf_system_place_hanging(sys, x);
+        assert_true(fabs(x[20] - 0.5 * (x[12] + x[28])) < 1e-15 * L0 + 1e-15 &&
+                    fabs(x[18] - 0.5 * (x[16] + x[20])) < 1e-15 * L0 + 1e-15);
+        double Uh, Up;
+        nf_system_eval(sys, x, NF_EVAL_ENERGY, &Uh);
+        nf_system_eval(psys, x, NF_EVAL_ENERGY, &Up);
+        assert_true(fabs(Uh - Up) <= 1e-13 * fabs(Up));
+        nf_system_destroy(&psys);
+        nf_network_destroy(&plain);
+    }
     free(dx), free(xr), free(gp), free(gm), free(H), free(x), free(g);
     nf_system_destroy(&sys);
     assert_null(sys);
@@ -153,13 +173,14 @@ static void check_derivatives(nf_reference ref, double nonlinearity, int spring)
 
 static void test_derivatives_stress_free(void **st) {
     (void)st;
-    check_derivatives(NF_REF_STRESS_FREE, 100.0, 0);
-    check_derivatives(NF_REF_STRESS_FREE, 1.0, 1);
+    check_derivatives(NF_REF_STRESS_FREE, 100.0, 0, 0);
+    check_derivatives(NF_REF_STRESS_FREE, 1.0, 1, 0);
+    check_derivatives(NF_REF_STRESS_FREE, 100.0, 0, 1);
 }
 
 static void test_derivatives_prestressed(void **st) {
     (void)st;
-    check_derivatives(NF_REF_PRESTRESSED, 1e4, 1);
+    check_derivatives(NF_REF_PRESTRESSED, 1e4, 1, 1);
 }
 
 /* Breaking strands must not change the pattern: same nnz, values become 0. */

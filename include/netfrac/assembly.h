@@ -35,8 +35,19 @@ typedef struct nf_system {
     int64_t *Ai;           /* size nnz */
     double *Ax;            /* size nnz */
     int64_t nnz;
-    int64_t *slot;         /* position in Ax of each block entry, -1 if absent;
-                              size n_strands * NF_SLOTS(dim) */
+    int64_t *term_ptr;     /* strand s has terms term_ptr[s] .. term_ptr[s+1]-1 */
+    int64_t *term_node;    /* node of each term, size term_ptr[n_strands] */
+    double *term_coef;     /* coefficient a_k of each term */
+    int64_t *slot_ptr;     /* strand s owns slot[slot_ptr[s] .. slot_ptr[s+1]-1] */
+    int64_t *slot;         /* position in Ax of each Hessian entry of a strand, in
+                              the order of term pairs k <= l (k = l: upper
+                              triangle of the block), -1 if absent */
+    int64_t n_hanging;     /* hanging nodes, their positions from their masters */
+    int64_t *hang_node;    /* size n_hanging */
+    int64_t *hang_ptr;     /* expansion of hanging node h over free nodes:
+                              hang_ptr[h] .. hang_ptr[h+1]-1 */
+    int64_t *hang_master;
+    double *hang_coef;
     struct {
         int active;
         int64_t i, j;      /* its two nodes */
@@ -53,8 +64,6 @@ typedef struct nf_system {
     int threads;           /* OpenMP threads for assembly (1 = serial) */
 } nf_system;
 
-/* Entries per strand: two diagonal blocks (upper triangle) + one full block. */
-#define NF_SLOTS(dim) ((dim) * ((dim) + 1) + (dim) * (dim))
 
 /* Build the dof map and the Hessian pattern of net with the pure-shear roles.
  * The system keeps pointers to net and law; they must outlive it. */
@@ -63,8 +72,12 @@ int nf_system_create(const nf_network *net, const nf_strand *law, int threads,
 void nf_system_destroy(nf_system **sys);
 
 /* Put the grip at height h: prescribed coordinates of x (size n_full) set to
- * their reference values, top y moved by h - h0. Free coordinates untouched. */
+ * their reference values, top y moved by h - h0; hanging nodes placed at
+ * their masters' midpoints. Free coordinates untouched. */
 void nf_system_apply_grip(const nf_system *sys, double h, double *x);
+
+/* Place the hanging nodes of x at their masters' midpoints. */
+void nf_system_place_hanging(const nf_system *sys, double *x);
 
 /* What to compute. */
 enum { NF_EVAL_ENERGY = 1, NF_EVAL_GRADIENT = 2, NF_EVAL_HESSIAN = 4 };

@@ -25,6 +25,9 @@ typedef struct nf_network {
     int64_t n_strands;
     double *X;          /* reference positions, size dim*n_nodes [length] */
     uint8_t *role;      /* NF_NODE_* flags, size n_nodes */
+    int64_t *master;    /* size 2*n_nodes: a hanging node of a coarse-graining
+                           transition stays at the midpoint of the nodes
+                           master[2i], master[2i+1]; -1, -1 for a free node */
     int64_t *ends;      /* strand s joins ends[2s] and ends[2s+1], size 2*n_strands */
     int32_t *level;     /* coarse-graining level (0 = fine, may break), size n_strands */
     double *span;       /* m: the strand stands for m in series, size n_strands */

@@ -1,0 +1,629 @@
+/* plot.c - figures with PLplot 5.15: x-y plots and network drawings, each
+ * rendered twice, as PNG (pngcairo) and SVG (svgcairo, or PLplot's own svg
+ * driver when cairo's is missing) (plot.h).
+ *
+ * Method. A plot only records its series; nf_plot_write() opens a fresh
+ * PLplot stream per file, draws into a temporary DIR/.NAME.png.XXXXXX made
+ * by mkstemp, ends the stream and renames the temporary into place when it is
+ * non-empty. Look: white background, black axes and text, a light grey
+ * grid, sans-serif text sized for a 1200 x 900 px PNG (about a 6-inch figure
+ * at 200 dpi), lines 2.5 px, markers shaped as well as coloured. Colours are
+ * the Okabe-Ito palette (Okabe & Ito 2008, "Color Universal Design"), which
+ * stays distinguishable under the common colour-vision deficiencies; the
+ * continuous map is viridis (perceptually uniform, grey-scale monotone).
+ * Log axes: the data are plotted as log10 and the axis labelled in powers
+ * of ten; non-positive values are dropped from a log axis (a line is broken
+ * there, as it is at non-finite values).
+ *
+ * Failure. PLplot reports fatal errors through plexit(), which would end the
+ * program; the exit handler installed here jumps back to nf_plot_write()
+ * instead, which removes the temporary and returns NF_EIO. The drivers are
+ * checked (plgDevs) before a stream is opened, so this is a last resort.
+ * Not thread-safe: PLplot's state is global.
+ */
+#include "netfrac/plot.h"
+
+#include <errno.h>
+#include <math.h>
+#include <plplot/plplot.h>
+#include <setjmp.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include "netfrac/config.h"
+#include "netfrac/status.h"
+#include "netfrac/strand.h"
+
+#define PAGE_W 1200   /* PNG width [px]; SVG: the same number of points */
+#define PAGE_H 900    /* PNG height [px] */
+#define PAGE_DPI 90.0 /* PLplot's nominal resolution: sets the text size */
+#define CHAR_SCALE 1.25 /* text height relative to PLplot's default */
+#define LINE_W 2.5    /* series line width */
+#define AXIS_W 1.2    /* axis and tick width */
+#define SEG_W 1.6     /* network strand width */
+
+/* Okabe-Ito, reordered so that neighbours contrast and yellow comes last. */
+static const unsigned char palette[NF_PLOT_COLORS][3] = {
+    {0, 114, 178},   /* blue */
+    {213, 94, 0},    /* vermillion */
+    {0, 158, 115},   /* bluish green */
+    {204, 121, 167}, /* reddish purple */
+    {230, 159, 0},   /* orange */
+    {86, 180, 233},  /* sky blue */
+    {0, 0, 0},       /* black */
+    {240, 228, 66},  /* yellow */
+};
+/* Marker per colour index: shape redundancy for print and colour blindness. */
+static const char *const markers[NF_PLOT_COLORS] = {"●", "■", "▲", "◆", "▼", "○", "□", "△"};
+
+/* cmap0 layout: 0 background, 1 text/axes, 2 grid, 3.. palette, then the
+ * translucent palette for areas. */
+enum { C_BG = 0, C_FG = 1, C_GRID = 2, C_PAL = 3, C_AREA = C_PAL + NF_PLOT_COLORS };
+#define NCOL0 (C_AREA + NF_PLOT_COLORS)
+
+/* viridis at 9 points (matplotlib's _viridis_data, every 32nd entry). */
+static const double viridis[9][3] = {
+    {0.267004, 0.004874, 0.329415}, {0.282623, 0.140926, 0.457517},
+    {0.253935, 0.265254, 0.529983}, {0.206756, 0.371758, 0.553117},
+    {0.163625, 0.471133, 0.558148}, {0.127568, 0.566949, 0.550556},
+    {0.134692, 0.658636, 0.517649}, {0.266941, 0.748751, 0.440573},
+    {0.993248, 0.906157, 0.143936}};
+
+typedef struct series {
+    double *x, *y, *y2; /* size n each; y2: upper edge of an area, else NULL */
+    int64_t n;
+    char *label; /* NULL: no legend entry */
+    int color, style;
+} series;
+
+typedef struct note {
+    double fx, fy;
+    char *text;
+} note;
+
+struct nf_plot {
+    char *title, *xlabel, *ylabel;
+    nf_plot_scale xscale, yscale;
+    int have_xr, have_yr;
+    double xr[2], yr[2]; /* fixed ranges, data units */
+    series *s;           /* size cap */
+    int n, cap;
+    note *notes; /* size n_notes */
+    int n_notes;
+};
+
+/* ---- small helpers ------------------------------------------------------- */
+
+static char *dup_str(const char *s) {
+    if (!s) return NULL;
+    size_t n = strlen(s) + 1;
+    char *d = malloc(n);
+    if (d) memcpy(d, s, n);
+    return d;
+}
+
+static int clamp_color(int c) {
+    return ((c % NF_PLOT_COLORS) + NF_PLOT_COLORS) % NF_PLOT_COLORS;
+}
+
+/* A value on an axis: log10 on a log axis, NAN when not drawable. */
+static double axis_value(double v, nf_plot_scale sc) {
+    if (!isfinite(v)) return NAN;
+    if (sc == NF_PLOT_LOG) return v > 0.0 ? log10(v) : NAN;
+    return v;
+}
+
+/* ---- PLplot error trap --------------------------------------------------- */
+
+static jmp_buf trap;
+static int trap_armed;
+static char trap_msg[256];
+
+static int on_plexit(const char *msg) {
+    snprintf(trap_msg, sizeof trap_msg, "%s", msg ? msg : "");
+    if (trap_armed) {
+        trap_armed = 0;
+        longjmp(trap, 1);
+    }
+    return 1;
+}
+
+static void on_plabort(const char *msg) {
+    snprintf(trap_msg, sizeof trap_msg, "%s", msg ? msg : ""); /* a warning: keep going */
+}
+
+/* Is the PLplot device `name` available? */
+static int have_device(const char *name) {
+    const char **menu = NULL, **devs = NULL;
+    int n = 0, found = 0;
+    plgDevs(&menu, &devs, &n);
+    for (int i = 0; i < n && !found; i++)
+        if (devs[i] && !strcmp(devs[i], name)) found = 1;
+    free(menu);
+    free(devs);
+    return found;
+}
+
+/* Temporary next to final: DIR/.BASE.XXXXXX (created empty). */
+static int make_temp(const char *final, char *tmp, size_t size) {
+    const char *slash = strrchr(final, '/');
+    int dirlen = slash ? (int)(slash - final + 1) : 0;
+    if (snprintf(tmp, size, "%.*s.%s.XXXXXX", dirlen, final, slash ? slash + 1 : final) >=
+        (int)size)
+        return nf_error(NF_EIO, "figure path '%s' too long", final);
+    int fd = mkstemp(tmp);
+    if (fd < 0) {
+        int e = errno;
+        tmp[0] = '\0';
+        return nf_error(NF_EIO, "cannot create figure '%s': %s", final, strerror(e));
+    }
+    fchmod(fd, 0644);
+    close(fd);
+    return NF_OK;
+}
+
+/* Open a stream on device dev writing to file; page and colours set. */
+static void stream_begin(const char *dev, const char *file) {
+    PLINT strm;
+    plmkstrm(&strm);
+    plsdev(dev);
+    plsfnam(file);
+    plspage(PAGE_DPI, PAGE_DPI, PAGE_W, PAGE_H, 0, 0);
+    plsetopt("drvopt", !strcmp(dev, "svg") ? "" : "text=1,smooth=1");
+    plscmap0n(NCOL0);
+    plscol0(C_BG, 255, 255, 255);
+    plscol0(C_FG, 0, 0, 0);
+    plscol0(C_GRID, 215, 215, 215);
+    for (int i = 0; i < NF_PLOT_COLORS; i++) {
+        plscol0(C_PAL + i, palette[i][0], palette[i][1], palette[i][2]);
+        plscol0a(C_AREA + i, palette[i][0], palette[i][1], palette[i][2], 0.25);
+    }
+    PLFLT pos[9], r[9], g[9], b[9];
+    for (int i = 0; i < 9; i++) {
+        pos[i] = i / 8.0;
+        r[i] = viridis[i][0], g[i] = viridis[i][1], b[i] = viridis[i][2];
+    }
+    plscmap1n(256);
+    plscmap1l(1, 9, pos, r, g, b, NULL);
+    plinit();
+    plsfont(PL_FCI_SANS, PL_FCI_UPRIGHT, PL_FCI_MEDIUM);
+    pladv(0);
+    plschr(0.0, CHAR_SCALE);
+    plssym(0.0, CHAR_SCALE);
+}
+
+/* Render with draw(ctx) to PATH.EXT through device dev, atomically. */
+typedef void (*draw_fn)(const void *ctx);
+static int render(const char *path, const char *ext, const char *dev, draw_fn draw,
+                  const void *ctx) {
+    char final[NF_PATH_MAX], tmp[NF_PATH_MAX];
+    struct stat st;
+    if (snprintf(final, sizeof final, "%s.%s", path, ext) >= (int)sizeof final)
+        return nf_error(NF_EIO, "figure path '%s.%s' too long", path, ext);
+    NF_TRY(make_temp(final, tmp, sizeof tmp));
+    plsexit(on_plexit);
+    plsabort(on_plabort);
+    trap_msg[0] = '\0';
+    if (setjmp(trap)) {
+        unlink(tmp);
+        return nf_error(NF_EIO, "cannot draw figure '%s': PLplot: %s", final, trap_msg);
+    }
+    trap_armed = 1;
+    stream_begin(dev, tmp);
+    draw(ctx);
+    plend1();
+    trap_armed = 0;
+    if (stat(tmp, &st) != 0 || st.st_size == 0) {
+        unlink(tmp);
+        return nf_error(NF_EIO, "cannot draw figure '%s': PLplot wrote nothing (%s)", final,
+                        trap_msg[0] ? trap_msg : "no message");
+    }
+    if (rename(tmp, final) != 0) {
+        int e = errno;
+        unlink(tmp);
+        return nf_error(NF_EIO, "cannot rename '%s' to '%s': %s", tmp, final, strerror(e));
+    }
+    return NF_OK;
+}
+
+/* PATH.png and PATH.svg; either both or (on failure) neither. */
+static int render_both(const char *path, draw_fn draw, const void *ctx) {
+    const char *svg = have_device("svgcairo") ? "svgcairo" : "svg";
+    if (!have_device("pngcairo"))
+        return nf_error(NF_EIO,
+                        "cannot draw figure '%s.png': PLplot has no pngcairo driver "
+                        "(install plplot-driver-cairo)",
+                        path);
+    if (!have_device(svg))
+        return nf_error(NF_EIO, "cannot draw figure '%s.svg': PLplot has no SVG driver",
+                        path);
+    NF_TRY(render(path, "png", "pngcairo", draw, ctx));
+    int rc = render(path, "svg", svg, draw, ctx);
+    if (rc < 0) {
+        char png[NF_PATH_MAX];
+        snprintf(png, sizeof png, "%s.png", path);
+        unlink(png);
+    }
+    return rc;
+}
+
+/* ---- x-y plots ------------------------------------------------------------ */
+
+int nf_plot_create(const char *title, const char *xlabel, const char *ylabel,
+                   nf_plot_scale xscale, nf_plot_scale yscale, nf_plot **out) {
+    *out = NULL;
+    nf_plot *p = calloc(1, sizeof *p);
+    if (!p) return nf_error(NF_ENOMEM, "out of memory creating a plot");
+    p->title = dup_str(title ? title : "");
+    p->xlabel = dup_str(xlabel ? xlabel : "");
+    p->ylabel = dup_str(ylabel ? ylabel : "");
+    p->xscale = xscale == NF_PLOT_LOG ? NF_PLOT_LOG : NF_PLOT_LINEAR;
+    p->yscale = yscale == NF_PLOT_LOG ? NF_PLOT_LOG : NF_PLOT_LINEAR;
+    if (!p->title || !p->xlabel || !p->ylabel) {
+        nf_plot_destroy(&p);
+        return nf_error(NF_ENOMEM, "out of memory creating a plot");
+    }
+    *out = p;
+    return NF_OK;
+}
+
+void nf_plot_destroy(nf_plot **pp) {
+    if (!pp || !*pp) return;
+    nf_plot *p = *pp;
+    for (int i = 0; i < p->n; i++) {
+        free(p->s[i].x), free(p->s[i].y), free(p->s[i].y2), free(p->s[i].label);
+    }
+    for (int i = 0; i < p->n_notes; i++)
+        free(p->notes[i].text);
+    free(p->s), free(p->notes);
+    free(p->title), free(p->xlabel), free(p->ylabel);
+    free(p);
+    *pp = NULL;
+}
+
+void nf_plot_xrange(nf_plot *p, double lo, double hi) {
+    p->have_xr = lo < hi;
+    p->xr[0] = lo, p->xr[1] = hi;
+}
+
+void nf_plot_yrange(nf_plot *p, double lo, double hi) {
+    p->have_yr = lo < hi;
+    p->yr[0] = lo, p->yr[1] = hi;
+}
+
+static int add_series(nf_plot *p, const double *x, const double *y, const double *y2,
+                      int64_t n, const char *label, int color, int style) {
+    if (n < 0) return nf_error(NF_EINVAL, "plot series: %lld points", (long long)n);
+    if (p->n == p->cap) {
+        int cap = p->cap ? 2 * p->cap : 8;
+        series *s = realloc(p->s, (size_t)cap * sizeof *s);
+        if (!s) return nf_error(NF_ENOMEM, "out of memory adding a plot series");
+        p->s = s, p->cap = cap;
+    }
+    series *s = &p->s[p->n];
+    memset(s, 0, sizeof *s);
+    size_t bytes = (size_t)(n > 0 ? n : 1) * sizeof(double);
+    s->x = malloc(bytes);
+    s->y = malloc(bytes);
+    s->y2 = y2 ? malloc(bytes) : NULL;
+    s->label = label ? dup_str(label) : NULL;
+    if (!s->x || !s->y || (y2 && !s->y2) || (label && !s->label)) {
+        free(s->x), free(s->y), free(s->y2), free(s->label);
+        return nf_error(NF_ENOMEM, "out of memory adding a plot series");
+    }
+    if (n > 0) {
+        memcpy(s->x, x, (size_t)n * sizeof *x);
+        memcpy(s->y, y, (size_t)n * sizeof *y);
+        if (y2) memcpy(s->y2, y2, (size_t)n * sizeof *y2);
+    }
+    s->n = n;
+    s->color = clamp_color(color);
+    s->style = style;
+    p->n++;
+    return NF_OK;
+}
+
+int nf_plot_series(nf_plot *p, const double *x, const double *y, int64_t n,
+                   const char *label, int color, int style) {
+    return add_series(p, x, y, NULL, n, label, color, style);
+}
+
+int nf_plot_area(nf_plot *p, const double *x, const double *y_lo, const double *y_hi,
+                 int64_t n, const char *label, int color) {
+    return add_series(p, x, y_lo, y_hi, n, label, color, NF_PLOT_SOLID);
+}
+
+int nf_plot_note(nf_plot *p, double fx, double fy, const char *text) {
+    note *nn = realloc(p->notes, (size_t)(p->n_notes + 1) * sizeof *nn);
+    if (!nn) return nf_error(NF_ENOMEM, "out of memory adding a plot note");
+    p->notes = nn;
+    char *t = dup_str(text ? text : "");
+    if (!t) return nf_error(NF_ENOMEM, "out of memory adding a plot note");
+    p->notes[p->n_notes++] = (note){fx, fy, t};
+    return NF_OK;
+}
+
+/* Axis range in axis units (log10 on a log axis) from the data or the fixed
+ * range; padded so that markers are not cut. */
+static void axis_range(const nf_plot *p, int axis, double out[2]) {
+    nf_plot_scale sc = axis == 0 ? p->xscale : p->yscale;
+    int fixed = axis == 0 ? p->have_xr : p->have_yr;
+    const double *fr = axis == 0 ? p->xr : p->yr;
+    if (fixed) {
+        double a = axis_value(fr[0], sc), b = axis_value(fr[1], sc);
+        if (isfinite(a) && isfinite(b) && a < b) {
+            out[0] = a, out[1] = b;
+            return;
+        }
+    }
+    double lo = INFINITY, hi = -INFINITY;
+    for (int i = 0; i < p->n; i++) {
+        const series *s = &p->s[i];
+        for (int64_t k = 0; k < s->n; k++) {
+            double v[2] = {axis == 0 ? s->x[k] : s->y[k],
+                           axis == 0 ? s->x[k] : (s->y2 ? s->y2[k] : s->y[k])};
+            for (int j = 0; j < 2; j++) {
+                double a = axis_value(v[j], sc);
+                if (!isfinite(a)) continue;
+                lo = fmin(lo, a), hi = fmax(hi, a);
+            }
+        }
+    }
+    if (!(lo <= hi)) lo = 0.0, hi = 1.0; /* no data */
+    if (hi - lo < 1e-12 * fmax(1.0, fabs(hi))) {
+        double d = sc == NF_PLOT_LOG ? 0.5 : (lo != 0.0 ? 0.1 * fabs(lo) : 1.0);
+        lo -= d, hi += d;
+    }
+    double pad = 0.04 * (hi - lo);
+    out[0] = lo - pad, out[1] = hi + pad;
+}
+
+/* Draw a polyline through the drawable points, broken at the others. */
+static void draw_line(const double *x, const double *y, int64_t n, nf_plot_scale xs,
+                      nf_plot_scale ys, PLFLT *bx, PLFLT *by) {
+    int64_t m = 0;
+    for (int64_t k = 0; k <= n; k++) {
+        double a = k < n ? axis_value(x[k], xs) : NAN;
+        double b = k < n ? axis_value(y[k], ys) : NAN;
+        if (isfinite(a) && isfinite(b)) {
+            bx[m] = a, by[m] = b, m++;
+            continue;
+        }
+        if (m > 1) plline((PLINT)m, bx, by);
+        m = 0;
+    }
+}
+
+static void draw_plot(const void *ctx) {
+    const nf_plot *p = ctx;
+    double xr[2], yr[2];
+    axis_range(p, 0, xr);
+    axis_range(p, 1, yr);
+    int64_t nmax = 2;
+    for (int i = 0; i < p->n; i++)
+        if (2 * p->s[i].n + 2 > nmax) nmax = 2 * p->s[i].n + 2;
+    PLFLT *bx = malloc((size_t)nmax * sizeof *bx), *by = malloc((size_t)nmax * sizeof *by);
+    if (!bx || !by) {
+        free(bx), free(by);
+        return; /* nothing drawn: render() reports an empty file or a blank figure */
+    }
+    char xopt[16], yopt[16], gx[8], gy[8];
+    snprintf(xopt, sizeof xopt, "bcnst%s", p->xscale == NF_PLOT_LOG ? "l" : "");
+    snprintf(yopt, sizeof yopt, "bcnstv%s", p->yscale == NF_PLOT_LOG ? "l" : "");
+    snprintf(gx, sizeof gx, "g%s", p->xscale == NF_PLOT_LOG ? "l" : "");
+    snprintf(gy, sizeof gy, "g%s", p->yscale == NF_PLOT_LOG ? "l" : "");
+    plvpor(0.13, 0.96, 0.12, 0.91);
+    plwind(xr[0], xr[1], yr[0], yr[1]);
+    /* grid */
+    plcol0(C_GRID);
+    plwidth(1.0);
+    plbox(gx, 0.0, 0, gy, 0.0, 0);
+    /* areas under everything */
+    for (int i = 0; i < p->n; i++) {
+        const series *s = &p->s[i];
+        if (!s->y2) continue;
+        int64_t m = 0;
+        for (int64_t k = 0; k < s->n; k++) {
+            double a = axis_value(s->x[k], p->xscale), b = axis_value(s->y[k], p->yscale);
+            if (isfinite(a) && isfinite(b)) bx[m] = a, by[m] = b, m++;
+        }
+        for (int64_t k = s->n - 1; k >= 0; k--) {
+            double a = axis_value(s->x[k], p->xscale), b = axis_value(s->y2[k], p->yscale);
+            if (isfinite(a) && isfinite(b)) bx[m] = a, by[m] = b, m++;
+        }
+        if (m >= 3) {
+            plcol0(C_AREA + s->color);
+            plfill((PLINT)m, bx, by);
+        }
+    }
+    /* series */
+    for (int i = 0; i < p->n; i++) {
+        const series *s = &p->s[i];
+        if (s->y2) continue;
+        plcol0(C_PAL + s->color);
+        if (s->style == NF_PLOT_MARKERS) {
+            for (int64_t k = 0; k < s->n; k++) {
+                double a = axis_value(s->x[k], p->xscale),
+                       b = axis_value(s->y[k], p->yscale);
+                if (!isfinite(a) || !isfinite(b)) continue;
+                PLFLT px = a, py = b;
+                plstring(1, &px, &py, markers[s->color]);
+            }
+        } else {
+            plwidth(LINE_W);
+            pllsty(s->style == NF_PLOT_DASHED ? 3 : 1);
+            draw_line(s->x, s->y, s->n, p->xscale, p->yscale, bx, by);
+            pllsty(1);
+        }
+    }
+    /* axes, labels */
+    plcol0(C_FG);
+    plwidth(AXIS_W);
+    plbox(xopt, 0.0, 0, yopt, 0.0, 0);
+    plmtex("b", 3.0, 0.5, 0.5, p->xlabel);
+    plmtex("l", 4.6, 0.5, 0.5, p->ylabel);
+    plschr(0.0, CHAR_SCALE * 1.15);
+    plmtex("t", 1.4, 0.5, 0.5, p->title);
+    plschr(0.0, CHAR_SCALE);
+    for (int i = 0; i < p->n_notes; i++) {
+        const note *nt = &p->notes[i];
+        plptex(xr[0] + nt->fx * (xr[1] - xr[0]), yr[0] + nt->fy * (yr[1] - yr[0]), 1.0,
+               0.0, 0.0, nt->text);
+    }
+    /* legend */
+    int nl = 0;
+    for (int i = 0; i < p->n; i++)
+        if (p->s[i].label) nl++;
+    if (nl > 0) {
+        PLINT *opt = calloc((size_t)nl, sizeof *opt), *tcol = calloc((size_t)nl, sizeof *tcol);
+        PLINT *lcol = calloc((size_t)nl, sizeof *lcol), *lsty = calloc((size_t)nl, sizeof *lsty);
+        PLINT *bcol = calloc((size_t)nl, sizeof *bcol), *bpat = calloc((size_t)nl, sizeof *bpat);
+        PLINT *snum = calloc((size_t)nl, sizeof *snum), *scol = calloc((size_t)nl, sizeof *scol);
+        PLFLT *lw = calloc((size_t)nl, sizeof *lw), *ss = calloc((size_t)nl, sizeof *ss);
+        PLFLT *bsc = calloc((size_t)nl, sizeof *bsc), *blw = calloc((size_t)nl, sizeof *blw);
+        const char **text = calloc((size_t)nl, sizeof *text), **sym = calloc((size_t)nl, sizeof *sym);
+        if (opt && tcol && lcol && lsty && bcol && bpat && snum && scol && lw && ss && bsc &&
+            blw && text && sym) {
+            int j = 0;
+            for (int i = 0; i < p->n; i++) {
+                const series *s = &p->s[i];
+                if (!s->label) continue;
+                text[j] = s->label;
+                tcol[j] = C_FG;
+                sym[j] = markers[s->color];
+                snum[j] = 1, ss[j] = 1.0, scol[j] = C_PAL + s->color;
+                lcol[j] = C_PAL + s->color, lw[j] = LINE_W;
+                lsty[j] = s->style == NF_PLOT_DASHED ? 3 : 1;
+                bcol[j] = C_AREA + s->color, bpat[j] = 0, bsc[j] = 1.0, blw[j] = 1.0;
+                opt[j] = s->y2                           ? PL_LEGEND_COLOR_BOX
+                         : s->style == NF_PLOT_MARKERS ? PL_LEGEND_SYMBOL
+                                                       : PL_LEGEND_LINE;
+                j++;
+            }
+            PLFLT w, h;
+            pllegend(&w, &h, PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX,
+                     PL_POSITION_TOP | PL_POSITION_LEFT | PL_POSITION_INSIDE, 0.02, 0.02,
+                     0.06, C_BG, C_FG, 1, 0, 0, nl, opt, 0.8, 0.85, 1.6, 0.0, tcol,
+                     (const char *const *)text, bcol, bpat, bsc, blw, lcol, lsty, lw, scol,
+                     ss, snum, (const char *const *)sym);
+        }
+        free(opt), free(tcol), free(lcol), free(lsty), free(bcol), free(bpat), free(snum);
+        free(scol), free(lw), free(ss), free(bsc), free(blw), free(text), free(sym);
+    }
+    free(bx), free(by);
+}
+
+int nf_plot_write(nf_plot *p, const char *path) {
+    return render_both(path, draw_plot, p);
+}
+
+/* ---- networks --------------------------------------------------------------- */
+
+typedef struct net_ctx {
+    const nf_state *st;
+    const double *value;
+    const char *title, *bar_label;
+    double win[4]; /* xmin, xmax, ymin, ymax */
+    double vmin, vmax;
+} net_ctx;
+
+static void draw_network(const void *ctx) {
+    const net_ctx *c = ctx;
+    const nf_network *net = c->st->net;
+    const double *x = c->st->x;
+    const int d = net->dim;
+    double ww = c->win[1] - c->win[0], wh = c->win[3] - c->win[2];
+    /* the viewport keeps the aspect ratio; room on the right for the bar */
+    double page_aspect = (double)PAGE_H / PAGE_W;
+    double vx0 = 0.08, vx1 = 0.80, vy0 = 0.10, vy1 = 0.90;
+    double want = wh / ww; /* height / width of the window */
+    double have = (vy1 - vy0) * page_aspect / (vx1 - vx0);
+    if (want > have) { /* too tall: narrow it */
+        double w = (vy1 - vy0) * page_aspect / want;
+        double mid = 0.5 * (vx0 + vx1);
+        vx0 = mid - 0.5 * w, vx1 = mid + 0.5 * w;
+    } else {
+        double h = (vx1 - vx0) * want / page_aspect;
+        double mid = 0.5 * (vy0 + vy1);
+        vy0 = mid - 0.5 * h, vy1 = mid + 0.5 * h;
+    }
+    plvpor(vx0, vx1, vy0, vy1);
+    plwind(c->win[0], c->win[1], c->win[2], c->win[3]);
+    plwidth(SEG_W);
+    double span = c->vmax > c->vmin ? c->vmax - c->vmin : 1.0;
+    for (int64_t s = 0; s < net->n_strands; s++) {
+        if (net->broken[s] || !isfinite(c->value[s])) continue;
+        const double *a = x + d * net->ends[2 * s], *b = x + d * net->ends[2 * s + 1];
+        if (fmax(a[0], b[0]) < c->win[0] || fmin(a[0], b[0]) > c->win[1] ||
+            fmax(a[1], b[1]) < c->win[2] || fmin(a[1], b[1]) > c->win[3])
+            continue;
+        double t = (c->value[s] - c->vmin) / span;
+        plcol1(t < 0.0 ? 0.0 : t > 1.0 ? 1.0 : t);
+        pljoin(a[0], a[1], b[0], b[1]);
+    }
+    plcol0(C_FG);
+    plwidth(AXIS_W);
+    plbox("bcnst", 0.0, 0, "bcnstv", 0.0, 0);
+    plmtex("b", 3.0, 0.5, 0.5, "x");
+    plmtex("l", 4.0, 0.5, 0.5, "y");
+    plschr(0.0, CHAR_SCALE * 1.15);
+    plmtex("t", 1.4, 0.5, 0.5, c->title ? c->title : "");
+    plschr(0.0, CHAR_SCALE);
+    /* colour bar */
+    PLFLT cw, ch;
+    PLINT lopt[1] = {PL_COLORBAR_LABEL_RIGHT};
+    const char *lab[1] = {c->bar_label ? c->bar_label : ""};
+    const char *aopt[1] = {"bcvtm"};
+    PLFLT ticks[1] = {0.0};
+    PLINT sub[1] = {0}, nval[1] = {2};
+    PLFLT vals[2] = {c->vmin, c->vmax > c->vmin ? c->vmax : c->vmin + 1.0};
+    const PLFLT *vrow[1] = {vals};
+    plvpor(0.0, 1.0, 0.0, 1.0);
+    plwind(0.0, 1.0, 0.0, 1.0);
+    plcolorbar(&cw, &ch, PL_COLORBAR_GRADIENT | PL_COLORBAR_ORIENT_TOP,
+               PL_POSITION_VIEWPORT | PL_POSITION_INSIDE | PL_POSITION_RIGHT, 0.07, 0.0,
+               0.035, 0.75, C_BG, C_FG, 1, 0.0, 0.0, 0, 0.0, 1, lopt,
+               (const char *const *)lab, 1, (const char *const *)aopt, ticks, sub, nval,
+               (const PLFLT *const *)vrow);
+}
+
+int nf_plot_network(const nf_state *st, const double *value, const char *title,
+                    const char *bar_label, const double *window, const char *path) {
+    if (!st || !st->net || !st->x || !value)
+        return nf_error(NF_EINVAL, "network figure '%s': no state to draw", path);
+    const nf_network *net = st->net;
+    const int d = net->dim;
+    net_ctx c = {st, value, title, bar_label, {0}, INFINITY, -INFINITY};
+    if (window) {
+        memcpy(c.win, window, sizeof c.win);
+    } else {
+        c.win[0] = c.win[2] = INFINITY, c.win[1] = c.win[3] = -INFINITY;
+        for (int64_t i = 0; i < net->n_nodes; i++) {
+            c.win[0] = fmin(c.win[0], st->x[d * i]), c.win[1] = fmax(c.win[1], st->x[d * i]);
+            c.win[2] = fmin(c.win[2], st->x[d * i + 1]);
+            c.win[3] = fmax(c.win[3], st->x[d * i + 1]);
+        }
+        double pad = 0.02 * fmax(c.win[1] - c.win[0], c.win[3] - c.win[2]);
+        c.win[0] -= pad, c.win[1] += pad, c.win[2] -= pad, c.win[3] += pad;
+    }
+    if (!(c.win[1] > c.win[0]) || !(c.win[3] > c.win[2]) || !isfinite(c.win[0]) ||
+        !isfinite(c.win[1]) || !isfinite(c.win[2]) || !isfinite(c.win[3]))
+        return nf_error(NF_EINVAL,
+                        "network figure '%s': window {%g, %g, %g, %g} is empty "
+                        "(expected xmin < xmax, ymin < ymax)",
+                        path, c.win[0], c.win[1], c.win[2], c.win[3]);
+    /* colour scale over the strands in the window */
+    for (int64_t s = 0; s < net->n_strands; s++) {
+        if (net->broken[s] || !isfinite(value[s])) continue;
+        const double *a = st->x + d * net->ends[2 * s], *b = st->x + d * net->ends[2 * s + 1];
+        if (fmax(a[0], b[0]) < c.win[0] || fmin(a[0], b[0]) > c.win[1] ||
+            fmax(a[1], b[1]) < c.win[2] || fmin(a[1], b[1]) > c.win[3])
+            continue;
+        c.vmin = fmin(c.vmin, value[s]), c.vmax = fmax(c.vmax, value[s]);
+    }
+    if (!(c.vmin <= c.vmax)) c.vmin = 0.0, c.vmax = 1.0;
+    return render_both(path, draw_network, &c);
+}
