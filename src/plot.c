@@ -137,13 +137,13 @@ static void on_plabort(const char *msg) {
 
 /* Is the PLplot device `name` available? */
 static int have_device(const char *name) {
-    const char **menu = NULL, **devs = NULL;
-    int n = 0, found = 0;
-    plgDevs(&menu, &devs, &n);
-    for (int i = 0; i < n && !found; i++)
+    enum { MAX_DEVICES = 128 }; /* plgDevs fills caller arrays of this size */
+    const char *menu[MAX_DEVICES], *devs[MAX_DEVICES];
+    const char **pm = menu, **pd = devs;
+    int n = MAX_DEVICES, found = 0;
+    plgDevs(&pm, &pd, &n);
+    for (int i = 0; i < n && i < MAX_DEVICES && !found; i++)
         if (devs[i] && !strcmp(devs[i], name)) found = 1;
-    free(menu);
-    free(devs);
     return found;
 }
 
@@ -172,7 +172,6 @@ static void stream_begin(const char *dev, const char *file) {
     plsdev(dev);
     plsfnam(file);
     plspage(PAGE_DPI, PAGE_DPI, PAGE_W, PAGE_H, 0, 0);
-    plsetopt("drvopt", !strcmp(dev, "svg") ? "" : "text=1,smooth=1");
     plscmap0n(NCOL0);
     plscol0(C_BG, 255, 255, 255);
     plscol0(C_FG, 0, 0, 0);

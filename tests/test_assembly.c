@@ -155,12 +155,13 @@ static void check_derivatives(nf_reference ref, double nonlinearity, int spring,
         for (int64_t i = 0; i < 2 * plain->n_nodes; i++) plain->master[i] = -1;
         assert_int_equal(nf_system_create(plain, law, 1, &psys), NF_OK);
         nf_system_place_hanging(sys, x);
+        nf_system_spring_off(sys); /* compare the strands alone */
         assert_true(fabs(x[20] - 0.5 * (x[12] + x[28])) < 1e-15 * L0 + 1e-15 &&
                     fabs(x[18] - 0.5 * (x[16] + x[20])) < 1e-15 * L0 + 1e-15);
         double Uh, Up;
         nf_system_eval(sys, x, NF_EVAL_ENERGY, &Uh);
         nf_system_eval(psys, x, NF_EVAL_ENERGY, &Up);
-        assert_true(fabs(Uh - Up) <= 1e-13 * fabs(Up));
+        if (!(fabs(Uh - Up) <= 1e-13 * fabs(Up))) fail_msg("Uh %.17g Up %.17g", Uh, Up);
         nf_system_destroy(&psys);
         nf_network_destroy(&plain);
     }
