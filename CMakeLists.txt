@@ -26,6 +26,7 @@ add_library(netfrac_core STATIC
   src/strand.c
   src/network.c
   src/lattice.c
+  src/coarse.c
   src/unitcell.c
   src/assembly.c
   src/linsolve.c
@@ -34,6 +35,7 @@ add_library(netfrac_core STATIC
   src/config.c
   src/io.c
   src/plot.c
+  src/decay.c
 )
 target_include_directories(netfrac_core PUBLIC include PRIVATE src ${CHOLMOD_INCLUDE_DIR})
 target_link_libraries(netfrac_core PUBLIC PkgConfig::INIH PkgConfig::CJSON PkgConfig::PLPLOT

@@ -67,6 +67,7 @@ typedef struct key_def {
 static const char *const law_names[] = {"mfjc", "linear", "table", NULL};
 static const char *const reference_names[] = {"stress-free", "prestressed", NULL};
 static const char *const lattice_names[] = {"triangular", "square", "hexagonal", NULL};
+static const char *const coarse_names[] = {"off", "auto", NULL};
 _Static_assert(NF_LAW_TABLE == 2 && NF_REF_PRESTRESSED == 1 && NF_LATTICE_HEXAGONAL == 2,
                "name tables follow the enums");
 
@@ -134,6 +135,14 @@ static const key_def keys[] = {
     KD("network", "angle", lattice.angle, "0", "degrees", ANY,
        "lattice rotation, counter-clockwise"),
     KD("network", "notch", lattice.notch, "0.5", "-", OO(0, 1), "crack length / w0"),
+    KE("network", "coarse", coarse_mode, "off", coarse_names,
+       "coarse-grain far from the crack tip (triangular, square; angle 0)"),
+    KD("network", "coarse_fine_radius", coarse.fine_radius, "24", "L0", GE(1),
+       "coarse: half-size of the fully resolved box around the crack tip"),
+    KD("network", "coarse_level_width", coarse.level_width, "8", "-", GE(2),
+       "coarse: cells of each level between transitions"),
+    KI("network", "coarse_max_level", coarse.max_level, "12", "-", CC(0, 24),
+       "coarse: coarsest level (strand spacing 2^level L0)"),
 
     KD("solver", "newton_tol", solver.newton_tol, "1e-10", "-", GT(0),
        "Newton stops when max|dx| < newton_tol * L0"),

@@ -390,3 +390,38 @@ int nf_io_write_strand_csv(const nf_strand *s, int64_t n, FILE *fp) {
         return nf_error(NF_EIO, "writing the strand table: %s", strerror(errno));
     return NF_OK;
 }
+
+/* ---- atomic files for other writers ------------------------------------------- */
+
+int nf_io_temp_open(const char *dir, const char *name, nf_io_temp *t, FILE **fp) {
+    out_file f;
+    int rc = open_temp(dir, name, &f, fp);
+    memcpy(t->tmp, f.tmp, sizeof t->tmp);
+    memcpy(t->final, f.final, sizeof t->final);
+    t->renamed = 0;
+    return rc;
+}
+
+int nf_io_temp_close(nf_io_temp *t, FILE *fp) {
+    out_file f;
+    memcpy(f.final, t->final, sizeof f.final);
+    return close_temp(&f, fp);
+}
+
+int nf_io_temp_commit(nf_io_temp *t) {
+    out_file f;
+    memcpy(f.tmp, t->tmp, sizeof f.tmp);
+    memcpy(f.final, t->final, sizeof f.final);
+    f.renamed = 0;
+    NF_TRY(rename_temp(&f));
+    t->tmp[0] = '\0';
+    t->renamed = 1;
+    return NF_OK;
+}
+
+void nf_io_temp_discard(nf_io_temp *t) {
+    if (t->tmp[0]) unlink(t->tmp);
+    if (t->renamed) unlink(t->final);
+    t->tmp[0] = '\0';
+    t->renamed = 0;
+}

@@ -414,7 +414,7 @@ static void draw_plot(const void *ctx) {
     snprintf(yopt, sizeof yopt, "bcnstv%s", p->yscale == NF_PLOT_LOG ? "l" : "");
     snprintf(gx, sizeof gx, "g%s", p->xscale == NF_PLOT_LOG ? "l" : "");
     snprintf(gy, sizeof gy, "g%s", p->yscale == NF_PLOT_LOG ? "l" : "");
-    plvpor(0.13, 0.96, 0.12, 0.91);
+    plvpor(0.15, 0.96, 0.13, 0.91);
     plwind(xr[0], xr[1], yr[0], yr[1]);
     /* grid */
     plcol0(C_GRID);
@@ -463,7 +463,7 @@ static void draw_plot(const void *ctx) {
     plwidth(AXIS_W);
     plbox(xopt, 0.0, 0, yopt, 0.0, 0);
     plmtex("b", 3.0, 0.5, 0.5, p->xlabel);
-    plmtex("l", 4.6, 0.5, 0.5, p->ylabel);
+    plmtex("l", 5.0, 0.5, 0.5, p->ylabel);
     plschr(0.0, CHAR_SCALE * 1.15);
     plmtex("t", 1.4, 0.5, 0.5, p->title);
     plschr(0.0, CHAR_SCALE);
@@ -505,7 +505,7 @@ static void draw_plot(const void *ctx) {
             PLFLT w, h;
             pllegend(&w, &h, PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX,
                      PL_POSITION_TOP | PL_POSITION_LEFT | PL_POSITION_INSIDE, 0.02, 0.02,
-                     0.06, C_BG, C_FG, 1, 0, 0, nl, opt, 0.8, 0.85, 1.6, 0.0, tcol,
+                     0.06, C_BG, C_FG, 1, 0, 0, nl, opt, 0.8, 1.0, 1.7, 0.0, tcol,
                      (const char *const *)text, bcol, bpat, bsc, blw, lcol, lsty, lw, scol,
                      ss, snum, (const char *const *)sym);
         }
@@ -537,7 +537,7 @@ static void draw_network(const void *ctx) {
     double ww = c->win[1] - c->win[0], wh = c->win[3] - c->win[2];
     /* the viewport keeps the aspect ratio; room on the right for the bar */
     double page_aspect = (double)PAGE_H / PAGE_W;
-    double vx0 = 0.08, vx1 = 0.80, vy0 = 0.10, vy1 = 0.90;
+    double vx0 = 0.10, vx1 = 0.80, vy0 = 0.12, vy1 = 0.90;
     double want = wh / ww; /* height / width of the window */
     double have = (vy1 - vy0) * page_aspect / (vx1 - vx0);
     if (want > have) { /* too tall: narrow it */
@@ -567,7 +567,7 @@ static void draw_network(const void *ctx) {
     plwidth(AXIS_W);
     plbox("bcnst", 0.0, 0, "bcnstv", 0.0, 0);
     plmtex("b", 3.0, 0.5, 0.5, "x");
-    plmtex("l", 4.0, 0.5, 0.5, "y");
+    plmtex("l", 3.2, 0.5, 0.5, "y");
     plschr(0.0, CHAR_SCALE * 1.15);
     plmtex("t", 1.4, 0.5, 0.5, c->title ? c->title : "");
     plschr(0.0, CHAR_SCALE);
@@ -580,11 +580,10 @@ static void draw_network(const void *ctx) {
     PLINT sub[1] = {0}, nval[1] = {2};
     PLFLT vals[2] = {c->vmin, c->vmax > c->vmin ? c->vmax : c->vmin + 1.0};
     const PLFLT *vrow[1] = {vals};
-    plvpor(0.0, 1.0, 0.0, 1.0);
-    plwind(0.0, 1.0, 0.0, 1.0);
     plcolorbar(&cw, &ch, PL_COLORBAR_GRADIENT | PL_COLORBAR_ORIENT_TOP,
-               PL_POSITION_VIEWPORT | PL_POSITION_INSIDE | PL_POSITION_RIGHT, 0.07, 0.0,
-               0.035, 0.75, C_BG, C_FG, 1, 0.0, 0.0, 0, 0.0, 1, lopt,
+               PL_POSITION_VIEWPORT | PL_POSITION_OUTSIDE | PL_POSITION_RIGHT, 0.03, 0.0,
+               0.035, vy1 - vy0 < 0.5 ? 0.5 / (vy1 - vy0) : 1.0, C_BG, C_FG, 1, 0.0, 0.0,
+               0, 0.0, 1, lopt,
                (const char *const *)lab, 1, (const char *const *)aopt, ticks, sub, nval,
                (const PLFLT *const *)vrow);
 }

@@ -20,6 +20,7 @@
 #endif
 
 #include "netfrac/assembly.h"
+#include "netfrac/coarse.h"
 #include "netfrac/lattice.h"
 #include "netfrac/newton.h"
 #include "netfrac/status.h"
@@ -127,7 +128,14 @@ static int sample_create(const nf_case *c, const nf_strand *law, double notch, i
     nf_lattice_params lp = c->lattice;
     lp.L0 = info.L0;
     lp.notch = notch;
-    int rc = nf_lattice_build(&lp, &s->net);
+    int rc;
+    if (c->coarse_mode == NF_COARSE_AUTO) {
+        nf_coarse_params cp = c->coarse;
+        cp.tip_fraction = c->lattice.notch; /* the un-notched twin keeps the layout */
+        rc = nf_coarse_build(&lp, &cp, &s->net);
+    } else {
+        rc = nf_lattice_build(&lp, &s->net);
+    }
     if (rc < 0) return rc;
     double t0 = nf_clock();
     rc = nf_system_create(s->net, law, threads, &s->sys);

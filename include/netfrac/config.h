@@ -12,6 +12,7 @@
 #include <stdint.h>
 #include <stdio.h>
 
+#include "netfrac/coarse.h"
 #include "netfrac/lattice.h"
 #include "netfrac/solver.h"
 #include "netfrac/strand.h"
@@ -42,7 +43,11 @@ typedef struct nf_case {
      * default resolution of [strand] (see nf_case_strand_params). */
     unsigned char given[NF_CASE_KEYS_MAX];
     nf_decay_params decay;         /* [decay] */
+    int coarse_mode;               /* [network] coarse: NF_COARSE_OFF | NF_COARSE_AUTO */
+    nf_coarse_params coarse;       /* [network] coarse_* (coarse.h) */
 } nf_case;
+
+enum { NF_COARSE_OFF = 0, NF_COARSE_AUTO = 1 };
 
 /* Defaults: the built-in default case (runs in seconds). */
 void nf_case_default(nf_case *c);

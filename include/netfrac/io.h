@@ -32,4 +32,21 @@ int nf_io_write_vtu(const nf_state *st, const nf_strand *s, FILE *fp);
  * prestressed) to L_f, to fp. */
 int nf_io_write_strand_csv(const nf_strand *s, int64_t n, FILE *fp);
 
+/* One output file written atomically: nf_io_temp_open() creates DIR/.NAME.XXXXXX
+ * and opens it, nf_io_temp_close() closes it (NF_EIO on any write error),
+ * nf_io_temp_commit() renames it to DIR/NAME, and nf_io_temp_discard()
+ * removes whatever exists of it: the temporary, or the final file if this
+ * nf_io_temp renamed it (to undo a set of files when a later one fails).
+ * A file made by another writer under a temporary name can be committed the
+ * same way by filling tmp and final and leaving renamed = 0. */
+typedef struct nf_io_temp {
+    char tmp[NF_PATH_MAX];   /* "" once removed or renamed */
+    char final[NF_PATH_MAX]; /* DIR/NAME */
+    int renamed;             /* 1 after a successful commit */
+} nf_io_temp;
+int nf_io_temp_open(const char *dir, const char *name, nf_io_temp *t, FILE **fp);
+int nf_io_temp_close(nf_io_temp *t, FILE *fp);
+int nf_io_temp_commit(nf_io_temp *t);
+void nf_io_temp_discard(nf_io_temp *t);
+
 #endif

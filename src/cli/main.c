@@ -13,7 +13,9 @@
 #include <unistd.h>
 
 #include "netfrac/config.h"
+#include "netfrac/decay.h"
 #include "netfrac/io.h"
+#include "netfrac/lattice.h"
 #include "netfrac/puretest.h"
 #include "netfrac/status.h"
 #include "netfrac/strand.h"
@@ -36,6 +38,8 @@ static const char usage_main[] =
     "                    run the test; results in DIR (default: out)\n"
     "  strand [CASE.ini] [--set section.key=value ...] [--points N]\n"
     "                    tabulate the strand law as CSV (L,f,k,u) on stdout\n"
+    "  decay [CASE.ini] [--set section.key=value ...] [--out DIR]\n"
+    "                    post-rupture force decay: local vs nonlocal energy\n"
     "  keys              list every case-file key with default, unit and range\n"
     "\n"
     "options:\n"
@@ -71,6 +75,25 @@ static const char usage_strand[] =
     "  --set section.key=value   override one key (repeatable)\n"
     "  --points N                number of rows, N >= 2\n"
     "  -h, --help                this help\n";
+
+static const char usage_decay[] =
+    "usage: netfrac decay [CASE.ini] [--set section.key=value ...] [--out DIR]\n"
+    "\n"
+    "Runs the pure-shear test of the case to h_c, then the post-rupture force decay\n"
+    "(methods.md §6): with the grip frozen at h_c the bridging strand is replaced by\n"
+    "a stiff spring that is lengthened step by step until its force falls below\n"
+    "decay.force_tol * f_f. The area under the force-distance curve is the energy\n"
+    "released nonlocally (U_nonlocal); U_strand is the local part; their sum is\n"
+    "compared with gamma0/M. Writes DIR/decay.csv, DIR/decay.png, DIR/decay.svg,\n"
+    "DIR/case.ini and DIR/results.json ([decay] keys: netfrac keys).\n"
+    "\n"
+    "  --set section.key=value   override one key (repeatable), e.g.\n"
+    "                            --set network.layers=10 --set decay.stiffness=100\n"
+    "  --out DIR                 output directory (default: out; created)\n"
+    "  -h, --help                this help\n"
+    "\n"
+    "Exit codes: 0 result, 1 error, 2 invalid input, 3 the test or the decay gave\n"
+    "no answer.\n";
 
 static const char usage_keys[] =
     "usage: netfrac keys\n"
@@ -301,6 +324,87 @@ done:
     return code;
 }
 
+/* netfrac decay: the pure-shear test to h_c, then the force decay there. */
+static int cmd_decay(int argc, char **argv) {
+    cli_args a;
+    nf_case c;
+    nf_strand *s = NULL;
+    nf_strand_info in;
+    nf_puretest_result r;
+    nf_decay_result dr;
+    nf_decay_curve curve = {0};
+    nf_state critical = {0};
+    progress_ctx pc = {isatty(STDERR_FILENO), 0};
+    int code = parse_args("decay", argc, argv, 1, 1, 0, &a);
+    if (code || a.help) {
+        if (!code) fputs(usage_decay, stdout);
+        goto done;
+    }
+    int rc = load_case(&a, &c);
+    if (rc >= 0) rc = make_strand(&c, &s);
+    if (rc >= 0) rc = nf_puretest_run(&c, s, &r, NULL, NULL, &critical, progress, &pc);
+    if (pc.shown) fprintf(stderr, "\r\033[K");
+    if (rc < 0) {
+        code = fail(rc);
+        goto done;
+    }
+    if (r.outcome != NF_OUTCOME_RUPTURE) {
+        fprintf(stderr, "netfrac: %s: %s%s\n", nf_outcome_name(r.outcome), r.message,
+                r.outcome > 0 ? " (the decay needs a rupture at h_c)" : "");
+        code = EXIT_NO_ANSWER;
+        goto done;
+    }
+    rc = nf_decay_run(&critical, r.critical_strand, s, &c, &dr, &curve);
+    if (rc < 0) {
+        code = fail(rc);
+        goto done;
+    }
+    if (dr.end < 0) {
+        fprintf(stderr, "netfrac: decay %s: %s\n", nf_decay_end_name(dr.end), dr.message);
+        code = EXIT_NO_ANSWER;
+        goto done;
+    }
+    if ((rc = nf_decay_write(a.out, &c, s, &r, &dr, &curve)) < 0) {
+        code = fail(rc);
+        goto done;
+    }
+    nf_strand_get_info(s, &in);
+    double fL = in.f_f * in.L_f, U = dr.U_strand + dr.U_nonlocal;
+    int n_loop = nf_lattice_n_loop(c.lattice.kind);
+    printf("netfrac %s: force decay, case '%s' (%s lattice, %lld layers, %s strand)\n",
+           NF_VERSION, c.name, nf_lattice_name(c.lattice.kind), (long long)c.lattice.layers,
+           nf_case_law_name(in.law));
+    if (dr.end != NF_DECAY_FORCE_TOL) printf("  note               %s\n", dr.message);
+    printf("  U_strand           %.6g f_f L_f  (local)\n", dr.U_strand / fL);
+    printf("  U_nonlocal         %.6g f_f L_f  (area under the decay)\n", dr.U_nonlocal / fL);
+    printf("  U_total            %.6g f_f L_f\n", U / fL);
+    printf("  gamma0/M           %.6g f_f L_f  (relative difference %+.3g)\n",
+           r.gamma0_over_M / fL, (U - r.gamma0_over_M) / r.gamma0_over_M);
+    printf("  end distance       %.6g L_f  (n_loop - 1 = %d)\n", dr.end_distance / in.L_f,
+           n_loop - 1);
+    printf("  relaxation length  %.6g L_f  (n_loop - 2 = %d)\n",
+           dr.relaxation_length / in.L_f, n_loop - 2);
+    printf("  energy balance     %.2g  (|network energy drop - area| / area; tol %.0e%s)\n",
+           dr.balance_error, NF_DECAY_BALANCE_TOL,
+           dr.balance_error <= NF_DECAY_BALANCE_TOL ? "" : ", NOT MET");
+    printf("  spring stiffness   %.6g [force/length] = %g x the strand's dF/dL\n",
+           dr.k_spring, c.decay.stiffness);
+    printf("  steps              %lld (%lld retried), %lld Newton iterations\n",
+           (long long)dr.steps, (long long)dr.rejected,
+           (long long)dr.stats.newton_iterations);
+    printf("  wall time          %.3g s (pure-shear test %.3g s)\n",
+           r.wall_time_s + dr.wall_time_s, r.wall_time_s);
+    printf("outputs: %s/results.json, %s/decay.csv, %s/decay.png, %s/decay.svg, %s/case.ini\n",
+           a.out, a.out, a.out, a.out, a.out);
+    code = EXIT_RESULT;
+done:
+    nf_decay_curve_free(&curve);
+    nf_state_free(&critical);
+    nf_strand_destroy(&s);
+    free(a.sets);
+    return code;
+}
+
 static int cmd_strand(int argc, char **argv) {
     cli_args a;
     nf_case c;
@@ -350,6 +454,8 @@ int main(int argc, char **argv) {
         code = cmd_run(argc - 2, argv + 2);
     } else if (!strcmp(cmd, "strand")) {
         code = cmd_strand(argc - 2, argv + 2);
+    } else if (!strcmp(cmd, "decay")) {
+        code = cmd_decay(argc - 2, argv + 2);
     } else if (!strcmp(cmd, "keys")) {
         code = cmd_keys(argc - 2, argv + 2);
     } else {

@@ -1,0 +1,44 @@
+/* coarse.h - coarse-grained pure-shear samples (methods.md §5).
+ *
+ * Far from the crack tip the network deforms almost homogeneously, so it is
+ * replaced by coarser copies of the same lattice (spacing m L0, m = 2^l),
+ * in levels growing outward from the tip. A coarse strand stands for m in
+ * series and m^(d-1) in parallel: F(L) = m f(L/m) in 2D.
+ *
+ * Construction: a tree of lattice cells (triangles of the triangular
+ * lattice, squares of the square lattice), each split into 4 children of half
+ * the size. A cell of level l is kept whole when its distance from the tip is
+ * at least R_l (R_1 = fine_radius, R_{l+1} = R_l + level_width 2^l L0), when
+ * it does not cross the top or bottom edge, and when no neighbour is more
+ * than one level finer (2:1 balance). Every cell contributes half of each of
+ * its edges, at its own level, so every bulk strand has weight 1 of its level
+ * and the energy of an affine deformation is exact (a patch test). Edges on
+ * the sample boundary get the half of the fine boundary row they replace. A
+ * fine node on the edge of a coarser neighbour (a hanging node) is tied to
+ * the midpoint of that edge, so the transition has no free hanging nodes and
+ * no spurious soft modes. doc/methods.md §5 has a picture.
+ *
+ * Limits: triangular and square lattices at angle 0. */
+#ifndef NETFRAC_COARSE_H
+#define NETFRAC_COARSE_H
+
+#include <stdint.h>
+
+#include "netfrac/lattice.h"
+#include "netfrac/network.h"
+
+typedef struct nf_coarse_params {
+    double fine_radius;  /* half-size of the fully resolved box around the tip [L0] */
+    double level_width;  /* cells of each coarse level between transitions */
+    int64_t max_level;   /* coarsest level (spacing 2^max_level L0); 0 = no coarsening */
+    double tip_fraction; /* the layout's crack tip at x = tip_fraction * w0 (the
+                            notched sample's notch; the un-notched twin keeps it) */
+} nf_coarse_params;
+
+/* Build the sample of lattice parameters p with the coarse layout c. Same
+ * conventions as nf_lattice_build (roles, crack plane, notch, pruning); with
+ * c->max_level = 0 it builds exactly the full network. NF_EINVAL for an
+ * unsupported lattice or angle, naming the key. */
+int nf_coarse_build(const nf_lattice_params *p, const nf_coarse_params *c, nf_network **out);
+
+#endif

@@ -1,0 +1,586 @@
+/* coarse.c - coarse-grained pure-shear samples (coarse.h; methods.md §5).
+ *
+ * Cells live on the level-0 lattice T: site (I, J) at I b1 + J b2 (L0 = 1
+ * inside this file; positions are scaled at the end). A cell of level l
+ * (m = 2^l) has integer index (i, j) and, for triangles, an orientation:
+ *   up(i, j):   (mi, mj), (m(i+1), mj), (mi, m(j+1))
+ *   down(i, j): (m(i+1), mj), (mi, m(j+1)), (m(i+1), m(j+1))
+ *   square(i, j): (mi, mj), (m(i+1), mj), (m(i+1), m(j+1)), (mi, m(j+1))
+ * Children (level l-1): up(i,j) -> up(2i,2j), up(2i+1,2j), up(2i,2j+1),
+ * down(2i,2j); down(i,j) -> down(2i+1,2j), down(2i,2j+1), down(2i+1,2j+1),
+ * up(2i+1,2j+1); square(i,j) -> square(2i+a, 2j+b), a, b in {0, 1}.
+ * Rows are J = 0 .. layers; the bottom-left site is the full lattice's
+ * origin, so a tree of level-0 cells reproduces nf_lattice_build exactly.
+ *
+ * Steps: (1) refine root cells of the coarsest level by the rules in
+ * coarse.h; (2) enforce 2:1 balance across edges; (3) nodes = cell vertices
+ * inside the sample, hanging nodes = midpoints of a leaf's edge that are
+ * vertices of finer leaves; (4) strands = leaf edges, weight m/2 per leaf
+ * (+1/2 on the sample boundary); (5) roles, crossing, notch, pruning as in
+ * lattice.c. Cells that cross the left or right edge are kept at any level
+ * (their strands with both ends inside remain: a coarse zigzag edge far from
+ * the tip); cells that cross the top or bottom edge are refined until they
+ * fit, so the grips are whole rows. */
+#include "netfrac/coarse.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "netfrac/status.h"
+
+#define SQRT3 1.7320508075688772935
+#define TOL 1e-9      /* position tolerance / L0 */
+#define MAX_LEVEL 24  /* cell index packing allows levels 0..31 */
+#define OFFSET (INT64_C(1) << 28)
+
+/* ---- a small open-addressing map from 64-bit keys to int64 ------------- */
+
+typedef struct hmap {
+    uint64_t *key; /* 0 = empty; stored keys are key + 1 */
+    int64_t *val;
+    size_t cap, n;
+} hmap;
+
+static uint64_t mix(uint64_t k) {
+    k ^= k >> 33, k *= 0xff51afd7ed558ccdull, k ^= k >> 33, k *= 0xc4ceb9fe1a85ec53ull;
+    return k ^ (k >> 33);
+}
+
+static int hmap_init(hmap *m, size_t expected) {
+    m->cap = 64;
+    while (m->cap < 2 * expected) m->cap *= 2;
+    m->n = 0;
+    m->key = calloc(m->cap, sizeof *m->key);
+    m->val = malloc(m->cap * sizeof *m->val);
+    return m->key && m->val ? NF_OK : NF_ENOMEM;
+}
+
+static void hmap_free(hmap *m) {
+    free(m->key), free(m->val);
+    memset(m, 0, sizeof *m);
+}
+
+static int64_t *hmap_get(const hmap *m, uint64_t k) {
+    size_t mask = m->cap - 1;
+    for (size_t h = mix(k) & mask;; h = (h + 1) & mask) {
+        if (m->key[h] == 0) return NULL;
+        if (m->key[h] == k + 1) return &m->val[h];
+    }
+}
+
+static int hmap_put(hmap *m, uint64_t k, int64_t v) {
+    if (2 * (m->n + 1) > m->cap) {
+        hmap g;
+        g.cap = 2 * m->cap, g.n = 0;
+        g.key = calloc(g.cap, sizeof *g.key);
+        g.val = malloc(g.cap * sizeof *g.val);
+        if (!g.key || !g.val) {
+            free(g.key), free(g.val);
+            return NF_ENOMEM;
+        }
+        for (size_t h = 0; h < m->cap; h++)
+            if (m->key[h]) {
+                size_t mask = g.cap - 1, q = mix(m->key[h] - 1) & mask;
+                while (g.key[q]) q = (q + 1) & mask;
+                g.key[q] = m->key[h], g.val[q] = m->val[h], g.n++;
+            }
+        hmap_free(m);
+        *m = g;
+    }
+    size_t mask = m->cap - 1;
+    for (size_t h = mix(k) & mask;; h = (h + 1) & mask) {
+        if (m->key[h] == k + 1) {
+            m->val[h] = v;
+            return NF_OK;
+        }
+        if (m->key[h] == 0) {
+            m->key[h] = k + 1, m->val[h] = v, m->n++;
+            return NF_OK;
+        }
+    }
+}
+
+/* ---- cells --------------------------------------------------------------- */
+
+typedef struct cell {
+    int level, up; /* up: 1 for up-triangles and squares, 0 for down-triangles */
+    int64_t i, j;
+} cell;
+
+typedef struct geom {
+    int square;           /* 1 square cells, 0 triangles */
+    double b1[2], b2[2];  /* level-0 lattice vectors (L0 = 1) */
+    double W, H;          /* sample width, height (L0 = 1) */
+    double tipx, tipy;    /* layout centre */
+    double R[MAX_LEVEL + 2];
+    int L;                /* coarsest level */
+} geom;
+
+static uint64_t cell_key(const cell *c) {
+    return ((uint64_t)c->level << 59) | ((uint64_t)c->up << 58) |
+           ((uint64_t)(c->i + OFFSET) << 29) | (uint64_t)(c->j + OFFSET);
+}
+
+static uint64_t site_key(int64_t I, int64_t J) {
+    return ((uint64_t)(I + (INT64_C(1) << 31)) << 32) | (uint64_t)(J + (INT64_C(1) << 31));
+}
+
+static void site_pos(const geom *g, int64_t I, int64_t J, double *x, double *y) {
+    *x = (double)I * g->b1[0] + (double)J * g->b2[0];
+    *y = (double)I * g->b1[1] + (double)J * g->b2[1];
+}
+
+/* Vertices of c in level-0 site coordinates, counter-clockwise; returns 3 or 4. */
+static int cell_vertices(const geom *g, const cell *c, int64_t *I, int64_t *J) {
+    int64_t m = INT64_C(1) << c->level, i = c->i, j = c->j;
+    if (g->square) {
+        I[0] = m * i, J[0] = m * j, I[1] = m * (i + 1), J[1] = m * j;
+        I[2] = m * (i + 1), J[2] = m * (j + 1), I[3] = m * i, J[3] = m * (j + 1);
+        return 4;
+    }
+    if (c->up) {
+        I[0] = m * i, J[0] = m * j, I[1] = m * (i + 1), J[1] = m * j;
+        I[2] = m * i, J[2] = m * (j + 1);
+    } else {
+        I[0] = m * (i + 1), J[0] = m * j, I[1] = m * (i + 1), J[1] = m * (j + 1);
+        I[2] = m * i, J[2] = m * (j + 1);
+    }
+    return 3;
+}
+
+static int cell_children(const geom *g, const cell *c, cell *ch) {
+    int l = c->level - 1;
+    int64_t i = 2 * c->i, j = 2 * c->j;
+    if (g->square) {
+        for (int k = 0; k < 4; k++)
+            ch[k] = (cell){l, 1, i + (k & 1), j + (k >> 1)};
+    } else if (c->up) {
+        ch[0] = (cell){l, 1, i, j}, ch[1] = (cell){l, 1, i + 1, j};
+        ch[2] = (cell){l, 1, i, j + 1}, ch[3] = (cell){l, 0, i, j};
+    } else {
+        ch[0] = (cell){l, 0, i + 1, j}, ch[1] = (cell){l, 0, i, j + 1};
+        ch[2] = (cell){l, 0, i + 1, j + 1}, ch[3] = (cell){l, 1, i + 1, j + 1};
+    }
+    return 4;
+}
+
+/* The level-l cell containing point (x, y). */
+static cell cell_at(const geom *g, int l, double x, double y) {
+    double det = g->b1[0] * g->b2[1] - g->b1[1] * g->b2[0];
+    double u = (x * g->b2[1] - y * g->b2[0]) / det, v = (g->b1[0] * y - g->b1[1] * x) / det;
+    double m = ldexp(1.0, l);
+    u /= m, v /= m;
+    double fi = floor(u), fj = floor(v);
+    cell c = {l, 1, (int64_t)fi, (int64_t)fj};
+    if (!g->square && (u - fi) + (v - fj) > 1.0) c.up = 0;
+    return c;
+}
+
+enum { OUTSIDE = 0, INSIDE = 1, CUT_X = 2, CUT_Y = 4 };
+
+static int classify(const geom *g, const cell *c, double box[4]) {
+    int64_t I[4], J[4];
+    int n = cell_vertices(g, c, I, J), f = INSIDE;
+    box[0] = box[2] = INFINITY, box[1] = box[3] = -INFINITY;
+    for (int k = 0; k < n; k++) {
+        double x, y;
+        site_pos(g, I[k], J[k], &x, &y);
+        box[0] = fmin(box[0], x), box[1] = fmax(box[1], x);
+        box[2] = fmin(box[2], y), box[3] = fmax(box[3], y);
+        if (x < -TOL || x > g->W + TOL) f |= CUT_X;
+        if (y < -TOL || y > g->H + TOL) f |= CUT_Y;
+    }
+    /* no area inside (a cell touching the sample along an edge is outside) */
+    if (box[1] < TOL || box[0] > g->W - TOL || box[3] < TOL || box[2] > g->H - TOL)
+        return OUTSIDE;
+    return f;
+}
+
+/* infinity-norm distance from the layout centre to a box */
+static double box_distance(const geom *g, const double box[4]) {
+    double dx = fmax(0.0, fmax(box[0] - g->tipx, g->tipx - box[1]));
+    double dy = fmax(0.0, fmax(box[2] - g->tipy, g->tipy - box[3]));
+    return fmax(dx, dy);
+}
+
+typedef struct leaves {
+    cell *c;
+    uint8_t *alive;
+    int64_t n, cap;
+    hmap map; /* cell key -> index in c */
+} leaves;
+
+static int leaf_add(leaves *lv, const cell *c) {
+    if (lv->n == lv->cap) {
+        int64_t cap = lv->cap ? 2 * lv->cap : 1024;
+        cell *nc = realloc(lv->c, (size_t)cap * sizeof *nc);
+        if (!nc) return NF_ENOMEM;
+        lv->c = nc;
+        uint8_t *na = realloc(lv->alive, (size_t)cap);
+        if (!na) return NF_ENOMEM;
+        lv->alive = na;
+        lv->cap = cap;
+    }
+    lv->c[lv->n] = *c;
+    lv->alive[lv->n] = 1;
+    if (hmap_put(&lv->map, cell_key(c), lv->n) < 0) return NF_ENOMEM;
+    lv->n++;
+    return NF_OK;
+}
+
+/* Insert c as leaves, refined by the layout rules. */
+static int refine(const geom *g, leaves *lv, const cell *c) {
+    double box[4];
+    int f = classify(g, c, box);
+    if (f == OUTSIDE) return NF_OK;
+    if (c->level > 0 && ((f & CUT_Y) || box_distance(g, box) < g->R[c->level])) {
+        cell ch[4];
+        cell_children(g, c, ch);
+        for (int k = 0; k < 4; k++) NF_TRY(refine(g, lv, &ch[k]));
+        return NF_OK;
+    }
+    return leaf_add(lv, c);
+}
+
+/* Level of the leaf containing (x, y), or -1. */
+static int leaf_level_at(const geom *g, const leaves *lv, double x, double y) {
+    for (int l = 0; l <= g->L; l++) {
+        cell c = cell_at(g, l, x, y);
+        int64_t *v = hmap_get(&lv->map, cell_key(&c));
+        if (v && *v >= 0 && lv->alive[*v]) return l;
+    }
+    return -1;
+}
+
+/* 2:1 balance: split every leaf that has a neighbour across an edge more
+ * than one level finer, until none has. */
+static int balance(const geom *g, leaves *lv) {
+    for (int changed = 1; changed;) {
+        changed = 0;
+        int64_t n = lv->n;
+        for (int64_t k = 0; k < n; k++) {
+            if (!lv->alive[k] || lv->c[k].level < 2) continue;
+            cell c = lv->c[k];
+            int64_t I[4], J[4];
+            int nv = cell_vertices(g, &c, I, J);
+            double cx = 0, cy = 0, px[4], py[4];
+            for (int v = 0; v < nv; v++) {
+                site_pos(g, I[v], J[v], &px[v], &py[v]);
+                cx += px[v] / nv, cy += py[v] / nv;
+            }
+            int split = 0;
+            for (int e = 0; e < nv && !split; e++) {
+                int e2 = (e + 1) % nv;
+                for (int q = 1; q <= 3 && !split; q++) { /* points at 1/4, 1/2, 3/4 */
+                    double t = 0.25 * q;
+                    double x = px[e] + t * (px[e2] - px[e]), y = py[e] + t * (py[e2] - py[e]);
+                    x += 1e-3 * (x - cx), y += 1e-3 * (y - cy); /* just across the edge */
+                    int l = leaf_level_at(g, lv, x, y);
+                    if (l >= 0 && l < c.level - 1) split = 1;
+                }
+            }
+            if (!split) continue;
+            lv->alive[k] = 0;
+            int64_t *slot = hmap_get(&lv->map, cell_key(&c));
+            if (slot) *slot = -1;
+            cell ch[4];
+            cell_children(g, &c, ch);
+            for (int q = 0; q < 4; q++) {
+                double box[4];
+                if (classify(g, &ch[q], box) != OUTSIDE) NF_TRY(leaf_add(lv, &ch[q]));
+            }
+            changed = 1;
+        }
+    }
+    return NF_OK;
+}
+
+/* ---- the network ------------------------------------------------------------ */
+
+typedef struct edge_acc {
+    int64_t a, b; /* nodes, a < b */
+    int level;
+    double w;     /* weight so far (level units: bulk w = m) */
+    int cells;    /* leaves that contributed */
+} edge_acc;
+
+static int validate(const nf_lattice_params *p, const nf_coarse_params *c) {
+    if (p->kind == NF_LATTICE_HEXAGONAL)
+        return nf_error(NF_EINVAL,
+                        "network.coarse = auto with network.lattice = hexagonal: not "
+                        "available yet (the honeycomb's coarse cells do not nest); use "
+                        "network.coarse = off");
+    if (p->kind != NF_LATTICE_TRIANGULAR && p->kind != NF_LATTICE_SQUARE)
+        return nf_error(NF_EINVAL, "network.lattice = %d: unknown", (int)p->kind);
+    if (fmod(p->angle, 360.0) != 0.0)
+        return nf_error(NF_EINVAL,
+                        "network.angle = %g with network.coarse = auto: coarse-graining "
+                        "needs angle 0 (rotated lattices: network.coarse = off)",
+                        p->angle);
+    if (!(c->fine_radius >= 1))
+        return nf_error(NF_EINVAL, "network.coarse_fine_radius = %g: must be >= 1 [L0]",
+                        c->fine_radius);
+    if (!(c->level_width >= 2))
+        return nf_error(NF_EINVAL, "network.coarse_level_width = %g: must be >= 2 cells",
+                        c->level_width);
+    if (c->max_level < 0 || c->max_level > MAX_LEVEL)
+        return nf_error(NF_EINVAL, "network.coarse_max_level = %lld: must be in [0, %d]",
+                        (long long)c->max_level, MAX_LEVEL);
+    if (!(p->L0 > 0) || p->layers < 2 || !(p->width_ratio > 0) ||
+        !(p->notch >= 0 && p->notch < 1))
+        return nf_error(NF_EINVAL, "network: L0 > 0, layers >= 2, width_ratio > 0, notch "
+                                   "in [0, 1) required");
+    return NF_OK;
+}
+
+int nf_coarse_build(const nf_lattice_params *p, const nf_coarse_params *cp, nf_network **out) {
+    *out = NULL;
+    NF_TRY(validate(p, cp));
+    const int tri = p->kind == NF_LATTICE_TRIANGULAR;
+    geom g;
+    memset(&g, 0, sizeof g);
+    g.square = !tri;
+    g.b1[0] = 1, g.b1[1] = 0;
+    g.b2[0] = tri ? 0.5 : 0.0, g.b2[1] = tri ? 0.5 * SQRT3 : 1.0;
+    const double s = g.b2[1]; /* layer spacing (L0 = 1) */
+    g.H = (double)p->layers * s;
+    g.W = p->width_ratio * g.H;
+    const double y_crack = ((double)(p->layers / 2) + 0.5) * s;
+    g.tipx = cp->tip_fraction * g.W, g.tipy = y_crack;
+    /* R_l: the distance from the tip beyond which level l is allowed */
+    g.R[0] = 0, g.R[1] = cp->fine_radius;
+    for (int l = 1; l <= MAX_LEVEL; l++) g.R[l + 1] = g.R[l] + cp->level_width * ldexp(1.0, l);
+    double far = fmax(fmax(g.tipx, g.W - g.tipx), fmax(g.tipy, g.H - g.tipy));
+    g.L = 0;
+    while (g.L < cp->max_level && g.R[g.L + 1] < far) g.L++;
+
+    leaves lv = {0};
+    hmap sites = {0}, emap = {0};
+    edge_acc *E = NULL;
+    int64_t *master = NULL, *keep = NULL, *deg = NULL;
+    double *X = NULL;
+    uint8_t *is_site_inside = NULL;
+    nf_network *net = NULL;
+    int64_t nE = 0, capE = 0, nN = 0;
+    int rc = hmap_init(&lv.map, 1024);
+    if (rc < 0) goto oom;
+
+    /* (1) root cells of level L over the bounding box, refined */
+    {
+        double M = ldexp(1.0, g.L);
+        int64_t j1 = (int64_t)ceil(g.H / (s * M)) + 1;
+        int64_t i0 = (int64_t)floor(-0.5 * (double)j1 * (tri ? 1.0 : 0.0)) - 2;
+        int64_t i1 = (int64_t)ceil(g.W / M) + 2;
+        for (int64_t j = -1; j <= j1; j++)
+            for (int64_t i = i0; i <= i1; i++)
+                for (int up = 1; up >= (tri ? 0 : 1); up--) {
+                    cell c = {g.L, up, i, j};
+                    if ((rc = refine(&g, &lv, &c)) < 0) goto oom;
+                }
+    }
+    /* (2) balance */
+    if ((rc = balance(&g, &lv)) < 0) goto oom;
+
+    /* (3) nodes: vertices of live leaves inside the sample */
+    if ((rc = hmap_init(&sites, (size_t)lv.n * 2)) < 0) goto oom;
+    for (int64_t k = 0; k < lv.n; k++) {
+        if (!lv.alive[k]) continue;
+        int64_t I[4], J[4];
+        int nv = cell_vertices(&g, &lv.c[k], I, J);
+        for (int v = 0; v < nv; v++) {
+            double x, y;
+            site_pos(&g, I[v], J[v], &x, &y);
+            if (x < -TOL || x > g.W + TOL || y < -TOL || y > g.H + TOL) continue;
+            uint64_t key = site_key(I[v], J[v]);
+            if (hmap_get(&sites, key)) continue;
+            if ((rc = hmap_put(&sites, key, nN)) < 0) goto oom;
+            double *nx = realloc(X, 2 * ((size_t)nN + 1) * sizeof *X);
+            if (!nx) goto oom;
+            X = nx;
+            X[2 * nN] = x, X[2 * nN + 1] = y;
+            nN++;
+        }
+    }
+    master = malloc(2 * ((size_t)nN + 1) * sizeof *master);
+    if (!master) goto oom;
+    for (int64_t i = 0; i < 2 * nN; i++) master[i] = -1;
+    /* hanging nodes: midpoints of a leaf's edges that are nodes */
+    for (int64_t k = 0; k < lv.n; k++) {
+        if (!lv.alive[k] || lv.c[k].level == 0) continue;
+        int64_t I[4], J[4];
+        int nv = cell_vertices(&g, &lv.c[k], I, J);
+        for (int e = 0; e < nv; e++) {
+            int e2 = (e + 1) % nv;
+            int64_t *mid = hmap_get(&sites, site_key((I[e] + I[e2]) / 2, (J[e] + J[e2]) / 2));
+            int64_t *a = hmap_get(&sites, site_key(I[e], J[e]));
+            int64_t *b = hmap_get(&sites, site_key(I[e2], J[e2]));
+            if (!(mid && a && b)) continue;
+            /* an edge cut by the notch ties nothing: its midpoint is on a
+               crack face and stays free */
+            const double *pa = X + 2 * *a, *pb = X + 2 * *b;
+            if ((pa[1] - y_crack) * (pb[1] - y_crack) < 0) {
+                double t = (y_crack - pa[1]) / (pb[1] - pa[1]);
+                if (pa[0] + t * (pb[0] - pa[0]) < p->notch * g.W) continue;
+            }
+            master[2 * *mid] = *a, master[2 * *mid + 1] = *b;
+        }
+    }
+
+    /* (4) strands: every leaf gives m/2 to each of its edges */
+    if ((rc = hmap_init(&emap, (size_t)lv.n * 3)) < 0) goto oom;
+    for (int64_t k = 0; k < lv.n; k++) {
+        if (!lv.alive[k]) continue;
+        const cell *c = &lv.c[k];
+        int64_t I[4], J[4];
+        int nv = cell_vertices(&g, c, I, J);
+        for (int e = 0; e < nv; e++) {
+            int e2 = (e + 1) % nv;
+            int64_t *pa = hmap_get(&sites, site_key(I[e], J[e]));
+            int64_t *pb = hmap_get(&sites, site_key(I[e2], J[e2]));
+            if (!pa || !pb) continue;
+            int64_t a = *pa < *pb ? *pa : *pb, b = *pa < *pb ? *pb : *pa;
+            uint64_t key = ((uint64_t)a << 32) | (uint64_t)b;
+            int64_t *idx = hmap_get(&emap, key);
+            if (!idx) {
+                if (nE == capE) {
+                    capE = capE ? 2 * capE : 4096;
+                    edge_acc *ne = realloc(E, (size_t)capE * sizeof *ne);
+                    if (!ne) goto oom;
+                    E = ne;
+                }
+                E[nE] = (edge_acc){a, b, c->level, 0.0, 0};
+                if ((rc = hmap_put(&emap, key, nE)) < 0) goto oom;
+                idx = hmap_get(&emap, key);
+                nE++;
+            }
+            E[*idx].w += 0.5 * ldexp(1.0, c->level);
+            E[*idx].cells++;
+        }
+    }
+    /* edges on the sample boundary with one cell: + the fine boundary row's half */
+    for (int64_t e = 0; e < nE; e++) {
+        if (E[e].cells != 1) continue;
+        const double *pa = X + 2 * E[e].a, *pb = X + 2 * E[e].b;
+        int on = (fabs(pa[0]) < TOL && fabs(pb[0]) < TOL) ||
+                 (fabs(pa[0] - g.W) < TOL && fabs(pb[0] - g.W) < TOL) ||
+                 (fabs(pa[1]) < TOL && fabs(pb[1]) < TOL) ||
+                 (fabs(pa[1] - g.H) < TOL && fabs(pb[1] - g.H) < TOL);
+        if (on) E[e].w += 0.5;
+    }
+
+    /* (5) notch, then pruning of free nodes with fewer than 2 intact strands */
+    uint8_t *broken = calloc((size_t)nE + 1, 1), *crossing = calloc((size_t)nE + 1, 1);
+    keep = malloc(((size_t)nN + 1) * sizeof *keep);
+    deg = calloc((size_t)nN + 1, sizeof *deg);
+    uint8_t *role = calloc((size_t)nN + 1, 1);
+    if (!broken || !crossing || !keep || !deg || !role) {
+        free(broken), free(crossing), free(role);
+        goto oom;
+    }
+    int64_t n_notched = 0;
+    for (int64_t e = 0; e < nE; e++) {
+        const double *pa = X + 2 * E[e].a, *pb = X + 2 * E[e].b;
+        if ((pa[1] - y_crack) * (pb[1] - y_crack) < 0) {
+            crossing[e] = 1;
+            double t = (y_crack - pa[1]) / (pb[1] - pa[1]);
+            if (pa[0] + t * (pb[0] - pa[0]) < p->notch * g.W) broken[e] = 1, n_notched++;
+        }
+    }
+    /* roles: bottom/top rows; the first and last free node of every row */
+    {
+        int64_t rows = p->layers + 1;
+        int64_t *first = malloc((size_t)rows * sizeof *first), *last = malloc((size_t)rows * sizeof *last);
+        if (!first || !last) {
+            free(first), free(last), free(broken), free(crossing), free(role);
+            goto oom;
+        }
+        for (int64_t r = 0; r < rows; r++) first[r] = last[r] = -1;
+        for (int64_t i = 0; i < nN; i++) {
+            if (master[2 * i] >= 0) continue;
+            int64_t r = (int64_t)llround(X[2 * i + 1] / s);
+            if (r < 0 || r >= rows) continue;
+            if (first[r] < 0 || X[2 * i] < X[2 * first[r]]) first[r] = i;
+            if (last[r] < 0 || X[2 * i] > X[2 * last[r]]) last[r] = i;
+            if (X[2 * i + 1] < TOL) role[i] |= NF_NODE_BOTTOM;
+            if (X[2 * i + 1] > g.H - TOL) role[i] |= NF_NODE_TOP;
+        }
+        for (int64_t r = 0; r < rows; r++) {
+            if (first[r] >= 0) role[first[r]] |= NF_NODE_LEFT;
+            if (last[r] >= 0) role[last[r]] |= NF_NODE_RIGHT;
+        }
+        free(first), free(last);
+    }
+    for (int64_t i = 0; i < nN; i++) keep[i] = 1;
+    /* masters of hanging nodes carry the hanging nodes' strands: never pruned */
+    for (int64_t i = 0; i < nN; i++)
+        if (master[2 * i] >= 0) role[master[2 * i]] |= 0x80, role[master[2 * i + 1]] |= 0x80;
+    for (int changed = 1; changed;) {
+        changed = 0;
+        memset(deg, 0, (size_t)nN * sizeof *deg);
+        for (int64_t e = 0; e < nE; e++)
+            if (!broken[e] && keep[E[e].a] && keep[E[e].b]) deg[E[e].a]++, deg[E[e].b]++;
+        for (int64_t i = 0; i < nN; i++) {
+            if (!keep[i]) continue;
+            int hanging = master[2 * i] >= 0;
+            if ((deg[i] == 0 && !(role[i] & 0x80)) || (!hanging && !role[i] && deg[i] < 2)) {
+                keep[i] = 0;
+                changed = 1;
+            }
+        }
+    }
+    /* a master of a kept hanging node is always kept */
+    for (int64_t i = 0; i < nN; i++)
+        if (keep[i] && master[2 * i] >= 0) keep[master[2 * i]] = keep[master[2 * i + 1]] = 1;
+    for (int64_t i = 0; i < nN; i++) role[i] &= 0x7f; /* drop the master mark */
+    /* renumber */
+    int64_t nk = 0, sk = 0;
+    for (int64_t i = 0; i < nN; i++) keep[i] = keep[i] ? nk++ : -1;
+    for (int64_t e = 0; e < nE; e++) sk += keep[E[e].a] >= 0 && keep[E[e].b] >= 0;
+    rc = nf_network_create(2, nk, sk, &net);
+    if (rc < 0) {
+        free(broken), free(crossing), free(role);
+        goto fail;
+    }
+    for (int64_t i = 0; i < nN; i++) {
+        int64_t q = keep[i];
+        if (q < 0) continue;
+        net->X[2 * q] = X[2 * i] * p->L0, net->X[2 * q + 1] = X[2 * i + 1] * p->L0;
+        net->role[q] = master[2 * i] >= 0 ? 0 : role[i];
+        if (master[2 * i] >= 0)
+            net->master[2 * q] = keep[master[2 * i]], net->master[2 * q + 1] = keep[master[2 * i + 1]];
+    }
+    int64_t q = 0;
+    net->n_notched = 0;
+    for (int64_t e = 0; e < nE; e++) {
+        if (keep[E[e].a] < 0 || keep[E[e].b] < 0) continue;
+        net->ends[2 * q] = keep[E[e].a], net->ends[2 * q + 1] = keep[E[e].b];
+        net->level[q] = E[e].level;
+        net->span[q] = ldexp(1.0, E[e].level);
+        net->weight[q] = E[e].w;
+        net->broken[q] = broken[e];
+        net->crossing[q] = crossing[e];
+        net->n_notched += broken[e];
+        q++;
+    }
+    (void)n_notched;
+    free(broken), free(crossing), free(role);
+    net->L0 = p->L0;
+    net->h0 = g.H * p->L0;
+    net->w0 = g.W * p->L0;
+    net->y_crack = y_crack * p->L0;
+    *out = net;
+    rc = NF_OK;
+    goto done;
+oom:
+    rc = nf_error(NF_ENOMEM, "out of memory building the coarse-grained sample");
+fail:
+    nf_network_destroy(&net);
+done:
+    free(lv.c), free(lv.alive);
+    hmap_free(&lv.map);
+    hmap_free(&sites);
+    hmap_free(&emap);
+    free(E), free(master), free(keep), free(deg), free(X), free(is_site_inside);
+    return rc;
+}

@@ -1,0 +1,587 @@
+/* decay.c - the post-rupture force-decay protocol (decay.h; methods.md §6).
+ *
+ * Method. A copy of the notched sample at h_c has its bridging strand marked
+ * broken and an artificial spring u = k/2 (D - rest)^2 put between the
+ * strand's ends, with k = decay.stiffness * dF/dL of the strand at h_c and
+ * rest = L_c - f_c/k: at the critical positions the spring pulls exactly as
+ * the strand did, so the first state is the critical one. The grip stays at
+ * h_c. Each step lengthens rest by dr and re-equilibrates by Newton from a
+ * linear extrapolation of the last two states. dr adapts to the force
+ * change: a step is retried smaller when |dF| > REJECT * df_max * scale,
+ * and the next step is scaled by SAFETY * df_max * scale / |dF| (limited to
+ * [SHRINK_MIN, GROW_MAX] and to decay.step_max * L_f), scale = max(|F|,
+ * FORCE_FLOOR * f_f): relative control where the force is large, absolute
+ * below FORCE_FLOOR * f_f, so the approach to F = 0 takes finitely many
+ * steps. Newton failures halve dr; below decay.step_min * L_f the protocol
+ * stops (an outcome). It ends when F < decay.force_tol * f_f or D >=
+ * decay.max_distance * L_f.
+ *
+ * Energies. U_nonlocal = trapezoid of F dD over the recorded curve; the
+ * strand energy of the network U_net = U_all - F^2/(2k) drops by the same
+ * amount (dU_net/dD = -F at equilibrium), which is checked. Finally the
+ * spring is removed and the network relaxed from the last state (U_cut):
+ * U_intact - u(L_c) - U_cut is the nonlocal release of a full relaxation,
+ * the area plus the tail below force_tol.
+ */
+#include "netfrac/decay.h"
+
+#include <cjson/cJSON.h>
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+#include "netfrac/assembly.h"
+#include "netfrac/io.h"
+#include "netfrac/lattice.h"
+#include "netfrac/plot.h"
+#include "netfrac/status.h"
+#include "netfrac/version.h"
+
+#define FIRST_STEP 1e-4  /* first rest-length step / L_f; adapts from there */
+#define FORCE_FLOOR 0.05 /* below this F/f_f the force change is absolute */
+#define REJECT 1.5       /* retry a step whose |dF| exceeds this x the target */
+#define SAFETY 0.8       /* aim the next step at this fraction of the target */
+#define GROW_MAX 2.0     /* largest growth of the step from one step to the next */
+#define SHRINK_MIN 0.1   /* largest shrink of a retried step */
+#define MAX_STEPS 200000 /* a runaway guard, never reached by a sane case */
+#define STRAND_POINTS 201 /* the strand's own curve in the figure */
+
+const char *nf_decay_end_name(int end) {
+    switch (end) {
+    case NF_DECAY_FORCE_TOL: return "force tolerance";
+    case NF_DECAY_MAX_DISTANCE: return "max distance";
+    case NF_DECAY_DIVERGED: return "diverged";
+    case NF_DECAY_NO_STABLE_MINIMUM: return "no stable minimum";
+    default: return "none";
+    }
+}
+
+void nf_decay_curve_free(nf_decay_curve *c) {
+    if (!c) return;
+    free(c->D), free(c->F), free(c->U_net), free(c->U_all), free(c->rest);
+    free(c->stretch_max);
+    memset(c, 0, sizeof *c);
+}
+
+static int curve_push(nf_decay_curve *c, double D, double F, double U_net, double U_all,
+                      double rest, double stretch_max) {
+    if (c->n == c->cap) {
+        int64_t cap = c->cap ? 2 * c->cap : 256;
+        double *a[6] = {c->D, c->F, c->U_net, c->U_all, c->rest, c->stretch_max};
+        for (int k = 0; k < 6; k++) {
+            double *p = realloc(a[k], (size_t)cap * sizeof *p);
+            if (!p) return nf_error(NF_ENOMEM, "out of memory growing the decay curve");
+            a[k] = p;
+        }
+        c->D = a[0], c->F = a[1], c->U_net = a[2], c->U_all = a[3], c->rest = a[4];
+        c->stretch_max = a[5];
+        c->cap = cap;
+    }
+    c->D[c->n] = D, c->F[c->n] = F, c->U_net[c->n] = U_net, c->U_all[c->n] = U_all;
+    c->rest[c->n] = rest, c->stretch_max[c->n] = stretch_max;
+    c->n++;
+    return NF_OK;
+}
+
+static int resolve_threads(int64_t threads) {
+    if (threads > 0) return (int)threads;
+#ifdef _OPENMP
+    return omp_get_num_procs();
+#else
+    return 1;
+#endif
+}
+
+/* Check the [decay] controls (also when set directly in C). */
+static int check_params(const nf_decay_params *p) {
+    const struct {
+        const char *key;
+        double v, lo, hi;
+    } k[] = {{"stiffness", p->stiffness, 0, INFINITY},
+             {"force_tol", p->force_tol, 0, 1},
+             {"max_distance", p->max_distance, 1, INFINITY},
+             {"df_max", p->df_max, 0, 0.5},
+             {"step_max", p->step_max, 0, INFINITY},
+             {"step_min", p->step_min, 0, INFINITY}};
+    for (size_t i = 0; i < sizeof k / sizeof k[0]; i++)
+        if (!(k[i].v > k[i].lo && k[i].v <= k[i].hi) || !isfinite(k[i].v))
+            return nf_error(NF_EINVAL, "decay.%s = %g: out of range (expected > %g%s%g)",
+                            k[i].key, k[i].v, k[i].lo, isinf(k[i].hi) ? "" : " and <= ",
+                            isinf(k[i].hi) ? 0.0 : k[i].hi);
+    if (!(p->step_min <= p->step_max))
+        return nf_error(NF_EINVAL, "decay.step_min = %g: must not exceed decay.step_max = %g",
+                        p->step_min, p->step_max);
+    return NF_OK;
+}
+
+/* The protocol's working state. */
+typedef struct work {
+    nf_network *net; /* owned copy, bridging strand broken */
+    nf_system *sys;
+    nf_newton *nw;
+    double *x, *x_prev, *x_try; /* size n_full each */
+} work;
+
+static void work_free(work *w) {
+    nf_newton_destroy(&w->nw);
+    nf_system_destroy(&w->sys);
+    nf_network_destroy(&w->net);
+    free(w->x), free(w->x_prev), free(w->x_try);
+    memset(w, 0, sizeof *w);
+}
+
+int nf_decay_run(const nf_state *critical, int64_t strand, const nf_strand *law,
+                 const nf_case *c, nf_decay_result *r, nf_decay_curve *curve) {
+    double t_start = nf_clock();
+    nf_decay_curve local = {0};
+    nf_decay_curve *cv = curve ? curve : &local;
+    work w = {0};
+    nf_strand_info in;
+    int rc;
+    memset(r, 0, sizeof *r);
+    r->end = NF_DECAY_NONE;
+    r->strand = strand;
+    r->end_distance = r->relaxation_length = r->U_cut = r->U_release_direct = NAN;
+    nf_strand_get_info(law, &in);
+    r->U_strand = in.U_strand;
+    if (!critical || !critical->net || !critical->x)
+        return nf_error(NF_EINVAL, "force decay: no critical state (the pure-shear test "
+                                   "gave no rupture)");
+    if (strand < 0 || strand >= critical->net->n_strands || critical->net->broken[strand])
+        return nf_error(NF_EINVAL,
+                        "force decay: bridging strand %lld is not an intact strand of the "
+                        "critical network (%lld strands)",
+                        (long long)strand, (long long)critical->net->n_strands);
+    NF_TRY(check_params(&c->decay));
+    const nf_decay_params *p = &c->decay;
+    const double L_f = in.L_f, f_f = in.f_f;
+
+    if ((rc = nf_network_copy(critical->net, &w.net)) < 0) goto done;
+    if ((rc = nf_system_create(w.net, law, resolve_threads(c->solver.threads), &w.sys)) < 0)
+        goto done;
+    if ((rc = nf_newton_create(w.sys, &w.nw)) < 0) goto done;
+    const size_t bytes = (size_t)w.sys->n_full * sizeof(double);
+    w.x = malloc(bytes), w.x_prev = malloc(bytes), w.x_try = malloc(bytes);
+    if (!w.x || !w.x_prev || !w.x_try) {
+        rc = nf_error(NF_ENOMEM, "out of memory for the force-decay state");
+        goto done;
+    }
+    memcpy(w.x, critical->x, bytes);
+    r->h = critical->h;
+    nf_system_apply_grip(w.sys, r->h, w.x);
+
+    /* the intact state at h_c: its energy and the bridging strand */
+    nf_system *sys = w.sys;
+    nf_system_eval(sys, w.x, NF_EVAL_ENERGY | NF_EVAL_GRADIENT, &r->U_intact);
+    const double m = w.net->span[strand], wt = w.net->weight[strand];
+    double f1, k1, u1;
+    r->node_i = w.net->ends[2 * strand], r->node_j = w.net->ends[2 * strand + 1];
+    r->L_start = sys->L_strand[strand];
+    nf_strand_eval(law, r->L_start / m, &f1, &k1, &u1);
+    r->f_start = wt * f1;         /* F = w f(L/m) */
+    r->k_strand = (wt / m) * k1;  /* dF/dL */
+    r->u_start = wt * m * u1;     /* U = w m u(L/m) */
+    r->k_spring = p->stiffness * (r->k_strand > 0 ? r->k_strand : f_f / L_f);
+    double rest = r->L_start - r->f_start / r->k_spring; /* spring force = f_start */
+    if (!(rest > 0)) {
+        rc = nf_error(NF_EINVAL,
+                      "decay.stiffness = %g: the spring would need a negative rest length "
+                      "to carry the strand's force (use a stiffer spring, e.g. >= 10)",
+                      p->stiffness);
+        goto done;
+    }
+    w.net->broken[strand] = 1;
+    if ((rc = nf_system_spring_on(sys, r->node_i, r->node_j, r->k_spring, rest)) < 0)
+        goto done;
+
+    nf_newton_params np;
+    np.tol_step = c->solver.newton_tol * in.L0;
+    np.tol_residual = c->solver.residual_tol * f_f;
+    np.max_iter = c->solver.max_newton;
+    np.max_escapes = 5;
+    np.escape_size = 1e-3 * in.L0;
+    np.max_expand = 0.1 * in.L0;
+    nf_newton_report rep;
+
+    /* the first state: the critical one, with the spring for the strand */
+    memcpy(w.x_try, w.x, bytes);
+    if ((rc = nf_newton_solve(w.nw, w.x_try, &np, &r->stats, &rep)) < 0) goto done;
+    if (rep.reason != NF_NEWTON_CONVERGED) {
+        r->end = rep.reason == NF_NEWTON_UNSTABLE ? NF_DECAY_NO_STABLE_MINIMUM
+                                                  : NF_DECAY_DIVERGED;
+        snprintf(r->message, sizeof r->message,
+                 "no equilibrium with the spring at the critical state (Newton: %s)",
+                 nf_newton_reason_name(rep.reason));
+        goto done;
+    }
+    double *t = w.x;
+    w.x = w.x_try, w.x_try = t;
+    double F = sys->spring.f, D = sys->spring.L;
+    double stretch = nf_system_stretch_max(sys, NULL, NULL);
+    r->stretch_max_other = stretch;
+    if ((rc = curve_push(cv, D, F, rep.energy - 0.5 * F * F / r->k_spring, rep.energy, rest,
+                         stretch)) < 0)
+        goto done;
+
+    double dr = FIRST_STEP * L_f, dr_prev = 0.0;
+    const double dr_min = p->step_min * L_f, dr_max = p->step_max * L_f;
+    dr = fmin(fmax(dr, dr_min), dr_max);
+    while (r->end == NF_DECAY_NONE) {
+        if (r->steps >= MAX_STEPS) {
+            r->end = NF_DECAY_DIVERGED;
+            snprintf(r->message, sizeof r->message,
+                     "%d steps without reaching the force tolerance (D = %.6g L_f, F = "
+                     "%.3g f_f)",
+                     MAX_STEPS, D / L_f, F / f_f);
+            break;
+        }
+        /* guess: extrapolate the last two states */
+        memcpy(w.x_try, w.x, bytes);
+        if (dr_prev > 0) {
+            double a = dr / dr_prev;
+            for (int64_t k = 0; k < sys->n_free; k++) {
+                int64_t q = sys->free_coord[k];
+                w.x_try[q] += a * (w.x[q] - w.x_prev[q]);
+            }
+        }
+        if ((rc = nf_system_spring_on(sys, r->node_i, r->node_j, r->k_spring, rest + dr)) < 0)
+            goto done;
+        nf_system_apply_grip(sys, r->h, w.x_try);
+        if ((rc = nf_newton_solve(w.nw, w.x_try, &np, &r->stats, &rep)) < 0) goto done;
+        if (rep.reason != NF_NEWTON_CONVERGED) {
+            r->rejected++;
+            r->stats.step_cuts++;
+            if (dr <= dr_min) {
+                r->end = rep.reason == NF_NEWTON_UNSTABLE ? NF_DECAY_NO_STABLE_MINIMUM
+                                                          : NF_DECAY_DIVERGED;
+                snprintf(r->message, sizeof r->message,
+                         "no equilibrium at D = %.9g L_f (Newton: %s) with the step cut "
+                         "to decay.step_min = %.3g L_f",
+                         D / L_f, nf_newton_reason_name(rep.reason), p->step_min);
+                break;
+            }
+            dr = fmax(0.5 * dr, dr_min);
+            continue;
+        }
+        double F_new = sys->spring.f, D_new = sys->spring.L;
+        double target = p->df_max * fmax(fabs(F), FORCE_FLOOR * f_f);
+        double dF = fabs(F_new - F);
+        if (dF > REJECT * target && dr > dr_min) {
+            r->rejected++;
+            dr = fmax(dr * fmax(SHRINK_MIN, SAFETY * target / dF), dr_min);
+            continue;
+        }
+        /* accept */
+        t = w.x_prev, w.x_prev = w.x, w.x = w.x_try, w.x_try = t;
+        rest += dr, dr_prev = dr;
+        F = F_new, D = D_new;
+        stretch = nf_system_stretch_max(sys, NULL, NULL);
+        r->stretch_max_other = fmax(r->stretch_max_other, stretch);
+        r->steps++;
+        r->stats.load_steps++;
+        if ((rc = curve_push(cv, D, F, rep.energy - 0.5 * F * F / r->k_spring, rep.energy,
+                             rest, stretch)) < 0)
+            goto done;
+        if (F < p->force_tol * f_f) {
+            r->end = NF_DECAY_FORCE_TOL;
+        } else if (D >= p->max_distance * L_f) {
+            r->end = NF_DECAY_MAX_DISTANCE;
+            snprintf(r->message, sizeof r->message,
+                     "the ends reached decay.max_distance = %g L_f with F = %.3g f_f > "
+                     "decay.force_tol = %g",
+                     p->max_distance, F / f_f, p->force_tol);
+        }
+        double grow = dF > 0 ? SAFETY * target / dF : GROW_MAX;
+        dr = fmin(fmax(dr * fmin(grow, GROW_MAX), dr_min), dr_max);
+    }
+
+    if (r->end > 0) {
+        const int64_t n = cv->n;
+        double area = 0.0;
+        for (int64_t k = 1; k < n; k++)
+            area += 0.5 * (cv->F[k] + cv->F[k - 1]) * (cv->D[k] - cv->D[k - 1]);
+        r->U_nonlocal = area;
+        r->U_net_drop = cv->U_net[0] - cv->U_net[n - 1];
+        r->balance_error = area != 0 ? fabs(r->U_net_drop - area) / fabs(area) : NAN;
+        r->D_last = cv->D[n - 1], r->F_last = cv->F[n - 1];
+        if (r->end == NF_DECAY_FORCE_TOL) {
+            double tol = p->force_tol * f_f, Da = cv->D[n - 1];
+            if (n >= 2) {
+                double Fa = cv->F[n - 2], Fb = cv->F[n - 1];
+                Da = cv->D[n - 2] + (Fa - tol) / (Fa - Fb) * (cv->D[n - 1] - cv->D[n - 2]);
+            }
+            r->end_distance = Da;
+            r->relaxation_length = Da - L_f;
+            snprintf(r->message, sizeof r->message,
+                     "the force fell below %g f_f at D = %.6g L_f after %lld steps",
+                     p->force_tol, Da / L_f, (long long)r->steps);
+        }
+        /* the cut network, fully relaxed from the last state */
+        nf_system_spring_off(sys);
+        memcpy(w.x_try, w.x, bytes);
+        if ((rc = nf_newton_solve(w.nw, w.x_try, &np, &r->stats, &rep)) < 0) goto done;
+        if (rep.reason == NF_NEWTON_CONVERGED) {
+            r->U_cut = rep.energy;
+            r->U_release_direct = r->U_intact - r->u_start - r->U_cut;
+        }
+    }
+    rc = NF_OK;
+done:
+    work_free(&w);
+    nf_decay_curve_free(&local);
+    r->wall_time_s = nf_clock() - t_start;
+    return rc;
+}
+
+/* ---- results -------------------------------------------------------------------- */
+
+static void add_num(cJSON *o, const char *name, double v, int *oom) {
+    if (!(isfinite(v) ? cJSON_AddNumberToObject(o, name, v)
+                      : cJSON_AddNullToObject(o, name)))
+        *oom = 1;
+}
+static void add_int(cJSON *o, const char *name, int64_t v, int *oom) {
+    if (!cJSON_AddNumberToObject(o, name, (double)v)) *oom = 1; /* exact below 2^53 */
+}
+static void add_str(cJSON *o, const char *name, const char *v, int *oom) {
+    if (!cJSON_AddStringToObject(o, name, v)) *oom = 1;
+}
+
+/* The results document; NULL on out of memory. */
+static cJSON *results_json(const nf_case *c, const nf_strand *law,
+                           const nf_puretest_result *pt, const nf_decay_result *r) {
+    int oom = 0;
+    nf_strand_info in;
+    nf_strand_get_info(law, &in);
+    const double fL = in.f_f * in.L_f;
+    const int n_loop = nf_lattice_n_loop(c->lattice.kind);
+    cJSON *root = cJSON_CreateObject();
+    if (!root) return NULL;
+    add_str(root, "netfrac", NF_VERSION, &oom);
+    add_str(root, "command", "decay", &oom);
+    cJSON *cj = nf_case_to_json(c);
+    if (!cj || !cJSON_AddItemToObject(root, "case", cj)) {
+        cJSON_Delete(cj);
+        oom = 1;
+    }
+    cJSON *d = cJSON_AddObjectToObject(root, "derived");
+    if (!d) oom = 1;
+    add_str(d, "law", nf_case_law_name(in.law), &oom);
+    add_str(d, "reference", nf_case_reference_name(in.reference), &oom);
+    add_num(d, "f_f", in.f_f, &oom);
+    add_num(d, "L_f", in.L_f, &oom);
+    add_num(d, "L0", in.L0, &oom);
+    add_num(d, "K1", in.K1, &oom);
+    add_num(d, "K2", in.K2, &oom);
+    add_num(d, "Lx", in.Lx, &oom);
+    add_num(d, "U_strand", in.U_strand, &oom);
+
+    cJSON *o = cJSON_AddObjectToObject(root, "results");
+    if (!o) oom = 1;
+    const double U_total = r->U_strand + r->U_nonlocal;
+    add_num(o, "U_strand", r->U_strand, &oom);
+    add_num(o, "U_nonlocal", r->U_nonlocal, &oom);
+    add_num(o, "U_total", U_total, &oom);
+    add_num(o, "gamma0_over_M", pt->gamma0_over_M, &oom);
+    add_num(o, "relative_difference", (U_total - pt->gamma0_over_M) / pt->gamma0_over_M,
+            &oom);
+    add_num(o, "U_strand_over_fL", r->U_strand / fL, &oom);
+    add_num(o, "U_nonlocal_over_fL", r->U_nonlocal / fL, &oom);
+    add_num(o, "U_total_over_fL", U_total / fL, &oom);
+    add_num(o, "alpha", pt->alpha, &oom);
+    add_num(o, "end_distance_over_Lf", r->end_distance / in.L_f, &oom);
+    add_num(o, "relaxation_length_over_Lf", r->relaxation_length / in.L_f, &oom);
+    add_int(o, "n_loop", n_loop, &oom);
+    add_int(o, "n_loop_minus_2", n_loop - 2, &oom);
+    add_str(o, "end", nf_decay_end_name(r->end), &oom);
+    add_int(o, "end_code", r->end, &oom);
+    add_str(o, "message", r->message, &oom);
+    add_num(o, "spring_stiffness", r->k_spring, &oom);
+    add_num(o, "spring_stiffness_over_strand", c->decay.stiffness, &oom);
+    add_num(o, "strand_stiffness", r->k_strand, &oom);
+    add_num(o, "energy_balance_error", r->balance_error, &oom);
+    add_num(o, "energy_balance_tol", NF_DECAY_BALANCE_TOL, &oom);
+    if (!cJSON_AddBoolToObject(o, "energy_balance_ok",
+                               r->balance_error <= NF_DECAY_BALANCE_TOL))
+        oom = 1;
+    add_num(o, "network_energy_drop", r->U_net_drop, &oom);
+    add_num(o, "U_intact", r->U_intact, &oom);
+    add_num(o, "U_cut", r->U_cut, &oom);
+    add_num(o, "U_release_direct", r->U_release_direct, &oom);
+    add_num(o, "u_strand_at_h_c", r->u_start, &oom);
+    add_num(o, "L_start_over_Lf", r->L_start / in.L_f, &oom);
+    add_num(o, "f_start_over_ff", r->f_start / in.f_f, &oom);
+    add_num(o, "distance_last_over_Lf", r->D_last / in.L_f, &oom);
+    add_num(o, "force_last_over_ff", r->F_last / in.f_f, &oom);
+    add_num(o, "stretch_max_other", r->stretch_max_other, &oom);
+    add_int(o, "steps", r->steps, &oom);
+    add_int(o, "rejected_steps", r->rejected, &oom);
+    add_int(o, "newton_iterations", r->stats.newton_iterations, &oom);
+    add_int(o, "factorizations", r->stats.factorizations, &oom);
+    add_num(o, "decay_wall_time_s", r->wall_time_s, &oom);
+    add_int(o, "critical_strand", r->strand, &oom);
+    /* the pure-shear test of the same case */
+    add_num(o, "gamma0", pt->gamma0, &oom);
+    add_num(o, "M", pt->M, &oom);
+    add_num(o, "h_c_over_h0", pt->h_c_over_h0, &oom);
+    add_num(o, "lake_thomas_ratio", pt->lake_thomas_ratio, &oom);
+    add_int(o, "nodes", pt->nodes, &oom);
+    add_int(o, "strands", pt->strands, &oom);
+    add_num(o, "puretest_wall_time_s", pt->wall_time_s, &oom);
+    add_str(root, "reference_state", nf_case_reference_name(in.reference), &oom);
+    if (oom) {
+        cJSON_Delete(root);
+        return NULL;
+    }
+    return root;
+}
+
+/* The figure: the strand's own f(L) from L0 to L_f (the local part) and the
+ * decay F(D) from L_start on (the nonlocal part), each shaded, in units of
+ * f_f and L_f; the legend carries both energies, their sum and gamma0/M (an
+ * entry without data). Rendered to BASE.png and BASE.svg. */
+static int write_figure(const char *base, const nf_case *c, const nf_strand *law,
+                        const nf_puretest_result *pt, const nf_decay_result *r,
+                        const nf_decay_curve *cv) {
+    nf_strand_info in;
+    nf_strand_get_info(law, &in);
+    const double fL = in.f_f * in.L_f;
+    const int n_loop = nf_lattice_n_loop(c->lattice.kind);
+    const int64_t ns = STRAND_POINTS, n = cv->n;
+    int64_t cap = ns > n ? ns : n;
+    double *x = malloc((size_t)cap * sizeof *x), *y = malloc((size_t)cap * sizeof *y);
+    double *z = calloc((size_t)cap, sizeof *z);
+    nf_plot *p = NULL;
+    char title[256], label[256], ends[64] = "";
+    int rc = NF_OK;
+    if (!x || !y || !z) {
+        rc = nf_error(NF_ENOMEM, "out of memory drawing the decay figure");
+        goto done;
+    }
+    if (in.law == NF_LAW_MFJC)
+        snprintf(title, sizeof title, "Force decay: %s, K#d2#u/K#d1#u = %g, %lld layers",
+                 nf_lattice_name(c->lattice.kind), in.K2 / in.K1, (long long)c->lattice.layers);
+    else
+        snprintf(title, sizeof title, "Force decay: %s, %s strand, %lld layers",
+                 nf_lattice_name(c->lattice.kind), nf_case_law_name(in.law),
+                 (long long)c->lattice.layers);
+    if ((rc = nf_plot_create(title,
+                             "strand length, then distance between the broken ends / L#df#u",
+                             "force / f#df#u", NF_PLOT_LINEAR, NF_PLOT_LINEAR, &p)) < 0)
+        goto done;
+    /* the local part */
+    for (int64_t k = 0; k < ns; k++) {
+        double L = in.L0 + (in.L_f - in.L0) * (double)k / (double)(ns - 1), f;
+        nf_strand_eval(law, L, &f, NULL, NULL);
+        x[k] = L / in.L_f, y[k] = f / in.f_f;
+    }
+    snprintf(label, sizeof label, "local, the strand: U#dstrand#u = %.4g f#df#u L#df#u",
+             r->U_strand / fL);
+    if ((rc = nf_plot_area(p, x, z, y, ns, label, 0)) < 0) goto done;
+    if ((rc = nf_plot_series(p, x, y, ns, NULL, 0, NF_PLOT_SOLID)) < 0) goto done;
+    /* the nonlocal part */
+    for (int64_t k = 0; k < n; k++) x[k] = cv->D[k] / in.L_f, y[k] = cv->F[k] / in.f_f;
+    if (isfinite(r->end_distance))
+        snprintf(ends, sizeof ends, ", ends at %.3g L#df#u", r->end_distance / in.L_f);
+    snprintf(label, sizeof label, "nonlocal, the decay: U#dnonlocal#u = %.4g f#df#u L#df#u%s",
+             r->U_nonlocal / fL, ends);
+    if ((rc = nf_plot_area(p, x, z, y, n, label, 1)) < 0) goto done;
+    if ((rc = nf_plot_series(p, x, y, n, NULL, 1, NF_PLOT_SOLID)) < 0) goto done;
+    /* the sum against gamma0/M: a legend entry only */
+    double nan2[2] = {NAN, NAN};
+    snprintf(label, sizeof label, "sum %.4g f#df#u L#df#u;  pure shear #gG#d0#u/M = %.4g f#df#u L#df#u",
+             (r->U_strand + r->U_nonlocal) / fL, pt->gamma0_over_M / fL);
+    if ((rc = nf_plot_series(p, nan2, nan2, 1, label, 6, NF_PLOT_MARKERS)) < 0) goto done;
+    /* the paper's end point */
+    double vx[2] = {n_loop - 1.0, n_loop - 1.0}, vy[2] = {0.0, 1.0};
+    snprintf(label, sizeof label, "(n#dloop#u - 1) L#df#u, n#dloop#u = %d", n_loop);
+    if ((rc = nf_plot_series(p, vx, vy, 2, label, 6, NF_PLOT_DASHED)) < 0) goto done;
+    double xmax = fmax(x[n - 1], n_loop - 1.0);
+    nf_plot_xrange(p, 0.0, 1.05 * xmax);
+    nf_plot_yrange(p, 0.0, 1.5 * fmax(1.0, r->f_start / in.f_f)); /* room for the legend */
+    rc = nf_plot_write(p, base);
+done:
+    nf_plot_destroy(&p);
+    free(x), free(y), free(z);
+    return rc;
+}
+
+enum { W_CSV, W_CASE, W_PNG, W_SVG, W_RESULTS, W_COUNT };
+
+int nf_decay_write(const char *dir, const nf_case *c, const nf_strand *law,
+                   const nf_puretest_result *pt, const nf_decay_result *r,
+                   const nf_decay_curve *cv) {
+    nf_io_temp *f = calloc(W_COUNT, sizeof *f);
+    char base[NF_PATH_MAX] = "";
+    char *text = NULL;
+    cJSON *root = NULL;
+    FILE *fp = NULL;
+    int rc;
+    if (!f) return nf_error(NF_ENOMEM, "writing the decay results: out of memory");
+    if (!cv || cv->n < 2) {
+        rc = nf_error(NF_EINVAL, "writing the decay results: no decay curve");
+        goto done;
+    }
+    if ((rc = nf_io_mkdir_p(dir)) < 0) goto done;
+    root = results_json(c, law, pt, r);
+    text = root ? cJSON_Print(root) : NULL;
+    if (!text) {
+        rc = nf_error(NF_ENOMEM, "writing results.json: out of memory");
+        goto done;
+    }
+    /* decay.csv */
+    if ((rc = nf_io_temp_open(dir, "decay.csv", &f[W_CSV], &fp)) < 0) goto done;
+    fprintf(fp, "distance,force,U_network,U_with_spring,rest,stretch_max_other\n");
+    for (int64_t k = 0; k < cv->n; k++)
+        fprintf(fp, "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n", cv->D[k], cv->F[k],
+                cv->U_net[k], cv->U_all[k], cv->rest[k], cv->stretch_max[k]);
+    rc = nf_io_temp_close(&f[W_CSV], fp);
+    if (rc < 0) goto done;
+    /* case.ini */
+    if ((rc = nf_io_temp_open(dir, "case.ini", &f[W_CASE], &fp)) < 0) goto done;
+    rc = nf_case_write_ini(c, fp);
+    int rc2 = nf_io_temp_close(&f[W_CASE], fp);
+    if (rc >= 0) rc = rc2;
+    if (rc < 0) goto done;
+    /* the figure: rendered (by plot.c, itself atomically) under a reserved
+       temporary base name, renamed with the others */
+    if (snprintf(base, sizeof base, "%s/.decay.XXXXXX", dir) >= (int)sizeof base) {
+        rc = nf_error(NF_EIO, "output path '%s/decay.png' too long", dir);
+        goto done;
+    }
+    int fd = mkstemp(base);
+    if (fd < 0) {
+        rc = nf_error(NF_EIO, "cannot create a temporary in '%s': %s", dir, strerror(errno));
+        base[0] = '\0';
+        goto done;
+    }
+    close(fd);
+    static const char *const ext[2] = {"png", "svg"};
+    for (int e = 0; e < 2; e++) {
+        nf_io_temp *t = &f[W_PNG + e];
+        snprintf(t->tmp, sizeof t->tmp, "%s.%s", base, ext[e]);
+        snprintf(t->final, sizeof t->final, "%s/decay.%s", dir, ext[e]);
+    }
+    if ((rc = write_figure(base, c, law, pt, r, cv)) < 0) goto done;
+    /* results.json */
+    if ((rc = nf_io_temp_open(dir, "results.json", &f[W_RESULTS], &fp)) < 0) goto done;
+    fputs(text, fp);
+    fputc('\n', fp);
+    if ((rc = nf_io_temp_close(&f[W_RESULTS], fp)) < 0) goto done;
+    for (int i = 0; i < W_COUNT; i++) /* results.json last */
+        if ((rc = nf_io_temp_commit(&f[i])) < 0) goto done;
+done:
+    if (rc < 0)
+        for (int i = 0; i < W_COUNT; i++) nf_io_temp_discard(&f[i]);
+    if (base[0]) unlink(base);
+    free(f);
+    cJSON_free(text);
+    cJSON_Delete(root);
+    return rc;
+}
