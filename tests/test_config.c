@@ -347,6 +347,10 @@ static const char *const every_key[] = {
     "network.width_ratio",
     "network.angle",
     "network.notch",
+    "network.coarse",
+    "network.coarse_fine_radius",
+    "network.coarse_level_width",
+    "network.coarse_max_level",
     "solver.newton_tol",
     "solver.residual_tol",
     "solver.max_newton",
@@ -358,6 +362,12 @@ static const char *const every_key[] = {
     "solver.threads",
     "output.curves",
     "output.vtk",
+    "decay.stiffness",
+    "decay.force_tol",
+    "decay.max_distance",
+    "decay.df_max",
+    "decay.step_max",
+    "decay.step_min",
 };
 
 static cJSON *json_key(cJSON *root, const char *section_key) {

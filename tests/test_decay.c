@@ -1,0 +1,352 @@
+/* test_decay.c - the post-rupture force-decay protocol (decay.h, methods.md
+ * §6) on tiny networks: the energy balance, insensitivity to the spring's
+ * stiffness, the nonlocal release against an independent computation (intact
+ * minus cut network at the frozen boundary), the relaxation length, bad
+ * inputs, and atomic output files. */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+
+#include <cmocka.h>
+#include <dirent.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include "netfrac/assembly.h"
+#include "netfrac/config.h"
+#include "netfrac/decay.h"
+#include "netfrac/lattice.h"
+#include "netfrac/newton.h"
+#include "netfrac/puretest.h"
+#include "netfrac/status.h"
+#include "netfrac/strand.h"
+
+extern int nf__io_fail_at; /* io.c: make the k-th file step fail */
+
+/* Stiffness over a decade: the curve F(D) is the network's, the spring only
+ * moves D; what differs is the discretisation (trapezoid error ~1e-5) and
+ * D - rest = F/k, so the energies agree to well below this. */
+#define STIFFNESS_TOL 1e-5
+/* Intact - cut vs u(L_c) + area: the trapezoid error (~1e-5 relative) plus
+ * the tail below force_tol = 1e-4 f_f (~ force_tol * (D_inf - D_end)). */
+#define INDEPENDENT_TOL 2e-4
+
+static void small_case(nf_case *c, nf_lattice_kind kind, int64_t layers, double nonlin) {
+    nf_case_default(c);
+    c->lattice.kind = kind;
+    c->lattice.layers = layers;
+    c->strand.nonlinearity = nonlin;
+    c->solver.threads = 1;
+}
+
+static nf_strand *case_law(nf_case *c) {
+    nf_strand_params p;
+    assert_int_equal(nf_case_strand_params(c, &p), NF_OK);
+    nf_strand *s = NULL;
+    int rc = nf_strand_create(&p, &s);
+    if (rc != NF_OK) fail_msg("%s", nf_error_message());
+    nf_strand_info info;
+    nf_strand_get_info(s, &info);
+    c->lattice.L0 = info.L0;
+    return s;
+}
+
+/* The pure-shear test to h_c with its critical state. */
+static void critical_state(const nf_case *c, const nf_strand *s, nf_puretest_result *r,
+                           nf_state *crit) {
+    int rc = nf_puretest_run(c, s, r, NULL, NULL, crit, NULL, NULL);
+    if (rc != NF_OK) fail_msg("%s", nf_error_message());
+    if (r->outcome != NF_OUTCOME_RUPTURE) fail_msg("outcome %d: %s", r->outcome, r->message);
+    assert_non_null(crit->net);
+}
+
+static void decay(const nf_state *crit, int64_t strand, const nf_strand *s,
+                  const nf_case *c, nf_decay_result *d, nf_decay_curve *cv) {
+    int rc = nf_decay_run(crit, strand, s, c, d, cv);
+    if (rc != NF_OK) fail_msg("%s", nf_error_message());
+    if (d->end != NF_DECAY_FORCE_TOL) fail_msg("decay end %d: %s", d->end, d->message);
+}
+
+static double rel(double a, double b) {
+    return fabs(a - b) / fabs(b);
+}
+
+/* The strand energy of the network drops by the area under F(D), the curve
+ * starts at the critical state (D = L_c, F = f(L_c)) and ends below the
+ * tolerance, D grows, and the critical state is left untouched. */
+static void test_energy_balance(void **st) {
+    (void)st;
+    nf_case c;
+    small_case(&c, NF_LATTICE_TRIANGULAR, 8, 100.0);
+    nf_strand *s = case_law(&c);
+    nf_strand_info in;
+    nf_strand_get_info(s, &in);
+    nf_puretest_result r;
+    nf_state crit = {0};
+    critical_state(&c, s, &r, &crit);
+    nf_decay_result d;
+    nf_decay_curve cv = {0};
+    decay(&crit, r.critical_strand, s, &c, &d, &cv);
+    assert_false(crit.net->broken[r.critical_strand]); /* worked on a copy */
+    assert_true(d.balance_error < NF_DECAY_BALANCE_TOL);
+    assert_true(rel(d.U_net_drop, d.U_nonlocal) < NF_DECAY_BALANCE_TOL);
+    assert_true(rel(cv.D[0], in.L_f) < 1e-6); /* h_c located to 1e-8 */
+    assert_true(rel(cv.F[0], in.f_f) < 1e-6);
+    assert_true(cv.F[cv.n - 1] < c.decay.force_tol * in.f_f);
+    for (int64_t k = 1; k < cv.n; k++) assert_true(cv.D[k] > cv.D[k - 1]);
+    /* U_all - U_net is the spring energy F^2/(2k) */
+    for (int64_t k = 0; k < cv.n; k++)
+        assert_true(fabs(cv.U_all[k] - cv.U_net[k] - 0.5 * cv.F[k] * cv.F[k] / d.k_spring) <=
+                    1e-9 * in.f_f * in.L_f + 1e-12 * fabs(cv.U_all[k]));
+    assert_true(d.U_nonlocal > 0 && d.U_strand > 0);
+    assert_true(rel(d.U_strand, in.U_strand) < 1e-15);
+    assert_true(d.steps > 20);
+    nf_decay_curve_free(&cv);
+    nf_state_free(&crit);
+    nf_strand_destroy(&s);
+}
+
+/* A decade of spring stiffness (100 and 1000 x the strand's dF/dL) gives
+ * the same energies and end distance, on a nearly linear and a strongly
+ * stiffening strand. */
+static void test_stiffness_insensitive(void **st) {
+    (void)st;
+    const double nonlin[2] = {1.0, 1e4};
+    for (int q = 0; q < 2; q++) {
+        nf_case c;
+        small_case(&c, NF_LATTICE_SQUARE, 8, nonlin[q]);
+        nf_strand *s = case_law(&c);
+        nf_puretest_result r;
+        nf_state crit = {0};
+        critical_state(&c, s, &r, &crit);
+        nf_decay_result d1, d2;
+        c.decay.stiffness = 100.0;
+        decay(&crit, r.critical_strand, s, &c, &d1, NULL);
+        c.decay.stiffness = 1000.0;
+        decay(&crit, r.critical_strand, s, &c, &d2, NULL);
+        assert_true(fabs(d2.k_spring / d1.k_spring - 10.0) < 1e-12);
+        print_message("K2/K1 = %g: U_nonlocal %.9g vs %.9g, end %.9g vs %.9g L_f\n",
+                      nonlin[q], d1.U_nonlocal, d2.U_nonlocal, d1.end_distance,
+                      d2.end_distance);
+        assert_true(rel(d1.U_nonlocal, d2.U_nonlocal) < STIFFNESS_TOL);
+        assert_true(rel(d1.end_distance, d2.end_distance) < STIFFNESS_TOL);
+        assert_true(rel(d1.U_release_direct, d2.U_release_direct) < STIFFNESS_TOL);
+        nf_state_free(&crit);
+        nf_strand_destroy(&s);
+    }
+}
+
+/* Independent of the protocol: the intact network's energy at h_c minus
+ * that of the network with the bridging strand removed and relaxed at the
+ * same frozen grip equals the strand's own stored energy u(L_c) plus the
+ * nonlocal release, the area under the decay (methods.md §6). Every lattice. */
+static void test_against_cut_network(void **st) {
+    (void)st;
+    const nf_lattice_kind kinds[3] = {NF_LATTICE_TRIANGULAR, NF_LATTICE_SQUARE,
+                                      NF_LATTICE_HEXAGONAL};
+    for (int q = 0; q < 3; q++) {
+        nf_case c;
+        small_case(&c, kinds[q], 8, 100.0);
+        c.decay.force_tol = 1e-4; /* a small tail */
+        nf_strand *s = case_law(&c);
+        nf_puretest_result r;
+        nf_state crit = {0};
+        critical_state(&c, s, &r, &crit);
+        const int64_t b = r.critical_strand;
+        nf_decay_result d;
+        decay(&crit, b, s, &c, &d, NULL);
+
+        /* intact at h_c */
+        nf_network *net = NULL;
+        assert_int_equal(nf_network_copy(crit.net, &net), NF_OK);
+        nf_system *sys = NULL;
+        nf_newton *nw = NULL;
+        assert_int_equal(nf_system_create(net, s, 1, &sys), NF_OK);
+        assert_int_equal(nf_newton_create(sys, &nw), NF_OK);
+        double *x = malloc(sizeof(double) * (size_t)sys->n_full);
+        memcpy(x, crit.x, sizeof(double) * (size_t)sys->n_full);
+        nf_system_apply_grip(sys, crit.h, x);
+        double U_intact, u_strand;
+        nf_system_eval(sys, x, NF_EVAL_ENERGY | NF_EVAL_GRADIENT, &U_intact);
+        nf_strand_eval(s, sys->L_strand[b], NULL, NULL, &u_strand);
+        /* cut, relaxed from the critical positions */
+        net->broken[b] = 1;
+        nf_newton_params np = {1e-10 * net->L0, 1e-9, 200, 5, 1e-3 * net->L0, 0.1 * net->L0};
+        nf_solver_stats stats = {0};
+        nf_newton_report rep;
+        assert_int_equal(nf_newton_solve(nw, x, &np, &stats, &rep), NF_OK);
+        assert_int_equal(rep.reason, NF_NEWTON_CONVERGED);
+        double U_cut = rep.energy;
+        double release = U_intact - U_cut - u_strand;
+        print_message("%s: U_intact - U_cut = %.9g = u(L_c) %.9g + %.9g; area %.9g\n",
+                      nf_lattice_name(kinds[q]), U_intact - U_cut, u_strand, release,
+                      d.U_nonlocal);
+        assert_true(rel(u_strand, d.u_start) < 1e-12);
+        assert_true(rel(U_intact, d.U_intact) < 1e-12);
+        assert_true(rel(d.U_nonlocal, release) < INDEPENDENT_TOL);
+        assert_true(rel(d.U_release_direct, release) < INDEPENDENT_TOL);
+        free(x);
+        nf_newton_destroy(&nw);
+        nf_system_destroy(&sys);
+        nf_network_destroy(&net);
+        nf_state_free(&crit);
+        nf_strand_destroy(&s);
+    }
+}
+
+/* The broken ends move apart by a positive relaxation length of the order
+ * of (n_loop - 2) L_f, ordered by n_loop (tiny samples: below the paper's
+ * values, which are for large samples). */
+static void test_relaxation_length(void **st) {
+    (void)st;
+    const nf_lattice_kind kinds[3] = {NF_LATTICE_TRIANGULAR, NF_LATTICE_SQUARE,
+                                      NF_LATTICE_HEXAGONAL};
+    double prev = 0.0;
+    for (int q = 0; q < 3; q++) {
+        nf_case c;
+        small_case(&c, kinds[q], 10, 100.0);
+        nf_strand *s = case_law(&c);
+        nf_strand_info in;
+        nf_strand_get_info(s, &in);
+        nf_puretest_result r;
+        nf_state crit = {0};
+        critical_state(&c, s, &r, &crit);
+        nf_decay_result d;
+        decay(&crit, r.critical_strand, s, &c, &d, NULL);
+        const double n2 = nf_lattice_n_loop(kinds[q]) - 2.0, ell = d.relaxation_length / in.L_f;
+        print_message("%s: relaxation length %.4g L_f, n_loop - 2 = %g\n",
+                      nf_lattice_name(kinds[q]), ell, n2);
+        assert_true(ell > 0.4 * n2 && ell < 1.5 * n2);
+        assert_true(fabs(d.end_distance - in.L_f - d.relaxation_length) < 1e-12 * in.L_f);
+        assert_true(ell > prev);
+        prev = ell;
+        nf_state_free(&crit);
+        nf_strand_destroy(&s);
+    }
+}
+
+/* Bad inputs are NF_EINVAL with a message naming the problem; a spring too
+ * soft for a positive rest length is refused. A terminal distance reached
+ * first is an outcome. */
+static void test_bad_input(void **st) {
+    (void)st;
+    nf_case c;
+    small_case(&c, NF_LATTICE_TRIANGULAR, 6, 100.0);
+    nf_strand *s = case_law(&c);
+    nf_puretest_result r;
+    nf_state crit = {0}, none = {0};
+    critical_state(&c, s, &r, &crit);
+    nf_decay_result d;
+    assert_int_equal(nf_decay_run(&none, 0, s, &c, &d, NULL), NF_EINVAL);
+    assert_int_equal(nf_decay_run(&crit, -1, s, &c, &d, NULL), NF_EINVAL);
+    assert_int_equal(nf_decay_run(&crit, crit.net->n_strands, s, &c, &d, NULL), NF_EINVAL);
+    assert_non_null(strstr(nf_error_message(), "bridging strand"));
+    int64_t notched = -1;
+    for (int64_t k = 0; k < crit.net->n_strands && notched < 0; k++)
+        if (crit.net->broken[k]) notched = k;
+    assert_true(notched >= 0);
+    assert_int_equal(nf_decay_run(&crit, notched, s, &c, &d, NULL), NF_EINVAL);
+    nf_case bad = c;
+    bad.decay.stiffness = 0.1;
+    assert_int_equal(nf_decay_run(&crit, r.critical_strand, s, &bad, &d, NULL), NF_EINVAL);
+    assert_non_null(strstr(nf_error_message(), "decay.stiffness"));
+    bad = c;
+    bad.decay.df_max = 0.9;
+    assert_int_equal(nf_decay_run(&crit, r.critical_strand, s, &bad, &d, NULL), NF_EINVAL);
+    assert_non_null(strstr(nf_error_message(), "decay.df_max"));
+    /* the case keys */
+    assert_int_equal(nf_case_set(&bad, "decay.force_tol=2"), NF_EINVAL);
+    assert_non_null(strstr(nf_error_message(), "decay.force_tol"));
+    assert_int_equal(nf_case_set(&bad, "decay.step_min=1"), NF_OK);
+    assert_int_equal(nf_case_validate(&bad), NF_EINVAL);
+    assert_non_null(strstr(nf_error_message(), "decay.step_max"));
+    /* terminal distance first: an outcome with a curve */
+    bad = c;
+    bad.decay.max_distance = 1.2;
+    assert_int_equal(nf_decay_run(&crit, r.critical_strand, s, &bad, &d, NULL), NF_OK);
+    assert_int_equal(d.end, NF_DECAY_MAX_DISTANCE);
+    assert_true(isnan(d.end_distance) && d.D_last >= 1.2 * c.strand.L_f);
+    assert_non_null(strstr(d.message, "max_distance"));
+    nf_state_free(&crit);
+    nf_strand_destroy(&s);
+}
+
+/* Count the entries of dir (dot files included, . and .. not). */
+static int count_entries(const char *dir, int *hidden) {
+    DIR *dp = opendir(dir);
+    int n = 0;
+    *hidden = 0;
+    if (!dp) return -1;
+    for (struct dirent *e; (e = readdir(dp));) {
+        if (!strcmp(e->d_name, ".") || !strcmp(e->d_name, "..")) continue;
+        n++;
+        if (e->d_name[0] == '.') (*hidden)++;
+    }
+    closedir(dp);
+    return n;
+}
+
+/* nf_decay_write: every file, no temporaries; a failure at any file step
+ * (create, close, rename) leaves the directory empty. */
+static void test_write_atomic(void **st) {
+    (void)st;
+    nf_case c;
+    small_case(&c, NF_LATTICE_TRIANGULAR, 6, 100.0);
+    nf_strand *s = case_law(&c);
+    nf_puretest_result r;
+    nf_state crit = {0};
+    critical_state(&c, s, &r, &crit);
+    nf_decay_result d;
+    nf_decay_curve cv = {0};
+    decay(&crit, r.critical_strand, s, &c, &d, &cv);
+    char dir[] = "/tmp/nf_test_decay_XXXXXX";
+    assert_non_null(mkdtemp(dir));
+    char path[512];
+    int hidden, n;
+    for (int k = 1;; k++) {
+        nf__io_fail_at = k;
+        int rc = nf_decay_write(dir, &c, s, &r, &d, &cv);
+        int left = nf__io_fail_at;
+        nf__io_fail_at = 0;
+        n = count_entries(dir, &hidden);
+        if (rc == NF_OK) {
+            assert_true(left > 0); /* every step was tried */
+            break;
+        }
+        assert_int_equal(rc, NF_EIO);
+        if (n != 0) fail_msg("failure at file step %d left %d files", k, n);
+        assert_true(k < 50);
+    }
+    assert_int_equal(n, 5);
+    assert_int_equal(hidden, 0);
+    static const char *const names[] = {"decay.csv", "decay.png", "decay.svg", "case.ini",
+                                        "results.json"};
+    for (int i = 0; i < 5; i++) {
+        struct stat sb;
+        snprintf(path, sizeof path, "%s/%s", dir, names[i]);
+        assert_int_equal(stat(path, &sb), 0);
+        assert_true(sb.st_size > 0);
+        unlink(path);
+    }
+    rmdir(dir);
+    nf_decay_curve_free(&cv);
+    nf_state_free(&crit);
+    nf_strand_destroy(&s);
+}
+
+int main(void) {
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_energy_balance),
+        cmocka_unit_test(test_stiffness_insensitive),
+        cmocka_unit_test(test_against_cut_network),
+        cmocka_unit_test(test_relaxation_length),
+        cmocka_unit_test(test_bad_input),
+        cmocka_unit_test(test_write_atomic),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
