@@ -35,6 +35,10 @@ add_library(netfrac_core STATIC
   src/config.c
   src/io.c
   src/plot.c
+  src/sweep.c
+  src/fit.c
+  src/lammps.c
+  src/figures.c
   src/decay.c
 )
 target_include_directories(netfrac_core PUBLIC include PRIVATE src ${CHOLMOD_INCLUDE_DIR})

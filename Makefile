@@ -2,7 +2,7 @@
 BUILD ?= build
 JOBS ?= 2
 
-.PHONY: all deps build run test bench clean format
+.PHONY: all deps build run test bench report clean format
 
 all: build
 
@@ -23,6 +23,11 @@ test: build
 
 bench: build
 	python3 bench/core_table.py
+
+# doc/report.md and doc/figures/*.png from the sweeps examples/sweep_report.ini
+# and examples/sweep_size.ini (niced, resumable; about 15 minutes on 2 cores)
+report: build
+	python3 bench/report.py --jobs $(JOBS)
 
 format:
 	clang-format -i include/netfrac/*.h src/*.c src/*.h src/cli/*.c tests/*.c

@@ -17,10 +17,10 @@
  * inside the sample, hanging nodes = midpoints of a leaf's edge that are
  * vertices of finer leaves; (4) strands = leaf edges, weight m/2 per leaf
  * (+1/2 on the sample boundary); (5) roles, crossing, notch, pruning as in
- * lattice.c. Cells that cross the left or right edge are kept at any level
- * (their strands with both ends inside remain: a coarse zigzag edge far from
- * the tip); cells that cross the top or bottom edge are refined until they
- * fit, so the grips are whole rows. */
+ * lattice.c. Cells that cross the left or right edge are kept up to level
+ * SIDE_MAX_LEVEL (their strands with both ends inside remain: a zigzag side
+ * of spacing <= 4 L0 far from the tip); cells that cross the top or bottom
+ * edge are refined until they fit, so the grips are whole rows. */
 #include "netfrac/coarse.h"
 
 #include <math.h>
@@ -33,6 +33,11 @@
 #define TOL 1e-9      /* position tolerance / L0 */
 #define MAX_LEVEL 24  /* cell index packing allows levels 0..31 */
 #define OFFSET (INT64_C(1) << 28)
+/* Cells crossing a side (x = 0 or w0) are kept up to this level: a coarse
+ * zigzag side of spacing m misses a strip of about m/4 L0 of the fine one
+ * (4 L0 of 554 at 320 layers was a 1% error in gamma0; m = 4 keeps it below
+ * 0.4% there and 0.03% at 4000 layers). */
+#define SIDE_MAX_LEVEL 2
 
 /* ---- a small open-addressing map from 64-bit keys to int64 ------------- */
 
@@ -234,7 +239,8 @@ static int refine(const geom *g, leaves *lv, const cell *c) {
     double box[4];
     int f = classify(g, c, box);
     if (f == OUTSIDE) return NF_OK;
-    if (c->level > 0 && ((f & CUT_Y) || box_distance(g, box) < g->R[c->level])) {
+    if (c->level > 0 && ((f & CUT_Y) || ((f & CUT_X) && c->level > SIDE_MAX_LEVEL) ||
+                         box_distance(g, box) < g->R[c->level])) {
         cell ch[4];
         cell_children(g, c, ch);
         for (int k = 0; k < 4; k++) NF_TRY(refine(g, lv, &ch[k]));
@@ -360,7 +366,7 @@ int nf_coarse_build(const nf_lattice_params *p, const nf_coarse_params *cp, nf_n
     edge_acc *E = NULL;
     int64_t *master = NULL, *keep = NULL, *deg = NULL;
     double *X = NULL;
-    uint8_t *is_site_inside = NULL;
+    int *node_level = NULL; /* coarsest leaf touching each node */
     nf_network *net = NULL;
     int64_t nE = 0, capE = 0, nN = 0;
     int rc = hmap_init(&lv.map, 1024);
@@ -393,12 +399,20 @@ int nf_coarse_build(const nf_lattice_params *p, const nf_coarse_params *cp, nf_n
             site_pos(&g, I[v], J[v], &x, &y);
             if (x < -TOL || x > g.W + TOL || y < -TOL || y > g.H + TOL) continue;
             uint64_t key = site_key(I[v], J[v]);
-            if (hmap_get(&sites, key)) continue;
+            int64_t *have = hmap_get(&sites, key);
+            if (have) {
+                if (lv.c[k].level > node_level[*have]) node_level[*have] = lv.c[k].level;
+                continue;
+            }
             if ((rc = hmap_put(&sites, key, nN)) < 0) goto oom;
             double *nx = realloc(X, 2 * ((size_t)nN + 1) * sizeof *X);
             if (!nx) goto oom;
             X = nx;
+            int *nl = realloc(node_level, ((size_t)nN + 1) * sizeof *nl);
+            if (!nl) goto oom;
+            node_level = nl;
             X[2 * nN] = x, X[2 * nN + 1] = y;
+            node_level[nN] = lv.c[k].level;
             nN++;
         }
     }
@@ -487,7 +501,9 @@ int nf_coarse_build(const nf_lattice_params *p, const nf_coarse_params *cp, nf_n
             if (pa[0] + t * (pb[0] - pa[0]) < p->notch * g.W) broken[e] = 1, n_notched++;
         }
     }
-    /* roles: bottom/top rows; the first and last free node of every row */
+    /* roles: bottom/top rows; the first and last free node of every row, if
+       it is within one cell (of the coarsest level touching it) of the side:
+       a row that exists only inside a finer region does not reach a side */
     {
         int64_t rows = p->layers + 1;
         int64_t *first = malloc((size_t)rows * sizeof *first), *last = malloc((size_t)rows * sizeof *last);
@@ -506,8 +522,10 @@ int nf_coarse_build(const nf_lattice_params *p, const nf_coarse_params *cp, nf_n
             if (X[2 * i + 1] > g.H - TOL) role[i] |= NF_NODE_TOP;
         }
         for (int64_t r = 0; r < rows; r++) {
-            if (first[r] >= 0) role[first[r]] |= NF_NODE_LEFT;
-            if (last[r] >= 0) role[last[r]] |= NF_NODE_RIGHT;
+            int64_t a = first[r], b = last[r];
+            if (a >= 0 && X[2 * a] < ldexp(1.0, node_level[a]) - TOL) role[a] |= NF_NODE_LEFT;
+            if (b >= 0 && X[2 * b] > g.W - ldexp(1.0, node_level[b]) + TOL)
+                role[b] |= NF_NODE_RIGHT;
         }
         free(first), free(last);
     }
@@ -581,6 +599,6 @@ done:
     hmap_free(&lv.map);
     hmap_free(&sites);
     hmap_free(&emap);
-    free(E), free(master), free(keep), free(deg), free(X), free(is_site_inside);
+    free(E), free(master), free(keep), free(deg), free(X), free(node_level);
     return rc;
 }

@@ -171,7 +171,7 @@ static const key_def keys[] = {
        "stop when the spring force < force_tol * f_f"),
     KD("decay", "max_distance", decay.max_distance, "10", "-", GT(1),
        "... or the strand ends are max_distance * L_f apart"),
-    KD("decay", "df_max", decay.df_max, "0.02", "-", OC(0, 0.5),
+    KD("decay", "df_max", decay.df_max, "0.05", "-", OC(0, 0.5),
        "target force change per step / max(F, 0.05 f_f)"),
     KD("decay", "step_max", decay.step_max, "0.05", "-", GT(0),
        "largest step of the spring's rest length / L_f"),
@@ -181,8 +181,8 @@ static const key_def keys[] = {
 #define NKEYS ((int)(sizeof keys / sizeof keys[0]))
 _Static_assert(sizeof keys / sizeof keys[0] <= NF_CASE_KEYS_MAX, "nf_case.given");
 
-static const char *const sections[] = {"case", "strand", "network", "solver", "output",
-                                       "decay"};
+static const char *const sections[] = {"case",   "strand", "network",
+                                       "solver", "output", "decay"};
 #define NSECTIONS ((int)(sizeof sections / sizeof sections[0]))
 
 /* ---- small helpers ------------------------------------------------------ */

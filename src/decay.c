@@ -43,22 +43,27 @@
 #include "netfrac/status.h"
 #include "netfrac/version.h"
 
-#define FIRST_STEP 1e-4  /* first rest-length step / L_f; adapts from there */
-#define FORCE_FLOOR 0.05 /* below this F/f_f the force change is absolute */
-#define REJECT 1.5       /* retry a step whose |dF| exceeds this x the target */
-#define SAFETY 0.8       /* aim the next step at this fraction of the target */
-#define GROW_MAX 2.0     /* largest growth of the step from one step to the next */
-#define SHRINK_MIN 0.1   /* largest shrink of a retried step */
-#define MAX_STEPS 200000 /* a runaway guard, never reached by a sane case */
-#define STRAND_POINTS 201 /* the strand's own curve in the figure */
+#define FIRST_STEP    1e-4   /* first rest-length step / L_f; adapts from there */
+#define FORCE_FLOOR   0.05   /* below this F/f_f the force change is absolute */
+#define REJECT        1.5    /* retry a step whose |dF| exceeds this x the target */
+#define SAFETY        0.8    /* aim the next step at this fraction of the target */
+#define GROW_MAX      2.0    /* largest growth of the step from one step to the next */
+#define SHRINK_MIN    0.1    /* largest shrink of a retried step */
+#define MAX_STEPS     200000 /* a runaway guard, never reached by a sane case */
+#define STRAND_POINTS 201    /* the strand's own curve in the figure */
 
 const char *nf_decay_end_name(int end) {
     switch (end) {
-    case NF_DECAY_FORCE_TOL: return "force tolerance";
-    case NF_DECAY_MAX_DISTANCE: return "max distance";
-    case NF_DECAY_DIVERGED: return "diverged";
-    case NF_DECAY_NO_STABLE_MINIMUM: return "no stable minimum";
-    default: return "none";
+    case NF_DECAY_FORCE_TOL:
+        return "force tolerance";
+    case NF_DECAY_MAX_DISTANCE:
+        return "max distance";
+    case NF_DECAY_DIVERGED:
+        return "diverged";
+    case NF_DECAY_NO_STABLE_MINIMUM:
+        return "no stable minimum";
+    default:
+        return "none";
     }
 }
 
@@ -103,19 +108,26 @@ static int check_params(const nf_decay_params *p) {
     const struct {
         const char *key;
         double v, lo, hi;
-    } k[] = {{"stiffness", p->stiffness, 0, INFINITY},
-             {"force_tol", p->force_tol, 0, 1},
-             {"max_distance", p->max_distance, 1, INFINITY},
-             {"df_max", p->df_max, 0, 0.5},
-             {"step_max", p->step_max, 0, INFINITY},
-             {"step_min", p->step_min, 0, INFINITY}};
-    for (size_t i = 0; i < sizeof k / sizeof k[0]; i++)
-        if (!(k[i].v > k[i].lo && k[i].v <= k[i].hi) || !isfinite(k[i].v))
-            return nf_error(NF_EINVAL, "decay.%s = %g: out of range (expected > %g%s%g)",
-                            k[i].key, k[i].v, k[i].lo, isinf(k[i].hi) ? "" : " and <= ",
-                            isinf(k[i].hi) ? 0.0 : k[i].hi);
+        int hi_incl;
+    } k[] = {{"stiffness", p->stiffness, 0, INFINITY, 0},
+             {"force_tol", p->force_tol, 0, 1, 0},
+             {"max_distance", p->max_distance, 1, INFINITY, 0},
+             {"df_max", p->df_max, 0, 0.5, 1},
+             {"step_max", p->step_max, 0, INFINITY, 0},
+             {"step_min", p->step_min, 0, INFINITY, 0}};
+    for (size_t i = 0; i < sizeof k / sizeof k[0]; i++) {
+        double v = k[i].v;
+        if (isfinite(v) && v > k[i].lo && (k[i].hi_incl ? v <= k[i].hi : v < k[i].hi))
+            continue;
+        char hi[64] = "";
+        if (isfinite(k[i].hi))
+            snprintf(hi, sizeof hi, " and %s %g", k[i].hi_incl ? "<=" : "<", k[i].hi);
+        return nf_error(NF_EINVAL, "decay.%s = %g: out of range (expected > %g%s)",
+                        k[i].key, v, k[i].lo, hi);
+    }
     if (!(p->step_min <= p->step_max))
-        return nf_error(NF_EINVAL, "decay.step_min = %g: must not exceed decay.step_max = %g",
+        return nf_error(NF_EINVAL,
+                        "decay.step_min = %g: must not exceed decay.step_max = %g",
                         p->step_min, p->step_max);
     return NF_OK;
 }
@@ -141,6 +153,7 @@ int nf_decay_run(const nf_state *critical, int64_t strand, const nf_strand *law,
     double t_start = nf_clock();
     nf_decay_curve local = {0};
     nf_decay_curve *cv = curve ? curve : &local;
+    cv->n = 0; /* a reused curve keeps its capacity */
     work w = {0};
     nf_strand_info in;
     int rc;
@@ -154,16 +167,18 @@ int nf_decay_run(const nf_state *critical, int64_t strand, const nf_strand *law,
         return nf_error(NF_EINVAL, "force decay: no critical state (the pure-shear test "
                                    "gave no rupture)");
     if (strand < 0 || strand >= critical->net->n_strands || critical->net->broken[strand])
-        return nf_error(NF_EINVAL,
-                        "force decay: bridging strand %lld is not an intact strand of the "
-                        "critical network (%lld strands)",
-                        (long long)strand, (long long)critical->net->n_strands);
+        return nf_error(
+            NF_EINVAL,
+            "force decay: bridging strand %lld is not an intact strand of the "
+            "critical network (%lld strands)",
+            (long long)strand, (long long)critical->net->n_strands);
     NF_TRY(check_params(&c->decay));
     const nf_decay_params *p = &c->decay;
     const double L_f = in.L_f, f_f = in.f_f;
 
     if ((rc = nf_network_copy(critical->net, &w.net)) < 0) goto done;
-    if ((rc = nf_system_create(w.net, law, resolve_threads(c->solver.threads), &w.sys)) < 0)
+    if ((rc = nf_system_create(w.net, law, resolve_threads(c->solver.threads), &w.sys)) <
+        0)
         goto done;
     if ((rc = nf_newton_create(w.sys, &w.nw)) < 0) goto done;
     const size_t bytes = (size_t)w.sys->n_full * sizeof(double);
@@ -184,16 +199,17 @@ int nf_decay_run(const nf_state *critical, int64_t strand, const nf_strand *law,
     r->node_i = w.net->ends[2 * strand], r->node_j = w.net->ends[2 * strand + 1];
     r->L_start = sys->L_strand[strand];
     nf_strand_eval(law, r->L_start / m, &f1, &k1, &u1);
-    r->f_start = wt * f1;         /* F = w f(L/m) */
-    r->k_strand = (wt / m) * k1;  /* dF/dL */
-    r->u_start = wt * m * u1;     /* U = w m u(L/m) */
+    r->f_start = wt * f1;        /* F = w f(L/m) */
+    r->k_strand = (wt / m) * k1; /* dF/dL */
+    r->u_start = wt * m * u1;    /* U = w m u(L/m) */
     r->k_spring = p->stiffness * (r->k_strand > 0 ? r->k_strand : f_f / L_f);
     double rest = r->L_start - r->f_start / r->k_spring; /* spring force = f_start */
     if (!(rest > 0)) {
-        rc = nf_error(NF_EINVAL,
-                      "decay.stiffness = %g: the spring would need a negative rest length "
-                      "to carry the strand's force (use a stiffer spring, e.g. >= 10)",
-                      p->stiffness);
+        rc =
+            nf_error(NF_EINVAL,
+                     "decay.stiffness = %g: the spring would need a negative rest length "
+                     "to carry the strand's force (use a stiffer spring, e.g. >= 10)",
+                     p->stiffness);
         goto done;
     }
     w.net->broken[strand] = 1;
@@ -225,8 +241,8 @@ int nf_decay_run(const nf_state *critical, int64_t strand, const nf_strand *law,
     double F = sys->spring.f, D = sys->spring.L;
     double stretch = nf_system_stretch_max(sys, NULL, NULL);
     r->stretch_max_other = stretch;
-    if ((rc = curve_push(cv, D, F, rep.energy - 0.5 * F * F / r->k_spring, rep.energy, rest,
-                         stretch)) < 0)
+    if ((rc = curve_push(cv, D, F, rep.energy - 0.5 * F * F / r->k_spring, rep.energy,
+                         rest, stretch)) < 0)
         goto done;
 
     double dr = FIRST_STEP * L_f, dr_prev = 0.0;
@@ -250,7 +266,8 @@ int nf_decay_run(const nf_state *critical, int64_t strand, const nf_strand *law,
                 w.x_try[q] += a * (w.x[q] - w.x_prev[q]);
             }
         }
-        if ((rc = nf_system_spring_on(sys, r->node_i, r->node_j, r->k_spring, rest + dr)) < 0)
+        if ((rc = nf_system_spring_on(sys, r->node_i, r->node_j, r->k_spring,
+                                      rest + dr)) < 0)
             goto done;
         nf_system_apply_grip(sys, r->h, w.x_try);
         if ((rc = nf_newton_solve(w.nw, w.x_try, &np, &r->stats, &rep)) < 0) goto done;
@@ -314,7 +331,8 @@ int nf_decay_run(const nf_state *critical, int64_t strand, const nf_strand *law,
             double tol = p->force_tol * f_f, Da = cv->D[n - 1];
             if (n >= 2) {
                 double Fa = cv->F[n - 2], Fb = cv->F[n - 1];
-                Da = cv->D[n - 2] + (Fa - tol) / (Fa - Fb) * (cv->D[n - 1] - cv->D[n - 2]);
+                Da =
+                    cv->D[n - 2] + (Fa - tol) / (Fa - Fb) * (cv->D[n - 1] - cv->D[n - 2]);
             }
             r->end_distance = Da;
             r->relaxation_length = Da - L_f;
@@ -425,6 +443,17 @@ static cJSON *results_json(const nf_case *c, const nf_strand *law,
     add_int(o, "newton_iterations", r->stats.newton_iterations, &oom);
     add_int(o, "factorizations", r->stats.factorizations, &oom);
     add_num(o, "decay_wall_time_s", r->wall_time_s, &oom);
+    cJSON *sv = cJSON_AddObjectToObject(o, "decay_solver");
+    if (!sv) oom = 1;
+    add_int(sv, "newton_iterations", r->stats.newton_iterations, &oom);
+    add_int(sv, "factorizations", r->stats.factorizations, &oom);
+    add_int(sv, "shifted", r->stats.shifted, &oom);
+    add_int(sv, "saddle_escapes", r->stats.saddle_escapes, &oom);
+    add_num(sv, "t_assembly", r->stats.t_assembly, &oom);
+    add_num(sv, "t_factor", r->stats.t_factor, &oom);
+    add_num(sv, "t_solve", r->stats.t_solve, &oom);
+    add_num(sv, "t_linesearch", r->stats.t_linesearch, &oom);
+    add_num(sv, "t_total", r->stats.t_total, &oom);
     add_int(o, "critical_strand", r->strand, &oom);
     /* the pure-shear test of the same case */
     add_num(o, "gamma0", pt->gamma0, &oom);
@@ -466,14 +495,15 @@ static int write_figure(const char *base, const nf_case *c, const nf_strand *law
     }
     if (in.law == NF_LAW_MFJC)
         snprintf(title, sizeof title, "Force decay: %s, K#d2#u/K#d1#u = %g, %lld layers",
-                 nf_lattice_name(c->lattice.kind), in.K2 / in.K1, (long long)c->lattice.layers);
+                 nf_lattice_name(c->lattice.kind), in.K2 / in.K1,
+                 (long long)c->lattice.layers);
     else
         snprintf(title, sizeof title, "Force decay: %s, %s strand, %lld layers",
                  nf_lattice_name(c->lattice.kind), nf_case_law_name(in.law),
                  (long long)c->lattice.layers);
-    if ((rc = nf_plot_create(title,
-                             "strand length, then distance between the broken ends / L#df#u",
-                             "force / f#df#u", NF_PLOT_LINEAR, NF_PLOT_LINEAR, &p)) < 0)
+    if ((rc = nf_plot_create(
+             title, "strand length, then distance between the broken ends / L#df#u",
+             "force / f#df#u", NF_PLOT_LINEAR, NF_PLOT_LINEAR, &p)) < 0)
         goto done;
     /* the local part */
     for (int64_t k = 0; k < ns; k++) {
@@ -486,16 +516,19 @@ static int write_figure(const char *base, const nf_case *c, const nf_strand *law
     if ((rc = nf_plot_area(p, x, z, y, ns, label, 0)) < 0) goto done;
     if ((rc = nf_plot_series(p, x, y, ns, NULL, 0, NF_PLOT_SOLID)) < 0) goto done;
     /* the nonlocal part */
-    for (int64_t k = 0; k < n; k++) x[k] = cv->D[k] / in.L_f, y[k] = cv->F[k] / in.f_f;
+    for (int64_t k = 0; k < n; k++)
+        x[k] = cv->D[k] / in.L_f, y[k] = cv->F[k] / in.f_f;
     if (isfinite(r->end_distance))
         snprintf(ends, sizeof ends, ", ends at %.3g L#df#u", r->end_distance / in.L_f);
-    snprintf(label, sizeof label, "nonlocal, the decay: U#dnonlocal#u = %.4g f#df#u L#df#u%s",
+    snprintf(label, sizeof label,
+             "nonlocal, the decay: U#dnonlocal#u = %.4g f#df#u L#df#u%s",
              r->U_nonlocal / fL, ends);
     if ((rc = nf_plot_area(p, x, z, y, n, label, 1)) < 0) goto done;
     if ((rc = nf_plot_series(p, x, y, n, NULL, 1, NF_PLOT_SOLID)) < 0) goto done;
     /* the sum against gamma0/M: a legend entry only */
     double nan2[2] = {NAN, NAN};
-    snprintf(label, sizeof label, "sum %.4g f#df#u L#df#u;  pure shear #gG#d0#u/M = %.4g f#df#u L#df#u",
+    snprintf(label, sizeof label,
+             "sum %.4g f#df#u L#df#u;  pure shear #gG#d0#u/M = %.4g f#df#u L#df#u",
              (r->U_strand + r->U_nonlocal) / fL, pt->gamma0_over_M / fL);
     if ((rc = nf_plot_series(p, nan2, nan2, 1, label, 6, NF_PLOT_MARKERS)) < 0) goto done;
     /* the paper's end point */
@@ -504,7 +537,8 @@ static int write_figure(const char *base, const nf_case *c, const nf_strand *law
     if ((rc = nf_plot_series(p, vx, vy, 2, label, 6, NF_PLOT_DASHED)) < 0) goto done;
     double xmax = fmax(x[n - 1], n_loop - 1.0);
     nf_plot_xrange(p, 0.0, 1.05 * xmax);
-    nf_plot_yrange(p, 0.0, 1.5 * fmax(1.0, r->f_start / in.f_f)); /* room for the legend */
+    nf_plot_yrange(p, 0.0,
+                   1.5 * fmax(1.0, r->f_start / in.f_f)); /* room for the legend */
     rc = nf_plot_write(p, base);
 done:
     nf_plot_destroy(&p);
@@ -557,7 +591,8 @@ int nf_decay_write(const char *dir, const nf_case *c, const nf_strand *law,
     }
     int fd = mkstemp(base);
     if (fd < 0) {
-        rc = nf_error(NF_EIO, "cannot create a temporary in '%s': %s", dir, strerror(errno));
+        rc = nf_error(NF_EIO, "cannot create a temporary in '%s': %s", dir,
+                      strerror(errno));
         base[0] = '\0';
         goto done;
     }
@@ -578,7 +613,8 @@ int nf_decay_write(const char *dir, const nf_case *c, const nf_strand *law,
         if ((rc = nf_io_temp_commit(&f[i])) < 0) goto done;
 done:
     if (rc < 0)
-        for (int i = 0; i < W_COUNT; i++) nf_io_temp_discard(&f[i]);
+        for (int i = 0; i < W_COUNT; i++)
+            nf_io_temp_discard(&f[i]);
     if (base[0]) unlink(base);
     free(f);
     cJSON_free(text);

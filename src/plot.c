@@ -37,13 +37,13 @@
 #include "netfrac/status.h"
 #include "netfrac/strand.h"
 
-#define PAGE_W 1200   /* PNG width [px]; SVG: the same number of points */
-#define PAGE_H 900    /* PNG height [px] */
-#define PAGE_DPI 90.0 /* PLplot's nominal resolution: sets the text size */
-#define CHAR_SCALE 1.25 /* text height relative to PLplot's default */
-#define LINE_W 2.5    /* series line width */
-#define AXIS_W 1.2    /* axis and tick width */
-#define SEG_W 1.6     /* network strand width */
+#define PAGE_W     1200 /* PNG width [px]; SVG: the same number of points */
+#define PAGE_H     900  /* PNG height [px] */
+#define PAGE_DPI   90.0 /* PLplot's nominal resolution: sets the text size */
+#define CHAR_SCALE 1.1  /* text height relative to PLplot's default */
+#define LINE_W     2.5  /* series line width */
+#define AXIS_W     1.2  /* axis and tick width */
+#define SEG_W      2.0  /* network strand width */
 
 /* Okabe-Ito, reordered so that neighbours contrast and yellow comes last. */
 static const unsigned char palette[NF_PLOT_COLORS][3] = {
@@ -57,7 +57,8 @@ static const unsigned char palette[NF_PLOT_COLORS][3] = {
     {240, 228, 66},  /* yellow */
 };
 /* Marker per colour index: shape redundancy for print and colour blindness. */
-static const char *const markers[NF_PLOT_COLORS] = {"●", "■", "▲", "◆", "▼", "○", "□", "△"};
+static const char *const markers[NF_PLOT_COLORS] = {"●", "■", "▲", "◆",
+                                                    "▼", "○", "□", "△"};
 
 /* cmap0 layout: 0 background, 1 text/axes, 2 grid, 3.. palette, then the
  * translucent palette for areas. */
@@ -217,13 +218,14 @@ static int render(const char *path, const char *ext, const char *dev, draw_fn dr
     trap_armed = 0;
     if (stat(tmp, &st) != 0 || st.st_size == 0) {
         unlink(tmp);
-        return nf_error(NF_EIO, "cannot draw figure '%s': PLplot wrote nothing (%s)", final,
-                        trap_msg[0] ? trap_msg : "no message");
+        return nf_error(NF_EIO, "cannot draw figure '%s': PLplot wrote nothing (%s)",
+                        final, trap_msg[0] ? trap_msg : "no message");
     }
     if (rename(tmp, final) != 0) {
         int e = errno;
         unlink(tmp);
-        return nf_error(NF_EIO, "cannot rename '%s' to '%s': %s", tmp, final, strerror(e));
+        return nf_error(NF_EIO, "cannot rename '%s' to '%s': %s", tmp, final,
+                        strerror(e));
     }
     return NF_OK;
 }
@@ -396,6 +398,34 @@ static void draw_line(const double *x, const double *y, int64_t n, nf_plot_scale
     }
 }
 
+/* A marker centred exactly at world (x, y): the shape of colour c (filled
+ * circle, square, triangle, diamond, triangle down; open circle, square,
+ * triangle), MARKER_PX in radius whatever the axes. */
+#define MARKER_PX 11.0
+static void draw_marker(double x, double y, int c) {
+    PLFLT wx0, wx1, wy0, wy1, nx0, nx1, ny0, ny1, px[33], py[33];
+    plgvpw(&wx0, &wx1, &wy0, &wy1);
+    plgvpd(&nx0, &nx1, &ny0, &ny1);
+    double sx = MARKER_PX * (wx1 - wx0) / ((nx1 - nx0) * PAGE_W); /* world per px */
+    double sy = MARKER_PX * (wy1 - wy0) / ((ny1 - ny0) * PAGE_H);
+    static const int sides[NF_PLOT_COLORS] = {32, 4, 3, 4, 3, 32, 4, 3};
+    /* first vertex, in turns: square on its side, triangles on a vertex */
+    static const double start[NF_PLOT_COLORS] = {0, 0.125, 0.25, 0, 0.75, 0, 0.125, 0.25};
+    static const double size[NF_PLOT_COLORS] = {1.0, 1.2, 1.3, 1.3, 1.3, 1.0, 1.2, 1.3};
+    int n = sides[c];
+    for (int i = 0; i <= n; i++) {
+        double t = 2.0 * M_PI * ((double)i / n + start[c]);
+        px[i] = x + size[c] * sx * cos(t);
+        py[i] = y + size[c] * sy * sin(t);
+    }
+    if (c >= 5) { /* open */
+        plwidth(2.0);
+        plline(n + 1, px, py);
+    } else {
+        plfill(n, px, py);
+    }
+}
+
 static void draw_plot(const void *ctx) {
     const nf_plot *p = ctx;
     double xr[2], yr[2];
@@ -404,7 +434,8 @@ static void draw_plot(const void *ctx) {
     int64_t nmax = 2;
     for (int i = 0; i < p->n; i++)
         if (2 * p->s[i].n + 2 > nmax) nmax = 2 * p->s[i].n + 2;
-    PLFLT *bx = malloc((size_t)nmax * sizeof *bx), *by = malloc((size_t)nmax * sizeof *by);
+    PLFLT *bx = malloc((size_t)nmax * sizeof *bx),
+          *by = malloc((size_t)nmax * sizeof *by);
     if (!bx || !by) {
         free(bx), free(by);
         return; /* nothing drawn: render() reports an empty file or a blank figure */
@@ -430,7 +461,8 @@ static void draw_plot(const void *ctx) {
             if (isfinite(a) && isfinite(b)) bx[m] = a, by[m] = b, m++;
         }
         for (int64_t k = s->n - 1; k >= 0; k--) {
-            double a = axis_value(s->x[k], p->xscale), b = axis_value(s->y2[k], p->yscale);
+            double a = axis_value(s->x[k], p->xscale),
+                   b = axis_value(s->y2[k], p->yscale);
             if (isfinite(a) && isfinite(b)) bx[m] = a, by[m] = b, m++;
         }
         if (m >= 3) {
@@ -448,8 +480,7 @@ static void draw_plot(const void *ctx) {
                 double a = axis_value(s->x[k], p->xscale),
                        b = axis_value(s->y[k], p->yscale);
                 if (!isfinite(a) || !isfinite(b)) continue;
-                PLFLT px = a, py = b;
-                plstring(1, &px, &py, markers[s->color]);
+                draw_marker(a, b, s->color);
             }
         } else {
             plwidth(LINE_W);
@@ -467,25 +498,33 @@ static void draw_plot(const void *ctx) {
     plschr(0.0, CHAR_SCALE * 1.15);
     plmtex("t", 1.4, 0.5, 0.5, p->title);
     plschr(0.0, CHAR_SCALE);
+    plschr(0.0, CHAR_SCALE * 0.85);
     for (int i = 0; i < p->n_notes; i++) {
         const note *nt = &p->notes[i];
         plptex(xr[0] + nt->fx * (xr[1] - xr[0]), yr[0] + nt->fy * (yr[1] - yr[0]), 1.0,
                0.0, 0.0, nt->text);
     }
+    plschr(0.0, CHAR_SCALE);
     /* legend */
     int nl = 0;
     for (int i = 0; i < p->n; i++)
         if (p->s[i].label) nl++;
     if (nl > 0) {
-        PLINT *opt = calloc((size_t)nl, sizeof *opt), *tcol = calloc((size_t)nl, sizeof *tcol);
-        PLINT *lcol = calloc((size_t)nl, sizeof *lcol), *lsty = calloc((size_t)nl, sizeof *lsty);
-        PLINT *bcol = calloc((size_t)nl, sizeof *bcol), *bpat = calloc((size_t)nl, sizeof *bpat);
-        PLINT *snum = calloc((size_t)nl, sizeof *snum), *scol = calloc((size_t)nl, sizeof *scol);
+        PLINT *opt = calloc((size_t)nl, sizeof *opt),
+              *tcol = calloc((size_t)nl, sizeof *tcol);
+        PLINT *lcol = calloc((size_t)nl, sizeof *lcol),
+              *lsty = calloc((size_t)nl, sizeof *lsty);
+        PLINT *bcol = calloc((size_t)nl, sizeof *bcol),
+              *bpat = calloc((size_t)nl, sizeof *bpat);
+        PLINT *snum = calloc((size_t)nl, sizeof *snum),
+              *scol = calloc((size_t)nl, sizeof *scol);
         PLFLT *lw = calloc((size_t)nl, sizeof *lw), *ss = calloc((size_t)nl, sizeof *ss);
-        PLFLT *bsc = calloc((size_t)nl, sizeof *bsc), *blw = calloc((size_t)nl, sizeof *blw);
-        const char **text = calloc((size_t)nl, sizeof *text), **sym = calloc((size_t)nl, sizeof *sym);
-        if (opt && tcol && lcol && lsty && bcol && bpat && snum && scol && lw && ss && bsc &&
-            blw && text && sym) {
+        PLFLT *bsc = calloc((size_t)nl, sizeof *bsc),
+              *blw = calloc((size_t)nl, sizeof *blw);
+        const char **text = calloc((size_t)nl, sizeof *text),
+                   **sym = calloc((size_t)nl, sizeof *sym);
+        if (opt && tcol && lcol && lsty && bcol && bpat && snum && scol && lw && ss &&
+            bsc && blw && text && sym) {
             int j = 0;
             for (int i = 0; i < p->n; i++) {
                 const series *s = &p->s[i];
@@ -497,7 +536,7 @@ static void draw_plot(const void *ctx) {
                 lcol[j] = C_PAL + s->color, lw[j] = LINE_W;
                 lsty[j] = s->style == NF_PLOT_DASHED ? 3 : 1;
                 bcol[j] = C_AREA + s->color, bpat[j] = 0, bsc[j] = 1.0, blw[j] = 1.0;
-                opt[j] = s->y2                           ? PL_LEGEND_COLOR_BOX
+                opt[j] = s->y2                         ? PL_LEGEND_COLOR_BOX
                          : s->style == NF_PLOT_MARKERS ? PL_LEGEND_SYMBOL
                                                        : PL_LEGEND_LINE;
                 j++;
@@ -506,8 +545,8 @@ static void draw_plot(const void *ctx) {
             pllegend(&w, &h, PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX,
                      PL_POSITION_TOP | PL_POSITION_LEFT | PL_POSITION_INSIDE, 0.02, 0.02,
                      0.06, C_BG, C_FG, 1, 0, 0, nl, opt, 0.8, 1.0, 1.7, 0.0, tcol,
-                     (const char *const *)text, bcol, bpat, bsc, blw, lcol, lsty, lw, scol,
-                     ss, snum, (const char *const *)sym);
+                     (const char *const *)text, bcol, bpat, bsc, blw, lcol, lsty, lw,
+                     scol, ss, snum, (const char *const *)sym);
         }
         free(opt), free(tcol), free(lcol), free(lsty), free(bcol), free(bpat), free(snum);
         free(scol), free(lw), free(ss), free(bsc), free(blw), free(text), free(sym);
@@ -537,7 +576,7 @@ static void draw_network(const void *ctx) {
     double ww = c->win[1] - c->win[0], wh = c->win[3] - c->win[2];
     /* the viewport keeps the aspect ratio; room on the right for the bar */
     double page_aspect = (double)PAGE_H / PAGE_W;
-    double vx0 = 0.10, vx1 = 0.80, vy0 = 0.12, vy1 = 0.90;
+    double vx0 = 0.10, vx1 = 0.80, vy0 = 0.11, vy1 = 0.87;
     double want = wh / ww; /* height / width of the window */
     double have = (vy1 - vy0) * page_aspect / (vx1 - vx0);
     if (want > have) { /* too tall: narrow it */
@@ -569,7 +608,7 @@ static void draw_network(const void *ctx) {
     plmtex("b", 3.0, 0.5, 0.5, "x");
     plmtex("l", 3.2, 0.5, 0.5, "y");
     plschr(0.0, CHAR_SCALE * 1.15);
-    plmtex("t", 1.4, 0.5, 0.5, c->title ? c->title : "");
+    plmtex("t", 2.0, 0.5, 0.5, c->title ? c->title : "");
     plschr(0.0, CHAR_SCALE);
     /* colour bar */
     PLFLT cw, ch;
@@ -583,13 +622,18 @@ static void draw_network(const void *ctx) {
     plcolorbar(&cw, &ch, PL_COLORBAR_GRADIENT | PL_COLORBAR_ORIENT_TOP,
                PL_POSITION_VIEWPORT | PL_POSITION_OUTSIDE | PL_POSITION_RIGHT, 0.03, 0.0,
                0.035, vy1 - vy0 < 0.5 ? 0.5 / (vy1 - vy0) : 1.0, C_BG, C_FG, 1, 0.0, 0.0,
-               0, 0.0, 1, lopt,
-               (const char *const *)lab, 1, (const char *const *)aopt, ticks, sub, nval,
-               (const PLFLT *const *)vrow);
+               0, 0.0, 1, lopt, (const char *const *)lab, 1, (const char *const *)aopt,
+               ticks, sub, nval, (const PLFLT *const *)vrow);
 }
 
 int nf_plot_network(const nf_state *st, const double *value, const char *title,
                     const char *bar_label, const double *window, const char *path) {
+    return nf_plot_network_range(st, value, NAN, NAN, title, bar_label, window, path);
+}
+
+int nf_plot_network_range(const nf_state *st, const double *value, double vmin,
+                          double vmax, const char *title, const char *bar_label,
+                          const double *window, const char *path) {
     if (!st || !st->net || !st->x || !value)
         return nf_error(NF_EINVAL, "network figure '%s': no state to draw", path);
     const nf_network *net = st->net;
@@ -600,7 +644,8 @@ int nf_plot_network(const nf_state *st, const double *value, const char *title,
     } else {
         c.win[0] = c.win[2] = INFINITY, c.win[1] = c.win[3] = -INFINITY;
         for (int64_t i = 0; i < net->n_nodes; i++) {
-            c.win[0] = fmin(c.win[0], st->x[d * i]), c.win[1] = fmax(c.win[1], st->x[d * i]);
+            c.win[0] = fmin(c.win[0], st->x[d * i]),
+            c.win[1] = fmax(c.win[1], st->x[d * i]);
             c.win[2] = fmin(c.win[2], st->x[d * i + 1]);
             c.win[3] = fmax(c.win[3], st->x[d * i + 1]);
         }
@@ -616,12 +661,14 @@ int nf_plot_network(const nf_state *st, const double *value, const char *title,
     /* colour scale over the strands in the window */
     for (int64_t s = 0; s < net->n_strands; s++) {
         if (net->broken[s] || !isfinite(value[s])) continue;
-        const double *a = st->x + d * net->ends[2 * s], *b = st->x + d * net->ends[2 * s + 1];
+        const double *a = st->x + d * net->ends[2 * s],
+                     *b = st->x + d * net->ends[2 * s + 1];
         if (fmax(a[0], b[0]) < c.win[0] || fmin(a[0], b[0]) > c.win[1] ||
             fmax(a[1], b[1]) < c.win[2] || fmin(a[1], b[1]) > c.win[3])
             continue;
         c.vmin = fmin(c.vmin, value[s]), c.vmax = fmax(c.vmax, value[s]);
     }
     if (!(c.vmin <= c.vmax)) c.vmin = 0.0, c.vmax = 1.0;
+    if (isfinite(vmin) && isfinite(vmax) && vmin < vmax) c.vmin = vmin, c.vmax = vmax;
     return render_both(path, draw_network, &c);
 }

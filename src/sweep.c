@@ -55,22 +55,40 @@
 #include "netfrac/status.h"
 #include "netfrac/strand.h"
 
-#define VALUE_MAX 1024    /* longest value text of one item */
-#define REASON_MAX 400    /* longest failure reason kept in a record */
+#define VALUE_MAX      1024 /* longest value text of one item */
+#define REASON_MAX     400  /* longest failure reason kept in a record */
 #define SWEEP_FILE_MAX (1 << 20)
 
-const char *const nf_sweep_result_columns[] = {
-    "lattice", "n_loop",  "layers", "angle",  "law",        "reference",
-    "K2_over_K1", "f_f",  "L_f",    "L0",     "U_strand",   "M",
-    "gamma0",  "gamma0_over_M", "alpha", "h_c_over_h0", "lake_thomas_ratio",
-    "nodes",   "strands", "wall_time_s", "outcome", "reason", NULL};
+const char *const nf_sweep_result_columns[] = {"lattice",
+                                               "n_loop",
+                                               "layers",
+                                               "angle",
+                                               "law",
+                                               "reference",
+                                               "K2_over_K1",
+                                               "f_f",
+                                               "L_f",
+                                               "L0",
+                                               "U_strand",
+                                               "M",
+                                               "gamma0",
+                                               "gamma0_over_M",
+                                               "alpha",
+                                               "h_c_over_h0",
+                                               "lake_thomas_ratio",
+                                               "nodes",
+                                               "strands",
+                                               "wall_time_s",
+                                               "outcome",
+                                               "reason",
+                                               NULL};
 
 /* ---- value lists ----------------------------------------------------------- */
 
 static void trim(char *s) {
     size_t n = strlen(s), a = 0;
-    while (n > 0 && (s[n - 1] == ' ' || s[n - 1] == '\t' || s[n - 1] == '\r' ||
-                     s[n - 1] == '\n'))
+    while (n > 0 &&
+           (s[n - 1] == ' ' || s[n - 1] == '\t' || s[n - 1] == '\r' || s[n - 1] == '\n'))
         s[--n] = '\0';
     while (s[a] == ' ' || s[a] == '\t')
         a++;
@@ -101,7 +119,8 @@ static int vlist_push(vlist *l, const char *key, const char *text) {
         l->v = v, l->cap = cap;
     }
     size_t len = strlen(text) + 1;
-    if (!(l->v[l->n] = malloc(len))) return nf_error(NF_ENOMEM, "[sweep] %s: out of memory", key);
+    if (!(l->v[l->n] = malloc(len)))
+        return nf_error(NF_ENOMEM, "[sweep] %s: out of memory", key);
     memcpy(l->v[l->n++], text, len);
     return NF_OK;
 }
@@ -141,20 +160,21 @@ static int expand_range(const char *key, const char *item, const char *inner, in
         trim(arg[k]);
     if (!parse_number(arg[0], &a) || !parse_number(arg[1], &b))
         return nf_error(NF_EINVAL,
-                        "[sweep] %s: '%s': '%s' is not a finite number (expected %s)", key,
-                        item, parse_number(arg[0], &a) ? arg[1] : arg[0], form);
-    if (!parse_number(arg[2], &nd) || nd != floor(nd) || nd < 2 || nd > NF_SWEEP_MAX_VALUES)
+                        "[sweep] %s: '%s': '%s' is not a finite number (expected %s)",
+                        key, item, parse_number(arg[0], &a) ? arg[1] : arg[0], form);
+    if (!parse_number(arg[2], &nd) || nd != floor(nd) || nd < 2 ||
+        nd > NF_SWEEP_MAX_VALUES)
         return nf_error(NF_EINVAL,
-                        "[sweep] %s: '%s': n = '%s' (expected an integer in [2, %d])", key,
-                        item, arg[2], NF_SWEEP_MAX_VALUES);
+                        "[sweep] %s: '%s': n = '%s' (expected an integer in [2, %d])",
+                        key, item, arg[2], NF_SWEEP_MAX_VALUES);
     if (a == b)
         return nf_error(NF_EINVAL,
                         "[sweep] %s: '%s': a = b gives %g values that are all the same "
                         "(give one value instead)",
                         key, item, nd);
     if (is_log && (a <= 0 || b <= 0))
-        return nf_error(NF_EINVAL, "[sweep] %s: '%s': log ranges need a > 0 and b > 0", key,
-                        item);
+        return nf_error(NF_EINVAL, "[sweep] %s: '%s': log ranges need a > 0 and b > 0",
+                        key, item);
     int64_t n = (int64_t)nd;
     for (int64_t i = 0; i < n; i++) {
         double t = (double)i / (double)(n - 1), v;
@@ -190,13 +210,14 @@ int nf_sweep_parse_values(const char *key, const char *text, char ***values, int
             p++;
         }
         if (depth != 0) {
-            rc = nf_error(NF_EINVAL, "[sweep] %s = '%s': unbalanced parentheses", key, text);
+            rc = nf_error(NF_EINVAL, "[sweep] %s = '%s': unbalanced parentheses", key,
+                          text);
             goto fail;
         }
         size_t len = (size_t)(p - start);
         if (len >= sizeof item) {
-            rc = nf_error(NF_EINVAL, "[sweep] %s: an item is longer than %d characters", key,
-                          VALUE_MAX - 1);
+            rc = nf_error(NF_EINVAL, "[sweep] %s: an item is longer than %d characters",
+                          key, VALUE_MAX - 1);
             goto fail;
         }
         memcpy(item, start, len);
@@ -217,14 +238,16 @@ int nf_sweep_parse_values(const char *key, const char *text, char ***values, int
             while (q < open && (*q == ' ' || *q == '\t'))
                 q++;
             if (!(is_lin || is_log) || q != open || item[il - 1] != ')') {
-                rc = nf_error(NF_EINVAL,
-                              "[sweep] %s: '%s' is not a value, lin(a, b, n) or log(a, b, "
-                              "n)",
-                              key, item);
+                rc =
+                    nf_error(NF_EINVAL,
+                             "[sweep] %s: '%s' is not a value, lin(a, b, n) or log(a, b, "
+                             "n)",
+                             key, item);
                 goto fail;
             }
             char inner[VALUE_MAX];
-            snprintf(inner, sizeof inner, "%.*s", (int)(item + il - 1 - open - 1), open + 1);
+            snprintf(inner, sizeof inner, "%.*s", (int)(item + il - 1 - open - 1),
+                     open + 1);
             rc = expand_range(key, item, inner, is_log, &l);
         } else {
             rc = vlist_push(&l, key, item);
@@ -235,7 +258,8 @@ int nf_sweep_parse_values(const char *key, const char *text, char ***values, int
             continue;
         }
         if (*p == ')') {
-            rc = nf_error(NF_EINVAL, "[sweep] %s = '%s': unbalanced parentheses", key, text);
+            rc = nf_error(NF_EINVAL, "[sweep] %s = '%s': unbalanced parentheses", key,
+                          text);
             goto fail;
         }
         break;
@@ -257,7 +281,8 @@ typedef struct read_ctx {
 
 static int strdup_to(char **dst, const char *src) {
     size_t n = strlen(src) + 1;
-    if (!(*dst = malloc(n))) return nf_error(NF_ENOMEM, "reading the sweep: out of memory");
+    if (!(*dst = malloc(n)))
+        return nf_error(NF_ENOMEM, "reading the sweep: out of memory");
     memcpy(*dst, src, n);
     return NF_OK;
 }
@@ -432,11 +457,12 @@ int nf_sweep_read(const char *path, nf_sweep **out) {
     }
     int err = ini_parse_string(buf, accept_all, NULL);
     if (err != 0) {
-        rc = err > 0 ? nf_error(NF_EINVAL,
-                                "%s:%d: INI syntax error (expected [section], key = value "
-                                "or a ; comment)",
-                                path, err)
-                     : nf_error(NF_ENOMEM, "reading sweep file '%s': out of memory", path);
+        rc = err > 0
+                 ? nf_error(NF_EINVAL,
+                            "%s:%d: INI syntax error (expected [section], key = value "
+                            "or a ; comment)",
+                            path, err)
+                 : nf_error(NF_ENOMEM, "reading sweep file '%s': out of memory", path);
         goto done;
     }
     snprintf(dir, sizeof dir, "%s", path);
@@ -587,7 +613,8 @@ int nf_sweep_case_id(const nf_case *c, char id[NF_SWEEP_ID_LEN + 1]) {
             if (!id_excluded(section, key)) {
                 const char *parts[3] = {section, ".", p};
                 for (int j = 0; j < 3; j++)
-                    for (const unsigned char *q = (const unsigned char *)parts[j]; *q; q++)
+                    for (const unsigned char *q = (const unsigned char *)parts[j]; *q;
+                         q++)
                         h = (h ^ *q) * 1099511628211ULL; /* FNV prime */
                 h = (h ^ '\n') * 1099511628211ULL;
             }
@@ -613,7 +640,8 @@ int nf_sweep_case_ini(const nf_sweep *sw, int64_t index, FILE *fp) {
         int overridden = 0;
         for (int a = 0; a < sw->n_axes; a++) {
             size_t l = strlen(sw->axes[a].key);
-            if (!strncmp(sw->base_sets[i], sw->axes[a].key, l) && sw->base_sets[i][l] == '=')
+            if (!strncmp(sw->base_sets[i], sw->axes[a].key, l) &&
+                sw->base_sets[i][l] == '=')
                 overridden = 1;
         }
         if (!overridden) pairs[n++] = sw->base_sets[i];
@@ -630,15 +658,16 @@ int nf_sweep_case_ini(const nf_sweep *sw, int64_t index, FILE *fp) {
         int sl = (int)strcspn(s, ".");
         int seen = 0;
         for (int w = 0; w < n_written; w++)
-            if ((int)strlen(written[w]) == sl && !strncmp(written[w], s, (size_t)sl)) seen = 1;
+            if ((int)strlen(written[w]) == sl && !strncmp(written[w], s, (size_t)sl))
+                seen = 1;
         if (seen || n_written >= MAX_PAIRS) continue;
         snprintf(written[n_written++], sizeof written[0], "%.*s", sl, s);
         fprintf(fp, "\n[%.*s]\n", sl, s);
         for (int i = 0; i < n; i++)
             if (seclen[i] == sl && !strncmp(sec[i], s, (size_t)sl)) {
                 const char *eq = strchr(pairs[i], '=');
-                fprintf(fp, "%.*s = %s\n", (int)(eq - pairs[i] - sl - 1), pairs[i] + sl + 1,
-                        eq + 1);
+                fprintf(fp, "%.*s = %s\n", (int)(eq - pairs[i] - sl - 1),
+                        pairs[i] + sl + 1, eq + 1);
             }
         for (int a = 0; a < sw->n_axes; a++) {
             const char *key = sw->axes[a].key;
@@ -648,6 +677,11 @@ int nf_sweep_case_ini(const nf_sweep *sw, int64_t index, FILE *fp) {
     }
     if (ferror(fp)) return nf_error(NF_EIO, "writing a sweep case: %s", strerror(errno));
     return NF_OK;
+}
+
+/* out = a b; 0 if it does not fit. */
+static int join(char *out, size_t size, const char *a, const char *b) {
+    return snprintf(out, size, "%s%s", a, b) < (int)size;
 }
 
 /* ---- records ------------------------------------------------------------------ */
@@ -741,8 +775,8 @@ static cJSON *make_record(const nf_sweep *sw, int64_t index, const char *case_di
     snprintf(outcome, sizeof outcome, "none");
     int status_ok = 0;
     if (WIFEXITED(exit_status) && WEXITSTATUS(exit_status) == 0) {
-        snprintf(path, sizeof path, "%s/results.json", case_dir);
-        char *text = slurp(path, NULL);
+        char *text =
+            join(path, sizeof path, case_dir, "/results.json") ? slurp(path, NULL) : NULL;
         res_root = text ? cJSON_Parse(text) : NULL;
         free(text);
         res = cJSON_GetObjectItemCaseSensitive(res_root, "results");
@@ -759,8 +793,8 @@ static cJSON *make_record(const nf_sweep *sw, int64_t index, const char *case_di
             res = NULL;
         }
     } else {
-        snprintf(path, sizeof path, "%s/log.txt", case_dir);
-        last_line(path, reason, sizeof reason);
+        if (join(path, sizeof path, case_dir, "/log.txt"))
+            last_line(path, reason, sizeof reason);
         if (WIFSIGNALED(exit_status)) {
             snprintf(outcome, sizeof outcome, "killed");
             char sig[REASON_MAX];
@@ -787,7 +821,8 @@ static cJSON *make_record(const nf_sweep *sw, int64_t index, const char *case_di
                 if (!strncmp(reason, "error: ", 7))
                     memmove(reason, reason + 7, strlen(reason + 7) + 1);
             }
-            if (!reason[0]) snprintf(reason, sizeof reason, "exit code %d, no message", code);
+            if (!reason[0])
+                snprintf(reason, sizeof reason, "exit code %d, no message", code);
         }
     }
     cJSON *r = cJSON_CreateObject();
@@ -809,13 +844,14 @@ static cJSON *make_record(const nf_sweep *sw, int64_t index, const char *case_di
     ok &= add_num(r, "L_f", in.L_f);
     ok &= add_num(r, "L0", in.L0);
     ok &= add_num(r, "U_strand", in.U_strand);
-    ok &= add_num(r, "M", isfinite(in.L0) ? nf_lattice_M(kind, in.L0, c.lattice.angle) : NAN);
-    static const char *const from_results[] = {"gamma0", "gamma0_over_M", "alpha",
-                                               "h_c_over_h0", "lake_thomas_ratio",
-                                               "nodes", "strands"};
+    ok &= add_num(r, "M",
+                  isfinite(in.L0) ? nf_lattice_M(kind, in.L0, c.lattice.angle) : NAN);
+    static const char *const from_results[] = {
+        "gamma0", "gamma0_over_M", "alpha", "h_c_over_h0", "lake_thomas_ratio",
+        "nodes",  "strands"};
     for (int j = 0; j < 7; j++)
         ok &= add_num(r, from_results[j], res ? json_num(res, from_results[j]) : NAN);
-    ok &= add_num(r, "wall_time_s", wall);
+    ok &= add_num(r, "wall_time_s", round(wall * 1000.0) / 1000.0); /* ms */
     ok &= cJSON_AddStringToObject(r, "outcome", outcome) != NULL;
     ok &= cJSON_AddStringToObject(r, "reason", reason) != NULL;
     cJSON_Delete(res_root);
@@ -989,8 +1025,8 @@ static int load_records(const nf_sweep *sw, const char *jsonl, const char *csv,
     }
     /* results.csv = a rebuild of results.jsonl, atomically */
     char tmp[NF_PATH_MAX];
-    snprintf(tmp, sizeof tmp, "%s.XXXXXX", csv);
-    int fd = mkstemp(tmp);
+    int fd =
+        join(tmp, sizeof tmp, csv, ".XXXXXX") ? mkstemp(tmp) : (errno = ENAMETOOLONG, -1);
     if (fd < 0) {
         rc = nf_error(NF_EIO, "cannot write '%s': %s", csv, strerror(errno));
         goto done;
@@ -999,7 +1035,8 @@ static int load_records(const nf_sweep *sw, const char *jsonl, const char *csv,
     rc = append_line(fd, tmp, out.s, out.n);
     if (close(fd) != 0 && rc >= 0) rc = nf_error(NF_EIO, "cannot write '%s'", csv);
     if (rc >= 0 && rename(tmp, csv) != 0)
-        rc = nf_error(NF_EIO, "cannot rename '%s' to '%s': %s", tmp, csv, strerror(errno));
+        rc =
+            nf_error(NF_EIO, "cannot rename '%s' to '%s': %s", tmp, csv, strerror(errno));
     if (rc < 0) unlink(tmp);
 done:
     free(text);
@@ -1051,8 +1088,9 @@ static int launch(const nf_sweep *sw, const nf_sweep_options *opt, int64_t index
         return nf_error(NF_EIO, "output path '%s' too long", opt->out_dir);
     NF_TRY(nf_io_mkdir_p(dir));
     clear_dir(dir);
-    snprintf(ini, sizeof ini, "%s/input.ini", dir);
-    snprintf(log, sizeof log, "%s/log.txt", dir);
+    if (!join(ini, sizeof ini, dir, "/input.ini") ||
+        !join(log, sizeof log, dir, "/log.txt"))
+        return nf_error(NF_EIO, "output path '%s' too long", dir);
     FILE *fp = fopen(ini, "w");
     if (!fp) return nf_error(NF_EIO, "cannot write '%s': %s", ini, strerror(errno));
     int rc = nf_sweep_case_ini(sw, index, fp);
@@ -1064,7 +1102,7 @@ static int launch(const nf_sweep *sw, const nf_sweep_options *opt, int64_t index
     int pass_threads = opt->threads_per_case > 0 && !sw->sets_threads;
     snprintf(threads, sizeof threads, "solver.threads=%d", opt->threads_per_case);
     snprintf(nthr, sizeof nthr, "%d", opt->threads_per_case);
-    char *argv[] = {(char *)opt->program, "run", ini, "--out", dir,
+    char *argv[] = {(char *)opt->program,          "run",   ini, "--out", dir,
                     pass_threads ? "--set" : NULL, threads, NULL};
     pid_t parent = getpid();
     pid_t pid = fork();
@@ -1084,7 +1122,8 @@ static int launch(const nf_sweep *sw, const nf_sweep_options *opt, int64_t index
         if (devnull >= 0) dup2(devnull, STDIN_FILENO);
         dup2(logfd, STDOUT_FILENO);
         dup2(logfd, STDERR_FILENO);
-        if (pass_threads && !getenv("OMP_NUM_THREADS")) setenv("OMP_NUM_THREADS", nthr, 1);
+        if (pass_threads && !getenv("OMP_NUM_THREADS"))
+            setenv("OMP_NUM_THREADS", nthr, 1);
         execv(opt->program, argv);
         dprintf(STDERR_FILENO, "netfrac: error: cannot run '%s': %s\n", opt->program,
                 strerror(errno));
@@ -1099,12 +1138,13 @@ static int launch(const nf_sweep *sw, const nf_sweep_options *opt, int64_t index
 
 /* Record a finished worker in both files. */
 static int finish(const nf_sweep *sw, const nf_sweep_options *opt, const worker *w,
-                  int status, int fd_jsonl, int fd_csv, const char *jsonl, const char *csv,
-                  int *failed, char *outcome, size_t outcome_size) {
+                  int status, int fd_jsonl, int fd_csv, const char *jsonl,
+                  const char *csv, int *failed, char *outcome, size_t outcome_size) {
     char dir[NF_PATH_MAX];
     snprintf(dir, sizeof dir, "%s/cases/%s", opt->out_dir, sw->ids[w->index]);
     cJSON *r = make_record(sw, w->index, dir, status, nf_clock() - w->t_start);
-    if (!r) return nf_error(NF_ENOMEM, "recording case %s: out of memory", sw->ids[w->index]);
+    if (!r)
+        return nf_error(NF_ENOMEM, "recording case %s: out of memory", sw->ids[w->index]);
     const cJSON *st = cJSON_GetObjectItemCaseSensitive(r, "status");
     const cJSON *oc = cJSON_GetObjectItemCaseSensitive(r, "outcome");
     *failed = !(cJSON_IsString(st) && !strcmp(st->valuestring, "ok"));
@@ -1120,7 +1160,8 @@ static int finish(const nf_sweep *sw, const nf_sweep_options *opt, const worker 
         size_t n = strlen(line);
         char *l2 = realloc(line, n + 2);
         if (!l2) {
-            rc = nf_error(NF_ENOMEM, "recording case %s: out of memory", sw->ids[w->index]);
+            rc = nf_error(NF_ENOMEM, "recording case %s: out of memory",
+                          sw->ids[w->index]);
         } else {
             line = l2;
             line[n] = '\n', line[n + 1] = '\0';
@@ -1148,9 +1189,10 @@ int nf_sweep_run(const nf_sweep *sw, const nf_sweep_options *opt, nf_sweep_summa
         return nf_error(NF_EINVAL, "sweep: jobs = %d (expected >= 1)", opt->jobs);
     if (snprintf(cases, sizeof cases, "%s/cases", opt->out_dir) >= (int)sizeof cases)
         return nf_error(NF_EIO, "output path '%s' too long", opt->out_dir);
-    snprintf(jsonl, sizeof jsonl, "%s/results.jsonl", opt->out_dir);
-    snprintf(csv, sizeof csv, "%s/results.csv", opt->out_dir);
-    snprintf(lock, sizeof lock, "%s/.sweep.lock", opt->out_dir);
+    if (!join(jsonl, sizeof jsonl, opt->out_dir, "/results.jsonl") ||
+        !join(csv, sizeof csv, opt->out_dir, "/results.csv") ||
+        !join(lock, sizeof lock, opt->out_dir, "/.sweep.lock"))
+        return nf_error(NF_EIO, "output path '%s' too long", opt->out_dir);
     NF_TRY(nf_io_mkdir_p(cases));
     fd_lock = open(lock, O_RDWR | O_CREAT | O_CLOEXEC, 0644);
     if (fd_lock < 0)
@@ -1183,7 +1225,8 @@ int nf_sweep_run(const nf_sweep *sw, const nf_sweep_options *opt, nf_sweep_summa
         order[i] = i;
     qsort_r(order, (size_t)sw->n_cases, sizeof *order, cmp_index_by_id, (void *)sw);
     for (int64_t j = 0; j < sw->n_cases; j++) /* sorted by (id, index) */
-        if (j == 0 || strcmp(sw->ids[order[j]], sw->ids[order[j - 1]])) first[order[j]] = 1;
+        if (j == 0 || strcmp(sw->ids[order[j]], sw->ids[order[j - 1]]))
+            first[order[j]] = 1;
     sum->total = sw->n_unique;
     for (int64_t i = 0; i < sw->n_cases; i++) {
         if (!first[i])
@@ -1207,7 +1250,8 @@ int nf_sweep_run(const nf_sweep *sw, const nf_sweep_options *opt, nf_sweep_summa
     while ((next < n_queue || running > 0) && !stop_signal) {
         while (next < n_queue && running < opt->jobs && !stop_signal) {
             int slot = 0;
-            while (w[slot].pid) slot++;
+            while (w[slot].pid)
+                slot++;
             rc = launch(sw, opt, queue[next], &w[slot]);
             if (rc < 0) goto done;
             next++, running++;
@@ -1223,6 +1267,11 @@ int nf_sweep_run(const nf_sweep *sw, const nf_sweep_options *opt, nf_sweep_summa
         for (int j = 0; j < opt->jobs; j++)
             if (w[j].pid == pid) slot = j;
         if (slot < 0) continue; /* not ours */
+        if (stop_signal) {      /* a Ctrl-C reaches the workers too: not a result */
+            w[slot].pid = 0;
+            running--;
+            break;
+        }
         int failed = 0;
         rc = finish(sw, opt, &w[slot], status, fd_jsonl, fd_csv, jsonl, csv, &failed,
                     outcome, sizeof outcome);

@@ -32,9 +32,9 @@ extern int nf__io_fail_at; /* io.c: make the k-th file step fail */
  * moves D; what differs is the discretisation (trapezoid error ~1e-5) and
  * D - rest = F/k, so the energies agree to well below this. */
 #define STIFFNESS_TOL 1e-5
-/* Intact - cut vs u(L_c) + area: the trapezoid error (~1e-5 relative) plus
- * the tail below force_tol = 1e-4 f_f (~ force_tol * (D_inf - D_end)). */
-#define INDEPENDENT_TOL 2e-4
+/* Intact - cut vs u(L_c) + area: the trapezoid error (~1e-6 relative at
+ * df_max = 0.01) plus the tail below force_tol = 1e-4 f_f (~1e-8). */
+#define INDEPENDENT_TOL 2e-5
 
 static void small_case(nf_case *c, nf_lattice_kind kind, int64_t layers, double nonlin) {
     nf_case_default(c);
@@ -61,7 +61,8 @@ static void critical_state(const nf_case *c, const nf_strand *s, nf_puretest_res
                            nf_state *crit) {
     int rc = nf_puretest_run(c, s, r, NULL, NULL, crit, NULL, NULL);
     if (rc != NF_OK) fail_msg("%s", nf_error_message());
-    if (r->outcome != NF_OUTCOME_RUPTURE) fail_msg("outcome %d: %s", r->outcome, r->message);
+    if (r->outcome != NF_OUTCOME_RUPTURE)
+        fail_msg("outcome %d: %s", r->outcome, r->message);
     assert_non_null(crit->net);
 }
 
@@ -98,11 +99,13 @@ static void test_energy_balance(void **st) {
     assert_true(rel(cv.D[0], in.L_f) < 1e-6); /* h_c located to 1e-8 */
     assert_true(rel(cv.F[0], in.f_f) < 1e-6);
     assert_true(cv.F[cv.n - 1] < c.decay.force_tol * in.f_f);
-    for (int64_t k = 1; k < cv.n; k++) assert_true(cv.D[k] > cv.D[k - 1]);
+    for (int64_t k = 1; k < cv.n; k++)
+        assert_true(cv.D[k] > cv.D[k - 1]);
     /* U_all - U_net is the spring energy F^2/(2k) */
     for (int64_t k = 0; k < cv.n; k++)
-        assert_true(fabs(cv.U_all[k] - cv.U_net[k] - 0.5 * cv.F[k] * cv.F[k] / d.k_spring) <=
-                    1e-9 * in.f_f * in.L_f + 1e-12 * fabs(cv.U_all[k]));
+        assert_true(
+            fabs(cv.U_all[k] - cv.U_net[k] - 0.5 * cv.F[k] * cv.F[k] / d.k_spring) <=
+            1e-9 * in.f_f * in.L_f + 1e-12 * fabs(cv.U_all[k]));
     assert_true(d.U_nonlocal > 0 && d.U_strand > 0);
     assert_true(rel(d.U_strand, in.U_strand) < 1e-15);
     assert_true(d.steps > 20);
@@ -153,6 +156,7 @@ static void test_against_cut_network(void **st) {
         nf_case c;
         small_case(&c, kinds[q], 8, 100.0);
         c.decay.force_tol = 1e-4; /* a small tail */
+        c.decay.df_max = 0.01;    /* a fine curve: trapezoid error ~1e-6 */
         nf_strand *s = case_law(&c);
         nf_puretest_result r;
         nf_state crit = {0};
@@ -176,7 +180,8 @@ static void test_against_cut_network(void **st) {
         nf_strand_eval(s, sys->L_strand[b], NULL, NULL, &u_strand);
         /* cut, relaxed from the critical positions */
         net->broken[b] = 1;
-        nf_newton_params np = {1e-10 * net->L0, 1e-9, 200, 5, 1e-3 * net->L0, 0.1 * net->L0};
+        nf_newton_params np = {1e-10 * net->L0, 1e-9,         200, 5,
+                               1e-3 * net->L0,  0.1 * net->L0};
         nf_solver_stats stats = {0};
         nf_newton_report rep;
         assert_int_equal(nf_newton_solve(nw, x, &np, &stats, &rep), NF_OK);
@@ -218,7 +223,8 @@ static void test_relaxation_length(void **st) {
         critical_state(&c, s, &r, &crit);
         nf_decay_result d;
         decay(&crit, r.critical_strand, s, &c, &d, NULL);
-        const double n2 = nf_lattice_n_loop(kinds[q]) - 2.0, ell = d.relaxation_length / in.L_f;
+        const double n2 = nf_lattice_n_loop(kinds[q]) - 2.0,
+                     ell = d.relaxation_length / in.L_f;
         print_message("%s: relaxation length %.4g L_f, n_loop - 2 = %g\n",
                       nf_lattice_name(kinds[q]), ell, n2);
         assert_true(ell > 0.4 * n2 && ell < 1.5 * n2);
@@ -244,7 +250,8 @@ static void test_bad_input(void **st) {
     nf_decay_result d;
     assert_int_equal(nf_decay_run(&none, 0, s, &c, &d, NULL), NF_EINVAL);
     assert_int_equal(nf_decay_run(&crit, -1, s, &c, &d, NULL), NF_EINVAL);
-    assert_int_equal(nf_decay_run(&crit, crit.net->n_strands, s, &c, &d, NULL), NF_EINVAL);
+    assert_int_equal(nf_decay_run(&crit, crit.net->n_strands, s, &c, &d, NULL),
+                     NF_EINVAL);
     assert_non_null(strstr(nf_error_message(), "bridging strand"));
     int64_t notched = -1;
     for (int64_t k = 0; k < crit.net->n_strands && notched < 0; k++)
@@ -253,12 +260,15 @@ static void test_bad_input(void **st) {
     assert_int_equal(nf_decay_run(&crit, notched, s, &c, &d, NULL), NF_EINVAL);
     nf_case bad = c;
     bad.decay.stiffness = 0.1;
-    assert_int_equal(nf_decay_run(&crit, r.critical_strand, s, &bad, &d, NULL), NF_EINVAL);
+    assert_int_equal(nf_decay_run(&crit, r.critical_strand, s, &bad, &d, NULL),
+                     NF_EINVAL);
     assert_non_null(strstr(nf_error_message(), "decay.stiffness"));
     bad = c;
     bad.decay.df_max = 0.9;
-    assert_int_equal(nf_decay_run(&crit, r.critical_strand, s, &bad, &d, NULL), NF_EINVAL);
+    assert_int_equal(nf_decay_run(&crit, r.critical_strand, s, &bad, &d, NULL),
+                     NF_EINVAL);
     assert_non_null(strstr(nf_error_message(), "decay.df_max"));
+    assert_non_null(strstr(nf_error_message(), "<= 0.5"));
     /* the case keys */
     assert_int_equal(nf_case_set(&bad, "decay.force_tol=2"), NF_EINVAL);
     assert_non_null(strstr(nf_error_message(), "decay.force_tol"));

@@ -57,42 +57,43 @@ typedef struct nf_decay_curve {
 void nf_decay_curve_free(nf_decay_curve *c);
 
 typedef struct nf_decay_result {
-    int end;               /* nf_decay_end */
-    char message[512];     /* human-readable detail of the end */
-    int64_t strand;        /* the bridging strand (index in the critical network) */
-    int64_t node_i, node_j; /* its ends */
-    double h;              /* frozen grip height [length] */
-    double L_start;        /* its length at h_c [length] (L_f to solver.hc_tol) */
-    double f_start;        /* its force there [force] */
-    double k_strand;       /* its stiffness dF/dL there [force/length] */
-    double k_spring;       /* the spring's stiffness [force/length] */
-    double U_strand;       /* int_{L0}^{L_f} f dL (nf_strand_get_info) */
-    double u_start;        /* the strand's stored energy u(L_start) */
-    double U_nonlocal;     /* trapezoid area under F(D) over the curve */
-    double U_net_drop;     /* U_net(first) - U_net(last) */
-    double balance_error;  /* |U_net_drop - U_nonlocal| / |U_nonlocal| */
-    double end_distance;   /* D where F first reaches force_tol f_f (linear
-                              interpolation), NAN if not reached [length] */
+    int end;                  /* nf_decay_end */
+    char message[512];        /* human-readable detail of the end */
+    int64_t strand;           /* the bridging strand (index in the critical network) */
+    int64_t node_i, node_j;   /* its ends */
+    double h;                 /* frozen grip height [length] */
+    double L_start;           /* its length at h_c [length] (L_f to solver.hc_tol) */
+    double f_start;           /* its force there [force] */
+    double k_strand;          /* its stiffness dF/dL there [force/length] */
+    double k_spring;          /* the spring's stiffness [force/length] */
+    double U_strand;          /* int_{L0}^{L_f} f dL (nf_strand_get_info) */
+    double u_start;           /* the strand's stored energy u(L_start) */
+    double U_nonlocal;        /* trapezoid area under F(D) over the curve */
+    double U_net_drop;        /* U_net(first) - U_net(last) */
+    double balance_error;     /* |U_net_drop - U_nonlocal| / |U_nonlocal| */
+    double end_distance;      /* D where F first reaches force_tol f_f (linear
+                                 interpolation), NAN if not reached [length] */
     double relaxation_length; /* end_distance - L_f [length] */
-    double D_last, F_last; /* the last recorded state */
+    double D_last, F_last;    /* the last recorded state */
     double stretch_max_other; /* longest other fine strand / L_f over the decay */
-    double U_intact;       /* total strand energy at h_c, strand intact */
-    double U_cut;          /* ... after the spring is removed from the last
-                              state and the network relaxes (NAN if that
-                              found no stable minimum) */
-    double U_release_direct; /* U_intact - u_start - U_cut: the nonlocal
-                              release of a full relaxation [force*length] */
-    int64_t steps;         /* accepted decay steps */
-    int64_t rejected;      /* steps retried smaller (force change or Newton) */
-    nf_solver_stats stats; /* Newton work of the decay */
+    double U_intact;          /* total strand energy at h_c, strand intact */
+    double U_cut;             /* ... after the spring is removed from the last
+                                 state and the network relaxes (NAN if that
+                                 found no stable minimum) */
+    double U_release_direct;  /* U_intact - u_start - U_cut: the nonlocal
+                               release of a full relaxation [force*length] */
+    int64_t steps;            /* accepted decay steps */
+    int64_t rejected;         /* steps retried smaller (force change or Newton) */
+    nf_solver_stats stats;    /* Newton work of the decay */
     double wall_time_s;
 } nf_decay_result;
 
 /* Run the protocol on the notched sample at h_c (critical, as returned by
  * nf_puretest_run) for its bridging strand `strand` (r->critical_strand).
- * critical is not modified (the protocol works on a copy). curve may be
- * NULL. Returns NF_OK when the protocol ran (see r->end), NF_EINVAL for a
- * bad strand index or parameters, NF_ENOMEM, NF_ESOLVER. */
+ * critical is not modified (the protocol works on a copy). curve (may be
+ * NULL) is overwritten with the recorded states. Returns NF_OK when the
+ * protocol ran (see r->end), NF_EINVAL for a bad strand index or parameters,
+ * NF_ENOMEM, NF_ESOLVER. */
 int nf_decay_run(const nf_state *critical, int64_t strand, const nf_strand *law,
                  const nf_case *c, nf_decay_result *r, nf_decay_curve *curve);
 

@@ -58,4 +58,10 @@ int nf_plot_write(nf_plot *p, const char *path);
 int nf_plot_network(const nf_state *st, const double *value, const char *title,
                     const char *bar_label, const double *window, const char *path);
 
+/* The same with the colour scale fixed to [vmin, vmax] (values outside take
+ * the end colours) instead of the range of the drawn values. */
+int nf_plot_network_range(const nf_state *st, const double *value, double vmin,
+                          double vmax, const char *title, const char *bar_label,
+                          const double *window, const char *path);
+
 #endif

@@ -38,10 +38,10 @@
 
 #include "netfrac/config.h"
 
-#define NF_SWEEP_MAX_AXES 16
-#define NF_SWEEP_MAX_VALUES 10000  /* values of one axis */
-#define NF_SWEEP_MAX_CASES 1000000 /* cases of one sweep */
-#define NF_SWEEP_ID_LEN 16         /* hex digits of a case id */
+#define NF_SWEEP_MAX_AXES   16
+#define NF_SWEEP_MAX_VALUES 10000   /* values of one axis */
+#define NF_SWEEP_MAX_CASES  1000000 /* cases of one sweep */
+#define NF_SWEEP_ID_LEN     16      /* hex digits of a case id */
 
 /* Expand the value text of sweep key `key` (used in messages) into values:
  * *values (size *n, each a NUL-terminated string to pass to nf_case_set)
@@ -61,16 +61,16 @@ typedef struct nf_sweep_axis {
 } nf_sweep_axis;
 
 typedef struct nf_sweep {
-    char path[NF_PATH_MAX];            /* the sweep file */
-    nf_case base;                      /* defaults + the file's case keys */
-    char **base_sets;                  /* "section.key=value" of the base, size n_base */
+    char path[NF_PATH_MAX]; /* the sweep file */
+    nf_case base;           /* defaults + the file's case keys */
+    char **base_sets;       /* "section.key=value" of the base, size n_base */
     int n_base;
     nf_sweep_axis axes[NF_SWEEP_MAX_AXES]; /* size n_axes */
     int n_axes;
-    int64_t n_cases;                   /* product of the axis sizes (>= 1) */
-    int64_t n_unique;                  /* distinct ids among them */
-    int sets_threads;                  /* solver.threads given by the file */
-    char (*ids)[NF_SWEEP_ID_LEN + 1];  /* id of each case, size n_cases */
+    int64_t n_cases;                  /* product of the axis sizes (>= 1) */
+    int64_t n_unique;                 /* distinct ids among them */
+    int sets_threads;                 /* solver.threads given by the file */
+    char (*ids)[NF_SWEEP_ID_LEN + 1]; /* id of each case, size n_cases */
 } nf_sweep;
 
 /* Read and check a sweep file: parse the base and the axes, then build and
@@ -94,36 +94,36 @@ int nf_sweep_case_ini(const nf_sweep *sw, int64_t index, FILE *fp);
 
 /* Progress of a running sweep, reported after each finished case. */
 typedef struct nf_sweep_progress {
-    int64_t total;    /* distinct cases of the sweep */
-    int64_t recorded; /* in the results, this run or earlier */
-    int64_t failed;   /* ... of which failed (this run) */
-    int64_t running;  /* worker processes running */
-    double elapsed_s; /* since this run started */
-    double eta_s;     /* estimated time to the end; < 0: not known yet */
-    const char *id;   /* the case that just finished (NULL at the start) */
+    int64_t total;       /* distinct cases of the sweep */
+    int64_t recorded;    /* in the results, this run or earlier */
+    int64_t failed;      /* ... of which failed (this run) */
+    int64_t running;     /* worker processes running */
+    double elapsed_s;    /* since this run started */
+    double eta_s;        /* estimated time to the end; < 0: not known yet */
+    const char *id;      /* the case that just finished (NULL at the start) */
     const char *outcome; /* its outcome */
 } nf_sweep_progress;
 typedef void (*nf_sweep_progress_fn)(void *ctx, const nf_sweep_progress *p);
 
 typedef struct nf_sweep_options {
-    const char *out_dir;  /* DIR (created) */
-    const char *program;  /* the netfrac executable the workers run */
-    int jobs;             /* worker processes, >= 1 */
-    int threads_per_case; /* solver.threads passed to each worker unless the
-                             sweep file sets it; 0 = leave the case's value */
+    const char *out_dir;           /* DIR (created) */
+    const char *program;           /* the netfrac executable the workers run */
+    int jobs;                      /* worker processes, >= 1 */
+    int threads_per_case;          /* solver.threads passed to each worker unless the
+                                      sweep file sets it; 0 = leave the case's value */
     nf_sweep_progress_fn progress; /* may be NULL */
     void *ctx;
 } nf_sweep_options;
 
 typedef struct nf_sweep_summary {
-    int64_t total;      /* distinct cases */
-    int64_t duplicates; /* cases of the product with an id seen before */
-    int64_t skipped;    /* already recorded before this run */
-    int64_t run;        /* finished in this run */
-    int64_t ok, failed; /* ... by status */
+    int64_t total;         /* distinct cases */
+    int64_t duplicates;    /* cases of the product with an id seen before */
+    int64_t skipped;       /* already recorded before this run */
+    int64_t run;           /* finished in this run */
+    int64_t ok, failed;    /* ... by status */
     int64_t ignored_lines; /* unreadable lines in results.jsonl (left, not used) */
     double wall_time_s;
-    int interrupted;    /* 1: stopped by SIGINT/SIGTERM (rerun to resume) */
+    int interrupted; /* 1: stopped by SIGINT/SIGTERM (rerun to resume) */
 } nf_sweep_summary;
 
 /* Run every case not yet recorded in opt->out_dir, opt->jobs at a time, each

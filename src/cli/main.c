@@ -6,6 +6,8 @@
  *   gave no answer (no rupture, divergence, no stable minimum; nothing
  *   written). Errors print one line "netfrac: error: <message>" to stderr.
  */
+#include <cjson/cJSON.h>
+#include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -14,11 +16,15 @@
 
 #include "netfrac/config.h"
 #include "netfrac/decay.h"
+#include "netfrac/figures.h"
+#include "netfrac/fit.h"
 #include "netfrac/io.h"
+#include "netfrac/lammps.h"
 #include "netfrac/lattice.h"
 #include "netfrac/puretest.h"
 #include "netfrac/status.h"
 #include "netfrac/strand.h"
+#include "netfrac/sweep.h"
 #include "netfrac/version.h"
 
 enum { EXIT_RESULT = 0, EXIT_ERROR = 1, EXIT_USAGE = 2, EXIT_NO_ANSWER = 3 };
@@ -40,6 +46,14 @@ static const char usage_main[] =
     "                    tabulate the strand law as CSV (L,f,k,u) on stdout\n"
     "  decay [CASE.ini] [--set section.key=value ...] [--out DIR]\n"
     "                    post-rupture force decay: local vs nonlocal energy\n"
+    "  sweep SWEEP.ini [--out DIR] [--jobs N]\n"
+    "                    run many cases in parallel; results.csv/.jsonl; resumable\n"
+    "  fit RESULTS [--json] [--plots DIR]\n"
+    "                    fit alpha of gamma0/M = alpha f_f L_f per lattice\n"
+    "  figures [CASE.ini] [--set ...] [--out DIR]\n"
+    "                    run the case and draw its figures (PNG, SVG)\n"
+    "  export-lammps [CASE.ini] [--set ...] [--out DIR]\n"
+    "                    the network at h_c as LAMMPS data, bond table, input\n"
     "  keys              list every case-file key with default, unit and range\n"
     "\n"
     "options:\n"
@@ -372,11 +386,12 @@ static int cmd_decay(int argc, char **argv) {
     double fL = in.f_f * in.L_f, U = dr.U_strand + dr.U_nonlocal;
     int n_loop = nf_lattice_n_loop(c.lattice.kind);
     printf("netfrac %s: force decay, case '%s' (%s lattice, %lld layers, %s strand)\n",
-           NF_VERSION, c.name, nf_lattice_name(c.lattice.kind), (long long)c.lattice.layers,
-           nf_case_law_name(in.law));
+           NF_VERSION, c.name, nf_lattice_name(c.lattice.kind),
+           (long long)c.lattice.layers, nf_case_law_name(in.law));
     if (dr.end != NF_DECAY_FORCE_TOL) printf("  note               %s\n", dr.message);
     printf("  U_strand           %.6g f_f L_f  (local)\n", dr.U_strand / fL);
-    printf("  U_nonlocal         %.6g f_f L_f  (area under the decay)\n", dr.U_nonlocal / fL);
+    printf("  U_nonlocal         %.6g f_f L_f  (area under the decay)\n",
+           dr.U_nonlocal / fL);
     printf("  U_total            %.6g f_f L_f\n", U / fL);
     printf("  gamma0/M           %.6g f_f L_f  (relative difference %+.3g)\n",
            r.gamma0_over_M / fL, (U - r.gamma0_over_M) / r.gamma0_over_M);
@@ -384,9 +399,10 @@ static int cmd_decay(int argc, char **argv) {
            n_loop - 1);
     printf("  relaxation length  %.6g L_f  (n_loop - 2 = %d)\n",
            dr.relaxation_length / in.L_f, n_loop - 2);
-    printf("  energy balance     %.2g  (|network energy drop - area| / area; tol %.0e%s)\n",
-           dr.balance_error, NF_DECAY_BALANCE_TOL,
-           dr.balance_error <= NF_DECAY_BALANCE_TOL ? "" : ", NOT MET");
+    printf(
+        "  energy balance     %.2g  (|network energy drop - area| / area; tol %.0e%s)\n",
+        dr.balance_error, NF_DECAY_BALANCE_TOL,
+        dr.balance_error <= NF_DECAY_BALANCE_TOL ? "" : ", NOT MET");
     printf("  spring stiffness   %.6g [force/length] = %g x the strand's dF/dL\n",
            dr.k_spring, c.decay.stiffness);
     printf("  steps              %lld (%lld retried), %lld Newton iterations\n",
@@ -394,7 +410,8 @@ static int cmd_decay(int argc, char **argv) {
            (long long)dr.stats.newton_iterations);
     printf("  wall time          %.3g s (pure-shear test %.3g s)\n",
            r.wall_time_s + dr.wall_time_s, r.wall_time_s);
-    printf("outputs: %s/results.json, %s/decay.csv, %s/decay.png, %s/decay.svg, %s/case.ini\n",
+    printf("outputs: %s/results.json, %s/decay.csv, %s/decay.png, %s/decay.svg, "
+           "%s/case.ini\n",
            a.out, a.out, a.out, a.out, a.out);
     code = EXIT_RESULT;
 done:
@@ -437,6 +454,551 @@ static int cmd_keys(int argc, char **argv) {
     return code;
 }
 
+/* ---- sweep, fit, figures, export-lammps -------------------------------------- */
+
+static const char usage_sweep[] =
+    "usage: netfrac sweep SWEEP.ini [--out DIR] [--jobs N] [--list]\n"
+    "\n"
+    "Runs every case of a sweep file: a case file (the usual sections and keys)\n"
+    "plus a [sweep] section whose keys are case keys written section.key, each\n"
+    "with a list of values separated by commas, lin(a, b, n) or log(a, b, n):\n"
+    "\n"
+    "    [network]\n"
+    "    layers = 16\n"
+    "    [sweep]\n"
+    "    network.lattice = triangular, square, hexagonal\n"
+    "    strand.f_f = log(1e-9, 1, 4)\n"
+    "\n"
+    "The cases are the cartesian product of the values; every case is checked\n"
+    "before anything runs. N worker processes run `netfrac run` on the cases,\n"
+    "and each finished case is appended at once to DIR/results.csv and\n"
+    "DIR/results.jsonl (its varying keys, gamma0, M, gamma0/M, alpha, h_c/h0,\n"
+    "U_strand, the Lake-Thomas ratio, f_f, L_f, the lattice, n_loop, the wall\n"
+    "time and the outcome or the reason it failed); each case's own outputs are\n"
+    "in DIR/cases/ID. Rerunning the same command resumes: cases already in\n"
+    "DIR/results.jsonl are skipped (a case is known by a hash of all its keys).\n"
+    "A failed case is recorded and the sweep goes on.\n"
+    "\n"
+    "  --out DIR     results directory (default: sweep_out; created)\n"
+    "  --jobs N      worker processes (default: the number of cores)\n"
+    "  --list        print the cases (id and values) and exit\n"
+    "  -h, --help    this help\n"
+    "\n"
+    "Exit codes: 0 the sweep completed (failed cases included, see the summary),\n"
+    "1 error or interrupted (rerun to resume), 2 invalid sweep file or usage.\n";
+
+static const char usage_fit[] =
+    "usage: netfrac fit RESULTS [--json] [--plots DIR]\n"
+    "\n"
+    "Fits gamma0/M = alpha f_f L_f per lattice to a results table of `netfrac\n"
+    "sweep` (results.jsonl or results.csv; a results.json of `netfrac run` also\n"
+    "works), using the cases whose outcome is a rupture: alpha from the mean of\n"
+    "ln(gamma0/M / (f_f L_f)) (least squares in log space, slope 1), alpha_ls by\n"
+    "least squares through the origin, the free log-log slope as a check, the\n"
+    "spread (standard deviation of gamma0/(M f_f L_f)), R^2, the largest\n"
+    "relative deviation, and the Lake-Thomas ratio gamma0/(M U_strand); then\n"
+    "alpha = c (n_loop - 2) over the 2D lattices, and every case.\n"
+    "\n"
+    "  --json        print a JSON object keyed by lattice instead (alpha, r2, n,\n"
+    "                max_rel_dev, ..., the loop fit and the cases of each)\n"
+    "  --plots DIR   also draw DIR/collapse.{png,svg} and DIR/alpha_loop.{png,svg}\n"
+    "  -h, --help    this help\n"
+    "\n"
+    "Exit codes: 0 fitted, 1 error, 2 usage or unreadable table, 3 no usable case.\n";
+
+static const char usage_figures[] =
+    "usage: netfrac figures [CASE.ini] [--set section.key=value ...] [--out DIR]\n"
+    "\n"
+    "Runs the case like `netfrac run` and also draws, as PNG and SVG in DIR:\n"
+    "network_tip (the crack-tip region at h_c coloured by stored strand energy\n"
+    "u/U_strand), network (the whole notched sample at h_c), loading (nominal\n"
+    "stress against h/h0 of both samples) and strand_laws (the m-FJC law at the\n"
+    "case's rupture point for K2/K1 = 1 ... 3e4, and the case's own law).\n"
+    "\n"
+    "  --set section.key=value   override one key (repeatable)\n"
+    "  --out DIR                 output directory (default: out; created)\n"
+    "  -h, --help                this help\n";
+
+static const char usage_export_lammps[] =
+    "usage: netfrac export-lammps [CASE.ini] [--set section.key=value ...] [--out DIR]\n"
+    "                             [--affine] [--table-points N]\n"
+    "\n"
+    "Runs the case to the critical height h_c and exports the notched network at\n"
+    "h_c for LAMMPS: DIR/network.data (atom_style bond; atom types 1 free,\n"
+    "2 bottom, 3 top, 4 sides), DIR/strand.table (bond_style table, one section\n"
+    "per strand type, the force as -dE/dr) and DIR/in.minimize, which holds the\n"
+    "grips, minimises and prints LAMMPS's energy next to netfrac's. Run it with\n"
+    "`cd DIR && lmp -in in.minimize`.\n"
+    "\n"
+    "  --set section.key=value   override one key (repeatable)\n"
+    "  --out DIR                 output directory (default: lammps; created)\n"
+    "  --affine                  start LAMMPS from the affine stretch of the\n"
+    "                            reference to h_c instead of netfrac's equilibrium\n"
+    "  --table-points N          rows of each bond table (default 5000, N >= 10)\n"
+    "  -h, --help                this help\n";
+
+static void fmt_duration(double s, char *buf, size_t n) {
+    if (!(s >= 0) || !isfinite(s))
+        snprintf(buf, n, "?");
+    else if (s < 60)
+        snprintf(buf, n, "%.0fs", s);
+    else if (s < 3600)
+        snprintf(buf, n, "%dm%02ds", (int)(s / 60), (int)fmod(s, 60));
+    else
+        snprintf(buf, n, "%dh%02dm", (int)(s / 3600), (int)fmod(s / 60, 60));
+}
+
+typedef struct sweep_view {
+    int tty;   /* stderr is a terminal: one progress line, rewritten */
+    int shown; /* it is on screen */
+} sweep_view;
+
+static void sweep_progress(void *ctx, const nf_sweep_progress *p) {
+    sweep_view *v = ctx;
+    char el[32], eta[32];
+    fmt_duration(p->elapsed_s, el, sizeof el);
+    fmt_duration(p->eta_s, eta, sizeof eta);
+    if (v->tty) {
+        fprintf(stderr,
+                "\r sweep: %lld/%lld done (%lld failed), %lld running, %s elapsed, ETA "
+                "%s\033[K",
+                (long long)p->recorded, (long long)p->total, (long long)p->failed,
+                (long long)p->running, el, p->eta_s < 0 ? "?" : eta);
+        v->shown = 1;
+    } else if (p->id) {
+        fprintf(stderr, "netfrac sweep: [%lld/%lld] %s %s (%s elapsed, ETA %s)\n",
+                (long long)p->recorded, (long long)p->total, p->id, p->outcome, el, eta);
+    }
+}
+
+/* The running executable, for the workers. */
+static int self_path(char *buf, size_t n) {
+    ssize_t len = readlink("/proc/self/exe", buf, n - 1);
+    if (len <= 0 || (size_t)len >= n - 1)
+        return nf_error(NF_EIO, "cannot find the netfrac executable (/proc/self/exe)");
+    buf[len] = '\0';
+    return NF_OK;
+}
+
+static int cmd_sweep(int argc, char **argv) {
+    const char *path = NULL, *out = "sweep_out";
+    long jobs = 0;
+    int list = 0, code = EXIT_RESULT;
+    nf_sweep *sw = NULL;
+    for (int i = 0; i < argc; i++) {
+        const char *v;
+        int missing = 0;
+        if (!strcmp(argv[i], "-h") || !strcmp(argv[i], "--help")) {
+            fputs(usage_sweep, stdout);
+            return EXIT_RESULT;
+        } else if (!strcmp(argv[i], "--list")) {
+            list = 1;
+        } else if ((v = option_value("--out", argc, argv, &i, &missing)) || missing) {
+            if (missing || !v[0]) return usage_error("sweep", "--out needs a directory");
+            out = v;
+        } else if ((v = option_value("--jobs", argc, argv, &i, &missing)) || missing) {
+            char *end;
+            if (missing) return usage_error("sweep", "--jobs needs a number");
+            jobs = strtol(v, &end, 10);
+            if (!v[0] || *end || jobs < 1 || jobs > 1024)
+                return usage_error("sweep",
+                                   "--jobs '%s': expected an integer in [1, 1024]", v);
+        } else if (argv[i][0] == '-' && argv[i][1]) {
+            return usage_error("sweep", "unknown option '%s'", argv[i]);
+        } else if (path) {
+            return usage_error("sweep", "unexpected argument '%s'", argv[i]);
+        } else {
+            path = argv[i];
+        }
+    }
+    if (!path) return usage_error("sweep", "missing the sweep file SWEEP.ini");
+    int rc = nf_sweep_read(path, &sw);
+    if (rc < 0) return fail(rc);
+    if (list) {
+        printf("id");
+        for (int a = 0; a < sw->n_axes; a++)
+            printf("  %s", sw->axes[a].key);
+        printf("\n");
+        for (int64_t i = 0; i < sw->n_cases; i++) {
+            nf_case c;
+            const char *values[NF_SWEEP_MAX_AXES];
+            nf_sweep_case(sw, i, &c, values);
+            printf("%s", sw->ids[i]);
+            for (int a = 0; a < sw->n_axes; a++)
+                printf("  %s", values[a]);
+            printf("\n");
+        }
+        nf_sweep_destroy(&sw);
+        return EXIT_RESULT;
+    }
+    char exe[NF_PATH_MAX];
+    if ((rc = self_path(exe, sizeof exe)) < 0) {
+        nf_sweep_destroy(&sw);
+        return fail(rc);
+    }
+    long cores = sysconf(_SC_NPROCESSORS_ONLN);
+    if (cores < 1) cores = 1;
+    nf_sweep_options o = {out, exe, (int)(jobs > 0 ? jobs : cores), 0, sweep_progress,
+                          NULL};
+    o.threads_per_case = (int)(cores / o.jobs > 0 ? cores / o.jobs : 1);
+    sweep_view view = {isatty(STDERR_FILENO), 0};
+    o.ctx = &view;
+    printf("netfrac sweep: %s: %lld cases", path, (long long)sw->n_unique);
+    if (sw->n_cases > sw->n_unique)
+        printf(" (%lld duplicates in the product)",
+               (long long)(sw->n_cases - sw->n_unique));
+    printf(" over %d keys, %d workers -> %s\n", sw->n_axes, o.jobs, out);
+    fflush(stdout);
+    nf_sweep_summary sum;
+    rc = nf_sweep_run(sw, &o, &sum);
+    if (view.shown) fprintf(stderr, "\r\033[K");
+    if (rc < 0) {
+        code = fail(rc);
+        goto done;
+    }
+    char wall[32];
+    fmt_duration(sum.wall_time_s, wall, sizeof wall);
+    printf(
+        "netfrac sweep: %lld cases: %lld recorded earlier, %lld run now (%lld ok, %lld "
+        "failed) in %s (%.1f s)\n",
+        (long long)sum.total, (long long)sum.skipped, (long long)sum.run,
+        (long long)sum.ok, (long long)sum.failed, wall, sum.wall_time_s);
+    if (sum.ignored_lines)
+        printf("netfrac sweep: %lld unreadable lines in %s/results.jsonl were ignored\n",
+               (long long)sum.ignored_lines, out);
+    printf("results: %s/results.csv, %s/results.jsonl\n", out, out);
+    if (sum.failed)
+        printf(
+            "failed cases: see the outcome and reason columns, and %s/cases/ID/log.txt\n",
+            out);
+    if (sum.interrupted) {
+        fprintf(stderr,
+                "netfrac: sweep interrupted: %lld of %lld cases recorded; rerun the same "
+                "command to resume\n",
+                (long long)(sum.skipped + sum.run), (long long)sum.total);
+        code = EXIT_ERROR;
+    }
+done:
+    nf_sweep_destroy(&sw);
+    return code;
+}
+
+static void fit_json_num(cJSON *o, const char *name, double v) {
+    if (isfinite(v))
+        cJSON_AddNumberToObject(o, name, v);
+    else
+        cJSON_AddNullToObject(o, name);
+}
+
+static int cmd_fit(int argc, char **argv) {
+    const char *path = NULL, *plots = NULL;
+    int json = 0, code = EXIT_RESULT;
+    for (int i = 0; i < argc; i++) {
+        const char *v;
+        int missing = 0;
+        if (!strcmp(argv[i], "-h") || !strcmp(argv[i], "--help")) {
+            fputs(usage_fit, stdout);
+            return EXIT_RESULT;
+        } else if (!strcmp(argv[i], "--json")) {
+            json = 1;
+        } else if ((v = option_value("--plots", argc, argv, &i, &missing)) || missing) {
+            if (missing || !v[0]) return usage_error("fit", "--plots needs a directory");
+            plots = v;
+        } else if (argv[i][0] == '-' && argv[i][1]) {
+            return usage_error("fit", "unknown option '%s'", argv[i]);
+        } else if (path) {
+            return usage_error("fit", "unexpected argument '%s'", argv[i]);
+        } else {
+            path = argv[i];
+        }
+    }
+    if (!path) return usage_error("fit", "missing the results table RESULTS");
+    nf_fit_data d;
+    nf_fit_lattice *lat = NULL;
+    int n_lat = 0;
+    nf_fit_loop loop;
+    int rc = nf_fit_read(path, &d);
+    if (rc < 0) return fail(rc);
+    if (d.n == 0) {
+        fprintf(stderr,
+                "netfrac: fit: '%s' has no usable case (%lld records without a rupture "
+                "result, %lld unreadable lines)\n",
+                path, (long long)d.excluded, (long long)d.bad_lines);
+        nf_fit_data_free(&d);
+        return EXIT_NO_ANSWER;
+    }
+    rc = nf_fit_by_lattice(&d, &lat, &n_lat, &loop);
+    if (rc < 0) {
+        code = fail(rc);
+        goto done;
+    }
+    if (json) {
+        cJSON *root = cJSON_CreateObject();
+        for (int j = 0; root && j < n_lat; j++) {
+            const nf_fit_lattice *L = &lat[j];
+            const nf_fit_result *f = &L->fit;
+            cJSON *o = cJSON_AddObjectToObject(root, L->lattice);
+            if (!o) continue;
+            fit_json_num(o, "alpha", f->alpha);
+            fit_json_num(o, "r2", f->r2);
+            cJSON_AddNumberToObject(o, "n", (double)f->n);
+            fit_json_num(o, "max_rel_dev", f->max_rel_dev);
+            fit_json_num(o, "alpha_ls", f->alpha_ls);
+            fit_json_num(o, "r2_ls", f->r2_ls);
+            fit_json_num(o, "slope_log", f->slope_log);
+            fit_json_num(o, "r2_slope", f->r2_slope);
+            fit_json_num(o, "ratio_mean", f->ratio_mean);
+            fit_json_num(o, "ratio_sd", f->ratio_sd);
+            cJSON_AddNumberToObject(o, "n_loop", L->n_loop);
+            fit_json_num(o, "alpha_over_n_loop_minus_2",
+                         L->n_loop > 2 ? f->alpha / (L->n_loop - 2.0) : NAN);
+            fit_json_num(o, "loop_fit_c", loop.c);
+            fit_json_num(o, "loop_fit_r2", loop.r2);
+            fit_json_num(o, "lake_thomas_ratio_min", L->lt_min);
+            fit_json_num(o, "lake_thomas_ratio_mean", L->lt_mean);
+            fit_json_num(o, "lake_thomas_ratio_max", L->lt_max);
+            fit_json_num(o, "K2_over_K1_min", L->K2_over_K1_min);
+            fit_json_num(o, "K2_over_K1_max", L->K2_over_K1_max);
+            cJSON *cases = cJSON_AddArrayToObject(o, "cases");
+            for (int64_t i = 0; cases && i < d.n; i++) {
+                const nf_fit_point *p = &d.p[i];
+                if (strcmp(p->lattice, L->lattice)) continue;
+                cJSON *c = cJSON_CreateObject();
+                if (!c) continue;
+                cJSON_AddStringToObject(c, "id", p->id);
+                fit_json_num(c, "f_f", p->f_f);
+                fit_json_num(c, "L_f", p->L_f);
+                fit_json_num(c, "K2_over_K1", p->K2_over_K1);
+                fit_json_num(c, "gamma0_over_M", p->gamma0_over_M);
+                fit_json_num(c, "alpha", p->gamma0_over_M / (p->f_f * p->L_f));
+                fit_json_num(c, "lake_thomas_ratio", p->lake_thomas_ratio);
+                cJSON_AddItemToArray(cases, c);
+            }
+        }
+        char *text = root ? cJSON_Print(root) : NULL;
+        if (!text) {
+            cJSON_Delete(root);
+            fprintf(stderr, "netfrac: error: out of memory\n");
+            code = EXIT_ERROR;
+            goto done;
+        }
+        printf("%s\n", text);
+        cJSON_free(text);
+        cJSON_Delete(root);
+    } else {
+        printf("netfrac fit: %s: %lld cases used", path, (long long)d.n);
+        if (d.excluded)
+            printf(", %lld without a rupture result left out", (long long)d.excluded);
+        printf("\n\ngamma0/M = alpha f_f L_f per lattice (alpha: least squares in log "
+               "space, "
+               "slope 1)\n");
+        printf("%-11s %6s %5s %10s %10s %10s %9s %8s %11s  %s\n", "lattice", "n_loop",
+               "n", "alpha", "spread_sd", "alpha_ls", "R^2", "slope", "max_rel_dev",
+               "Lake-Thomas ratio min/mean/max");
+        for (int j = 0; j < n_lat; j++) {
+            const nf_fit_lattice *L = &lat[j];
+            const nf_fit_result *f = &L->fit;
+            printf(
+                "%-11s %6d %5lld %10.5g %10.3g %10.5g %9.6f %8.5f %11.3g  %.4g / %.4g / "
+                "%.4g\n",
+                L->lattice, L->n_loop, (long long)f->n, f->alpha, f->ratio_sd,
+                f->alpha_ls, f->r2, f->slope_log, f->max_rel_dev, L->lt_min, L->lt_mean,
+                L->lt_max);
+        }
+        if (loop.n > 0) {
+            printf(
+                "\nalpha = c (n_loop - 2) through the origin over %lld 2D lattices: c = "
+                "%.5g, R^2 = %.5f\n",
+                (long long)loop.n, loop.c, loop.r2);
+            for (int j = 0; j < n_lat; j++)
+                if (lat[j].n_loop > 2)
+                    printf("  %-11s alpha/(n_loop - 2) = %.5g\n", lat[j].lattice,
+                           lat[j].fit.alpha / (lat[j].n_loop - 2.0));
+        }
+        printf("\nper case:\n%-16s %-11s %11s %11s %9s %12s %10s %10s\n", "id", "lattice",
+               "f_f", "L_f", "K2/K1", "gamma0/M", "alpha", "LT_ratio");
+        for (int64_t i = 0; i < d.n; i++) {
+            const nf_fit_point *p = &d.p[i];
+            printf("%-16s %-11s %11.4g %11.4g %9.4g %12.6g %10.6g %10.5g\n", p->id,
+                   p->lattice, p->f_f, p->L_f, p->K2_over_K1, p->gamma0_over_M,
+                   p->gamma0_over_M / (p->f_f * p->L_f), p->lake_thomas_ratio);
+        }
+    }
+    if (plots) {
+        char fig[NF_PATH_MAX];
+        rc = nf_io_mkdir_p(plots);
+        if (rc >= 0 && snprintf(fig, sizeof fig, "%s/collapse", plots) < (int)sizeof fig)
+            rc = nf_figure_collapse(&d, lat, n_lat, fig);
+        if (rc >= 0 &&
+            snprintf(fig, sizeof fig, "%s/alpha_loop", plots) < (int)sizeof fig)
+            rc = nf_figure_alpha_loop(lat, n_lat, &loop, fig);
+        if (rc < 0) {
+            code = fail(rc);
+            goto done;
+        }
+        fprintf(json ? stderr : stdout,
+                "figures: %s/collapse.{png,svg}, %s/alpha_loop.{png,svg}\n", plots,
+                plots);
+    }
+done:
+    free(lat);
+    nf_fit_data_free(&d);
+    return code;
+}
+
+/* Run a case to h_c with the critical state (for figures and the export);
+ * prints the outcome on failure. Returns 0 or an exit code. */
+static int run_critical(const char *cmd, nf_case *c, nf_strand *s, nf_puretest_result *r,
+                        nf_curve *notched, nf_curve *unnotched, nf_state *critical) {
+    progress_ctx pc = {isatty(STDERR_FILENO), 0};
+    memset(r, 0, sizeof *r);
+    int rc = nf_puretest_run(c, s, r, notched, unnotched, critical, progress, &pc);
+    if (pc.shown) fprintf(stderr, "\r\033[K");
+    if (rc < 0) return fail(rc);
+    if (r->outcome < 0) {
+        fprintf(stderr, "netfrac: %s: %s\n", nf_outcome_name(r->outcome), r->message);
+        return EXIT_NO_ANSWER;
+    }
+    if (r->outcome != NF_OUTCOME_RUPTURE || !critical->net) {
+        fprintf(stderr, "netfrac: %s: no critical state to %s (%s)\n", cmd,
+                !strcmp(cmd, "figures") ? "draw" : "export", nf_outcome_name(r->outcome));
+        return EXIT_NO_ANSWER;
+    }
+    return 0;
+}
+
+static int cmd_figures(int argc, char **argv) {
+    cli_args a;
+    nf_case c;
+    nf_strand *s = NULL;
+    nf_strand_info info;
+    nf_puretest_result r;
+    nf_curve notched = {0}, unnotched = {0};
+    nf_state critical = {0};
+    int code = parse_args("figures", argc, argv, 1, 1, 0, &a);
+    if (code || a.help) {
+        if (!code) fputs(usage_figures, stdout);
+        goto done;
+    }
+    int rc = load_case(&a, &c);
+    if (rc >= 0) rc = make_strand(&c, &s);
+    if (rc < 0) {
+        code = fail(rc);
+        goto done;
+    }
+    code = run_critical("figures", &c, s, &r, &notched, &unnotched, &critical);
+    if (code) goto done;
+    rc = nf_io_write_run(a.out, &c, s, &r, c.write_curves ? &notched : NULL,
+                         c.write_curves ? &unnotched : NULL,
+                         c.write_vtk ? &critical : NULL);
+    static const char *const names[4] = {"network_tip", "network", "loading",
+                                         "strand_laws"};
+    static const double ratios[6] = {1, 10, 100, 1e3, 1e4, 3e4};
+    char fig[NF_PATH_MAX];
+    for (int k = 0; k < 4 && rc >= 0; k++) {
+        if (snprintf(fig, sizeof fig, "%s/%s", a.out, names[k]) >= (int)sizeof fig) {
+            rc = nf_error(NF_EINVAL, "--out '%s': path too long", a.out);
+            break;
+        }
+        rc = k == 0   ? nf_figure_network(&critical, s, &r, 1, fig)
+             : k == 1 ? nf_figure_network(&critical, s, &r, 0, fig)
+             : k == 2 ? nf_figure_loading(&notched, &unnotched, &r, fig)
+                      : nf_figure_strand_laws(s, ratios, 6, fig);
+    }
+    if (rc < 0) {
+        code = fail(rc);
+        goto done;
+    }
+    nf_strand_get_info(s, &info);
+    print_summary(&c, &info, &r, a.out);
+    printf("figures: %s/{network_tip,network,loading,strand_laws}.{png,svg}\n", a.out);
+    code = EXIT_RESULT;
+done:
+    nf_curve_free(&notched);
+    nf_curve_free(&unnotched);
+    nf_state_free(&critical);
+    nf_strand_destroy(&s);
+    free(a.sets);
+    return code;
+}
+
+static int cmd_export_lammps(int argc, char **argv) {
+    cli_args a;
+    nf_case c;
+    nf_strand *s = NULL;
+    nf_puretest_result r;
+    nf_state critical = {0};
+    nf_lammps_options o;
+    nf_lammps_options_default(&o);
+    /* this command's own options first; the rest as for run */
+    char **rest = malloc(sizeof *rest * (size_t)(argc > 0 ? argc : 1));
+    int n_rest = 0, out_given = 0;
+    if (!rest) {
+        fprintf(stderr, "netfrac: error: out of memory\n");
+        return EXIT_ERROR;
+    }
+    for (int i = 0; i < argc; i++) {
+        const char *v;
+        int missing = 0;
+        if (!strcmp(argv[i], "--affine")) {
+            o.affine_start = 1;
+        } else if ((v = option_value("--table-points", argc, argv, &i, &missing)) ||
+                   missing) {
+            char *end;
+            long long n = missing ? 0 : strtoll(v, &end, 10);
+            if (missing || !v[0] || *end || n < 10 || n > 10000000) {
+                free(rest);
+                return usage_error("export-lammps",
+                                   "--table-points: expected an integer in [10, 1e7]");
+            }
+            o.table_points = n;
+        } else {
+            if (!strncmp(argv[i], "--out", 5)) out_given = 1;
+            rest[n_rest++] = argv[i];
+        }
+    }
+    int code = parse_args("export-lammps", n_rest, rest, 1, 1, 0, &a);
+    if (code || a.help) {
+        if (!code) fputs(usage_export_lammps, stdout);
+        goto done;
+    }
+    if (!out_given) a.out = "lammps";
+    int rc = load_case(&a, &c);
+    if (rc >= 0) rc = make_strand(&c, &s);
+    if (rc < 0) {
+        code = fail(rc);
+        goto done;
+    }
+    code = run_critical("export-lammps", &c, s, &r, NULL, NULL, &critical);
+    if (code) goto done;
+    o.U_ref = nf_lammps_state_energy(&critical, s);
+    rc = nf_lammps_export(a.out, &critical, s, &o, c.name);
+    if (rc < 0) {
+        code = fail(rc);
+        goto done;
+    }
+    int64_t bonds = 0;
+    for (int64_t k = 0; k < critical.net->n_strands; k++)
+        bonds += !critical.net->broken[k];
+    printf("netfrac %s: case '%s': the notched sample at h_c = %.8g h0 for LAMMPS\n",
+           NF_VERSION, c.name, r.h_c_over_h0);
+    printf("  atoms, bonds       %lld, %lld\n", (long long)critical.net->n_nodes,
+           (long long)bonds);
+    printf("  netfrac energy     %.15g  [force*length]\n", o.U_ref);
+    printf("  start              %s\n",
+           o.affine_start ? "affine stretch of the reference" : "netfrac's equilibrium");
+    printf("outputs: %s/network.data, %s/strand.table, %s/in.minimize\n", a.out, a.out,
+           a.out);
+    printf("run: cd %s && lmp -in in.minimize\n", a.out);
+    code = EXIT_RESULT;
+done:
+    nf_state_free(&critical);
+    nf_strand_destroy(&s);
+    free(a.sets);
+    free(rest);
+    return code;
+}
+
 int main(int argc, char **argv) {
     int code;
     if (argc < 2) {
@@ -456,6 +1018,14 @@ int main(int argc, char **argv) {
         code = cmd_strand(argc - 2, argv + 2);
     } else if (!strcmp(cmd, "decay")) {
         code = cmd_decay(argc - 2, argv + 2);
+    } else if (!strcmp(cmd, "sweep")) {
+        code = cmd_sweep(argc - 2, argv + 2);
+    } else if (!strcmp(cmd, "fit")) {
+        code = cmd_fit(argc - 2, argv + 2);
+    } else if (!strcmp(cmd, "figures")) {
+        code = cmd_figures(argc - 2, argv + 2);
+    } else if (!strcmp(cmd, "export-lammps")) {
+        code = cmd_export_lammps(argc - 2, argv + 2);
     } else if (!strcmp(cmd, "keys")) {
         code = cmd_keys(argc - 2, argv + 2);
     } else {

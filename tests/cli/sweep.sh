@@ -1,0 +1,124 @@
+#!/usr/bin/env bash
+# sweep.sh - `netfrac sweep` and `netfrac fit` end to end: bad sweep files
+# are rejected before anything runs (exit 2, the message names the key and
+# the value, no output directory); a sweep with a failing case records it
+# with its reason and completes (exit 0, "1 failed"); --list prints the
+# cases; `fit` prints per-lattice alpha, --json is keyed by lattice with
+# alpha, r2, n, max_rel_dev, and --plots draws PNG and SVG figures.
+# usage: bash sweep.sh PATH/TO/netfrac TESTS/DATA/DIR
+set -u
+NF=${1:?usage: sweep.sh NETFRAC DATA_DIR}
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+pass=0
+failed=0
+ok() { pass=$((pass + 1)); echo "ok    $1"; }
+bad() { failed=$((failed + 1)); echo "FAIL  $1"; }
+
+# bad sweep files: "sweep body|text the message must contain"
+while IFS='|' read -r body want; do
+    printf '%b\n' "$body" >"$tmp/bad.ini"
+    "$NF" sweep "$tmp/bad.ini" --out "$tmp/bad_out" >"$tmp/out" 2>"$tmp/err"
+    code=$?
+    if [ "$code" -eq 2 ] && grep -qF -- "$want" "$tmp/err" && [ ! -e "$tmp/bad_out" ]; then
+        ok "rejected: $(head -c 60 "$tmp/err" | tr '\n' ' ')..."
+    else
+        bad "sweep '$body': exit $code, stderr: $(cat "$tmp/err")"
+    fi
+done <<'BAD'
+[sweep]\nstrand.f_f = log(0, 1, 3)|strand.f_f: 'log(0, 1, 3)'
+[sweep]\nstrand.f_f = lin(1, 2, 1)|n = '1'
+[sweep]\nstrand.f_f = 1, , 2|empty item
+[sweep]\nstrand.f_f = 1, -2|strand.f_f = '-2'
+[sweep]\nnetwork.lattice = triangular, pentagon|network.lattice = 'pentagon'
+[sweep]\nstrand.bogus = 1, 2|strand.bogus
+[network]\nlayers = 6|no [sweep] section
+BAD
+"$NF" sweep >/dev/null 2>&1; [ $? -eq 2 ] && ok "no sweep file: exit 2" || bad "no sweep file"
+"$NF" sweep "$tmp/none.ini" >/dev/null 2>"$tmp/err"
+[ $? -ne 0 ] && grep -q "none.ini" "$tmp/err" && ok "missing file named" || bad "missing file"
+"$NF" sweep --help | grep -q "log(a, b, n)" && ok "sweep --help" || bad "sweep --help"
+
+# a sweep with one failing case (stops before any rupture)
+cat >"$tmp/s.ini" <<'INI'
+[network]
+layers = 6
+lattice = square
+[sweep]
+solver.h_max_over_h0 = 1.05, 20
+strand.L_f = 1, 1e-6
+INI
+[ "$("$NF" sweep "$tmp/s.ini" --list | wc -l)" -eq 5 ] && ok "--list: header + 4 cases" \
+    || bad "--list"
+if "$NF" sweep "$tmp/s.ini" --out "$tmp/o" --jobs 2 >"$tmp/out" 2>"$tmp/err"; then
+    ok "sweep with failing cases exits 0"
+else
+    bad "sweep exits $?"; sed 's/^/      /' "$tmp/err"
+fi
+grep -q "(2 ok, 2 failed)" "$tmp/out" && ok "summary counts the failed cases" \
+    || { bad "summary"; cat "$tmp/out"; }
+if python3 - "$tmp/o" <<'PY'; then
+import csv, json, sys
+out = sys.argv[1]
+recs = [json.loads(l) for l in open(out + "/results.jsonl")]
+assert len(recs) == 4, recs
+bad = [r for r in recs if r["status"] == "failed"]
+assert len(bad) == 2 and all(r["outcome"] == "no rupture" for r in bad), bad
+assert all("h_max_over_h0" in r["reason"] for r in bad), bad
+assert all(r["solver.h_max_over_h0"] == 1.05 for r in bad), bad
+good = [r for r in recs if r["status"] == "ok"]
+for r in good:
+    for k in ("gamma0", "M", "gamma0_over_M", "alpha", "h_c_over_h0", "U_strand",
+              "lake_thomas_ratio", "f_f", "L_f", "n_loop", "wall_time_s"):
+        assert r[k] is not None and r[k] > 0, (k, r)
+    assert r["lattice"] == "square" and r["n_loop"] == 4
+# unit invariance: L_f 1 and 1e-6 give the same alpha
+a = sorted(r["alpha"] for r in good)
+assert abs(a[0] / a[1] - 1) < 1e-8, a
+rows = list(csv.DictReader(open(out + "/results.csv")))
+assert len(rows) == 4 and "strand.L_f" in rows[0] and "reason" in rows[0]
+PY
+    ok "results: failed cases with outcome and reason, results of the others"
+else
+    bad "results contents"
+fi
+
+# fit
+if "$NF" fit "$tmp/o/results.jsonl" >"$tmp/fit.txt" 2>"$tmp/err"; then
+    ok "fit exits 0"
+else
+    bad "fit exits $?"; sed 's/^/      /' "$tmp/err"
+fi
+grep -q "^square " "$tmp/fit.txt" && grep -q "2 without a rupture result" "$tmp/fit.txt" \
+    && ok "fit text: the lattice row, the excluded cases" || { bad "fit text"; cat "$tmp/fit.txt"; }
+if "$NF" fit "$tmp/o/results.csv" --json --plots "$tmp/fig" >"$tmp/fit.json" 2>"$tmp/err" &&
+    python3 - "$tmp/fit.json" "$tmp/o/results.jsonl" <<'PY'; then
+import json, sys
+f = json.load(open(sys.argv[1]))
+assert list(f) == ["square"], f.keys()
+s = f["square"]
+for k in ("alpha", "r2", "n", "max_rel_dev"):
+    assert k in s, k
+assert s["n"] == 2
+recs = [json.loads(l) for l in open(sys.argv[2])]
+a = [r["alpha"] for r in recs if r["status"] == "ok"]
+assert abs(s["alpha"] / a[0] - 1) < 1e-8, (s["alpha"], a)
+assert s["max_rel_dev"] < 1e-8
+PY
+    ok "fit --json (from the CSV): keyed by lattice, alpha = the cases' alpha"
+else
+    bad "fit --json"; sed 's/^/      /' "$tmp/err"
+fi
+for f in collapse alpha_loop; do
+    if [ "$(head -c 4 "$tmp/fig/$f.png" | od -An -c | tr -d ' ')" = "211PNG" ] &&
+        grep -q "<svg" "$tmp/fig/$f.svg"; then
+        ok "fit --plots: $f.png and $f.svg"
+    else
+        bad "fit --plots: $f"
+    fi
+done
+"$NF" fit "$tmp/none.jsonl" >/dev/null 2>&1; [ $? -ne 0 ] && ok "fit: missing file fails" \
+    || bad "fit: missing file"
+
+echo "$pass passed, $failed failed"
+[ "$failed" -eq 0 ]

@@ -1,0 +1,86 @@
+#!/usr/bin/env bash
+# sweep_resume.sh - a sweep killed after its first recorded case resumes:
+# the rerun skips what was recorded, runs the rest, and in the end every
+# case appears exactly once in results.jsonl and results.csv, none lost.
+# The kill is SIGKILL of the sweep (no chance to clean up); its workers die
+# with it (PR_SET_PDEATHSIG) and leave no orphans.
+# usage: bash sweep_resume.sh PATH/TO/netfrac TESTS/DATA/DIR
+set -u
+NF=${1:?usage: sweep_resume.sh NETFRAC DATA_DIR}
+tmp=$(mktemp -d)
+sweep_pid=
+cleanup() {
+    [ -n "$sweep_pid" ] && kill -KILL "$sweep_pid" 2>/dev/null
+    rm -rf "$tmp"
+}
+trap cleanup EXIT
+pass=0
+failed=0
+ok() { pass=$((pass + 1)); echo "ok    $1"; }
+bad() { failed=$((failed + 1)); echo "FAIL  $1"; }
+
+cat >"$tmp/six.ini" <<'INI'
+[network]
+layers = 6
+[sweep]
+network.lattice = triangular, square, hexagonal
+strand.nonlinearity = 10, 1000
+INI
+out="$tmp/out"
+
+# 1. start, wait for the first recorded line, kill -9
+"$NF" sweep "$tmp/six.ini" --out "$out" --jobs 2 >"$tmp/run1.out" 2>"$tmp/run1.err" &
+sweep_pid=$!
+for _ in $(seq 1 1000); do # up to 10 s
+    [ -s "$out/results.jsonl" ] && break
+    kill -0 "$sweep_pid" 2>/dev/null || break
+    sleep 0.01
+done
+kill -KILL "$sweep_pid" 2>/dev/null
+wait "$sweep_pid" 2>/dev/null
+sweep_pid=
+n1=$(wc -l <"$out/results.jsonl" 2>/dev/null || echo 0)
+if [ "$n1" -ge 1 ]; then ok "killed after $n1 of 6 cases recorded"; else bad "nothing recorded before the kill"; fi
+[ "$n1" -lt 6 ] || echo "note  the sweep finished before the kill (fast machine): resume still checked"
+sleep 0.3
+if pgrep -f "$out/cases" >/dev/null; then bad "workers left running after the kill"; else ok "no orphan workers"; fi
+
+# 2. rerun: resumes
+if "$NF" sweep "$tmp/six.ini" --out "$out" --jobs 2 >"$tmp/run2.out" 2>"$tmp/run2.err"; then
+    ok "rerun exits 0"
+else
+    bad "rerun exits $?"
+    sed 's/^/      /' "$tmp/run2.err"
+fi
+grep -q "$n1 recorded earlier" "$tmp/run2.out" && ok "rerun skips the $n1 recorded cases" \
+    || { bad "rerun does not report $n1 recorded earlier"; sed 's/^/      /' "$tmp/run2.out"; }
+
+# 3. every case exactly once, in both files
+if python3 - "$out" "$tmp/six.ini" "$NF" <<'PY'; then
+import csv, json, subprocess, sys
+out, sweep, nf = sys.argv[1:4]
+ids = [l.split()[0] for l in subprocess.run([nf, "sweep", sweep, "--list"], capture_output=True,
+       text=True, check=True).stdout.splitlines()[1:]]
+assert len(ids) == 6 and len(set(ids)) == 6, ids
+recs = [json.loads(l) for l in open(out + "/results.jsonl")]
+got = [r["id"] for r in recs]
+assert sorted(got) == sorted(ids), (got, ids)          # each once, none lost
+assert all(r["status"] == "ok" and r["outcome"] == "rupture" for r in recs), recs
+rows = list(csv.DictReader(open(out + "/results.csv")))
+assert sorted(r["id"] for r in rows) == sorted(ids), rows
+for r in recs:
+    assert r["alpha"] > 0 and r["gamma0"] > 0, r
+PY
+    ok "each of the 6 cases exactly once in results.jsonl and results.csv"
+else
+    bad "results after resume"
+fi
+
+# 4. a third run has nothing to do
+"$NF" sweep "$tmp/six.ini" --out "$out" --jobs 2 >"$tmp/run3.out" 2>&1
+grep -q "6 recorded earlier, 0 run now" "$tmp/run3.out" && ok "third run: nothing to do" \
+    || { bad "third run"; sed 's/^/      /' "$tmp/run3.out"; }
+[ "$(wc -l <"$out/results.jsonl")" -eq 6 ] && ok "still 6 lines" || bad "lines added"
+
+echo "$pass passed, $failed failed"
+[ "$failed" -eq 0 ]
