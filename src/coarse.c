@@ -17,10 +17,10 @@
  * inside the sample, hanging nodes = midpoints of a leaf's edge that are
  * vertices of finer leaves; (4) strands = leaf edges, weight m/2 per leaf
  * (+1/2 on the sample boundary); (5) roles, crossing, notch, pruning as in
- * lattice.c. Cells that cross the left or right edge are kept up to level
- * SIDE_MAX_LEVEL (their strands with both ends inside remain: a zigzag side
- * of spacing <= 4 L0 far from the tip); cells that cross the top or bottom
- * edge are refined until they fit, so the grips are whole rows. */
+ * lattice.c. Cells that cross the left or right edge are refined to level
+ * SIDE_MAX_LEVEL (0: the full lattice's own zigzag side), and cells that
+ * cross the top or bottom edge until they fit, so the grips are whole rows
+ * and the sides are the full network's. */
 #include "netfrac/coarse.h"
 
 #include <math.h>
@@ -33,11 +33,12 @@
 #define TOL 1e-9      /* position tolerance / L0 */
 #define MAX_LEVEL 24  /* cell index packing allows levels 0..31 */
 #define OFFSET (INT64_C(1) << 28)
-/* Cells crossing a side (x = 0 or w0) are kept up to this level: a coarse
- * zigzag side of spacing m misses a strip of about m/4 L0 of the fine one
- * (4 L0 of 554 at 320 layers was a 1% error in gamma0; m = 4 keeps it below
- * 0.4% there and 0.03% at 4000 layers). */
-#define SIDE_MAX_LEVEL 2
+/* Cells crossing a side (x = 0 or w0) are kept up to this level. A coarse
+ * zigzag side of spacing m misses a strip of about m/4 L0 of the fine one:
+ * unbounded levels cost 1% of gamma0 at 320 layers, m = 2 or 4 still broke
+ * the patch test by 0.15% at 192 layers; fine sides (0) keep it exact, for
+ * 29k instead of 16k nodes in the 4000-layer triangular reference case. */
+#define SIDE_MAX_LEVEL 0
 
 /* ---- a small open-addressing map from 64-bit keys to int64 ------------- */
 

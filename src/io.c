@@ -217,6 +217,8 @@ static cJSON *results_json(const nf_case *c, const nf_strand *s,
     add_int(o, "critical_strand", r->critical_strand, &oom);
     add_num(o, "critical_x", r->critical_x, &oom);
     add_num(o, "critical_y", r->critical_y, &oom);
+    add_num(o, "coarse_stretch_max", r->coarse_stretch_max, &oom);
+    add_num(o, "coarse_fine_radius", r->coarse_fine_radius, &oom);
     cJSON *sv = cJSON_AddObjectToObject(o, "solver");
     if (!sv) oom = 1;
     add_stats(sv, "notched", a, &oom);

@@ -30,6 +30,8 @@
 #define EASY_ITERATIONS 4  /* Newton iterations that count as easy */
 #define OVERSHOOT 1.05     /* aim this far past the predicted rupture */
 #define MAX_REFINE 200     /* regula falsi iterations (never reached in practice) */
+#define COARSE_MARGIN 0.1  /* a coarse strand beyond (1 - margin) L_f: fine region too small */
+#define COARSE_GROWTHS 3   /* times the fine region is doubled before giving up */
 
 const char *nf_outcome_name(int outcome) {
     switch (outcome) {
@@ -38,6 +40,7 @@ const char *nf_outcome_name(int outcome) {
     case NF_OUTCOME_NO_RUPTURE: return "no rupture";
     case NF_OUTCOME_DIVERGED: return "diverged";
     case NF_OUTCOME_NO_STABLE_MINIMUM: return "no stable minimum";
+    case NF_OUTCOME_FINE_REGION_TOO_SMALL: return "fine region too small";
     default: return "none";
     }
 }
@@ -341,7 +344,7 @@ static double trapezoid(const nf_curve *c, double h0, double s0) {
     return sum;
 }
 
-int nf_puretest_run(const nf_case *c, const nf_strand *law, nf_puretest_result *r,
+static int run_once(const nf_case *c, const nf_strand *law, nf_puretest_result *r,
                     nf_curve *notched_curve, nf_curve *unnotched_curve,
                     nf_state *critical, nf_progress_fn progress, void *ctx) {
     double t_start = nf_clock();
@@ -410,6 +413,15 @@ int nf_puretest_run(const nf_case *c, const nf_strand *law, nf_puretest_result *
         goto done;
     }
     r->h_c_over_h0 = r->h_c / h0;
+    r->coarse_stretch_max = N.coarse;
+    if (c->coarse_mode == NF_COARSE_AUTO && N.coarse > 1.0 - COARSE_MARGIN) {
+        r->outcome = NF_OUTCOME_FINE_REGION_TOO_SMALL;
+        snprintf(r->message, sizeof r->message,
+                 "a coarse strand reached %.4g L_f at h_c (more than 1 - %.2g): the fully "
+                 "resolved region is too small; raise network.coarse_fine_radius (now %g L0)",
+                 N.coarse, COARSE_MARGIN, c->coarse.fine_radius);
+        goto done;
+    }
     r->critical_strand = N.which;
     if (N.which >= 0) {
         const int64_t *e = N.net->ends + 2 * N.which;
@@ -467,4 +479,27 @@ done:
     nf_curve_free(&own);
     r->wall_time_s = nf_clock() - t_start;
     return rc < 0 ? rc : NF_OK;
+}
+
+/* With coarse-graining, a fine region too small for the case is doubled and
+ * the test rerun (COARSE_GROWTHS times at most); the result says which fine
+ * radius it used. */
+int nf_puretest_run(const nf_case *c, const nf_strand *law, nf_puretest_result *r,
+                    nf_curve *notched_curve, nf_curve *unnotched_curve, nf_state *critical,
+                    nf_progress_fn progress, void *ctx) {
+    double t_start = nf_clock();
+    nf_case cc = *c;
+    int rc = NF_OK;
+    for (int attempt = 0;; attempt++) {
+        if (notched_curve) notched_curve->n = 0;
+        if (unnotched_curve) unnotched_curve->n = 0;
+        rc = run_once(&cc, law, r, notched_curve, unnotched_curve, critical, progress, ctx);
+        r->coarse_fine_radius = cc.coarse_mode == NF_COARSE_AUTO ? cc.coarse.fine_radius : NAN;
+        if (rc < 0 || r->outcome != NF_OUTCOME_FINE_REGION_TOO_SMALL ||
+            attempt == COARSE_GROWTHS)
+            break;
+        cc.coarse.fine_radius *= 2.0;
+    }
+    r->wall_time_s = nf_clock() - t_start;
+    return rc;
 }

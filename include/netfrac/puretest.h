@@ -18,7 +18,8 @@ typedef enum nf_outcome {
     NF_OUTCOME_BROKEN_AT_H0 = 2,     /* prestressed notch already breaks at h0 */
     NF_OUTCOME_NO_RUPTURE = -1,      /* reached solver.h_max_over_h0 intact */
     NF_OUTCOME_DIVERGED = -2,        /* load step cut below solver.dh_min */
-    NF_OUTCOME_NO_STABLE_MINIMUM = -3 /* could not reach a positive definite state */
+    NF_OUTCOME_NO_STABLE_MINIMUM = -3, /* could not reach a positive definite state */
+    NF_OUTCOME_FINE_REGION_TOO_SMALL = -4 /* coarse strands near L_f (coarse = auto) */
 } nf_outcome;
 const char *nf_outcome_name(int outcome);
 
@@ -46,6 +47,8 @@ typedef struct nf_puretest_result {
     double h_c_rel_uncertainty; /* bracket width / h_c at the end */
     int64_t critical_strand;    /* index of the first strand to reach L_f */
     double critical_x, critical_y; /* its midpoint in the reference [length] */
+    double coarse_stretch_max;  /* longest coarse strand (L/m)/L_f at h_c [-] */
+    double coarse_fine_radius;  /* fine region used (coarse = auto) [L0]; NAN if off */
     /* un-notched sample */
     double gamma0;              /* (U(h_c) - U(h0))/w0 [force/length] */
     double gamma0_integrated;   /* trapezoid of s dh, a check [force/length] */

@@ -1,0 +1,201 @@
+/* test_coarse.c - coarse-grained samples: the all-fine tree is the full
+ * lattice; the patch test (affine energy exact, affine state in
+ * equilibrium); every node inside a coarse edge is tied (2:1 balance);
+ * coarse vs full h_c and gamma0; bad layouts rejected. */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+
+#include <cmocka.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "netfrac/assembly.h"
+#include "netfrac/coarse.h"
+#include "netfrac/config.h"
+#include "netfrac/lattice.h"
+#include "netfrac/puretest.h"
+#include "netfrac/status.h"
+
+#define PATCH_TOL 1e-11  /* affine energy: the same sum in another order */
+#define HC_TOL 5e-3      /* issue #3: coarse vs full h_c within 0.5% */
+#define GAMMA_TOL 1e-2   /* ... and gamma0 within 1% */
+
+static nf_strand *law_for(nf_case *c) {
+    nf_strand_params sp;
+    nf_strand *s = NULL;
+    assert_int_equal(nf_case_strand_params(c, &sp), NF_OK);
+    assert_int_equal(nf_strand_create(&sp, &s), NF_OK);
+    nf_strand_info in;
+    nf_strand_get_info(s, &in);
+    c->lattice.L0 = in.L0;
+    return s;
+}
+
+static nf_network *build(const nf_case *c, double notch, int64_t max_level) {
+    nf_lattice_params lp = c->lattice;
+    lp.notch = notch;
+    nf_coarse_params cp = c->coarse;
+    cp.max_level = max_level;
+    cp.tip_fraction = c->lattice.notch;
+    nf_network *net = NULL;
+    int rc = nf_coarse_build(&lp, &cp, &net);
+    if (rc != NF_OK) fail_msg("%s", nf_error_message());
+    return net;
+}
+
+/* Energy (and max free gradient) of the affine pure-shear state. */
+static double affine_energy(const nf_network *net, const nf_strand *law, double lambda,
+                            double *gmax) {
+    nf_system *sys = NULL;
+    assert_int_equal(nf_system_create(net, law, 1, &sys), NF_OK);
+    double *x = malloc(sizeof(double) * sys->n_full);
+    for (int64_t k = 0; k < sys->n_full; k++) x[k] = net->X[k] * (k % 2 ? lambda : 1.0);
+    double U;
+    nf_system_eval(sys, x, NF_EVAL_ENERGY | NF_EVAL_GRADIENT, &U);
+    *gmax = 0;
+    for (int64_t k = 0; k < sys->n_free; k++)
+        *gmax = fmax(*gmax, fabs(sys->g[sys->free_coord[k]]));
+    free(x);
+    nf_system_destroy(&sys);
+    return U;
+}
+
+static void test_all_fine_is_full(void **st) {
+    (void)st;
+    const nf_lattice_kind kinds[2] = {NF_LATTICE_TRIANGULAR, NF_LATTICE_SQUARE};
+    for (int k = 0; k < 2; k++) {
+        nf_case c;
+        nf_case_default(&c);
+        c.lattice.kind = kinds[k];
+        c.lattice.layers = 12;
+        nf_strand *law = law_for(&c);
+        nf_network *tree = build(&c, c.lattice.notch, 0), *full = NULL;
+        assert_int_equal(nf_lattice_build(&c.lattice, &full), NF_OK);
+        assert_int_equal(tree->n_nodes, full->n_nodes);
+        assert_int_equal(tree->n_strands, full->n_strands);
+        assert_int_equal(tree->n_notched, full->n_notched);
+        double g1, g2;
+        double U1 = affine_energy(tree, law, 1.3, &g1), U2 = affine_energy(full, law, 1.3, &g2);
+        assert_true(fabs(U1 - U2) <= PATCH_TOL * U2);
+        int roles_t[16] = {0}, roles_f[16] = {0};
+        for (int64_t i = 0; i < tree->n_nodes; i++) roles_t[tree->role[i] & 15]++;
+        for (int64_t i = 0; i < full->n_nodes; i++) roles_f[full->role[i] & 15]++;
+        for (int r = 0; r < 16; r++) assert_int_equal(roles_t[r], roles_f[r]);
+        nf_network_destroy(&tree);
+        nf_network_destroy(&full);
+        nf_strand_destroy(&law);
+    }
+}
+
+/* Affine deformation: the coarse network's energy is the full one's, and
+ * the affine state is an equilibrium (no spurious forces at transitions). */
+static void test_patch(void **st) {
+    (void)st;
+    const nf_lattice_kind kinds[2] = {NF_LATTICE_TRIANGULAR, NF_LATTICE_SQUARE};
+    for (int k = 0; k < 2; k++) {
+        nf_case c;
+        nf_case_default(&c);
+        c.lattice.kind = kinds[k];
+        c.lattice.layers = 192;
+        nf_strand *law = law_for(&c);
+        nf_network *coarse = build(&c, 0.0, 12), *fine = build(&c, 0.0, 0);
+        int64_t hanging = 0, maxlevel = 0;
+        for (int64_t i = 0; i < coarse->n_nodes; i++) hanging += coarse->master[2 * i] >= 0;
+        for (int64_t s = 0; s < coarse->n_strands; s++)
+            if (coarse->level[s] > maxlevel) maxlevel = coarse->level[s];
+        assert_true(coarse->n_nodes < fine->n_nodes / 4);
+        assert_true(hanging > 0 && maxlevel >= 3);
+        double gc, gf;
+        double Uc = affine_energy(coarse, law, 1.7, &gc), Uf = affine_energy(fine, law, 1.7, &gf);
+        print_message("%s: %lld nodes (full %lld), levels 0..%lld: U %.15g vs %.15g\n",
+                      nf_lattice_name(kinds[k]), (long long)coarse->n_nodes,
+                      (long long)fine->n_nodes, (long long)maxlevel, Uc, Uf);
+        assert_true(fabs(Uc - Uf) <= PATCH_TOL * Uf);
+        assert_true(gc <= 1e-12 * Uf && gf <= 1e-12 * Uf);
+        /* every node strictly inside a coarse edge is its tied midpoint */
+        for (int64_t s = 0; s < coarse->n_strands; s++) {
+            int m = 1 << coarse->level[s];
+            if (m < 2) continue;
+            const double *a = coarse->X + 2 * coarse->ends[2 * s];
+            const double *b = coarse->X + 2 * coarse->ends[2 * s + 1];
+            for (int64_t i = 0; i < coarse->n_nodes; i++) {
+                const double *p = coarse->X + 2 * i;
+                double cr = (b[0] - a[0]) * (p[1] - a[1]) - (b[1] - a[1]) * (p[0] - a[0]);
+                double t = ((p[0] - a[0]) * (b[0] - a[0]) + (p[1] - a[1]) * (b[1] - a[1])) /
+                           ((b[0] - a[0]) * (b[0] - a[0]) + (b[1] - a[1]) * (b[1] - a[1]));
+                if (fabs(cr) > 1e-9 || t <= 1e-9 || t >= 1 - 1e-9) continue;
+                assert_true(fabs(t - 0.5) < 1e-9);
+                assert_true(coarse->master[2 * i] >= 0);
+            }
+            if (s > 2000) break; /* the check is O(n^2): a sample of strands */
+        }
+        nf_network_destroy(&coarse);
+        nf_network_destroy(&fine);
+        nf_strand_destroy(&law);
+    }
+}
+
+/* The pure-shear test, coarse vs full, on a small sample with levels. */
+static void test_coarse_vs_full(void **st) {
+    (void)st;
+    const nf_lattice_kind kinds[2] = {NF_LATTICE_TRIANGULAR, NF_LATTICE_SQUARE};
+    for (int k = 0; k < 2; k++) {
+        nf_case c;
+        nf_case_default(&c);
+        c.lattice.kind = kinds[k];
+        c.lattice.layers = 64;
+        c.solver.threads = 1;
+        c.coarse.fine_radius = 12;
+        c.coarse.level_width = 6;
+        nf_strand *law = law_for(&c);
+        nf_puretest_result full, coarse;
+        assert_int_equal(nf_puretest_run(&c, law, &full, NULL, NULL, NULL, NULL, NULL), NF_OK);
+        c.coarse_mode = NF_COARSE_AUTO;
+        assert_int_equal(nf_puretest_run(&c, law, &coarse, NULL, NULL, NULL, NULL, NULL),
+                         NF_OK);
+        assert_int_equal(full.outcome, NF_OUTCOME_RUPTURE);
+        assert_int_equal(coarse.outcome, NF_OUTCOME_RUPTURE);
+        double dh = coarse.h_c / full.h_c - 1, dg = coarse.gamma0 / full.gamma0 - 1;
+        print_message("%s 64 layers: nodes %lld vs %lld, h_c %+.2e, gamma0 %+.2e\n",
+                      nf_lattice_name(kinds[k]), (long long)coarse.nodes,
+                      (long long)full.nodes, dh, dg);
+        assert_true(coarse.nodes < full.nodes);
+        assert_true(fabs(dh) < HC_TOL && fabs(dg) < GAMMA_TOL);
+        assert_true(coarse.coarse_stretch_max < 0.9);
+        nf_strand_destroy(&law);
+    }
+}
+
+static void test_bad_layouts(void **st) {
+    (void)st;
+    nf_case c;
+    nf_case_default(&c);
+    c.lattice.L0 = 1;
+    nf_coarse_params cp = c.coarse;
+    nf_network *net = NULL;
+    c.lattice.kind = NF_LATTICE_HEXAGONAL;
+    assert_int_equal(nf_coarse_build(&c.lattice, &cp, &net), NF_EINVAL);
+    assert_non_null(strstr(nf_error_message(), "hexagonal"));
+    c.lattice.kind = NF_LATTICE_TRIANGULAR;
+    c.lattice.angle = 15;
+    assert_int_equal(nf_coarse_build(&c.lattice, &cp, &net), NF_EINVAL);
+    assert_non_null(strstr(nf_error_message(), "network.angle"));
+    c.lattice.angle = 0;
+    cp.fine_radius = 0.5;
+    assert_int_equal(nf_coarse_build(&c.lattice, &cp, &net), NF_EINVAL);
+    assert_non_null(strstr(nf_error_message(), "network.coarse_fine_radius"));
+    assert_null(net);
+}
+
+int main(void) {
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_all_fine_is_full),
+        cmocka_unit_test(test_patch),
+        cmocka_unit_test(test_coarse_vs_full),
+        cmocka_unit_test(test_bad_layouts),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
