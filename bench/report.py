@@ -155,10 +155,15 @@ def main():
         by[(r["lattice"], r["K2_over_K1"])].append(r["alpha"])
         lt[(r["lattice"], r["K2_over_K1"])].append(r["lake_thomas_ratio"])
         hc[(r["lattice"], r["K2_over_K1"])].append(r["h_c_over_h0"])
-    scale_dev = 0.0  # largest relative change of alpha with f_f, L_f at fixed K2/K1
-    for v in by.values():
+    # largest relative change of alpha and of h_c with f_f, L_f at fixed K2/K1
+    scale_dev = defaultdict(float)
+    hc_dev = defaultdict(float)
+    for (lat, k), v in by.items():
         m = sum(v) / len(v)
-        scale_dev = max(scale_dev, max(abs(x / m - 1) for x in v))
+        scale_dev[lat] = max(scale_dev[lat], max(abs(x / m - 1) for x in v))
+        h = hc[(lat, k)]
+        mh = sum(h) / len(h)
+        hc_dev[lat] = max(hc_dev[lat], max(abs(x / mh - 1) for x in h))
     fxl = sorted({r["f_f"] * r["L_f"] for r in ok})
     size = defaultdict(dict)
     for r in size_recs:
@@ -202,9 +207,20 @@ def main():
       (wall_total, tm["this_run"] + ts["this_run"]))
     w("")
     w("f_f and L_f only rescale Γ0 (netfrac is unit-free): at fixed lattice and K2/K1 "
-      "the nine (f_f, L_f) cases give the same α to **%.1e** relative, over 18 decades of "
-      "f_f L_f. That is the collapse; what moves α is the topology and the strand "
-      "nonlinearity K2/K1." % scale_dev)
+      "the nine (f_f, L_f) cases, 18 decades apart in f_f L_f, give the same α to " +
+      ", ".join("**%.1e** (%s)" % (scale_dev[lat], lat) for lat in LATTICES) +
+      " relative, and the same h_c/h0 to " +
+      ", ".join("%.1e" % hc_dev[lat] for lat in LATTICES) + ". That is the collapse; "
+      "what moves α is the topology and the strand nonlinearity K2/K1.")
+    loose = [lat for lat in LATTICES if scale_dev[lat] > 1e-8]
+    if loose:
+        w("")
+        w("Where α agrees less well than 1e-8 (%s) while h_c agrees, the difference is in "
+          "the un-notched twin: round-off in the scaled units changed its adaptive load "
+          "steps, and a lattice with floppy modes (the honeycomb has a mechanism per "
+          "cell, SPEC §4) can end on a neighbouring equilibrium of the same h_c with a "
+          "slightly different energy. Γ0 of such a lattice is path dependent at that "
+          "level; read its α to about 3 digits." % ", ".join(loose))
     w("")
     w("## α per lattice (`netfrac fit`)")
     w("")

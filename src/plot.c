@@ -426,11 +426,35 @@ static void draw_marker(double x, double y, int c) {
     }
 }
 
+/* Major tick interval and subintervals of an axis: PLplot's choice (0, 0),
+ * except on a log axis of many decades, whose labels would collide: every
+ * 2nd, 3rd, 5th or 10th decade labelled, a minor tick at every decade. */
+#define MAX_LOG_LABELS 8
+static void ticks(nf_plot_scale sc, const double r[2], double *tick, int *nsub) {
+    static const int steps[4] = {2, 3, 5, 10};
+    double span = r[1] - r[0];
+    *tick = 0.0, *nsub = 0;
+    if (sc != NF_PLOT_LOG || span <= MAX_LOG_LABELS) return;
+    for (int i = 0; i < 4; i++) {
+        *tick = steps[i], *nsub = steps[i];
+        if (span / steps[i] <= MAX_LOG_LABELS) break;
+    }
+}
+
+/* Labels of a log axis drawn without PLplot's "l" (many decades): 10^n. */
+static void decade_label(PLINT axis, PLFLT value, char *label, PLINT length,
+                         PLPointer data) {
+    snprintf(label, (size_t)length, "10#u%ld#d", lround(value));
+}
+
 static void draw_plot(const void *ctx) {
     const nf_plot *p = ctx;
-    double xr[2], yr[2];
+    double xr[2], yr[2], xt, yt;
+    int xs, ys;
     axis_range(p, 0, xr);
     axis_range(p, 1, yr);
+    ticks(p->xscale, xr, &xt, &xs);
+    ticks(p->yscale, yr, &yt, &ys);
     int64_t nmax = 2;
     for (int i = 0; i < p->n; i++)
         if (2 * p->s[i].n + 2 > nmax) nmax = 2 * p->s[i].n + 2;
@@ -441,16 +465,21 @@ static void draw_plot(const void *ctx) {
         return; /* nothing drawn: render() reports an empty file or a blank figure */
     }
     char xopt[16], yopt[16], gx[8], gy[8];
-    snprintf(xopt, sizeof xopt, "bcnst%s", p->xscale == NF_PLOT_LOG ? "l" : "");
-    snprintf(yopt, sizeof yopt, "bcnstv%s", p->yscale == NF_PLOT_LOG ? "l" : "");
-    snprintf(gx, sizeof gx, "g%s", p->xscale == NF_PLOT_LOG ? "l" : "");
-    snprintf(gy, sizeof gy, "g%s", p->yscale == NF_PLOT_LOG ? "l" : "");
+    /* log axes: PLplot's "l" labels every decade; over many decades ticks()
+     * spaces them and decade_label() writes them ("o": custom labels) */
+    const char *lx = p->xscale != NF_PLOT_LOG ? "" : xt > 0 ? "o" : "l";
+    const char *ly = p->yscale != NF_PLOT_LOG ? "" : yt > 0 ? "o" : "l";
+    snprintf(xopt, sizeof xopt, "bcnst%s", lx);
+    snprintf(yopt, sizeof yopt, "bcnstv%s", ly);
+    snprintf(gx, sizeof gx, "g%s", xt > 0 ? "" : lx);
+    snprintf(gy, sizeof gy, "g%s", yt > 0 ? "" : ly);
+    plslabelfunc(decade_label, NULL);
     plvpor(0.15, 0.96, 0.13, 0.91);
     plwind(xr[0], xr[1], yr[0], yr[1]);
     /* grid */
     plcol0(C_GRID);
     plwidth(1.0);
-    plbox(gx, 0.0, 0, gy, 0.0, 0);
+    plbox(gx, xt, xs, gy, yt, ys);
     /* areas under everything */
     for (int i = 0; i < p->n; i++) {
         const series *s = &p->s[i];
@@ -492,7 +521,7 @@ static void draw_plot(const void *ctx) {
     /* axes, labels */
     plcol0(C_FG);
     plwidth(AXIS_W);
-    plbox(xopt, 0.0, 0, yopt, 0.0, 0);
+    plbox(xopt, xt, xs, yopt, yt, ys);
     plmtex("b", 3.0, 0.5, 0.5, p->xlabel);
     plmtex("l", 5.0, 0.5, 0.5, p->ylabel);
     plschr(0.0, CHAR_SCALE * 1.15);
