@@ -38,9 +38,11 @@ int main(int argc, char **argv) {
     if (nf_linsolve_create(sys->n_free, sys->Ap, sys->Ai, sys->Ax, &ls))
         return fprintf(stderr, "%s\n", nf_error_message()), 1;
     double t_an = nf_clock() - t0;
-    double *x = malloc(sizeof(double) * sys->n_full), *b = malloc(sizeof(double) * sys->n_free);
+    double *x = malloc(sizeof(double) * sys->n_full),
+           *b = malloc(sizeof(double) * sys->n_free);
     const double lambda = 1.5;
-    for (int64_t k = 0; k < sys->n_full; k++) x[k] = net->X[k] * (k % 2 ? lambda : 1.0);
+    for (int64_t k = 0; k < sys->n_full; k++)
+        x[k] = net->X[k] * (k % 2 ? lambda : 1.0);
     double U, t_as = 0, t_f = 0, t_s = 0;
     int posdef = 0;
     for (int r = 0; r < reps; r++) {
@@ -50,18 +52,21 @@ int main(int argc, char **argv) {
         t0 = nf_clock();
         nf_linsolve_factor(ls, 0.0, &posdef);
         t_f += nf_clock() - t0;
-        for (int64_t k = 0; k < sys->n_free; k++) b[k] = sys->g[sys->free_coord[k]];
+        for (int64_t k = 0; k < sys->n_free; k++)
+            b[k] = sys->g[sys->free_coord[k]];
         t0 = nf_clock();
         nf_linsolve_solve(ls, b, b);
         t_s += nf_clock() - t0;
     }
-    printf("%s layers=%lld nodes=%lld dofs=%lld nnz(H)=%lld nnz(L)=%lld ordering=%s posdef=%d\n",
+    printf("%s layers=%lld nodes=%lld dofs=%lld nnz(H)=%lld nnz(L)=%lld ordering=%s "
+           "posdef=%d\n",
            nf_lattice_name(c.lattice.kind), (long long)c.lattice.layers,
            (long long)net->n_nodes, (long long)sys->n_free, (long long)sys->nnz,
            (long long)nf_linsolve_factor_nnz(ls), nf_linsolve_ordering(ls), posdef);
-    printf("analysis %.4f s; per call: assembly %.5f s, factorisation %.5f s, solve %.5f s; "
-           "factorisation/assembly = %.2f\n",
-           t_an, t_as / reps, t_f / reps, t_s / reps, t_f / t_as);
+    printf(
+        "analysis %.4f s; per call: assembly %.5f s, factorisation %.5f s, solve %.5f s; "
+        "factorisation/assembly = %.2f\n",
+        t_an, t_as / reps, t_f / reps, t_s / reps, t_f / t_as);
     nf_linsolve_destroy(&ls);
     nf_system_destroy(&sys);
     nf_network_destroy(&net);

@@ -35,15 +35,19 @@ static int adjacency_build(const nf_system *sys, adjacency *adj) {
     adj->p = calloc((size_t)n + 1, sizeof *adj->p);
     int64_t *fill = calloc((size_t)n, sizeof *fill);
     if (!adj->p || !fill) goto oom;
-    for (int64_t i = 0; i < n; i++) adj->p[i + 1] = 1; /* self */
+    for (int64_t i = 0; i < n; i++)
+        adj->p[i + 1] = 1; /* self */
     for (int64_t s = 0; s < net->n_strands; s++) {
         int64_t t0 = sys->term_ptr[s], t1 = sys->term_ptr[s + 1];
-        for (int64_t k = t0; k < t1; k++) adj->p[sys->term_node[k] + 1] += t1 - t0 - 1;
+        for (int64_t k = t0; k < t1; k++)
+            adj->p[sys->term_node[k] + 1] += t1 - t0 - 1;
     }
-    for (int64_t i = 0; i < n; i++) adj->p[i + 1] += adj->p[i];
+    for (int64_t i = 0; i < n; i++)
+        adj->p[i + 1] += adj->p[i];
     adj->j = malloc(((size_t)adj->p[n] + 1) * sizeof *adj->j);
     if (!adj->j) goto oom;
-    for (int64_t i = 0; i < n; i++) adj->j[adj->p[i] + fill[i]++] = i;
+    for (int64_t i = 0; i < n; i++)
+        adj->j[adj->p[i] + fill[i]++] = i;
     for (int64_t s = 0; s < net->n_strands; s++) {
         int64_t t0 = sys->term_ptr[s], t1 = sys->term_ptr[s + 1];
         for (int64_t k = t0; k < t1; k++)
@@ -79,8 +83,10 @@ static int64_t find_slot(const nf_system *sys, int64_t r, int64_t c) {
     while (lo <= hi) {
         int64_t mid = (lo + hi) / 2;
         if (sys->Ai[mid] == r) return mid;
-        if (sys->Ai[mid] < r) lo = mid + 1;
-        else hi = mid - 1;
+        if (sys->Ai[mid] < r)
+            lo = mid + 1;
+        else
+            hi = mid - 1;
     }
     return -1;
 }
@@ -140,20 +146,24 @@ static int build_terms(nf_system *sys) {
             sys->term_coef = tc;
         }
         for (int k = 0; k < c; k++) {
-            if (coef[k] == 0.0) continue; /* cancelled (cannot happen for a real strand) */
+            if (coef[k] == 0.0)
+                continue; /* cancelled (cannot happen for a real strand) */
             sys->term_node[nt] = node[k], sys->term_coef[nt] = coef[k], nt++;
         }
     }
     sys->term_ptr[nS] = nt;
     /* hanging nodes */
     int64_t nh = 0;
-    for (int64_t i = 0; i < net->n_nodes; i++) nh += net->master[2 * i] >= 0;
+    for (int64_t i = 0; i < net->n_nodes; i++)
+        nh += net->master[2 * i] >= 0;
     sys->n_hanging = nh;
     sys->hang_node = malloc(((size_t)nh + 1) * sizeof *sys->hang_node);
     sys->hang_ptr = malloc(((size_t)nh + 1) * sizeof *sys->hang_ptr);
-    sys->hang_master = malloc(((size_t)nh * MAX_EXPANSION + 1) * sizeof *sys->hang_master);
+    sys->hang_master =
+        malloc(((size_t)nh * MAX_EXPANSION + 1) * sizeof *sys->hang_master);
     sys->hang_coef = malloc(((size_t)nh * MAX_EXPANSION + 1) * sizeof *sys->hang_coef);
-    if (!sys->hang_node || !sys->hang_ptr || !sys->hang_master || !sys->hang_coef) goto oom;
+    if (!sys->hang_node || !sys->hang_ptr || !sys->hang_master || !sys->hang_coef)
+        goto oom;
     int64_t h = 0, ne = 0;
     for (int64_t i = 0; i < net->n_nodes; i++) {
         if (net->master[2 * i] < 0) continue;
@@ -163,7 +173,8 @@ static int build_terms(nf_system *sys) {
                             (long long)i);
         sys->hang_node[h] = i;
         sys->hang_ptr[h] = ne;
-        for (int k = 0; k < c; k++) sys->hang_master[ne] = node[k], sys->hang_coef[ne++] = coef[k];
+        for (int k = 0; k < c; k++)
+            sys->hang_master[ne] = node[k], sys->hang_coef[ne++] = coef[k];
         h++;
     }
     sys->hang_ptr[nh] = ne;
@@ -191,7 +202,8 @@ int nf_system_create(const nf_network *net, const nf_strand *law, int threads,
     sys->f_strand = calloc((size_t)nS + 1, sizeof *sys->f_strand);
     sys->L_strand = calloc((size_t)nS + 1, sizeof *sys->L_strand);
     sys->k_strand = calloc((size_t)nS + 1, sizeof *sys->k_strand);
-    if (!sys->dof || !sys->g || !sys->f_strand || !sys->L_strand || !sys->k_strand) goto oom;
+    if (!sys->dof || !sys->g || !sys->f_strand || !sys->L_strand || !sys->k_strand)
+        goto oom;
     if ((rc = build_terms(sys)) < 0) goto fail;
 
     /* dof map: x fixed on every grip and side; y fixed on bottom and top;
@@ -316,7 +328,8 @@ void nf_system_apply_grip(const nf_system *sys, double h, double *x) {
     const nf_network *net = sys->net;
     for (int64_t c = 0; c < sys->n_full; c++)
         if (sys->dof[c] < 0) x[c] = net->X[c];
-    for (int64_t k = 0; k < sys->n_top_y; k++) x[sys->top_y[k]] += h - net->h0;
+    for (int64_t k = 0; k < sys->n_top_y; k++)
+        x[sys->top_y[k]] += h - net->h0;
     nf_system_place_hanging(sys, x);
 }
 
@@ -324,7 +337,8 @@ void nf_system_place_hanging(const nf_system *sys, double *x) {
     const int d = sys->dim;
     for (int64_t h = 0; h < sys->n_hanging; h++) {
         double *xh = x + d * sys->hang_node[h];
-        for (int p = 0; p < d; p++) xh[p] = 0.0;
+        for (int p = 0; p < d; p++)
+            xh[p] = 0.0;
         for (int64_t e = sys->hang_ptr[h]; e < sys->hang_ptr[h + 1]; e++)
             for (int p = 0; p < d; p++)
                 xh[p] += sys->hang_coef[e] * x[d * sys->hang_master[e] + p];
@@ -364,10 +378,11 @@ static int64_t pair_strand(const nf_system *sys, int64_t i, int64_t j) {
 
 int nf_system_spring_on(nf_system *sys, int64_t i, int64_t j, double k, double rest) {
     if (pair_strand(sys, i, j) < 0 || !(k > 0) || !(rest > 0))
-        return nf_error(NF_EINVAL,
-                        "artificial spring between nodes %lld and %lld (k = %g, rest = %g): "
-                        "the nodes must share a strand (neither hanging), k > 0, rest > 0",
-                        (long long)i, (long long)j, k, rest);
+        return nf_error(
+            NF_EINVAL,
+            "artificial spring between nodes %lld and %lld (k = %g, rest = %g): "
+            "the nodes must share a strand (neither hanging), k > 0, rest > 0",
+            (long long)i, (long long)j, k, rest);
     sys->spring.active = 1;
     sys->spring.i = i, sys->spring.j = j;
     sys->spring.k = k, sys->spring.rest = rest;
@@ -378,20 +393,23 @@ void nf_system_spring_off(nf_system *sys) {
     sys->spring.active = 0;
 }
 
-
 /* Unit vector n and length L of strand s at x: Delta = sum_k a_k x_k. */
 static inline double strand_vector(const nf_system *sys, const double *x, int64_t s,
                                    double *n) {
     const int d = sys->dim;
-    for (int p = 0; p < d; p++) n[p] = 0.0;
+    for (int p = 0; p < d; p++)
+        n[p] = 0.0;
     for (int64_t k = sys->term_ptr[s]; k < sys->term_ptr[s + 1]; k++) {
         const double *xk = x + d * sys->term_node[k];
-        for (int p = 0; p < d; p++) n[p] += sys->term_coef[k] * xk[p];
+        for (int p = 0; p < d; p++)
+            n[p] += sys->term_coef[k] * xk[p];
     }
     double L2 = 0;
-    for (int p = 0; p < d; p++) L2 += n[p] * n[p];
+    for (int p = 0; p < d; p++)
+        L2 += n[p] * n[p];
     double L = sqrt(L2);
-    for (int p = 0; p < d; p++) n[p] /= L;
+    for (int p = 0; p < d; p++)
+        n[p] /= L;
     return L;
 }
 
@@ -429,7 +447,8 @@ void nf_system_eval(nf_system *sys, const double *x, int what, double *U) {
             L2 += sp_n[p] * sp_n[p];
         }
         sp_L = sqrt(L2);
-        for (int p = 0; p < d; p++) sp_n[p] /= sp_L;
+        for (int p = 0; p < d; p++)
+            sp_n[p] /= sp_L;
         double e = sp_L - sys->spring.rest;
         energy += 0.5 * sys->spring.k * e * e;
         sys->spring.L = sp_L;
@@ -450,7 +469,8 @@ void nf_system_eval(nf_system *sys, const double *x, int what, double *U) {
         if (what & NF_EVAL_GRADIENT)
             for (int64_t k = t0; k < t1; k++) {
                 double *gk = sys->g + d * sys->term_node[k];
-                for (int p = 0; p < d; p++) gk[p] += sys->term_coef[k] * f * n[p]; /* a_k f n */
+                for (int p = 0; p < d; p++)
+                    gk[p] += sys->term_coef[k] * f * n[p]; /* a_k f n */
             }
         if (!(what & NF_EVAL_HESSIAN)) continue;
         double k = sys->k_strand[s];
@@ -458,7 +478,8 @@ void nf_system_eval(nf_system *sys, const double *x, int what, double *U) {
         double B[3][3];
         for (int p = 0; p < d; p++)
             for (int q = 0; q < d; q++)
-                B[p][q] = (k - t) * n[p] * n[q] + (p == q ? t : 0.0); /* k nn' + f/L (I-nn') */
+                B[p][q] =
+                    (k - t) * n[p] * n[q] + (p == q ? t : 0.0); /* k nn' + f/L (I-nn') */
         const int64_t *sl = sys->slot + sys->slot_ptr[s];
         int64_t m = 0;
         for (int64_t a = t0; a < t1; a++)
@@ -516,7 +537,8 @@ double nf_system_energy_along(const nf_system *sys, const double *x, const doubl
                 v[p] += sys->term_coef[k] * (xk[p] + (dk[p] >= 0 ? t * dx[dk[p]] : 0.0));
         }
         double u, L2 = 0;
-        for (int p = 0; p < d; p++) L2 += v[p] * v[p];
+        for (int p = 0; p < d; p++)
+            L2 += v[p] * v[p];
         strand_law(sys, s, sqrt(L2), NULL, NULL, &u);
         energy += u;
     }
@@ -536,7 +558,8 @@ double nf_system_energy_along(const nf_system *sys, const double *x, const doubl
 
 double nf_system_grip_force(const nf_system *sys) {
     double F = 0.0;
-    for (int64_t k = 0; k < sys->n_top_y; k++) F += sys->g[sys->top_y[k]];
+    for (int64_t k = 0; k < sys->n_top_y; k++)
+        F += sys->g[sys->top_y[k]];
     return F;
 }
 

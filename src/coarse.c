@@ -29,10 +29,10 @@
 
 #include "netfrac/status.h"
 
-#define SQRT3 1.7320508075688772935
-#define TOL 1e-9      /* position tolerance / L0 */
-#define MAX_LEVEL 24  /* cell index packing allows levels 0..31 */
-#define OFFSET (INT64_C(1) << 28)
+#define SQRT3     1.7320508075688772935
+#define TOL       1e-9 /* position tolerance / L0 */
+#define MAX_LEVEL 24   /* cell index packing allows levels 0..31 */
+#define OFFSET    (INT64_C(1) << 28)
 /* Cells crossing a side (x = 0 or w0) are kept up to this level. A coarse
  * zigzag side of spacing m misses a strip of about m/4 L0 of the fine one:
  * unbounded levels cost 1% of gamma0 at 320 layers, m = 2 or 4 still broke
@@ -55,7 +55,8 @@ static uint64_t mix(uint64_t k) {
 
 static int hmap_init(hmap *m, size_t expected) {
     m->cap = 64;
-    while (m->cap < 2 * expected) m->cap *= 2;
+    while (m->cap < 2 * expected)
+        m->cap *= 2;
     m->n = 0;
     m->key = calloc(m->cap, sizeof *m->key);
     m->val = malloc(m->cap * sizeof *m->val);
@@ -88,7 +89,8 @@ static int hmap_put(hmap *m, uint64_t k, int64_t v) {
         for (size_t h = 0; h < m->cap; h++)
             if (m->key[h]) {
                 size_t mask = g.cap - 1, q = mix(m->key[h] - 1) & mask;
-                while (g.key[q]) q = (q + 1) & mask;
+                while (g.key[q])
+                    q = (q + 1) & mask;
                 g.key[q] = m->key[h], g.val[q] = m->val[h], g.n++;
             }
         hmap_free(m);
@@ -115,12 +117,12 @@ typedef struct cell {
 } cell;
 
 typedef struct geom {
-    int square;           /* 1 square cells, 0 triangles */
-    double b1[2], b2[2];  /* level-0 lattice vectors (L0 = 1) */
-    double W, H;          /* sample width, height (L0 = 1) */
-    double tipx, tipy;    /* layout centre */
+    int square;          /* 1 square cells, 0 triangles */
+    double b1[2], b2[2]; /* level-0 lattice vectors (L0 = 1) */
+    double W, H;         /* sample width, height (L0 = 1) */
+    double tipx, tipy;   /* layout centre */
     double R[MAX_LEVEL + 2];
-    int L;                /* coarsest level */
+    int L; /* coarsest level */
 } geom;
 
 static uint64_t cell_key(const cell *c) {
@@ -129,7 +131,8 @@ static uint64_t cell_key(const cell *c) {
 }
 
 static uint64_t site_key(int64_t I, int64_t J) {
-    return ((uint64_t)(I + (INT64_C(1) << 31)) << 32) | (uint64_t)(J + (INT64_C(1) << 31));
+    return ((uint64_t)(I + (INT64_C(1) << 31)) << 32) |
+           (uint64_t)(J + (INT64_C(1) << 31));
 }
 
 static void site_pos(const geom *g, int64_t I, int64_t J, double *x, double *y) {
@@ -174,7 +177,8 @@ static int cell_children(const geom *g, const cell *c, cell *ch) {
 /* The level-l cell containing point (x, y). */
 static cell cell_at(const geom *g, int l, double x, double y) {
     double det = g->b1[0] * g->b2[1] - g->b1[1] * g->b2[0];
-    double u = (x * g->b2[1] - y * g->b2[0]) / det, v = (g->b1[0] * y - g->b1[1] * x) / det;
+    double u = (x * g->b2[1] - y * g->b2[0]) / det,
+           v = (g->b1[0] * y - g->b1[1] * x) / det;
     double m = ldexp(1.0, l);
     u /= m, v /= m;
     double fi = floor(u), fj = floor(v);
@@ -244,7 +248,8 @@ static int refine(const geom *g, leaves *lv, const cell *c) {
                          box_distance(g, box) < g->R[c->level])) {
         cell ch[4];
         cell_children(g, c, ch);
-        for (int k = 0; k < 4; k++) NF_TRY(refine(g, lv, &ch[k]));
+        for (int k = 0; k < 4; k++)
+            NF_TRY(refine(g, lv, &ch[k]));
         return NF_OK;
     }
     return leaf_add(lv, c);
@@ -281,7 +286,8 @@ static int balance(const geom *g, leaves *lv) {
                 int e2 = (e + 1) % nv;
                 for (int q = 1; q <= 3 && !split; q++) { /* points at 1/4, 1/2, 3/4 */
                     double t = 0.25 * q;
-                    double x = px[e] + t * (px[e2] - px[e]), y = py[e] + t * (py[e2] - py[e]);
+                    double x = px[e] + t * (px[e2] - px[e]),
+                           y = py[e] + t * (py[e2] - py[e]);
                     x += 1e-3 * (x - cx), y += 1e-3 * (y - cy); /* just across the edge */
                     int l = leaf_level_at(g, lv, x, y);
                     if (l >= 0 && l < c.level - 1) split = 1;
@@ -308,8 +314,8 @@ static int balance(const geom *g, leaves *lv) {
 typedef struct edge_acc {
     int64_t a, b; /* nodes, a < b */
     int level;
-    double w;     /* weight so far (level units: bulk w = m) */
-    int cells;    /* leaves that contributed */
+    double w;  /* weight so far (level units: bulk w = m) */
+    int cells; /* leaves that contributed */
 } edge_acc;
 
 static int validate(const nf_lattice_params *p, const nf_coarse_params *c) {
@@ -341,7 +347,8 @@ static int validate(const nf_lattice_params *p, const nf_coarse_params *c) {
     return NF_OK;
 }
 
-int nf_coarse_build(const nf_lattice_params *p, const nf_coarse_params *cp, nf_network **out) {
+int nf_coarse_build(const nf_lattice_params *p, const nf_coarse_params *cp,
+                    nf_network **out) {
     *out = NULL;
     NF_TRY(validate(p, cp));
     const int tri = p->kind == NF_LATTICE_TRIANGULAR;
@@ -357,10 +364,12 @@ int nf_coarse_build(const nf_lattice_params *p, const nf_coarse_params *cp, nf_n
     g.tipx = cp->tip_fraction * g.W, g.tipy = y_crack;
     /* R_l: the distance from the tip beyond which level l is allowed */
     g.R[0] = 0, g.R[1] = cp->fine_radius;
-    for (int l = 1; l <= MAX_LEVEL; l++) g.R[l + 1] = g.R[l] + cp->level_width * ldexp(1.0, l);
+    for (int l = 1; l <= MAX_LEVEL; l++)
+        g.R[l + 1] = g.R[l] + cp->level_width * ldexp(1.0, l);
     double far = fmax(fmax(g.tipx, g.W - g.tipx), fmax(g.tipy, g.H - g.tipy));
     g.L = 0;
-    while (g.L < cp->max_level && g.R[g.L + 1] < far) g.L++;
+    while (g.L < cp->max_level && g.R[g.L + 1] < far)
+        g.L++;
 
     leaves lv = {0};
     hmap sites = {0}, emap = {0};
@@ -419,7 +428,8 @@ int nf_coarse_build(const nf_lattice_params *p, const nf_coarse_params *cp, nf_n
     }
     master = malloc(2 * ((size_t)nN + 1) * sizeof *master);
     if (!master) goto oom;
-    for (int64_t i = 0; i < 2 * nN; i++) master[i] = -1;
+    for (int64_t i = 0; i < 2 * nN; i++)
+        master[i] = -1;
     /* hanging nodes: midpoints of a leaf's edges that are nodes */
     for (int64_t k = 0; k < lv.n; k++) {
         if (!lv.alive[k] || lv.c[k].level == 0) continue;
@@ -427,7 +437,8 @@ int nf_coarse_build(const nf_lattice_params *p, const nf_coarse_params *cp, nf_n
         int nv = cell_vertices(&g, &lv.c[k], I, J);
         for (int e = 0; e < nv; e++) {
             int e2 = (e + 1) % nv;
-            int64_t *mid = hmap_get(&sites, site_key((I[e] + I[e2]) / 2, (J[e] + J[e2]) / 2));
+            int64_t *mid =
+                hmap_get(&sites, site_key((I[e] + I[e2]) / 2, (J[e] + J[e2]) / 2));
             int64_t *a = hmap_get(&sites, site_key(I[e], J[e]));
             int64_t *b = hmap_get(&sites, site_key(I[e2], J[e2]));
             if (!(mid && a && b)) continue;
@@ -507,12 +518,14 @@ int nf_coarse_build(const nf_lattice_params *p, const nf_coarse_params *cp, nf_n
        a row that exists only inside a finer region does not reach a side */
     {
         int64_t rows = p->layers + 1;
-        int64_t *first = malloc((size_t)rows * sizeof *first), *last = malloc((size_t)rows * sizeof *last);
+        int64_t *first = malloc((size_t)rows * sizeof *first),
+                *last = malloc((size_t)rows * sizeof *last);
         if (!first || !last) {
             free(first), free(last), free(broken), free(crossing), free(role);
             goto oom;
         }
-        for (int64_t r = 0; r < rows; r++) first[r] = last[r] = -1;
+        for (int64_t r = 0; r < rows; r++)
+            first[r] = last[r] = -1;
         for (int64_t i = 0; i < nN; i++) {
             if (master[2 * i] >= 0) continue;
             int64_t r = (int64_t)llround(X[2 * i + 1] / s);
@@ -524,16 +537,19 @@ int nf_coarse_build(const nf_lattice_params *p, const nf_coarse_params *cp, nf_n
         }
         for (int64_t r = 0; r < rows; r++) {
             int64_t a = first[r], b = last[r];
-            if (a >= 0 && X[2 * a] < ldexp(1.0, node_level[a]) - TOL) role[a] |= NF_NODE_LEFT;
+            if (a >= 0 && X[2 * a] < ldexp(1.0, node_level[a]) - TOL)
+                role[a] |= NF_NODE_LEFT;
             if (b >= 0 && X[2 * b] > g.W - ldexp(1.0, node_level[b]) + TOL)
                 role[b] |= NF_NODE_RIGHT;
         }
         free(first), free(last);
     }
-    for (int64_t i = 0; i < nN; i++) keep[i] = 1;
+    for (int64_t i = 0; i < nN; i++)
+        keep[i] = 1;
     /* masters of hanging nodes carry the hanging nodes' strands: never pruned */
     for (int64_t i = 0; i < nN; i++)
-        if (master[2 * i] >= 0) role[master[2 * i]] |= 0x80, role[master[2 * i + 1]] |= 0x80;
+        if (master[2 * i] >= 0)
+            role[master[2 * i]] |= 0x80, role[master[2 * i + 1]] |= 0x80;
     for (int changed = 1; changed;) {
         changed = 0;
         memset(deg, 0, (size_t)nN * sizeof *deg);
@@ -542,7 +558,8 @@ int nf_coarse_build(const nf_lattice_params *p, const nf_coarse_params *cp, nf_n
         for (int64_t i = 0; i < nN; i++) {
             if (!keep[i]) continue;
             int hanging = master[2 * i] >= 0;
-            if ((deg[i] == 0 && !(role[i] & 0x80)) || (!hanging && !role[i] && deg[i] < 2)) {
+            if ((deg[i] == 0 && !(role[i] & 0x80)) ||
+                (!hanging && !role[i] && deg[i] < 2)) {
                 keep[i] = 0;
                 changed = 1;
             }
@@ -550,12 +567,16 @@ int nf_coarse_build(const nf_lattice_params *p, const nf_coarse_params *cp, nf_n
     }
     /* a master of a kept hanging node is always kept */
     for (int64_t i = 0; i < nN; i++)
-        if (keep[i] && master[2 * i] >= 0) keep[master[2 * i]] = keep[master[2 * i + 1]] = 1;
-    for (int64_t i = 0; i < nN; i++) role[i] &= 0x7f; /* drop the master mark */
+        if (keep[i] && master[2 * i] >= 0)
+            keep[master[2 * i]] = keep[master[2 * i + 1]] = 1;
+    for (int64_t i = 0; i < nN; i++)
+        role[i] &= 0x7f; /* drop the master mark */
     /* renumber */
     int64_t nk = 0, sk = 0;
-    for (int64_t i = 0; i < nN; i++) keep[i] = keep[i] ? nk++ : -1;
-    for (int64_t e = 0; e < nE; e++) sk += keep[E[e].a] >= 0 && keep[E[e].b] >= 0;
+    for (int64_t i = 0; i < nN; i++)
+        keep[i] = keep[i] ? nk++ : -1;
+    for (int64_t e = 0; e < nE; e++)
+        sk += keep[E[e].a] >= 0 && keep[E[e].b] >= 0;
     rc = nf_network_create(2, nk, sk, &net);
     if (rc < 0) {
         free(broken), free(crossing), free(role);
@@ -567,7 +588,8 @@ int nf_coarse_build(const nf_lattice_params *p, const nf_coarse_params *cp, nf_n
         net->X[2 * q] = X[2 * i] * p->L0, net->X[2 * q + 1] = X[2 * i + 1] * p->L0;
         net->role[q] = master[2 * i] >= 0 ? 0 : role[i];
         if (master[2 * i] >= 0)
-            net->master[2 * q] = keep[master[2 * i]], net->master[2 * q + 1] = keep[master[2 * i + 1]];
+            net->master[2 * q] = keep[master[2 * i]],
+                            net->master[2 * q + 1] = keep[master[2 * i + 1]];
     }
     int64_t q = 0;
     net->n_notched = 0;

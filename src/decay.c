@@ -359,18 +359,6 @@ done:
 
 /* ---- results -------------------------------------------------------------------- */
 
-static void add_num(cJSON *o, const char *name, double v, int *oom) {
-    if (!(isfinite(v) ? cJSON_AddNumberToObject(o, name, v)
-                      : cJSON_AddNullToObject(o, name)))
-        *oom = 1;
-}
-static void add_int(cJSON *o, const char *name, int64_t v, int *oom) {
-    if (!cJSON_AddNumberToObject(o, name, (double)v)) *oom = 1; /* exact below 2^53 */
-}
-static void add_str(cJSON *o, const char *name, const char *v, int *oom) {
-    if (!cJSON_AddStringToObject(o, name, v)) *oom = 1;
-}
-
 /* The results document; NULL on out of memory. */
 static cJSON *results_json(const nf_case *c, const nf_strand *law,
                            const nf_puretest_result *pt, const nf_decay_result *r) {
@@ -381,8 +369,8 @@ static cJSON *results_json(const nf_case *c, const nf_strand *law,
     const int n_loop = nf_lattice_n_loop(c->lattice.kind);
     cJSON *root = cJSON_CreateObject();
     if (!root) return NULL;
-    add_str(root, "netfrac", NF_VERSION, &oom);
-    add_str(root, "command", "decay", &oom);
+    nf_io_json_str(root, "netfrac", NF_VERSION, &oom);
+    nf_io_json_str(root, "command", "decay", &oom);
     cJSON *cj = nf_case_to_json(c);
     if (!cj || !cJSON_AddItemToObject(root, "case", cj)) {
         cJSON_Delete(cj);
@@ -390,80 +378,80 @@ static cJSON *results_json(const nf_case *c, const nf_strand *law,
     }
     cJSON *d = cJSON_AddObjectToObject(root, "derived");
     if (!d) oom = 1;
-    add_str(d, "law", nf_case_law_name(in.law), &oom);
-    add_str(d, "reference", nf_case_reference_name(in.reference), &oom);
-    add_num(d, "f_f", in.f_f, &oom);
-    add_num(d, "L_f", in.L_f, &oom);
-    add_num(d, "L0", in.L0, &oom);
-    add_num(d, "K1", in.K1, &oom);
-    add_num(d, "K2", in.K2, &oom);
-    add_num(d, "Lx", in.Lx, &oom);
-    add_num(d, "U_strand", in.U_strand, &oom);
+    nf_io_json_str(d, "law", nf_case_law_name(in.law), &oom);
+    nf_io_json_str(d, "reference", nf_case_reference_name(in.reference), &oom);
+    nf_io_json_num(d, "f_f", in.f_f, &oom);
+    nf_io_json_num(d, "L_f", in.L_f, &oom);
+    nf_io_json_num(d, "L0", in.L0, &oom);
+    nf_io_json_num(d, "K1", in.K1, &oom);
+    nf_io_json_num(d, "K2", in.K2, &oom);
+    nf_io_json_num(d, "Lx", in.Lx, &oom);
+    nf_io_json_num(d, "U_strand", in.U_strand, &oom);
 
     cJSON *o = cJSON_AddObjectToObject(root, "results");
     if (!o) oom = 1;
     const double U_total = r->U_strand + r->U_nonlocal;
-    add_num(o, "U_strand", r->U_strand, &oom);
-    add_num(o, "U_nonlocal", r->U_nonlocal, &oom);
-    add_num(o, "U_total", U_total, &oom);
-    add_num(o, "gamma0_over_M", pt->gamma0_over_M, &oom);
-    add_num(o, "relative_difference", (U_total - pt->gamma0_over_M) / pt->gamma0_over_M,
-            &oom);
-    add_num(o, "U_strand_over_fL", r->U_strand / fL, &oom);
-    add_num(o, "U_nonlocal_over_fL", r->U_nonlocal / fL, &oom);
-    add_num(o, "U_total_over_fL", U_total / fL, &oom);
-    add_num(o, "alpha", pt->alpha, &oom);
-    add_num(o, "end_distance_over_Lf", r->end_distance / in.L_f, &oom);
-    add_num(o, "relaxation_length_over_Lf", r->relaxation_length / in.L_f, &oom);
-    add_int(o, "n_loop", n_loop, &oom);
-    add_int(o, "n_loop_minus_2", n_loop - 2, &oom);
-    add_str(o, "end", nf_decay_end_name(r->end), &oom);
-    add_int(o, "end_code", r->end, &oom);
-    add_str(o, "message", r->message, &oom);
-    add_num(o, "spring_stiffness", r->k_spring, &oom);
-    add_num(o, "spring_stiffness_over_strand", c->decay.stiffness, &oom);
-    add_num(o, "strand_stiffness", r->k_strand, &oom);
-    add_num(o, "energy_balance_error", r->balance_error, &oom);
-    add_num(o, "energy_balance_tol", NF_DECAY_BALANCE_TOL, &oom);
+    nf_io_json_num(o, "U_strand", r->U_strand, &oom);
+    nf_io_json_num(o, "U_nonlocal", r->U_nonlocal, &oom);
+    nf_io_json_num(o, "U_total", U_total, &oom);
+    nf_io_json_num(o, "gamma0_over_M", pt->gamma0_over_M, &oom);
+    nf_io_json_num(o, "relative_difference",
+                   (U_total - pt->gamma0_over_M) / pt->gamma0_over_M, &oom);
+    nf_io_json_num(o, "U_strand_over_fL", r->U_strand / fL, &oom);
+    nf_io_json_num(o, "U_nonlocal_over_fL", r->U_nonlocal / fL, &oom);
+    nf_io_json_num(o, "U_total_over_fL", U_total / fL, &oom);
+    nf_io_json_num(o, "alpha", pt->alpha, &oom);
+    nf_io_json_num(o, "end_distance_over_Lf", r->end_distance / in.L_f, &oom);
+    nf_io_json_num(o, "relaxation_length_over_Lf", r->relaxation_length / in.L_f, &oom);
+    nf_io_json_int(o, "n_loop", n_loop, &oom);
+    nf_io_json_int(o, "n_loop_minus_2", n_loop - 2, &oom);
+    nf_io_json_str(o, "end", nf_decay_end_name(r->end), &oom);
+    nf_io_json_int(o, "end_code", r->end, &oom);
+    nf_io_json_str(o, "message", r->message, &oom);
+    nf_io_json_num(o, "spring_stiffness", r->k_spring, &oom);
+    nf_io_json_num(o, "spring_stiffness_over_strand", c->decay.stiffness, &oom);
+    nf_io_json_num(o, "strand_stiffness", r->k_strand, &oom);
+    nf_io_json_num(o, "energy_balance_error", r->balance_error, &oom);
+    nf_io_json_num(o, "energy_balance_tol", NF_DECAY_BALANCE_TOL, &oom);
     if (!cJSON_AddBoolToObject(o, "energy_balance_ok",
                                r->balance_error <= NF_DECAY_BALANCE_TOL))
         oom = 1;
-    add_num(o, "network_energy_drop", r->U_net_drop, &oom);
-    add_num(o, "U_intact", r->U_intact, &oom);
-    add_num(o, "U_cut", r->U_cut, &oom);
-    add_num(o, "U_release_direct", r->U_release_direct, &oom);
-    add_num(o, "u_strand_at_h_c", r->u_start, &oom);
-    add_num(o, "L_start_over_Lf", r->L_start / in.L_f, &oom);
-    add_num(o, "f_start_over_ff", r->f_start / in.f_f, &oom);
-    add_num(o, "distance_last_over_Lf", r->D_last / in.L_f, &oom);
-    add_num(o, "force_last_over_ff", r->F_last / in.f_f, &oom);
-    add_num(o, "stretch_max_other", r->stretch_max_other, &oom);
-    add_int(o, "steps", r->steps, &oom);
-    add_int(o, "rejected_steps", r->rejected, &oom);
-    add_int(o, "newton_iterations", r->stats.newton_iterations, &oom);
-    add_int(o, "factorizations", r->stats.factorizations, &oom);
-    add_num(o, "decay_wall_time_s", r->wall_time_s, &oom);
+    nf_io_json_num(o, "network_energy_drop", r->U_net_drop, &oom);
+    nf_io_json_num(o, "U_intact", r->U_intact, &oom);
+    nf_io_json_num(o, "U_cut", r->U_cut, &oom);
+    nf_io_json_num(o, "U_release_direct", r->U_release_direct, &oom);
+    nf_io_json_num(o, "u_strand_at_h_c", r->u_start, &oom);
+    nf_io_json_num(o, "L_start_over_Lf", r->L_start / in.L_f, &oom);
+    nf_io_json_num(o, "f_start_over_ff", r->f_start / in.f_f, &oom);
+    nf_io_json_num(o, "distance_last_over_Lf", r->D_last / in.L_f, &oom);
+    nf_io_json_num(o, "force_last_over_ff", r->F_last / in.f_f, &oom);
+    nf_io_json_num(o, "stretch_max_other", r->stretch_max_other, &oom);
+    nf_io_json_int(o, "steps", r->steps, &oom);
+    nf_io_json_int(o, "rejected_steps", r->rejected, &oom);
+    nf_io_json_int(o, "newton_iterations", r->stats.newton_iterations, &oom);
+    nf_io_json_int(o, "factorizations", r->stats.factorizations, &oom);
+    nf_io_json_num(o, "decay_wall_time_s", r->wall_time_s, &oom);
     cJSON *sv = cJSON_AddObjectToObject(o, "decay_solver");
     if (!sv) oom = 1;
-    add_int(sv, "newton_iterations", r->stats.newton_iterations, &oom);
-    add_int(sv, "factorizations", r->stats.factorizations, &oom);
-    add_int(sv, "shifted", r->stats.shifted, &oom);
-    add_int(sv, "saddle_escapes", r->stats.saddle_escapes, &oom);
-    add_num(sv, "t_assembly", r->stats.t_assembly, &oom);
-    add_num(sv, "t_factor", r->stats.t_factor, &oom);
-    add_num(sv, "t_solve", r->stats.t_solve, &oom);
-    add_num(sv, "t_linesearch", r->stats.t_linesearch, &oom);
-    add_num(sv, "t_total", r->stats.t_total, &oom);
-    add_int(o, "critical_strand", r->strand, &oom);
+    nf_io_json_int(sv, "newton_iterations", r->stats.newton_iterations, &oom);
+    nf_io_json_int(sv, "factorizations", r->stats.factorizations, &oom);
+    nf_io_json_int(sv, "shifted", r->stats.shifted, &oom);
+    nf_io_json_int(sv, "saddle_escapes", r->stats.saddle_escapes, &oom);
+    nf_io_json_num(sv, "t_assembly", r->stats.t_assembly, &oom);
+    nf_io_json_num(sv, "t_factor", r->stats.t_factor, &oom);
+    nf_io_json_num(sv, "t_solve", r->stats.t_solve, &oom);
+    nf_io_json_num(sv, "t_linesearch", r->stats.t_linesearch, &oom);
+    nf_io_json_num(sv, "t_total", r->stats.t_total, &oom);
+    nf_io_json_int(o, "critical_strand", r->strand, &oom);
     /* the pure-shear test of the same case */
-    add_num(o, "gamma0", pt->gamma0, &oom);
-    add_num(o, "M", pt->M, &oom);
-    add_num(o, "h_c_over_h0", pt->h_c_over_h0, &oom);
-    add_num(o, "lake_thomas_ratio", pt->lake_thomas_ratio, &oom);
-    add_int(o, "nodes", pt->nodes, &oom);
-    add_int(o, "strands", pt->strands, &oom);
-    add_num(o, "puretest_wall_time_s", pt->wall_time_s, &oom);
-    add_str(root, "reference_state", nf_case_reference_name(in.reference), &oom);
+    nf_io_json_num(o, "gamma0", pt->gamma0, &oom);
+    nf_io_json_num(o, "M", pt->M, &oom);
+    nf_io_json_num(o, "h_c_over_h0", pt->h_c_over_h0, &oom);
+    nf_io_json_num(o, "lake_thomas_ratio", pt->lake_thomas_ratio, &oom);
+    nf_io_json_int(o, "nodes", pt->nodes, &oom);
+    nf_io_json_int(o, "strands", pt->strands, &oom);
+    nf_io_json_num(o, "puretest_wall_time_s", pt->wall_time_s, &oom);
+    nf_io_json_str(root, "reference_state", nf_case_reference_name(in.reference), &oom);
     if (oom) {
         cJSON_Delete(root);
         return NULL;

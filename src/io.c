@@ -121,34 +121,36 @@ static int rename_temp(out_file *f) {
 
 /* ---- results.json ------------------------------------------------------------ */
 
-/* Add helpers: a NULL object or a failed add sets *oom. */
-static void add_num(cJSON *o, const char *name, double v, int *oom) {
+/* JSON add helpers (io.h): a NULL object or a failed add sets *oom. */
+void nf_io_json_num(void *obj, const char *name, double v, int *oom) {
+    cJSON *o = obj;
     if (!(isfinite(v) ? cJSON_AddNumberToObject(o, name, v)
                       : cJSON_AddNullToObject(o, name)))
         *oom = 1;
 }
-static void add_int(cJSON *o, const char *name, int64_t v, int *oom) {
-    if (!cJSON_AddNumberToObject(o, name, (double)v)) *oom = 1; /* exact below 2^53 */
+void nf_io_json_int(void *obj, const char *name, int64_t v, int *oom) {
+    if (!cJSON_AddNumberToObject((cJSON *)obj, name, (double)v))
+        *oom = 1; /* exact below 2^53 */
 }
-static void add_str(cJSON *o, const char *name, const char *v, int *oom) {
-    if (!cJSON_AddStringToObject(o, name, v)) *oom = 1;
+void nf_io_json_str(void *obj, const char *name, const char *v, int *oom) {
+    if (!cJSON_AddStringToObject((cJSON *)obj, name, v)) *oom = 1;
 }
 
 static void add_stats(cJSON *o, const char *name, const nf_solver_stats *st, int *oom) {
     cJSON *s = cJSON_AddObjectToObject(o, name);
     if (!s) *oom = 1;
-    add_int(s, "load_steps", st->load_steps, oom);
-    add_int(s, "newton_iterations", st->newton_iterations, oom);
-    add_int(s, "factorizations", st->factorizations, oom);
-    add_int(s, "analyses", st->analyses, oom);
-    add_int(s, "shifted", st->shifted, oom);
-    add_int(s, "step_cuts", st->step_cuts, oom);
-    add_int(s, "saddle_escapes", st->saddle_escapes, oom);
-    add_num(s, "t_assembly", st->t_assembly, oom);
-    add_num(s, "t_factor", st->t_factor, oom);
-    add_num(s, "t_solve", st->t_solve, oom);
-    add_num(s, "t_linesearch", st->t_linesearch, oom);
-    add_num(s, "t_total", st->t_total, oom);
+    nf_io_json_int(s, "load_steps", st->load_steps, oom);
+    nf_io_json_int(s, "newton_iterations", st->newton_iterations, oom);
+    nf_io_json_int(s, "factorizations", st->factorizations, oom);
+    nf_io_json_int(s, "analyses", st->analyses, oom);
+    nf_io_json_int(s, "shifted", st->shifted, oom);
+    nf_io_json_int(s, "step_cuts", st->step_cuts, oom);
+    nf_io_json_int(s, "saddle_escapes", st->saddle_escapes, oom);
+    nf_io_json_num(s, "t_assembly", st->t_assembly, oom);
+    nf_io_json_num(s, "t_factor", st->t_factor, oom);
+    nf_io_json_num(s, "t_solve", st->t_solve, oom);
+    nf_io_json_num(s, "t_linesearch", st->t_linesearch, oom);
+    nf_io_json_num(s, "t_total", st->t_total, oom);
 }
 
 /* The whole results document; NULL on out of memory. */
@@ -157,7 +159,7 @@ static cJSON *results_json(const nf_case *c, const nf_strand *s,
     int oom = 0;
     cJSON *root = cJSON_CreateObject();
     if (!root) return NULL;
-    add_str(root, "netfrac", NF_VERSION, &oom);
+    nf_io_json_str(root, "netfrac", NF_VERSION, &oom);
     cJSON *cj = nf_case_to_json(c);
     if (!cj || !cJSON_AddItemToObject(root, "case", cj)) {
         cJSON_Delete(cj);
@@ -170,60 +172,61 @@ static cJSON *results_json(const nf_case *c, const nf_strand *s,
         reference = in.reference;
         cJSON *d = cJSON_AddObjectToObject(root, "derived");
         if (!d) oom = 1;
-        add_str(d, "law", nf_case_law_name(in.law), &oom);
-        add_str(d, "reference", nf_case_reference_name(in.reference), &oom);
-        add_num(d, "f_f", in.f_f, &oom);
-        add_num(d, "L_f", in.L_f, &oom);
-        add_num(d, "L0", in.L0, &oom);
-        add_num(d, "K1", in.K1, &oom);
-        add_num(d, "K2", in.K2, &oom);
-        add_num(d, "Lx", in.Lx, &oom);
-        add_num(d, "k_lin", in.k_lin, &oom);
-        add_num(d, "k0", in.k0, &oom);
-        add_num(d, "f_L0", in.f_L0, &oom);
-        add_num(d, "U_strand", in.U_strand, &oom);
-        add_int(d, "table_points", in.table_points, &oom);
+        nf_io_json_str(d, "law", nf_case_law_name(in.law), &oom);
+        nf_io_json_str(d, "reference", nf_case_reference_name(in.reference), &oom);
+        nf_io_json_num(d, "f_f", in.f_f, &oom);
+        nf_io_json_num(d, "L_f", in.L_f, &oom);
+        nf_io_json_num(d, "L0", in.L0, &oom);
+        nf_io_json_num(d, "K1", in.K1, &oom);
+        nf_io_json_num(d, "K2", in.K2, &oom);
+        nf_io_json_num(d, "Lx", in.Lx, &oom);
+        nf_io_json_num(d, "k_lin", in.k_lin, &oom);
+        nf_io_json_num(d, "k0", in.k0, &oom);
+        nf_io_json_num(d, "f_L0", in.f_L0, &oom);
+        nf_io_json_num(d, "U_strand", in.U_strand, &oom);
+        nf_io_json_int(d, "table_points", in.table_points, &oom);
     } else if (!cJSON_AddNullToObject(root, "derived")) {
         oom = 1;
     }
     cJSON *o = cJSON_AddObjectToObject(root, "results");
     if (!o) oom = 1;
     const nf_solver_stats *a = &r->notched_stats, *b = &r->unnotched_stats;
-    add_num(o, "gamma0", r->gamma0, &oom);
-    add_num(o, "M", r->M, &oom);
-    add_num(o, "gamma0_over_M", r->gamma0_over_M, &oom);
-    add_num(o, "alpha", r->alpha, &oom);
-    add_num(o, "h_c_over_h0", r->h_c_over_h0, &oom);
-    add_num(o, "U_strand", r->U_strand, &oom);
-    add_num(o, "lake_thomas_ratio", r->lake_thomas_ratio, &oom);
-    add_int(o, "nodes", r->nodes, &oom);
-    add_int(o, "strands", r->strands, &oom);
-    add_int(o, "load_steps", a->load_steps + b->load_steps, &oom);
-    add_int(o, "newton_iterations", a->newton_iterations + b->newton_iterations, &oom);
-    add_int(o, "factorizations", a->factorizations + b->factorizations, &oom);
-    add_num(o, "wall_time_s", r->wall_time_s, &oom);
-    add_str(o, "outcome", nf_outcome_name(r->outcome), &oom);
-    add_int(o, "outcome_code", r->outcome, &oom);
-    add_str(o, "message", r->message, &oom);
-    add_num(o, "h_c", r->h_c, &oom);
-    add_num(o, "h0", r->h0, &oom);
-    add_num(o, "w0", r->w0, &oom);
-    add_num(o, "M_counted", r->M_counted, &oom);
-    add_num(o, "gamma0_integrated", r->gamma0_integrated, &oom);
-    add_num(o, "gamma0_cell", r->gamma0_cell, &oom);
-    add_int(o, "dofs", r->dofs, &oom);
-    add_int(o, "notched_strands", r->notched_strands, &oom);
-    add_num(o, "h_c_rel_uncertainty", r->h_c_rel_uncertainty, &oom);
-    add_int(o, "critical_strand", r->critical_strand, &oom);
-    add_num(o, "critical_x", r->critical_x, &oom);
-    add_num(o, "critical_y", r->critical_y, &oom);
-    add_num(o, "coarse_stretch_max", r->coarse_stretch_max, &oom);
-    add_num(o, "coarse_fine_radius", r->coarse_fine_radius, &oom);
+    nf_io_json_num(o, "gamma0", r->gamma0, &oom);
+    nf_io_json_num(o, "M", r->M, &oom);
+    nf_io_json_num(o, "gamma0_over_M", r->gamma0_over_M, &oom);
+    nf_io_json_num(o, "alpha", r->alpha, &oom);
+    nf_io_json_num(o, "h_c_over_h0", r->h_c_over_h0, &oom);
+    nf_io_json_num(o, "U_strand", r->U_strand, &oom);
+    nf_io_json_num(o, "lake_thomas_ratio", r->lake_thomas_ratio, &oom);
+    nf_io_json_int(o, "nodes", r->nodes, &oom);
+    nf_io_json_int(o, "strands", r->strands, &oom);
+    nf_io_json_int(o, "load_steps", a->load_steps + b->load_steps, &oom);
+    nf_io_json_int(o, "newton_iterations", a->newton_iterations + b->newton_iterations,
+                   &oom);
+    nf_io_json_int(o, "factorizations", a->factorizations + b->factorizations, &oom);
+    nf_io_json_num(o, "wall_time_s", r->wall_time_s, &oom);
+    nf_io_json_str(o, "outcome", nf_outcome_name(r->outcome), &oom);
+    nf_io_json_int(o, "outcome_code", r->outcome, &oom);
+    nf_io_json_str(o, "message", r->message, &oom);
+    nf_io_json_num(o, "h_c", r->h_c, &oom);
+    nf_io_json_num(o, "h0", r->h0, &oom);
+    nf_io_json_num(o, "w0", r->w0, &oom);
+    nf_io_json_num(o, "M_counted", r->M_counted, &oom);
+    nf_io_json_num(o, "gamma0_integrated", r->gamma0_integrated, &oom);
+    nf_io_json_num(o, "gamma0_cell", r->gamma0_cell, &oom);
+    nf_io_json_int(o, "dofs", r->dofs, &oom);
+    nf_io_json_int(o, "notched_strands", r->notched_strands, &oom);
+    nf_io_json_num(o, "h_c_rel_uncertainty", r->h_c_rel_uncertainty, &oom);
+    nf_io_json_int(o, "critical_strand", r->critical_strand, &oom);
+    nf_io_json_num(o, "critical_x", r->critical_x, &oom);
+    nf_io_json_num(o, "critical_y", r->critical_y, &oom);
+    nf_io_json_num(o, "coarse_stretch_max", r->coarse_stretch_max, &oom);
+    nf_io_json_num(o, "coarse_fine_radius", r->coarse_fine_radius, &oom);
     cJSON *sv = cJSON_AddObjectToObject(o, "solver");
     if (!sv) oom = 1;
     add_stats(sv, "notched", a, &oom);
     add_stats(sv, "unnotched", b, &oom);
-    add_str(root, "reference_state", nf_case_reference_name(reference), &oom);
+    nf_io_json_str(root, "reference_state", nf_case_reference_name(reference), &oom);
     if (oom) {
         cJSON_Delete(root);
         return NULL;
@@ -240,12 +243,13 @@ int nf_io_write_vtu(const nf_state *st, const nf_strand *law, FILE *fp) {
     const int d = net->dim;
     nf_strand_info in;
     nf_strand_get_info(law, &in);
-    fprintf(fp, "<?xml version=\"1.0\"?>\n"
-                "<VTKFile type=\"UnstructuredGrid\" version=\"0.1\" "
-                "byte_order=\"LittleEndian\">\n<UnstructuredGrid>\n"
-                "<FieldData><DataArray type=\"Float64\" Name=\"h\" "
-                "NumberOfTuples=\"1\" format=\"ascii\">%.17g</DataArray></FieldData>\n"
-                "<Piece NumberOfPoints=\"%lld\" NumberOfCells=\"%lld\">\n",
+    fprintf(fp,
+            "<?xml version=\"1.0\"?>\n"
+            "<VTKFile type=\"UnstructuredGrid\" version=\"0.1\" "
+            "byte_order=\"LittleEndian\">\n<UnstructuredGrid>\n"
+            "<FieldData><DataArray type=\"Float64\" Name=\"h\" "
+            "NumberOfTuples=\"1\" format=\"ascii\">%.17g</DataArray></FieldData>\n"
+            "<Piece NumberOfPoints=\"%lld\" NumberOfCells=\"%lld\">\n",
             st->h, (long long)net->n_nodes, (long long)net->n_strands);
     fprintf(fp, "<Points><DataArray type=\"Float64\" NumberOfComponents=\"3\" "
                 "format=\"ascii\">\n");
@@ -259,10 +263,12 @@ int nf_io_write_vtu(const nf_state *st, const nf_strand *law, FILE *fp) {
                 (long long)net->ends[2 * k + 1]);
     fprintf(fp, "</DataArray>\n<DataArray type=\"Int64\" Name=\"offsets\" "
                 "format=\"ascii\">\n");
-    for (int64_t k = 0; k < net->n_strands; k++) fprintf(fp, "%lld\n", (long long)(2 * k + 2));
+    for (int64_t k = 0; k < net->n_strands; k++)
+        fprintf(fp, "%lld\n", (long long)(2 * k + 2));
     fprintf(fp, "</DataArray>\n<DataArray type=\"UInt8\" Name=\"types\" "
                 "format=\"ascii\">\n");
-    for (int64_t k = 0; k < net->n_strands; k++) fputs("3\n", fp); /* VTK_LINE */
+    for (int64_t k = 0; k < net->n_strands; k++)
+        fputs("3\n", fp); /* VTK_LINE */
     fprintf(fp, "</DataArray>\n</Cells>\n<CellData Scalars=\"energy\">\n");
     static const char *const field[3] = {"force", "stretch", "energy"};
     for (int q = 0; q < 3; q++) {
@@ -272,19 +278,24 @@ int nf_io_write_vtu(const nf_state *st, const nf_strand *law, FILE *fp) {
             const double *a = st->x + d * net->ends[2 * k];
             const double *b = st->x + d * net->ends[2 * k + 1];
             double L2 = 0.0;
-            for (int p = 0; p < d; p++) L2 += (b[p] - a[p]) * (b[p] - a[p]);
+            for (int p = 0; p < d; p++)
+                L2 += (b[p] - a[p]) * (b[p] - a[p]);
             double m = net->span[k], w = net->weight[k], L = sqrt(L2), f = 0.0, u = 0.0;
             if (!net->broken[k]) nf_strand_eval(law, L / m, &f, NULL, &u);
-            double v = q == 0 ? w * f : q == 1 ? L / (m * in.L_f) : w * m * u; /* F = w f(L/m) */
+            double v = q == 0   ? w * f
+                       : q == 1 ? L / (m * in.L_f)
+                                : w * m * u; /* F = w f(L/m) */
             fprintf(fp, "%.9g\n", v);
         }
         fprintf(fp, "</DataArray>\n");
     }
     fprintf(fp, "<DataArray type=\"UInt8\" Name=\"broken\" format=\"ascii\">\n");
-    for (int64_t k = 0; k < net->n_strands; k++) fprintf(fp, "%d\n", net->broken[k] ? 1 : 0);
+    for (int64_t k = 0; k < net->n_strands; k++)
+        fprintf(fp, "%d\n", net->broken[k] ? 1 : 0);
     fprintf(fp, "</DataArray>\n<DataArray type=\"Int32\" Name=\"level\" "
                 "format=\"ascii\">\n");
-    for (int64_t k = 0; k < net->n_strands; k++) fprintf(fp, "%d\n", (int)net->level[k]);
+    for (int64_t k = 0; k < net->n_strands; k++)
+        fprintf(fp, "%d\n", (int)net->level[k]);
     fprintf(fp, "</DataArray>\n</CellData>\n<PointData Vectors=\"displacement\">\n"
                 "<DataArray type=\"Float64\" Name=\"displacement\" "
                 "NumberOfComponents=\"3\" format=\"ascii\">\n");
@@ -292,7 +303,8 @@ int nf_io_write_vtu(const nf_state *st, const nf_strand *law, FILE *fp) {
         fprintf(fp, "%.12g %.12g %.12g\n", st->x[d * i] - net->X[d * i],
                 st->x[d * i + 1] - net->X[d * i + 1],
                 d == 3 ? st->x[d * i + 2] - net->X[d * i + 2] : 0.0);
-    fprintf(fp, "</DataArray>\n</PointData>\n</Piece>\n</UnstructuredGrid>\n</VTKFile>\n");
+    fprintf(fp,
+            "</DataArray>\n</PointData>\n</Piece>\n</UnstructuredGrid>\n</VTKFile>\n");
     if (ferror(fp)) return nf_error(NF_EIO, "writing the VTU file: %s", strerror(errno));
     return NF_OK;
 }

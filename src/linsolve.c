@@ -40,7 +40,7 @@ static void set_thread_policy(void) {
 struct nf_linsolve {
     cholmod_common c;
     int started;
-    cholmod_sparse A;   /* header over the caller's arrays (no copy) */
+    cholmod_sparse A; /* header over the caller's arrays (no copy) */
     cholmod_factor *L;
     cholmod_dense *X, *Y, *E; /* solve workspace, reused */
     int64_t n;
@@ -104,7 +104,8 @@ int nf_linsolve_factor(nf_linsolve *ls, double shift, int *posdef) {
     double beta[2] = {shift, 0.0};
     *posdef = 0;
     int ok = cholmod_l_factorize_p(&ls->A, beta, NULL, 0, ls->L, &ls->c);
-    if (ls->c.status == CHOLMOD_NOT_POSDEF || (ok && ls->L->minor < ls->L->n)) return NF_OK;
+    if (ls->c.status == CHOLMOD_NOT_POSDEF || (ok && ls->L->minor < ls->L->n))
+        return NF_OK;
     if (!ok || ls->c.status < 0)
         return ls->c.status == CHOLMOD_OUT_OF_MEMORY
                    ? nf_error(NF_ENOMEM, "out of memory in the Cholesky factorisation")
@@ -123,7 +124,8 @@ int nf_linsolve_solve(nf_linsolve *ls, const double *b, double *x) {
     B.x = (void *)b;
     B.xtype = CHOLMOD_REAL;
     B.dtype = CHOLMOD_DOUBLE;
-    if (!cholmod_l_solve2(CHOLMOD_A, ls->L, &B, NULL, &ls->X, NULL, &ls->Y, &ls->E, &ls->c))
+    if (!cholmod_l_solve2(CHOLMOD_A, ls->L, &B, NULL, &ls->X, NULL, &ls->Y, &ls->E,
+                          &ls->c))
         return nf_error(NF_ESOLVER, "CHOLMOD solve failed (status %d)", ls->c.status);
     memmove(x, ls->X->x, (size_t)ls->n * sizeof *x);
     return NF_OK;
@@ -135,11 +137,17 @@ int64_t nf_linsolve_factor_nnz(const nf_linsolve *ls) {
 
 const char *nf_linsolve_ordering(const nf_linsolve *ls) {
     switch (ls->L->ordering) {
-    case CHOLMOD_NATURAL: return "natural";
-    case CHOLMOD_AMD: return "AMD";
-    case CHOLMOD_METIS: return "METIS";
-    case CHOLMOD_NESDIS: return "NESDIS";
-    case CHOLMOD_COLAMD: return "COLAMD";
-    default: return "other";
+    case CHOLMOD_NATURAL:
+        return "natural";
+    case CHOLMOD_AMD:
+        return "AMD";
+    case CHOLMOD_METIS:
+        return "METIS";
+    case CHOLMOD_NESDIS:
+        return "NESDIS";
+    case CHOLMOD_COLAMD:
+        return "COLAMD";
+    default:
+        return "other";
     }
 }

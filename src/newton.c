@@ -15,13 +15,13 @@
 
 #include "netfrac/status.h"
 
-#define NEUTRAL_SHIFT 1e-10  /* relative to the mean diagonal: "zero" stiffness */
-#define FIRST_SHIFT 1e-6     /* first shift tried when H is indefinite (relative) */
-#define MAX_SHIFT_TRIES 24   /* x10 each: from 1e-6 to 1e18 of the diagonal */
-#define ARMIJO 1e-4          /* sufficient decrease constant */
-#define MAX_BACKTRACK 40
+#define NEUTRAL_SHIFT   1e-10 /* relative to the mean diagonal: "zero" stiffness */
+#define FIRST_SHIFT     1e-6  /* first shift tried when H is indefinite (relative) */
+#define MAX_SHIFT_TRIES 24    /* x10 each: from 1e-6 to 1e18 of the diagonal */
+#define ARMIJO          1e-4  /* sufficient decrease constant */
+#define MAX_BACKTRACK   40
 #define ENERGY_ROUNDOFF 1e-13 /* energy changes below this (relative) are noise */
-#define NEAR_CONVERGED 1e3   /* residual within this factor of tol: test stability */
+#define NEAR_CONVERGED  1e3   /* residual within this factor of tol: test stability */
 
 struct nf_newton {
     nf_system *sys;
@@ -38,11 +38,16 @@ double nf_clock(void) {
 
 const char *nf_newton_reason_name(int reason) {
     switch (reason) {
-    case NF_NEWTON_CONVERGED: return "converged";
-    case NF_NEWTON_MAX_ITER: return "maximum iterations";
-    case NF_NEWTON_NO_DESCENT: return "no descent";
-    case NF_NEWTON_UNSTABLE: return "no stable minimum";
-    default: return "none";
+    case NF_NEWTON_CONVERGED:
+        return "converged";
+    case NF_NEWTON_MAX_ITER:
+        return "maximum iterations";
+    case NF_NEWTON_NO_DESCENT:
+        return "no descent";
+    case NF_NEWTON_UNSTABLE:
+        return "no stable minimum";
+    default:
+        return "none";
     }
 }
 
@@ -81,7 +86,8 @@ void nf_newton_destroy(nf_newton **p) {
  * entry of each sorted upper-triangular column). */
 static double mean_diagonal(const nf_system *sys) {
     double sum = 0.0;
-    for (int64_t c = 0; c < sys->n_free; c++) sum += fabs(sys->Ax[sys->Ap[c + 1] - 1]);
+    for (int64_t c = 0; c < sys->n_free; c++)
+        sum += fabs(sys->Ax[sys->Ap[c + 1] - 1]);
     return sys->n_free > 0 ? sum / (double)sys->n_free : 1.0;
 }
 
@@ -102,7 +108,8 @@ static int factor_shifted(nf_newton *nw, double dscale, double start, double *si
     }
     st->t_factor += nf_clock() - t0;
     if (!posdef)
-        return nf_error(NF_ESOLVER, "Hessian not positive definite even with shift %g", s);
+        return nf_error(NF_ESOLVER, "Hessian not positive definite even with shift %g",
+                        s);
     if (s > NEUTRAL_SHIFT * dscale) st->shifted++;
     *sigma = s;
     return NF_OK;
@@ -148,14 +155,16 @@ int nf_newton_solve(nf_newton *nw, double *x, const nf_newton_params *p,
            the last shift; close to it, always try the neutral shift first,
            since only that proves a stable minimum */
         double dscale = mean_diagonal(sys);
-        double start = (sigma > NEUTRAL_SHIFT * dscale && gmax > NEAR_CONVERGED * p->tol_residual)
-                           ? 0.1 * sigma
-                           : 0.0;
+        double start =
+            (sigma > NEUTRAL_SHIFT * dscale && gmax > NEAR_CONVERGED * p->tol_residual)
+                ? 0.1 * sigma
+                : 0.0;
         int rc = factor_shifted(nw, dscale, start, &sigma, st);
         if (rc < 0) return rc;
         int stable = sigma <= NEUTRAL_SHIFT * dscale;
         t0 = nf_clock();
-        for (int64_t k = 0; k < n; k++) nw->dx[k] = -nw->gf[k];
+        for (int64_t k = 0; k < n; k++)
+            nw->dx[k] = -nw->gf[k];
         NF_TRY(nf_linsolve_solve(nw->ls, nw->dx, nw->dx)); /* dx = -(H+sI)\g */
         st->t_solve += nf_clock() - t0;
         double dmax = 0.0, slope = 0.0;
@@ -167,7 +176,8 @@ int nf_newton_solve(nf_newton *nw, double *x, const nf_newton_params *p,
         rep->iterations++;
         if (gmax <= p->tol_residual && dmax <= p->tol_step) {
             if (stable) {
-                for (int64_t k = 0; k < n; k++) x[sys->free_coord[k]] += nw->dx[k];
+                for (int64_t k = 0; k < n; k++)
+                    x[sys->free_coord[k]] += nw->dx[k];
                 rep->step = dmax;
                 rep->reason = NF_NEWTON_CONVERGED;
                 break;
@@ -212,7 +222,8 @@ int nf_newton_solve(nf_newton *nw, double *x, const nf_newton_params *p,
             rep->reason = NF_NEWTON_NO_DESCENT;
             break;
         }
-        for (int64_t k = 0; k < n; k++) x[sys->free_coord[k]] += t * nw->dx[k];
+        for (int64_t k = 0; k < n; k++)
+            x[sys->free_coord[k]] += t * nw->dx[k];
         rep->step = t * dmax;
     }
     /* leave g, f, L consistent with the returned x */

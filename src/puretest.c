@@ -26,22 +26,30 @@
 #include "netfrac/status.h"
 #include "netfrac/unitcell.h"
 
-#define GROW 1.5           /* load-step growth after an easy step */
-#define EASY_ITERATIONS 4  /* Newton iterations that count as easy */
-#define OVERSHOOT 1.05     /* aim this far past the predicted rupture */
-#define MAX_REFINE 200     /* regula falsi iterations (never reached in practice) */
-#define COARSE_MARGIN 0.1  /* a coarse strand beyond (1 - margin) L_f: fine region too small */
-#define COARSE_GROWTHS 3   /* times the fine region is doubled before giving up */
+#define GROW            1.5  /* load-step growth after an easy step */
+#define EASY_ITERATIONS 4    /* Newton iterations that count as easy */
+#define OVERSHOOT       1.05 /* aim this far past the predicted rupture */
+#define MAX_REFINE      200  /* regula falsi iterations (never reached in practice) */
+#define COARSE_MARGIN                                                                    \
+    0.1 /* a coarse strand beyond (1 - margin) L_f: fine region too small */
+#define COARSE_GROWTHS 3 /* times the fine region is doubled before giving up */
 
 const char *nf_outcome_name(int outcome) {
     switch (outcome) {
-    case NF_OUTCOME_RUPTURE: return "rupture";
-    case NF_OUTCOME_BROKEN_AT_H0: return "broken at h0";
-    case NF_OUTCOME_NO_RUPTURE: return "no rupture";
-    case NF_OUTCOME_DIVERGED: return "diverged";
-    case NF_OUTCOME_NO_STABLE_MINIMUM: return "no stable minimum";
-    case NF_OUTCOME_FINE_REGION_TOO_SMALL: return "fine region too small";
-    default: return "none";
+    case NF_OUTCOME_RUPTURE:
+        return "rupture";
+    case NF_OUTCOME_BROKEN_AT_H0:
+        return "broken at h0";
+    case NF_OUTCOME_NO_RUPTURE:
+        return "no rupture";
+    case NF_OUTCOME_DIVERGED:
+        return "diverged";
+    case NF_OUTCOME_NO_STABLE_MINIMUM:
+        return "no stable minimum";
+    case NF_OUTCOME_FINE_REGION_TOO_SMALL:
+        return "fine region too small";
+    default:
+        return "none";
     }
 }
 
@@ -88,12 +96,12 @@ typedef struct sample {
     double *x_try;  /* trial state */
     double h, h_prev;
     int have_prev;
-    double U;           /* energy at x */
-    double force;       /* grip force at x */
-    double stretch;     /* longest fine strand / L_f at x */
+    double U;            /* energy at x */
+    double force;        /* grip force at x */
+    double stretch;      /* longest fine strand / L_f at x */
     double stretch_prev; /* ... at x_prev */
-    int64_t which;      /* that strand */
-    double coarse;      /* longest coarse strand / (m L_f) */
+    int64_t which;       /* that strand */
+    double coarse;       /* longest coarse strand / (m L_f) */
     nf_solver_stats st;
     nf_newton_params np;
 } sample;
@@ -122,8 +130,8 @@ static int state_take(const sample *s, nf_state *out) {
     return NF_OK;
 }
 
-static int sample_create(const nf_case *c, const nf_strand *law, double notch, int threads,
-                         const char *phase, sample *s) {
+static int sample_create(const nf_case *c, const nf_strand *law, double notch,
+                         int threads, const char *phase, sample *s) {
     memset(s, 0, sizeof *s);
     s->phase = phase;
     nf_strand_info info;
@@ -235,9 +243,9 @@ static int load(driver *d, sample *s, double h_stop, int stop_at_rupture, int *o
         if (stop_at_rupture && s->stretch >= 1.0) return NF_OK;
         double dh = d->dh;
         if (stop_at_rupture && s->have_prev && s->stretch > 0) {
-            double slope = (s->stretch - s->stretch_prev) /
-                           (s->h - s->h_prev);
-            if (slope > 0) dh = fmin(dh, OVERSHOOT * (1.0 - s->stretch) / slope + 1e-9 * h0);
+            double slope = (s->stretch - s->stretch_prev) / (s->h - s->h_prev);
+            if (slope > 0)
+                dh = fmin(dh, OVERSHOOT * (1.0 - s->stretch) / slope + 1e-9 * h0);
         }
         if (s->h + dh > h_stop) dh = h_stop - s->h;
         predict(s, s->h + dh);
@@ -291,7 +299,8 @@ static int refine(driver *d, sample *s, double *h_c, double *rel_width, int *out
         hm = fmin(fmax(hm, lo), hi);
         /* guess: interpolate the bracket states */
         double w = (hm - a) / (b - a);
-        for (int64_t k = 0; k < s->sys->n_full; k++) s->x_try[k] = xa[k] + w * (xb[k] - xa[k]);
+        for (int64_t k = 0; k < s->sys->n_full; k++)
+            s->x_try[k] = xa[k] + w * (xb[k] - xa[k]);
         int reason;
         int rc = solve_at(s, hm, &reason);
         if (rc < 0) {
@@ -300,9 +309,10 @@ static int refine(driver *d, sample *s, double *h_c, double *rel_width, int *out
         }
         if (reason != NF_NEWTON_CONVERGED) {
             *outcome = NF_OUTCOME_DIVERGED;
-            snprintf(msg, msg_len, "notched sample: no equilibrium at h/h0 = %.12g while "
-                     "locating h_c (Newton: %s)", hm / s->net->h0,
-                     nf_newton_reason_name(reason));
+            snprintf(msg, msg_len,
+                     "notched sample: no equilibrium at h/h0 = %.12g while "
+                     "locating h_c (Newton: %s)",
+                     hm / s->net->h0, nf_newton_reason_name(reason));
             break;
         }
         double rm = s->stretch - 1.0;
@@ -384,9 +394,11 @@ static int run_once(const nf_case *c, const nf_strand *law, nf_puretest_result *
     if ((rc = record(&d, &N)) < 0) goto done;
     if (N.stretch >= 1.0) {
         r->outcome = NF_OUTCOME_BROKEN_AT_H0;
-        snprintf(r->message, sizeof r->message,
-                 "the prestressed notched sample breaks already at h0: its longest strand "
-                 "reaches %.6g L_f before loading", N.stretch);
+        snprintf(
+            r->message, sizeof r->message,
+            "the prestressed notched sample breaks already at h0: its longest strand "
+            "reaches %.6g L_f before loading",
+            N.stretch);
         r->h_c = h0, r->h_c_over_h0 = 1.0;
         goto done;
     }
@@ -402,7 +414,8 @@ static int run_once(const nf_case *c, const nf_strand *law, nf_puretest_result *
         r->outcome = NF_OUTCOME_NO_RUPTURE;
         snprintf(r->message, sizeof r->message,
                  "no strand reached L_f up to h/h0 = %.6g (solver.h_max_over_h0); the "
-                 "longest is at %.6g L_f", N.h / h0, N.stretch);
+                 "longest is at %.6g L_f",
+                 N.h / h0, N.stretch);
         goto done;
     }
     rc = refine(&d, &N, &r->h_c, &r->h_c_rel_uncertainty, &outcome, r->message,
@@ -416,10 +429,11 @@ static int run_once(const nf_case *c, const nf_strand *law, nf_puretest_result *
     r->coarse_stretch_max = N.coarse;
     if (c->coarse_mode == NF_COARSE_AUTO && N.coarse > 1.0 - COARSE_MARGIN) {
         r->outcome = NF_OUTCOME_FINE_REGION_TOO_SMALL;
-        snprintf(r->message, sizeof r->message,
-                 "a coarse strand reached %.4g L_f at h_c (more than 1 - %.2g): the fully "
-                 "resolved region is too small; raise network.coarse_fine_radius (now %g L0)",
-                 N.coarse, COARSE_MARGIN, c->coarse.fine_radius);
+        snprintf(
+            r->message, sizeof r->message,
+            "a coarse strand reached %.4g L_f at h_c (more than 1 - %.2g): the fully "
+            "resolved region is too small; raise network.coarse_fine_radius (now %g L0)",
+            N.coarse, COARSE_MARGIN, c->coarse.fine_radius);
         goto done;
     }
     r->critical_strand = N.which;
@@ -461,7 +475,8 @@ static int run_once(const nf_case *c, const nf_strand *law, nf_puretest_result *
     double Wc, W1, sc;
     if (nf_unitcell_energy(c->lattice.kind, c->lattice.angle, law, r->h_c_over_h0, &Wc,
                            &sc) == NF_OK &&
-        nf_unitcell_energy(c->lattice.kind, c->lattice.angle, law, 1.0, &W1, &sc) == NF_OK)
+        nf_unitcell_energy(c->lattice.kind, c->lattice.angle, law, 1.0, &W1, &sc) ==
+            NF_OK)
         r->gamma0_cell = h0 * (Wc - W1);
     else
         r->gamma0_cell = NAN;
@@ -485,16 +500,18 @@ done:
  * the test rerun (COARSE_GROWTHS times at most); the result says which fine
  * radius it used. */
 int nf_puretest_run(const nf_case *c, const nf_strand *law, nf_puretest_result *r,
-                    nf_curve *notched_curve, nf_curve *unnotched_curve, nf_state *critical,
-                    nf_progress_fn progress, void *ctx) {
+                    nf_curve *notched_curve, nf_curve *unnotched_curve,
+                    nf_state *critical, nf_progress_fn progress, void *ctx) {
     double t_start = nf_clock();
     nf_case cc = *c;
     int rc = NF_OK;
     for (int attempt = 0;; attempt++) {
         if (notched_curve) notched_curve->n = 0;
         if (unnotched_curve) unnotched_curve->n = 0;
-        rc = run_once(&cc, law, r, notched_curve, unnotched_curve, critical, progress, ctx);
-        r->coarse_fine_radius = cc.coarse_mode == NF_COARSE_AUTO ? cc.coarse.fine_radius : NAN;
+        rc = run_once(&cc, law, r, notched_curve, unnotched_curve, critical, progress,
+                      ctx);
+        r->coarse_fine_radius =
+            cc.coarse_mode == NF_COARSE_AUTO ? cc.coarse.fine_radius : NAN;
         if (rc < 0 || r->outcome != NF_OUTCOME_FINE_REGION_TOO_SMALL ||
             attempt == COARSE_GROWTHS)
             break;

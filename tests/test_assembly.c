@@ -15,9 +15,9 @@
 #include "netfrac/status.h"
 #include "netfrac/strand.h"
 
-#define FD_STEP 1e-6     /* central difference step relative to L0 */
-#define FD_TOL 1e-6      /* FD truncation O(h^2 f''') + round-off, relative */
-#define RIGID_TOL 1e-11  /* energy under a rigid motion, relative */
+#define FD_STEP   1e-6  /* central difference step relative to L0 */
+#define FD_TOL    1e-6  /* FD truncation O(h^2 f''') + round-off, relative */
+#define RIGID_TOL 1e-11 /* energy under a rigid motion, relative */
 
 static nf_strand *make_law(nf_reference ref, double nonlinearity) {
     nf_strand_params p;
@@ -51,7 +51,8 @@ static nf_network *random_network(double L0, unsigned seed) {
     for (int64_t a = 0; a < n; a++)
         for (int64_t b = a + 1; b < n; b++) {
             double dx = X[2 * b] - X[2 * a], dy = X[2 * b + 1] - X[2 * a + 1];
-            if (sqrt(dx * dx + dy * dy) < 1.5 * L0) ends[2 * m] = a, ends[2 * m + 1] = b, m++;
+            if (sqrt(dx * dx + dy * dy) < 1.5 * L0)
+                ends[2 * m] = a, ends[2 * m + 1] = b, m++;
         }
     nf_network *net = NULL;
     assert_int_equal(nf_network_create(2, n, m, &net), NF_OK);
@@ -74,11 +75,12 @@ static void deform(const nf_network *net, double *x, double scale) {
         x[c] = net->X[c] * (c % 2 ? 1.8 : 1.1) + scale * 0.05 * sin(3.0 * c + 1.0);
 }
 
-static void check_derivatives(nf_reference ref, double nonlinearity, int spring, int hang) {
+static void check_derivatives(nf_reference ref, double nonlinearity, int spring,
+                              int hang) {
     const double L0 = 1.0 / 6.0;
     nf_strand *law = make_law(ref, nonlinearity);
     nf_network *net = random_network(L0, 7);
-    net->broken[3] = 1; /* a removed strand must contribute nothing */
+    net->broken[3] = 1;                  /* a removed strand must contribute nothing */
     net->span[1] = net->weight[1] = 2.0; /* a coarse strand, F = 2 f(L/2) */
     net->span[2] = 2.0, net->weight[2] = 0.75; /* an interface strand */
     if (hang) { /* node 9 hangs between 8 and 10, node 10 between 6 and 14 (a chain) */
@@ -91,8 +93,8 @@ static void check_derivatives(nf_reference ref, double nonlinearity, int spring,
     double *x = malloc(sizeof(double) * n), *g = malloc(sizeof(double) * n);
     deform(net, x, L0);
     if (spring) /* the artificial spring of the force-decay protocol, on strand 3 */
-        assert_int_equal(nf_system_spring_on(sys, net->ends[7], net->ends[6], 50.0, 0.8 * L0),
-                         NF_OK);
+        assert_int_equal(
+            nf_system_spring_on(sys, net->ends[7], net->ends[6], 50.0, 0.8 * L0), NF_OK);
     double U;
     nf_system_eval(sys, x, NF_EVAL_ENERGY | NF_EVAL_GRADIENT | NF_EVAL_HESSIAN, &U);
     memcpy(g, sys->g, sizeof(double) * n);
@@ -104,8 +106,10 @@ static void check_derivatives(nf_reference ref, double nonlinearity, int spring,
             H[c * nf + sys->Ai[k]] = sys->Ax[k];
         }
     double h = FD_STEP * L0, gscale = 0, hscale = 0;
-    for (int64_t c = 0; c < n; c++) gscale = fmax(gscale, fabs(g[c]));
-    for (int64_t k = 0; k < nf * nf; k++) hscale = fmax(hscale, fabs(H[k]));
+    for (int64_t c = 0; c < n; c++)
+        gscale = fmax(gscale, fabs(g[c]));
+    for (int64_t k = 0; k < nf * nf; k++)
+        hscale = fmax(hscale, fabs(H[k]));
     double *gp = malloc(sizeof(double) * n), *gm = malloc(sizeof(double) * n);
     for (int64_t c = 0; c < n; c++) {
         double xc = x[c], Up, Um;
@@ -129,7 +133,8 @@ static void check_derivatives(nf_reference ref, double nonlinearity, int spring,
     }
     /* internal forces balance: sum of the gradient over all nodes is zero */
     double fx = 0, fy = 0;
-    for (int64_t i = 0; i < net->n_nodes; i++) fx += g[2 * i], fy += g[2 * i + 1];
+    for (int64_t i = 0; i < net->n_nodes; i++)
+        fx += g[2 * i], fy += g[2 * i + 1];
     assert_true(fabs(fx) <= 1e-12 * gscale * n && fabs(fy) <= 1e-12 * gscale * n);
     /* rigid rotation + translation leaves the energy unchanged */
     double th = 0.7, *xr = malloc(sizeof(double) * n);
@@ -142,9 +147,11 @@ static void check_derivatives(nf_reference ref, double nonlinearity, int spring,
     assert_true(fabs(Ur - U) <= RIGID_TOL * fabs(U));
     /* energy_along agrees with eval */
     double *dx = calloc((size_t)nf, sizeof(double));
-    for (int64_t k = 0; k < nf; k++) dx[k] = 0.01 * L0 * cos(k);
+    for (int64_t k = 0; k < nf; k++)
+        dx[k] = 0.01 * L0 * cos(k);
     double Ua = nf_system_energy_along(sys, x, dx, 0.5);
-    for (int64_t k = 0; k < nf; k++) x[sys->free_coord[k]] += 0.5 * dx[k];
+    for (int64_t k = 0; k < nf; k++)
+        x[sys->free_coord[k]] += 0.5 * dx[k];
     double Ue;
     nf_system_eval(sys, x, NF_EVAL_ENERGY, &Ue);
     assert_true(fabs(Ua - Ue) <= 1e-13 * fabs(Ue));
@@ -152,7 +159,8 @@ static void check_derivatives(nf_reference ref, double nonlinearity, int spring,
         nf_network *plain = NULL;
         nf_system *psys = NULL;
         assert_int_equal(nf_network_copy(net, &plain), NF_OK);
-        for (int64_t i = 0; i < 2 * plain->n_nodes; i++) plain->master[i] = -1;
+        for (int64_t i = 0; i < 2 * plain->n_nodes; i++)
+            plain->master[i] = -1;
         assert_int_equal(nf_system_create(plain, law, 1, &psys), NF_OK);
         nf_system_place_hanging(sys, x);
         nf_system_spring_off(sys); /* compare the strands alone */
@@ -194,12 +202,14 @@ static void test_pattern_fixed_under_rupture(void **st) {
     int64_t nnz = sys->nnz;
     double *x = malloc(sizeof(double) * sys->n_full);
     deform(net, x, 1.0);
-    for (int64_t s = 0; s < net->n_strands; s++) net->broken[s] = 1;
+    for (int64_t s = 0; s < net->n_strands; s++)
+        net->broken[s] = 1;
     double U;
     nf_system_eval(sys, x, NF_EVAL_ENERGY | NF_EVAL_GRADIENT | NF_EVAL_HESSIAN, &U);
     assert_int_equal(sys->nnz, nnz);
     assert_true(U == 0.0);
-    for (int64_t k = 0; k < sys->nnz; k++) assert_true(sys->Ax[k] == 0.0);
+    for (int64_t k = 0; k < sys->nnz; k++)
+        assert_true(sys->Ax[k] == 0.0);
     free(x);
     nf_system_destroy(&sys);
     nf_network_destroy(&net);

@@ -19,9 +19,9 @@
 #include "netfrac/puretest.h"
 #include "netfrac/status.h"
 
-#define PATCH_TOL 1e-11  /* affine energy: the same sum in another order */
-#define HC_TOL 5e-3      /* issue #3: coarse vs full h_c within 0.5% */
-#define GAMMA_TOL 1e-2   /* ... and gamma0 within 1% */
+#define PATCH_TOL 1e-11 /* affine energy: the same sum in another order */
+#define HC_TOL    5e-3  /* issue #3: coarse vs full h_c within 0.5% */
+#define GAMMA_TOL 1e-2  /* ... and gamma0 within 1% */
 
 static nf_strand *law_for(nf_case *c) {
     nf_strand_params sp;
@@ -52,7 +52,8 @@ static double affine_energy(const nf_network *net, const nf_strand *law, double 
     nf_system *sys = NULL;
     assert_int_equal(nf_system_create(net, law, 1, &sys), NF_OK);
     double *x = malloc(sizeof(double) * sys->n_full);
-    for (int64_t k = 0; k < sys->n_full; k++) x[k] = net->X[k] * (k % 2 ? lambda : 1.0);
+    for (int64_t k = 0; k < sys->n_full; k++)
+        x[k] = net->X[k] * (k % 2 ? lambda : 1.0);
     double U;
     nf_system_eval(sys, x, NF_EVAL_ENERGY | NF_EVAL_GRADIENT, &U);
     *gmax = 0;
@@ -78,12 +79,16 @@ static void test_all_fine_is_full(void **st) {
         assert_int_equal(tree->n_strands, full->n_strands);
         assert_int_equal(tree->n_notched, full->n_notched);
         double g1, g2;
-        double U1 = affine_energy(tree, law, 1.3, &g1), U2 = affine_energy(full, law, 1.3, &g2);
+        double U1 = affine_energy(tree, law, 1.3, &g1),
+               U2 = affine_energy(full, law, 1.3, &g2);
         assert_true(fabs(U1 - U2) <= PATCH_TOL * U2);
         int roles_t[16] = {0}, roles_f[16] = {0};
-        for (int64_t i = 0; i < tree->n_nodes; i++) roles_t[tree->role[i] & 15]++;
-        for (int64_t i = 0; i < full->n_nodes; i++) roles_f[full->role[i] & 15]++;
-        for (int r = 0; r < 16; r++) assert_int_equal(roles_t[r], roles_f[r]);
+        for (int64_t i = 0; i < tree->n_nodes; i++)
+            roles_t[tree->role[i] & 15]++;
+        for (int64_t i = 0; i < full->n_nodes; i++)
+            roles_f[full->role[i] & 15]++;
+        for (int r = 0; r < 16; r++)
+            assert_int_equal(roles_t[r], roles_f[r]);
         nf_network_destroy(&tree);
         nf_network_destroy(&full);
         nf_strand_destroy(&law);
@@ -103,13 +108,15 @@ static void test_patch(void **st) {
         nf_strand *law = law_for(&c);
         nf_network *coarse = build(&c, 0.0, 12), *fine = build(&c, 0.0, 0);
         int64_t hanging = 0, maxlevel = 0;
-        for (int64_t i = 0; i < coarse->n_nodes; i++) hanging += coarse->master[2 * i] >= 0;
+        for (int64_t i = 0; i < coarse->n_nodes; i++)
+            hanging += coarse->master[2 * i] >= 0;
         for (int64_t s = 0; s < coarse->n_strands; s++)
             if (coarse->level[s] > maxlevel) maxlevel = coarse->level[s];
         assert_true(coarse->n_nodes < fine->n_nodes / 4);
         assert_true(hanging > 0 && maxlevel >= 3);
         double gc, gf;
-        double Uc = affine_energy(coarse, law, 1.7, &gc), Uf = affine_energy(fine, law, 1.7, &gf);
+        double Uc = affine_energy(coarse, law, 1.7, &gc),
+               Uf = affine_energy(fine, law, 1.7, &gf);
         print_message("%s: %lld nodes (full %lld), levels 0..%lld: U %.15g vs %.15g\n",
                       nf_lattice_name(kinds[k]), (long long)coarse->n_nodes,
                       (long long)fine->n_nodes, (long long)maxlevel, Uc, Uf);
@@ -124,8 +131,9 @@ static void test_patch(void **st) {
             for (int64_t i = 0; i < coarse->n_nodes; i++) {
                 const double *p = coarse->X + 2 * i;
                 double cr = (b[0] - a[0]) * (p[1] - a[1]) - (b[1] - a[1]) * (p[0] - a[0]);
-                double t = ((p[0] - a[0]) * (b[0] - a[0]) + (p[1] - a[1]) * (b[1] - a[1])) /
-                           ((b[0] - a[0]) * (b[0] - a[0]) + (b[1] - a[1]) * (b[1] - a[1]));
+                double t =
+                    ((p[0] - a[0]) * (b[0] - a[0]) + (p[1] - a[1]) * (b[1] - a[1])) /
+                    ((b[0] - a[0]) * (b[0] - a[0]) + (b[1] - a[1]) * (b[1] - a[1]));
                 if (fabs(cr) > 1e-9 || t <= 1e-9 || t >= 1 - 1e-9) continue;
                 assert_true(fabs(t - 0.5) < 1e-9);
                 assert_true(coarse->master[2 * i] >= 0);
@@ -152,7 +160,8 @@ static void test_coarse_vs_full(void **st) {
         c.coarse.level_width = 6;
         nf_strand *law = law_for(&c);
         nf_puretest_result full, coarse;
-        assert_int_equal(nf_puretest_run(&c, law, &full, NULL, NULL, NULL, NULL, NULL), NF_OK);
+        assert_int_equal(nf_puretest_run(&c, law, &full, NULL, NULL, NULL, NULL, NULL),
+                         NF_OK);
         c.coarse_mode = NF_COARSE_AUTO;
         assert_int_equal(nf_puretest_run(&c, law, &coarse, NULL, NULL, NULL, NULL, NULL),
                          NF_OK);

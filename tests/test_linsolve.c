@@ -47,7 +47,8 @@ static void csc_free(csc *A) {
 
 /* y = (A + shift I) x with A given by its upper triangle */
 static void matvec(const csc *A, double shift, const double *x, double *y) {
-    for (int64_t r = 0; r < A->n; r++) y[r] = shift * x[r];
+    for (int64_t r = 0; r < A->n; r++)
+        y[r] = shift * x[r];
     for (int64_t c = 0; c < A->n; c++)
         for (int64_t k = A->Ap[c]; k < A->Ap[c + 1]; k++) {
             int64_t r = A->Ai[k];
@@ -67,7 +68,8 @@ static void check_solve(int64_t m) {
         assert_int_equal(posdef, 1);
         double *b = malloc(sizeof(double) * A.n), *x = malloc(sizeof(double) * A.n);
         double *y = malloc(sizeof(double) * A.n);
-        for (int64_t k = 0; k < A.n; k++) b[k] = sin(0.37 * k) + 1.0;
+        for (int64_t k = 0; k < A.n; k++)
+            b[k] = sin(0.37 * k) + 1.0;
         assert_int_equal(nf_linsolve_solve(ls, b, x), NF_OK);
         matvec(&A, shift, x, y);
         double rmax = 0, xmax = 0;
@@ -109,7 +111,8 @@ static void check_indefinite(int64_t m) {
     csc_free(&A);
     /* a singular (zero) pivot is not positive definite either */
     A = laplacian(m, 0.0, 0.0);
-    for (int64_t k = 0; k < A.Ap[1]; k++) A.Ax[k] = 0.0;
+    for (int64_t k = 0; k < A.Ap[1]; k++)
+        A.Ax[k] = 0.0;
     for (int64_t c = 1; c < A.n; c++)
         for (int64_t k = A.Ap[c]; k < A.Ap[c + 1]; k++)
             if (A.Ai[k] == 0) A.Ax[k] = 0.0;

@@ -20,8 +20,8 @@
 #include "netfrac/strand.h"
 #include "netfrac/unitcell.h"
 
-#define UNIT_TOL 1e-8    /* issue #2: same alpha to 1e-8 relative under unit change */
-#define AFFINE_TOL 1e-9  /* Newton tolerance 1e-10 L0 -> positions to ~1e-10 */
+#define UNIT_TOL   1e-8 /* issue #2: same alpha to 1e-8 relative under unit change */
+#define AFFINE_TOL 1e-9 /* Newton tolerance 1e-10 L0 -> positions to ~1e-10 */
 
 static void small_case(nf_case *c, nf_lattice_kind kind, int64_t layers, double nonlin) {
     nf_case_default(c);
@@ -47,7 +47,8 @@ static void run_case(nf_case *c, nf_puretest_result *r) {
     nf_strand *s = case_law(c);
     int rc = nf_puretest_run(c, s, r, NULL, NULL, NULL, NULL, NULL);
     if (rc != NF_OK) fail_msg("%s", nf_error_message());
-    if (r->outcome != NF_OUTCOME_RUPTURE) fail_msg("outcome %d: %s", r->outcome, r->message);
+    if (r->outcome != NF_OUTCOME_RUPTURE)
+        fail_msg("outcome %d: %s", r->outcome, r->message);
     nf_strand_destroy(&s);
 }
 
@@ -163,8 +164,9 @@ static void test_sample_vs_cell(void **st) {
             assert_true(fabs(r.gamma0_integrated / r.gamma0 - 1.0) < 2e-2);
             assert_true(r.alpha > 0 && r.lake_thomas_ratio > 1.0);
         }
-        print_message("%s: |gamma0/gamma0_cell - 1| = %.3g (8 layers), %.3g (24 layers)\n",
-                      nf_lattice_name(kinds[k]), gap[0], gap[1]);
+        print_message(
+            "%s: |gamma0/gamma0_cell - 1| = %.3g (8 layers), %.3g (24 layers)\n",
+            nf_lattice_name(kinds[k]), gap[0], gap[1]);
         assert_true(gap[1] < gap[0] || gap[1] < 1e-6);
         assert_true(gap[1] < 0.1);
     }
@@ -202,9 +204,9 @@ static void test_size_convergence(void **st) {
 
 int main(void) {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_affine_patch),   cmocka_unit_test(test_unit_invariance),
-        cmocka_unit_test(test_hc_tolerance),   cmocka_unit_test(test_sample_vs_cell),
-        cmocka_unit_test(test_prestressed),    cmocka_unit_test(test_size_convergence),
+        cmocka_unit_test(test_affine_patch), cmocka_unit_test(test_unit_invariance),
+        cmocka_unit_test(test_hc_tolerance), cmocka_unit_test(test_sample_vs_cell),
+        cmocka_unit_test(test_prestressed),  cmocka_unit_test(test_size_convergence),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

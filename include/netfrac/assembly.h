@@ -26,44 +26,43 @@ typedef struct nf_system {
     const nf_network *net; /* not owned */
     const nf_strand *law;  /* the fine strand law, not owned */
     int dim;
-    int64_t n_full;        /* dim * n_nodes */
-    int64_t n_free;        /* unknowns */
-    int64_t *dof;          /* free index of each coordinate or -1, size n_full */
-    int64_t *free_coord;   /* coordinate of each unknown, size n_free */
+    int64_t n_full;      /* dim * n_nodes */
+    int64_t n_free;      /* unknowns */
+    int64_t *dof;        /* free index of each coordinate or -1, size n_full */
+    int64_t *free_coord; /* coordinate of each unknown, size n_free */
     /* Hessian pattern, upper triangle, CSC, sorted rows */
-    int64_t *Ap;           /* size n_free+1 */
-    int64_t *Ai;           /* size nnz */
-    double *Ax;            /* size nnz */
+    int64_t *Ap; /* size n_free+1 */
+    int64_t *Ai; /* size nnz */
+    double *Ax;  /* size nnz */
     int64_t nnz;
-    int64_t *term_ptr;     /* strand s has terms term_ptr[s] .. term_ptr[s+1]-1 */
-    int64_t *term_node;    /* node of each term, size term_ptr[n_strands] */
-    double *term_coef;     /* coefficient a_k of each term */
-    int64_t *slot_ptr;     /* strand s owns slot[slot_ptr[s] .. slot_ptr[s+1]-1] */
-    int64_t *slot;         /* position in Ax of each Hessian entry of a strand, in
-                              the order of term pairs k <= l (k = l: upper
-                              triangle of the block), -1 if absent */
-    int64_t n_hanging;     /* hanging nodes, their positions from their masters */
-    int64_t *hang_node;    /* size n_hanging */
-    int64_t *hang_ptr;     /* expansion of hanging node h over free nodes:
-                              hang_ptr[h] .. hang_ptr[h+1]-1 */
+    int64_t *term_ptr;  /* strand s has terms term_ptr[s] .. term_ptr[s+1]-1 */
+    int64_t *term_node; /* node of each term, size term_ptr[n_strands] */
+    double *term_coef;  /* coefficient a_k of each term */
+    int64_t *slot_ptr;  /* strand s owns slot[slot_ptr[s] .. slot_ptr[s+1]-1] */
+    int64_t *slot;      /* position in Ax of each Hessian entry of a strand, in
+                           the order of term pairs k <= l (k = l: upper
+                           triangle of the block), -1 if absent */
+    int64_t n_hanging;  /* hanging nodes, their positions from their masters */
+    int64_t *hang_node; /* size n_hanging */
+    int64_t *hang_ptr;  /* expansion of hanging node h over free nodes:
+                           hang_ptr[h] .. hang_ptr[h+1]-1 */
     int64_t *hang_master;
     double *hang_coef;
     struct {
         int active;
-        int64_t i, j;      /* its two nodes */
-        double k;          /* stiffness [force/length] */
-        double rest;       /* rest length [length] */
-        double L, f;       /* length and tension at the last evaluation */
+        int64_t i, j; /* its two nodes */
+        double k;     /* stiffness [force/length] */
+        double rest;  /* rest length [length] */
+        double L, f;  /* length and tension at the last evaluation */
     } spring;
-    int64_t n_top_y;       /* coordinates moved by the grip */
-    int64_t *top_y;        /* size n_top_y */
-    double *g;             /* gradient workspace over all coordinates, size n_full */
-    double *f_strand;      /* force of each strand at the last evaluation, size n_strands */
-    double *L_strand;      /* length of each strand at the last evaluation, size n_strands */
-    double *k_strand;      /* stiffness df/dL at the last Hessian evaluation, size n_strands */
-    int threads;           /* OpenMP threads for assembly (1 = serial) */
+    int64_t n_top_y;  /* coordinates moved by the grip */
+    int64_t *top_y;   /* size n_top_y */
+    double *g;        /* gradient workspace over all coordinates, size n_full */
+    double *f_strand; /* force of each strand at the last evaluation, size n_strands */
+    double *L_strand; /* length of each strand at the last evaluation, size n_strands */
+    double *k_strand; /* stiffness df/dL at the last Hessian evaluation, size n_strands */
+    int threads;      /* OpenMP threads for assembly (1 = serial) */
 } nf_system;
-
 
 /* Build the dof map and the Hessian pattern of net with the pure-shear roles.
  * The system keeps pointers to net and law; they must outlive it. */

@@ -39,6 +39,7 @@ typedef struct nf_coarse_params {
  * conventions as nf_lattice_build (roles, crack plane, notch, pruning); with
  * c->max_level = 0 it builds exactly the full network. NF_EINVAL for an
  * unsupported lattice or angle, naming the key. */
-int nf_coarse_build(const nf_lattice_params *p, const nf_coarse_params *c, nf_network **out);
+int nf_coarse_build(const nf_lattice_params *p, const nf_coarse_params *c,
+                    nf_network **out);
 
 #endif

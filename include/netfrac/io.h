@@ -4,9 +4,18 @@
 #ifndef NETFRAC_IO_H
 #define NETFRAC_IO_H
 
+#include <stdint.h>
+#include <stdio.h>
+
 #include "netfrac/config.h"
 #include "netfrac/puretest.h"
 #include "netfrac/strand.h"
+
+/* Add a number (NAN/inf -> null), an integer or a string to the cJSON
+ * object obj; a NULL obj or a failed add sets *oom. */
+void nf_io_json_num(void *obj, const char *name, double v, int *oom);
+void nf_io_json_int(void *obj, const char *name, int64_t v, int *oom);
+void nf_io_json_str(void *obj, const char *name, const char *v, int *oom);
 
 /* Create dir (and parents) if missing. */
 int nf_io_mkdir_p(const char *dir);

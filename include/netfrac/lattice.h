@@ -60,16 +60,16 @@ double nf_lattice_M_counted(const nf_network *net);
 #define NF_LATTICE_MAX_BASIS 2
 #define NF_LATTICE_MAX_BONDS 3
 typedef struct nf_lattice_cell {
-    int n_basis;                            /* atoms per cell */
-    int n_bonds;                            /* bonds per cell */
-    double a1[2], a2[2];                    /* lattice vectors [length] */
-    double basis[NF_LATTICE_MAX_BASIS][2];  /* atom offsets in the cell [length] */
-    int bond_from[NF_LATTICE_MAX_BONDS];    /* basis atom in cell (i, j) */
-    int bond_to[NF_LATTICE_MAX_BONDS];      /* basis atom in the neighbour cell */
-    int bond_di[NF_LATTICE_MAX_BONDS];      /* neighbour cell offset along a1 */
-    int bond_dj[NF_LATTICE_MAX_BONDS];      /* neighbour cell offset along a2 */
-    double d[NF_LATTICE_MAX_BONDS][2];      /* bond vectors, from -> to [length] */
-    double area;                            /* cell area [length^2] */
+    int n_basis;                           /* atoms per cell */
+    int n_bonds;                           /* bonds per cell */
+    double a1[2], a2[2];                   /* lattice vectors [length] */
+    double basis[NF_LATTICE_MAX_BASIS][2]; /* atom offsets in the cell [length] */
+    int bond_from[NF_LATTICE_MAX_BONDS];   /* basis atom in cell (i, j) */
+    int bond_to[NF_LATTICE_MAX_BONDS];     /* basis atom in the neighbour cell */
+    int bond_di[NF_LATTICE_MAX_BONDS];     /* neighbour cell offset along a1 */
+    int bond_dj[NF_LATTICE_MAX_BONDS];     /* neighbour cell offset along a2 */
+    double d[NF_LATTICE_MAX_BONDS][2];     /* bond vectors, from -> to [length] */
+    double area;                           /* cell area [length^2] */
 } nf_lattice_cell;
 /* Fill *cell for kind (an invalid kind gives n_basis = 0). */
 void nf_lattice_cell_get(nf_lattice_kind kind, double L0, double angle,

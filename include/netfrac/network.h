@@ -20,26 +20,26 @@ enum {
 };
 
 typedef struct nf_network {
-    int dim;            /* spatial dimension, 2 (3 reserved) */
+    int dim; /* spatial dimension, 2 (3 reserved) */
     int64_t n_nodes;
     int64_t n_strands;
-    double *X;          /* reference positions, size dim*n_nodes [length] */
-    uint8_t *role;      /* NF_NODE_* flags, size n_nodes */
-    int64_t *master;    /* size 2*n_nodes: a hanging node of a coarse-graining
-                           transition stays at the midpoint of the nodes
-                           master[2i], master[2i+1]; -1, -1 for a free node */
-    int64_t *ends;      /* strand s joins ends[2s] and ends[2s+1], size 2*n_strands */
-    int32_t *level;     /* coarse-graining level (0 = fine, may break), size n_strands */
-    double *span;       /* m: the strand stands for m in series, size n_strands */
-    double *weight;     /* w: ... and carries F(L) = w f(L/m), size n_strands;
-                           fine strands m = w = 1; level l in the bulk m = 2^l,
-                           w = m^(d-1) (methods.md §5) */
-    uint8_t *broken;    /* 1 = removed (notch or rupture), size n_strands */
-    uint8_t *crossing;  /* 1 = crosses the crack plane y = h0/2, size n_strands */
-    double L0;          /* lattice spacing = strand initial length [length] */
-    double h0, w0;      /* sample height and width [length] */
-    double y_crack;     /* crack plane height [length] */
-    int64_t n_notched;  /* strands removed to make the notch */
+    double *X;         /* reference positions, size dim*n_nodes [length] */
+    uint8_t *role;     /* NF_NODE_* flags, size n_nodes */
+    int64_t *master;   /* size 2*n_nodes: a hanging node of a coarse-graining
+                          transition stays at the midpoint of the nodes
+                          master[2i], master[2i+1]; -1, -1 for a free node */
+    int64_t *ends;     /* strand s joins ends[2s] and ends[2s+1], size 2*n_strands */
+    int32_t *level;    /* coarse-graining level (0 = fine, may break), size n_strands */
+    double *span;      /* m: the strand stands for m in series, size n_strands */
+    double *weight;    /* w: ... and carries F(L) = w f(L/m), size n_strands;
+                          fine strands m = w = 1; level l in the bulk m = 2^l,
+                          w = m^(d-1) (methods.md §5) */
+    uint8_t *broken;   /* 1 = removed (notch or rupture), size n_strands */
+    uint8_t *crossing; /* 1 = crosses the crack plane y = h0/2, size n_strands */
+    double L0;         /* lattice spacing = strand initial length [length] */
+    double h0, w0;     /* sample height and width [length] */
+    double y_crack;    /* crack plane height [length] */
+    int64_t n_notched; /* strands removed to make the notch */
 } nf_network;
 
 /* Allocate a network with room for n_nodes and n_strands (counts set, arrays

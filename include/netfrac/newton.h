@@ -20,21 +20,21 @@
 
 /* Work counters and where the time went [s]. */
 typedef struct nf_solver_stats {
-    int64_t load_steps;        /* accepted load steps (incl. h_c refinement) */
+    int64_t load_steps; /* accepted load steps (incl. h_c refinement) */
     int64_t newton_iterations;
-    int64_t factorizations;    /* numeric Cholesky factorisations */
-    int64_t analyses;          /* symbolic analyses */
-    int64_t shifted;           /* factorisations that needed a shift */
-    int64_t step_cuts;         /* load steps halved after a failure */
-    int64_t saddle_escapes;    /* converged points rejected as not minima */
+    int64_t factorizations; /* numeric Cholesky factorisations */
+    int64_t analyses;       /* symbolic analyses */
+    int64_t shifted;        /* factorisations that needed a shift */
+    int64_t step_cuts;      /* load steps halved after a failure */
+    int64_t saddle_escapes; /* converged points rejected as not minima */
     double t_assembly, t_factor, t_solve, t_linesearch, t_total;
 } nf_solver_stats;
 
 typedef enum nf_newton_reason {
     NF_NEWTON_CONVERGED = 1,
-    NF_NEWTON_MAX_ITER = -1,    /* no convergence within max_iter */
-    NF_NEWTON_NO_DESCENT = -2,  /* line search could not lower the energy */
-    NF_NEWTON_UNSTABLE = -3     /* kept converging to non-minima */
+    NF_NEWTON_MAX_ITER = -1,   /* no convergence within max_iter */
+    NF_NEWTON_NO_DESCENT = -2, /* line search could not lower the energy */
+    NF_NEWTON_UNSTABLE = -3    /* kept converging to non-minima */
 } nf_newton_reason;
 const char *nf_newton_reason_name(int reason);
 
@@ -48,11 +48,11 @@ typedef struct nf_newton_params {
 } nf_newton_params;
 
 typedef struct nf_newton_report {
-    int reason;          /* nf_newton_reason */
+    int reason; /* nf_newton_reason */
     int64_t iterations;
-    double residual;     /* max|g| over free coordinates at the end [force] */
-    double step;         /* last max|dx| [length] */
-    double energy;       /* total energy at the end [force*length] */
+    double residual; /* max|g| over free coordinates at the end [force] */
+    double step;     /* last max|dx| [length] */
+    double energy;   /* total energy at the end [force*length] */
     int64_t escapes;
 } nf_newton_report;
 

@@ -14,11 +14,11 @@
 /* How a test ended. > 0: an answer; < 0: no answer (the message says why). */
 typedef enum nf_outcome {
     NF_OUTCOME_NONE = 0,
-    NF_OUTCOME_RUPTURE = 1,          /* h_c located to solver.hc_tol */
-    NF_OUTCOME_BROKEN_AT_H0 = 2,     /* prestressed notch already breaks at h0 */
-    NF_OUTCOME_NO_RUPTURE = -1,      /* reached solver.h_max_over_h0 intact */
-    NF_OUTCOME_DIVERGED = -2,        /* load step cut below solver.dh_min */
-    NF_OUTCOME_NO_STABLE_MINIMUM = -3, /* could not reach a positive definite state */
+    NF_OUTCOME_RUPTURE = 1,               /* h_c located to solver.hc_tol */
+    NF_OUTCOME_BROKEN_AT_H0 = 2,          /* prestressed notch already breaks at h0 */
+    NF_OUTCOME_NO_RUPTURE = -1,           /* reached solver.h_max_over_h0 intact */
+    NF_OUTCOME_DIVERGED = -2,             /* load step cut below solver.dh_min */
+    NF_OUTCOME_NO_STABLE_MINIMUM = -3,    /* could not reach a positive definite state */
     NF_OUTCOME_FINE_REGION_TOO_SMALL = -4 /* coarse strands near L_f (coarse = auto) */
 } nf_outcome;
 const char *nf_outcome_name(int outcome);
@@ -36,23 +36,23 @@ void nf_curve_free(nf_curve *c);
 /* nf_solver_stats (work counters, timings) is in newton.h. */
 
 typedef struct nf_puretest_result {
-    int outcome;                /* nf_outcome */
-    char message[512];          /* human-readable outcome detail */
+    int outcome;       /* nf_outcome */
+    char message[512]; /* human-readable outcome detail */
     /* sample */
     int64_t nodes, strands, dofs, notched_strands;
-    double h0, w0;              /* [length] */
-    double M, M_counted;        /* [1/length] closed form, counted */
+    double h0, w0;       /* [length] */
+    double M, M_counted; /* [1/length] closed form, counted */
     /* notched sample */
-    double h_c, h_c_over_h0;    /* critical height [length] */
-    double h_c_rel_uncertainty; /* bracket width / h_c at the end */
-    int64_t critical_strand;    /* index of the first strand to reach L_f */
+    double h_c, h_c_over_h0;       /* critical height [length] */
+    double h_c_rel_uncertainty;    /* bracket width / h_c at the end */
+    int64_t critical_strand;       /* index of the first strand to reach L_f */
     double critical_x, critical_y; /* its midpoint in the reference [length] */
-    double coarse_stretch_max;  /* longest coarse strand (L/m)/L_f at h_c [-] */
-    double coarse_fine_radius;  /* fine region used (coarse = auto) [L0]; NAN if off */
+    double coarse_stretch_max;     /* longest coarse strand (L/m)/L_f at h_c [-] */
+    double coarse_fine_radius;     /* fine region used (coarse = auto) [L0]; NAN if off */
     /* un-notched sample */
-    double gamma0;              /* (U(h_c) - U(h0))/w0 [force/length] */
-    double gamma0_integrated;   /* trapezoid of s dh, a check [force/length] */
-    double gamma0_cell;         /* periodic unit cell: h0 * W(h_c/h0) */
+    double gamma0;            /* (U(h_c) - U(h0))/w0 [force/length] */
+    double gamma0_integrated; /* trapezoid of s dh, a check [force/length] */
+    double gamma0_cell;       /* periodic unit cell: h0 * W(h_c/h0) */
     /* the law */
     double U_strand, gamma0_over_M, alpha, lake_thomas_ratio;
     nf_solver_stats notched_stats, unnotched_stats;

@@ -37,10 +37,10 @@ void nf_error_clear(void);
 const char *nf_status_name(int code);
 
 /* Propagate a failing status unchanged. */
-#define NF_TRY(expr)                                                         \
-    do {                                                                     \
-        int nf__rc = (expr);                                                 \
-        if (nf__rc < 0) return nf__rc;                                       \
+#define NF_TRY(expr)                                                                     \
+    do {                                                                                 \
+        int nf__rc = (expr);                                                             \
+        if (nf__rc < 0) return nf__rc;                                                   \
     } while (0)
 
 #endif

@@ -33,15 +33,15 @@ typedef enum nf_reference { NF_REF_STRESS_FREE = 0, NF_REF_PRESTRESSED } nf_refe
 typedef struct nf_strand_params {
     nf_law_kind law;
     nf_reference reference;
-    double f_f;          /* rupture force [force] */
-    double L_f;          /* length at rupture [length] */
-    double nonlinearity; /* K2/K1 [-] */
-    double Lx_over_Lf;   /* Lx/L_f [-] */
-    double K1, K2;       /* m-FJC forces [force] */
-    double Lx;           /* m-FJC crossover length [length] */
-    double stretch_f;    /* L_f/L0 [-] */
-    double L0;           /* initial (lattice) length [length] */
-    const char *table;   /* CSV path, columns length,force; NULL if none */
+    double f_f;               /* rupture force [force] */
+    double L_f;               /* length at rupture [length] */
+    double nonlinearity;      /* K2/K1 [-] */
+    double Lx_over_Lf;        /* Lx/L_f [-] */
+    double K1, K2;            /* m-FJC forces [force] */
+    double Lx;                /* m-FJC crossover length [length] */
+    double stretch_f;         /* L_f/L0 [-] */
+    double L0;                /* initial (lattice) length [length] */
+    const char *table;        /* CSV path, columns length,force; NULL if none */
     double table_length_unit; /* factor: table length -> case length unit */
     double table_force_unit;  /* factor: table force -> case force unit */
 } nf_strand_params;
