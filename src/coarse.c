@@ -340,6 +340,12 @@ static int validate(const nf_lattice_params *p, const nf_coarse_params *c) {
     if (c->max_level < 0 || c->max_level > MAX_LEVEL)
         return nf_error(NF_EINVAL, "network.coarse_max_level = %lld: must be in [0, %d]",
                         (long long)c->max_level, MAX_LEVEL);
+    double span = (double)p->layers * p->width_ratio; /* cell indices are packed in 29 bits */
+    if (span > 1e8)
+        return nf_error(NF_EINVAL,
+                        "network.layers = %lld, network.width_ratio = %g: the coarse layout "
+                        "holds samples up to 1e8 layers x width_ratio",
+                        (long long)p->layers, p->width_ratio);
     if (!(p->L0 > 0) || p->layers < 2 || !(p->width_ratio > 0) ||
         !(p->notch >= 0 && p->notch < 1))
         return nf_error(NF_EINVAL, "network: L0 > 0, layers >= 2, width_ratio > 0, notch "

@@ -207,10 +207,10 @@ double nf_lattice_M(nf_lattice_kind kind, double L0, double angle) {
 }
 
 double nf_lattice_M_counted(const nf_network *net) {
-    int64_t n = 0;
+    double n = 0; /* a coarse strand of weight w stands for w fine ones in parallel */
     for (int64_t s = 0; s < net->n_strands; s++)
-        n += net->crossing[s] != 0;
-    return (double)n / net->w0;
+        if (net->crossing[s]) n += net->weight[s];
+    return n / net->w0;
 }
 
 static int validate(const nf_lattice_params *p) {

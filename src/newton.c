@@ -88,7 +88,8 @@ static double mean_diagonal(const nf_system *sys) {
     double sum = 0.0;
     for (int64_t c = 0; c < sys->n_free; c++)
         sum += fabs(sys->Ax[sys->Ap[c + 1] - 1]);
-    return sys->n_free > 0 ? sum / (double)sys->n_free : 1.0;
+    double mean = sys->n_free > 0 ? sum / (double)sys->n_free : 1.0;
+    return isfinite(mean) && mean > 0 ? mean : 1.0; /* all-zero (unloaded floppy) Hessian */
 }
 
 /* Factorise H + sigma I with the first sigma of the ladder that works:
@@ -226,7 +227,8 @@ int nf_newton_solve(nf_newton *nw, double *x, const nf_newton_params *p,
             x[sys->free_coord[k]] += t * nw->dx[k];
         rep->step = t * dmax;
     }
-    /* leave g, f, L consistent with the returned x */
+    /* hanging nodes at their masters' midpoints; g, f, L consistent with x */
+    nf_system_place_hanging(sys, x);
     if (rep->reason == NF_NEWTON_CONVERGED) {
         double t0 = nf_clock();
         nf_system_eval(sys, x, NF_EVAL_ENERGY | NF_EVAL_GRADIENT, &rep->energy);

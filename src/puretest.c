@@ -331,7 +331,11 @@ static int refine(driver *d, sample *s, double *h_c, double *rel_width, int *out
     *rel_width = (b - a) / *h_c;
     /* leave the sample at the state just above h_c (its critical strand) */
     memcpy(s->x, xb, bytes);
-    s->h = b, s->stretch = rb + 1.0;
+    s->h = b;
+    /* forces, lengths, the critical strand and the coarse check of that state */
+    nf_system_eval(s->sys, s->x, NF_EVAL_ENERGY | NF_EVAL_GRADIENT, &s->U);
+    s->force = nf_system_grip_force(s->sys);
+    s->stretch = nf_system_stretch_max(s->sys, &s->which, &s->coarse);
     free(xa), free(xb);
     return NF_OK;
 }
@@ -489,6 +493,8 @@ static int run_once(const nf_case *c, const nf_strand *law, nf_puretest_result *
              r->h_c_rel_uncertainty);
 done:
     if (N.net) r->notched_stats = N.st;
+    if (U.net) r->unnotched_stats = U.st;
+    if (critical && r->outcome != NF_OUTCOME_RUPTURE) nf_state_free(critical); /* outcome > 0 only */
     sample_free(&N);
     sample_free(&U);
     nf_curve_free(&own);

@@ -174,6 +174,10 @@ static void test_coarse_vs_full(void **st) {
         assert_true(coarse.nodes < full.nodes);
         assert_true(fabs(dh) < HC_TOL && fabs(dg) < GAMMA_TOL);
         assert_true(coarse.coarse_stretch_max < 0.9);
+        /* counted M: coarse crossing strands count with their weight */
+        print_message("  M counted %.6g (full %.6g), closed form %.6g\n", coarse.M_counted,
+                      full.M_counted, coarse.M);
+        assert_true(fabs(coarse.M_counted / full.M_counted - 1.0) < 0.02);
         nf_strand_destroy(&law);
     }
 }

@@ -76,7 +76,8 @@ typedef void (*nf_progress_fn)(void *ctx, const char *phase, double h_over_h0,
 /* Run both samples. Returns NF_OK when the test ran (look at r->outcome),
  * negative on an error (out of memory, internal). Curves may be NULL.
  * critical (may be NULL) receives the notched sample at h_c (the bracket
- * state whose critical strand has just reached L_f) when outcome > 0. */
+ * state whose critical strand has just reached L_f) when the outcome is
+ * NF_OUTCOME_RUPTURE; it is left empty otherwise. */
 int nf_puretest_run(const nf_case *c, const nf_strand *s, nf_puretest_result *r,
                     nf_curve *notched, nf_curve *unnotched, nf_state *critical,
                     nf_progress_fn progress, void *ctx);
