@@ -133,6 +133,7 @@ int nf_newton_solve(nf_newton *nw, double *x, const nf_newton_params *p,
     memset(rep, 0, sizeof *rep);
     double t_start = nf_clock();
     double U = 0.0, sigma = 0.0;
+    int64_t escaping = 0; /* iterations so far with an indefinite Hessian */
     for (int64_t it = 0;; it++) {
         double t0 = nf_clock();
         nf_system_eval(sys, x, NF_EVAL_ENERGY | NF_EVAL_GRADIENT | NF_EVAL_HESSIAN, &U);
@@ -148,7 +149,10 @@ int nf_newton_solve(nf_newton *nw, double *x, const nf_newton_params *p,
             rep->reason = NF_NEWTON_NO_DESCENT;
             break;
         }
-        if (it >= p->max_iter) {
+        /* a snap-through (shifted steps along negative curvature) may take
+           many iterations while the energy keeps falling: those get a budget
+           of their own, 9 x max_iter, before the load step is cut */
+        if (it >= p->max_iter + (escaping < 9 * p->max_iter ? escaping : 9 * p->max_iter)) {
             rep->reason = NF_NEWTON_MAX_ITER;
             break;
         }
@@ -163,6 +167,7 @@ int nf_newton_solve(nf_newton *nw, double *x, const nf_newton_params *p,
         int rc = factor_shifted(nw, dscale, start, &sigma, st);
         if (rc < 0) return rc;
         int stable = sigma <= NEUTRAL_SHIFT * dscale;
+        if (!stable) escaping++;
         t0 = nf_clock();
         for (int64_t k = 0; k < n; k++)
             nw->dx[k] = -nw->gf[k];

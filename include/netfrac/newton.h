@@ -41,7 +41,8 @@ const char *nf_newton_reason_name(int reason);
 typedef struct nf_newton_params {
     double tol_step;     /* accept when max|dx| < tol_step [length] */
     double tol_residual; /* ... and max|g| < tol_residual [force] */
-    int64_t max_iter;
+    int64_t max_iter;    /* iterations with a positive definite Hessian; those with an
+                            indefinite one (a snap-through) get 9 x max_iter more */
     int64_t max_escapes; /* saddle escapes before giving up */
     double escape_size;  /* perturbation amplitude for an escape [length] */
     double max_expand;   /* longest expanded step along negative curvature [length] */
