@@ -148,7 +148,7 @@ static const key_def keys[] = {
        "Newton stops when max|dx| < newton_tol * L0"),
     KD("solver", "residual_tol", solver.residual_tol, "1e-9", "-", GT(0),
        "... and max|F| < residual_tol * f_f"),
-    KI("solver", "max_newton", solver.max_newton, "30", "-", GE(1),
+    KI("solver", "max_newton", solver.max_newton, "100", "-", GE(1),
        "Newton iterations per load step before the step is cut"),
     KD("solver", "dh_initial", solver.dh_initial, "0.01", "-", GT(0),
        "first load step / h0"),

@@ -60,7 +60,7 @@ static void test_defaults(void **state) {
     assert_true(c.lattice.notch == 0.5);
     assert_true(c.solver.newton_tol == 1e-10);
     assert_true(c.solver.residual_tol == 1e-9);
-    assert_int_equal(c.solver.max_newton, 30);
+    assert_int_equal(c.solver.max_newton, 100);
     assert_true(c.solver.dh_initial == 0.01);
     assert_true(c.solver.dh_max == 0.25);
     assert_true(c.solver.dh_min == 1e-7);
