@@ -1,6 +1,8 @@
 /* plot_xy.c - draw x-y series given on the command line with netfrac's
  * plot module (PNG + SVG), for the benchmark scripts.
- * Usage: plot_xy PATH TITLE XLABEL YLABEL "label:x,y;x,y;..." ... (log x) */
+ * Usage: plot_xy PATH TITLE XLABEL YLABEL [ymin=A ymax=B] "label:x,y;..." ...
+ * (log x axis) */
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -18,7 +20,15 @@ int main(int argc, char **argv) {
         fprintf(stderr, "plot_xy: %s\n", nf_error_message());
         return 1;
     }
-    for (int a = 5; a < argc; a++) {
+    double ylo = NAN, yhi = NAN;
+    int first = 5;
+    for (; first < argc; first++) {
+        if (sscanf(argv[first], "ymin=%lf", &ylo) == 1) continue;
+        if (sscanf(argv[first], "ymax=%lf", &yhi) == 1) continue;
+        break;
+    }
+    if (isfinite(ylo) && isfinite(yhi)) nf_plot_yrange(p, ylo, yhi);
+    for (int a = first; a < argc; a++) {
         char *spec = strdup(argv[a]), *colon = strrchr(spec, ':');
         if (!colon) continue;
         *colon = '\0';
@@ -26,8 +36,8 @@ int main(int argc, char **argv) {
         int n = 0;
         for (char *tok = strtok(colon + 1, ";"); tok && n < 256; tok = strtok(NULL, ";"))
             if (sscanf(tok, "%lf,%lf", &x[n], &y[n]) == 2) n++;
-        nf_plot_series(p, x, y, n, spec, (a - 5) % NF_PLOT_COLORS, NF_PLOT_SOLID);
-        nf_plot_series(p, x, y, n, NULL, (a - 5) % NF_PLOT_COLORS, NF_PLOT_MARKERS);
+        nf_plot_series(p, x, y, n, spec, (a - first) % NF_PLOT_COLORS, NF_PLOT_SOLID);
+        nf_plot_series(p, x, y, n, NULL, (a - first) % NF_PLOT_COLORS, NF_PLOT_MARKERS);
         free(spec);
     }
     int rc = nf_plot_write(p, argv[1]);
