@@ -376,17 +376,7 @@ static cJSON *results_json(const nf_case *c, const nf_strand *law,
         cJSON_Delete(cj);
         oom = 1;
     }
-    cJSON *d = cJSON_AddObjectToObject(root, "derived");
-    if (!d) oom = 1;
-    nf_io_json_str(d, "law", nf_case_law_name(in.law), &oom);
-    nf_io_json_str(d, "reference", nf_case_reference_name(in.reference), &oom);
-    nf_io_json_num(d, "f_f", in.f_f, &oom);
-    nf_io_json_num(d, "L_f", in.L_f, &oom);
-    nf_io_json_num(d, "L0", in.L0, &oom);
-    nf_io_json_num(d, "K1", in.K1, &oom);
-    nf_io_json_num(d, "K2", in.K2, &oom);
-    nf_io_json_num(d, "Lx", in.Lx, &oom);
-    nf_io_json_num(d, "U_strand", in.U_strand, &oom);
+    nf_io_json_derived(root, law, &oom);
 
     cJSON *o = cJSON_AddObjectToObject(root, "results");
     if (!o) oom = 1;

@@ -170,21 +170,7 @@ static cJSON *results_json(const nf_case *c, const nf_strand *s,
         nf_strand_info in;
         nf_strand_get_info(s, &in);
         reference = in.reference;
-        cJSON *d = cJSON_AddObjectToObject(root, "derived");
-        if (!d) oom = 1;
-        nf_io_json_str(d, "law", nf_case_law_name(in.law), &oom);
-        nf_io_json_str(d, "reference", nf_case_reference_name(in.reference), &oom);
-        nf_io_json_num(d, "f_f", in.f_f, &oom);
-        nf_io_json_num(d, "L_f", in.L_f, &oom);
-        nf_io_json_num(d, "L0", in.L0, &oom);
-        nf_io_json_num(d, "K1", in.K1, &oom);
-        nf_io_json_num(d, "K2", in.K2, &oom);
-        nf_io_json_num(d, "Lx", in.Lx, &oom);
-        nf_io_json_num(d, "k_lin", in.k_lin, &oom);
-        nf_io_json_num(d, "k0", in.k0, &oom);
-        nf_io_json_num(d, "f_L0", in.f_L0, &oom);
-        nf_io_json_num(d, "U_strand", in.U_strand, &oom);
-        nf_io_json_int(d, "table_points", in.table_points, &oom);
+        nf_io_json_derived(root, s, &oom);
     } else if (!cJSON_AddNullToObject(root, "derived")) {
         oom = 1;
     }
@@ -232,6 +218,27 @@ static cJSON *results_json(const nf_case *c, const nf_strand *s,
         return NULL;
     }
     return root;
+}
+
+/* "derived": every derived quantity of the strand law (io.h). */
+void nf_io_json_derived(void *root, const nf_strand *s, int *oom) {
+    nf_strand_info in;
+    nf_strand_get_info(s, &in);
+    cJSON *d = cJSON_AddObjectToObject((cJSON *)root, "derived");
+    if (!d) *oom = 1;
+    nf_io_json_str(d, "law", nf_case_law_name(in.law), oom);
+    nf_io_json_str(d, "reference", nf_case_reference_name(in.reference), oom);
+    nf_io_json_num(d, "f_f", in.f_f, oom);
+    nf_io_json_num(d, "L_f", in.L_f, oom);
+    nf_io_json_num(d, "L0", in.L0, oom);
+    nf_io_json_num(d, "K1", in.K1, oom);
+    nf_io_json_num(d, "K2", in.K2, oom);
+    nf_io_json_num(d, "Lx", in.Lx, oom);
+    nf_io_json_num(d, "k_lin", in.k_lin, oom);
+    nf_io_json_num(d, "k0", in.k0, oom);
+    nf_io_json_num(d, "f_L0", in.f_L0, oom);
+    nf_io_json_num(d, "U_strand", in.U_strand, oom);
+    nf_io_json_int(d, "table_points", in.table_points, oom);
 }
 
 /* ---- the run ---------------------------------------------------------------- */
