@@ -163,7 +163,8 @@ static const key_def keys[] = {
        "worker threads (0 = all cores)"),
 
     KB("output", "curves", write_curves, "true", "write notched.csv, unnotched.csv"),
-    KB("output", "vtk", write_vtk, "false", "write critical.vtu: the notched sample at h_c (ParaView)"),
+    KB("output", "vtk", write_vtk, "false",
+       "write critical.vtu: the notched sample at h_c (ParaView)"),
 
     KD("decay", "stiffness", decay.stiffness, "1000", "-", GT(0),
        "spring stiffness / the bridging strand's dF/dL at h_c"),
@@ -615,6 +616,20 @@ static void line_of(const char *text, int n, char *out, size_t size) {
 
 #define CASE_FILE_MAX (1 << 20) /* a case file is a few hundred bytes */
 
+int nf_ini_check_lines(const char *text, const char *path, const char *hint) {
+    /* inih splits lines longer than INI_MAX_LINE - 2: refuse them instead. */
+    int line = 1;
+    for (const char *p = text; *p; line++) {
+        size_t len = strcspn(p, "\n");
+        if (len > INI_MAX_LINE - 3)
+            return nf_error(NF_EINVAL, "%s:%d: line longer than %d characters (%s)", path,
+                            line, INI_MAX_LINE - 3, hint);
+        p += len;
+        if (*p) p++;
+    }
+    return NF_OK;
+}
+
 int nf_case_read_file(nf_case *c, const char *path) {
     char dir[NF_PATH_MAX], absdir[PATH_MAX], msg[1024], text[80];
     int rc = NF_OK;
@@ -645,20 +660,8 @@ int nf_case_read_file(nf_case *c, const char *path) {
             nf_error(NF_EINVAL, "case file '%s' is not text (contains a NUL byte)", path);
         goto done;
     }
-    /* inih splits lines longer than INI_MAX_LINE - 2: refuse them instead. */
-    int line = 1;
-    for (const char *p = buf; *p; line++) {
-        size_t len = strcspn(p, "\n");
-        if (len > INI_MAX_LINE - 3) {
-            rc = nf_error(NF_EINVAL,
-                          "%s:%d: line longer than %d characters (use a shorter or "
-                          "relative path)",
-                          path, line, INI_MAX_LINE - 3);
-            goto done;
-        }
-        p += len;
-        if (*p) p++;
-    }
+    if ((rc = nf_ini_check_lines(buf, path, "use a shorter or relative path")) < 0)
+        goto done;
     int err_line = ini_parse_string(buf, accept_all, NULL); /* syntax only */
     if (err_line > 0) {
         line_of(buf, err_line, text, sizeof text);

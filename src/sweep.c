@@ -442,19 +442,9 @@ int nf_sweep_read(const char *path, nf_sweep **out) {
                       path, SWEEP_FILE_MAX);
         goto done;
     }
-    int line = 1;
-    for (const char *p = buf; *p; line++) {
-        size_t len = strcspn(p, "\n");
-        if (len > INI_MAX_LINE - 3) {
-            rc = nf_error(NF_EINVAL,
-                          "%s:%d: line longer than %d characters (use lin()/log() ranges "
-                          "or split the sweep)",
-                          path, line, INI_MAX_LINE - 3);
-            goto done;
-        }
-        p += len;
-        if (*p) p++;
-    }
+    if ((rc = nf_ini_check_lines(buf, path,
+                                 "use lin()/log() ranges or split the sweep")) < 0)
+        goto done;
     int err = ini_parse_string(buf, accept_all, NULL);
     if (err != 0) {
         rc = err > 0

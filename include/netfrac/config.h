@@ -49,6 +49,10 @@ typedef struct nf_case {
 
 enum { NF_COARSE_OFF = 0, NF_COARSE_AUTO = 1 };
 
+/* NF_EINVAL naming path:line if a line of the INI text is longer than inih
+ * reads whole (it would split it silently); hint says what to do. */
+int nf_ini_check_lines(const char *text, const char *path, const char *hint);
+
 /* Defaults: the built-in default case (runs in seconds). */
 void nf_case_default(nf_case *c);
 
