@@ -7,6 +7,7 @@
 #include <stdint.h>
 
 #include <cmocka.h>
+#include <unistd.h>
 
 #include <cjson/cJSON.h>
 #include <math.h>
@@ -592,9 +593,28 @@ static void test_examples(void **state) {
     }
 }
 
+/* A line longer than inih reads whole is refused, naming file and line. */
+static void test_long_line(void **state) {
+    (void)state;
+    char path[] = "/tmp/nf_long_line_XXXXXX";
+    int fd = mkstemp(path);
+    assert_true(fd >= 0);
+    FILE *fp = fdopen(fd, "w");
+    fprintf(fp, "[case]\nname = ");
+    for (int i = 0; i < 250; i++) fputc('x', fp);
+    fputc('\n', fp);
+    fclose(fp);
+    nf_case c;
+    nf_case_default(&c);
+    assert_int_equal(nf_case_read_file(&c, path), NF_EINVAL);
+    assert_non_null(strstr(nf_error_message(), ":2: line longer than"));
+    unlink(path);
+}
+
 int main(void) {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_defaults),
+        cmocka_unit_test(test_long_line),
         cmocka_unit_test(test_parse_errors),
         cmocka_unit_test(test_message_style),
         cmocka_unit_test(test_unknown_names),
