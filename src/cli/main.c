@@ -281,6 +281,39 @@ static void print_summary(const nf_case *c, const nf_strand_info *in,
     printf("\n");
 }
 
+/* Run the pure-shear test with the progress line; prints the outcome when
+ * there is no answer. Returns 0 or an exit code. */
+static int run_test(nf_case *c, nf_strand *s, nf_puretest_result *r, nf_curve *notched,
+                    nf_curve *unnotched, nf_state *critical) {
+    progress_ctx pc = {isatty(STDERR_FILENO), 0};
+    memset(r, 0, sizeof *r);
+    int rc = nf_puretest_run(c, s, r, notched, unnotched, critical, progress, &pc);
+    if (pc.shown) fprintf(stderr, "\r\033[K");
+    if (rc < 0) return fail(rc);
+    if (r->outcome < 0) {
+        fprintf(stderr, "netfrac: %s: %s\n", nf_outcome_name(r->outcome), r->message);
+        return EXIT_NO_ANSWER;
+    }
+    if (r->outcome == NF_OUTCOME_NONE) {
+        fprintf(stderr, "netfrac: error: the test ended without an outcome (a bug)\n");
+        return EXIT_ERROR;
+    }
+    return 0;
+}
+
+/* run_test with the critical state (for figures and the export). */
+static int run_critical(const char *cmd, nf_case *c, nf_strand *s, nf_puretest_result *r,
+                        nf_curve *notched, nf_curve *unnotched, nf_state *critical) {
+    int code = run_test(c, s, r, notched, unnotched, critical);
+    if (code) return code;
+    if (r->outcome != NF_OUTCOME_RUPTURE || !critical->net) {
+        fprintf(stderr, "netfrac: %s: no critical state to %s (%s)\n", cmd,
+                !strcmp(cmd, "figures") ? "draw" : "export", nf_outcome_name(r->outcome));
+        return EXIT_NO_ANSWER;
+    }
+    return 0;
+}
+
 static int cmd_run(int argc, char **argv) {
     cli_args a;
     nf_case c;
@@ -289,7 +322,6 @@ static int cmd_run(int argc, char **argv) {
     nf_puretest_result r;
     nf_curve notched = {0}, unnotched = {0};
     nf_state critical = {0};
-    progress_ctx pc = {isatty(STDERR_FILENO), 0};
     int code = parse_args("run", argc, argv, 1, 1, 0, &a);
     if (code || a.help) {
         if (!code) fputs(usage_run, stdout);
@@ -301,27 +333,12 @@ static int cmd_run(int argc, char **argv) {
         code = fail(rc);
         goto done;
     }
-    memset(&r, 0, sizeof r);
-    rc = nf_puretest_run(&c, s, &r, c.write_curves ? &notched : NULL,
-                         c.write_curves ? &unnotched : NULL, c.write_vtk ? &critical : NULL,
-                         progress, &pc);
-    if (pc.shown) fprintf(stderr, "\r\033[K");
-    if (rc < 0) {
-        code = fail(rc);
-        goto done;
-    }
-    if (r.outcome < 0) {
-        fprintf(stderr, "netfrac: %s: %s\n", nf_outcome_name(r.outcome), r.message);
-        code = EXIT_NO_ANSWER;
-        goto done;
-    }
-    if (r.outcome == NF_OUTCOME_NONE) {
-        fprintf(stderr, "netfrac: error: the test ended without an outcome (a bug)\n");
-        code = EXIT_ERROR;
-        goto done;
-    }
+    code = run_test(&c, s, &r, c.write_curves ? &notched : NULL,
+                    c.write_curves ? &unnotched : NULL, c.write_vtk ? &critical : NULL);
+    if (code) goto done;
     rc = nf_io_write_run(a.out, &c, s, &r, c.write_curves ? &notched : NULL,
-                         c.write_curves ? &unnotched : NULL, c.write_vtk ? &critical : NULL);
+                         c.write_curves ? &unnotched : NULL,
+                         c.write_vtk ? &critical : NULL);
     if (rc < 0) {
         code = fail(rc);
         goto done;
@@ -844,27 +861,6 @@ done:
     free(lat);
     nf_fit_data_free(&d);
     return code;
-}
-
-/* Run a case to h_c with the critical state (for figures and the export);
- * prints the outcome on failure. Returns 0 or an exit code. */
-static int run_critical(const char *cmd, nf_case *c, nf_strand *s, nf_puretest_result *r,
-                        nf_curve *notched, nf_curve *unnotched, nf_state *critical) {
-    progress_ctx pc = {isatty(STDERR_FILENO), 0};
-    memset(r, 0, sizeof *r);
-    int rc = nf_puretest_run(c, s, r, notched, unnotched, critical, progress, &pc);
-    if (pc.shown) fprintf(stderr, "\r\033[K");
-    if (rc < 0) return fail(rc);
-    if (r->outcome < 0) {
-        fprintf(stderr, "netfrac: %s: %s\n", nf_outcome_name(r->outcome), r->message);
-        return EXIT_NO_ANSWER;
-    }
-    if (r->outcome != NF_OUTCOME_RUPTURE || !critical->net) {
-        fprintf(stderr, "netfrac: %s: no critical state to %s (%s)\n", cmd,
-                !strcmp(cmd, "figures") ? "draw" : "export", nf_outcome_name(r->outcome));
-        return EXIT_NO_ANSWER;
-    }
-    return 0;
 }
 
 static int cmd_figures(int argc, char **argv) {
