@@ -12,6 +12,7 @@ add_compile_options(-Wall -Wextra -Wshadow -Wno-unused-parameter)
 
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(INIH REQUIRED IMPORTED_TARGET inih)
+pkg_check_modules(LAPACK REQUIRED IMPORTED_TARGET lapack)
 pkg_check_modules(CJSON REQUIRED IMPORTED_TARGET libcjson)
 pkg_check_modules(CMOCKA IMPORTED_TARGET cmocka)
 pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot)
@@ -26,6 +27,7 @@ add_library(netfrac_core STATIC
   src/strand.c
   src/network.c
   src/lattice.c
+  src/lattice3d.c
   src/coarse.c
   src/unitcell.c
   src/assembly.c
@@ -43,6 +45,7 @@ add_library(netfrac_core STATIC
 )
 target_include_directories(netfrac_core PUBLIC include PRIVATE src ${CHOLMOD_INCLUDE_DIR})
 target_link_libraries(netfrac_core PUBLIC PkgConfig::INIH PkgConfig::CJSON PkgConfig::PLPLOT
+  PkgConfig::LAPACK
   ${CHOLMOD_LIBRARY} ${SUITESPARSECONFIG_LIBRARY} m)
 if(OpenMP_C_FOUND)
   target_link_libraries(netfrac_core PUBLIC OpenMP::OpenMP_C)

@@ -206,15 +206,15 @@ int nf_system_create(const nf_network *net, const nf_strand *law, int threads,
         goto oom;
     if ((rc = build_terms(sys)) < 0) goto fail;
 
-    /* dof map: x fixed on every grip and side; y fixed on bottom and top;
-       hanging nodes follow their masters */
+    /* dof map: x fixed on every grip and side; y (and z) fixed on bottom and
+       top; hanging nodes follow their masters */
     int64_t nf = 0, ntop = 0;
     for (int64_t i = 0; i < net->n_nodes; i++) {
         uint8_t r = net->role[i];
         int hanging = net->master[2 * i] >= 0;
         for (int p = 0; p < d; p++) {
             int fixed = hanging || (p == 0 && r) ||
-                        (p == 1 && (r & (NF_NODE_BOTTOM | NF_NODE_TOP)));
+                        (p >= 1 && (r & (NF_NODE_BOTTOM | NF_NODE_TOP)));
             sys->dof[d * i + p] = fixed ? -1 : nf++;
         }
         if ((r & NF_NODE_TOP) && !hanging) ntop++;
@@ -391,6 +391,11 @@ int nf_system_spring_on(nf_system *sys, int64_t i, int64_t j, double k, double r
             "artificial spring between nodes %lld and %lld (k = %g, rest = %g): "
             "the nodes must share a strand (neither hanging), k > 0, rest > 0",
             (long long)i, (long long)j, k, rest);
+    int64_t s = pair_strand(sys, i, j);
+    double sign = net->ends[2 * s] == i ? 1.0 : -1.0; /* offset runs ends[0] -> ends[1] */
+    for (int p = 0; p < 3; p++)
+        sys->spring.offset[p] =
+            net->offset && p < sys->dim ? sign * net->offset[sys->dim * s + p] : 0.0;
     sys->spring.active = 1;
     sys->spring.i = i, sys->spring.j = j;
     sys->spring.k = k, sys->spring.rest = rest;
@@ -401,7 +406,8 @@ void nf_system_spring_off(nf_system *sys) {
     sys->spring.active = 0;
 }
 
-/* Unit vector n and length L of strand s at x: Delta = sum_k a_k x_k. */
+/* Unit vector n and length L of strand s at x: Delta = sum_k a_k x_k + o_s
+ * (o_s the strand's periodic offset, network.h). */
 static inline double strand_vector(const nf_system *sys, const double *x, int64_t s,
                                    double *n) {
     const int d = sys->dim;
@@ -412,6 +418,9 @@ static inline double strand_vector(const nf_system *sys, const double *x, int64_
         for (int p = 0; p < d; p++)
             n[p] += sys->term_coef[k] * xk[p];
     }
+    if (sys->net->offset)
+        for (int p = 0; p < d; p++)
+            n[p] += sys->net->offset[d * s + p];
     double L2 = 0;
     for (int p = 0; p < d; p++)
         L2 += n[p] * n[p];
@@ -451,7 +460,7 @@ void nf_system_eval(nf_system *sys, const double *x, int what, double *U) {
         const double *xi = x + d * sys->spring.i, *xj = x + d * sys->spring.j;
         double L2 = 0;
         for (int p = 0; p < d; p++) {
-            sp_n[p] = xj[p] - xi[p];
+            sp_n[p] = xj[p] - xi[p] + sys->spring.offset[p];
             L2 += sp_n[p] * sp_n[p];
         }
         sp_L = sqrt(L2);
@@ -538,6 +547,9 @@ double nf_system_energy_along(const nf_system *sys, const double *x, const doubl
     for (int64_t s = 0; s < net->n_strands; s++) {
         if (net->broken[s]) continue;
         double v[3] = {0, 0, 0};
+        if (net->offset)
+            for (int p = 0; p < d; p++)
+                v[p] = net->offset[d * s + p];
         for (int64_t k = sys->term_ptr[s]; k < sys->term_ptr[s + 1]; k++) {
             const int64_t *dk = sys->dof + d * sys->term_node[k];
             const double *xk = x + d * sys->term_node[k];
@@ -556,7 +568,8 @@ double nf_system_energy_along(const nf_system *sys, const double *x, const doubl
             int64_t ci = d * sys->spring.i + p, cj = d * sys->spring.j + p;
             double xi = x[ci] + (sys->dof[ci] >= 0 ? t * dx[sys->dof[ci]] : 0.0);
             double xj = x[cj] + (sys->dof[cj] >= 0 ? t * dx[sys->dof[cj]] : 0.0);
-            L2 += (xj - xi) * (xj - xi);
+            double v = xj - xi + sys->spring.offset[p];
+            L2 += v * v;
         }
         double e = sqrt(L2) - sys->spring.rest;
         energy += 0.5 * sys->spring.k * e * e;

@@ -66,9 +66,13 @@ typedef struct key_def {
 
 static const char *const law_names[] = {"mfjc", "linear", "table", NULL};
 static const char *const reference_names[] = {"stress-free", "prestressed", NULL};
-static const char *const lattice_names[] = {"triangular", "square", "hexagonal", NULL};
+static const char *const lattice_names[] = {"triangular",   "square", "hexagonal",
+                                            "simple_cubic", "bcc",    "diamond",
+                                            NULL};
+static const char *const z_faces_names[] = {"periodic", "free", NULL};
 static const char *const coarse_names[] = {"off", "auto", NULL};
-_Static_assert(NF_LAW_TABLE == 2 && NF_REF_PRESTRESSED == 1 && NF_LATTICE_HEXAGONAL == 2,
+_Static_assert(NF_LAW_TABLE == 2 && NF_REF_PRESTRESSED == 1 && NF_LATTICE_DIAMOND == 5 &&
+                   NF_Z_FREE == 1,
                "name tables follow the enums");
 
 #define ANY                                                                              \
@@ -128,13 +132,17 @@ static const key_def keys[] = {
        "factor: table force -> case force unit"),
 
     KE("network", "lattice", lattice.kind, "triangular", lattice_names,
-       "2D lattice (smallest loop 3, 4, 6 strands)"),
+       "2D (smallest loop 3, 4, 6 strands) or 3D lattice (4, 4, 6)"),
     KI("network", "layers", lattice.layers, "40", "-", CC(4, 100000),
        "strand layers in the sample height h0"),
     KD("network", "width_ratio", lattice.width_ratio, "2", "-", GT(0), "w0 / h0"),
     KD("network", "angle", lattice.angle, "0", "degrees", ANY,
        "lattice rotation, counter-clockwise"),
     KD("network", "notch", lattice.notch, "0.5", "-", OO(0, 1), "crack length / w0"),
+    KI("network", "thickness", lattice.thickness, "2", "-", CC(1, 100000),
+       "3D: sample thickness t0 in cube cells (along the crack front z)"),
+    KE("network", "z_faces", lattice.z_faces, "periodic", z_faces_names,
+       "3D: z faces periodic (an infinitely thick sample) or free"),
     KE("network", "coarse", coarse_mode, "off", coarse_names,
        "coarse-grain far from the crack tip (triangular, square; angle 0)"),
     KD("network", "coarse_fine_radius", coarse.fine_radius, "24", "L0", GE(1),

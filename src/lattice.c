@@ -1,5 +1,6 @@
-/* lattice.c - 2D lattices and the pure-shear sample built from them
- * (lattice.h; methods.md §2-3).
+/* lattice.c - the 2D lattices and the pure-shear sample built from them
+ * (lattice.h; methods.md §2-3); the 3D lattices are in lattice3d.c, reached
+ * through the same functions.
  *
  * Cells (angle 0, L0 = 1; nf_lattice_cell_get):
  *   triangular: a1 = (1, 0), a2 = (1/2, sqrt3/2), one atom; bonds a1, a2, a2-a1.
@@ -46,12 +47,9 @@
  * Crossing and notch: a strand crosses if its ends lie on opposite sides of
  * y_crack; a crossing strand whose crossing point has x < notch*w0 is marked
  * broken (the notch) and counted in n_notched.
- * Pruning (after the notch): free nodes (no role) with fewer than 2 intact
- * strands are removed, repeatedly, as are nodes left with no intact strand;
- * then nodes with no path of intact strands to a BOTTOM or TOP node. Only
- * degree < 2 is pruned (degree-2 kinks stay). Strands with a removed end go
- * too (a notched strand included). Nodes are renumbered compactly, in
- * generation order (rows of increasing y at angle 0).
+ * Pruning (after the notch): nf_network_prune (network.c) removes dangling
+ *   free nodes and nodes no grip reaches; nodes keep generation order (rows
+ *   of increasing y at angle 0).
  * Method: each lattice row (cell row j, basis atom b) meets the rectangle in
  * an interval of cell index i, computed in closed form and checked against
  * the node positions; a node's index is its row start + (i - i_min), so
@@ -67,6 +65,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "lattice3d.h"
 #include "netfrac/status.h"
 
 #define SQRT3 1.7320508075688772935
@@ -86,6 +85,12 @@ const char *nf_lattice_name(nf_lattice_kind kind) {
         return "square";
     case NF_LATTICE_HEXAGONAL:
         return "hexagonal";
+    case NF_LATTICE_SIMPLE_CUBIC:
+        return "simple_cubic";
+    case NF_LATTICE_BCC:
+        return "bcc";
+    case NF_LATTICE_DIAMOND:
+        return "diamond";
     }
     return "unknown";
 }
@@ -98,8 +103,40 @@ int nf_lattice_n_loop(nf_lattice_kind kind) {
         return 4;
     case NF_LATTICE_HEXAGONAL:
         return 6;
+    case NF_LATTICE_SIMPLE_CUBIC:
+    case NF_LATTICE_BCC:
+        return 4;
+    case NF_LATTICE_DIAMOND:
+        return 6;
     }
     return 0;
+}
+
+int nf_lattice_dim(nf_lattice_kind kind) {
+    switch (kind) {
+    case NF_LATTICE_TRIANGULAR:
+    case NF_LATTICE_SQUARE:
+    case NF_LATTICE_HEXAGONAL:
+        return 2;
+    case NF_LATTICE_SIMPLE_CUBIC:
+    case NF_LATTICE_BCC:
+    case NF_LATTICE_DIAMOND:
+        return 3;
+    }
+    return 0;
+}
+
+double nf_lattice_cube_edge(nf_lattice_kind kind, double L0) {
+    switch (kind) {
+    case NF_LATTICE_SIMPLE_CUBIC:
+        return L0;
+    case NF_LATTICE_BCC:
+        return 2.0 * L0 / SQRT3;
+    case NF_LATTICE_DIAMOND:
+        return 4.0 * L0 / SQRT3;
+    default:
+        return NAN;
+    }
 }
 
 double nf_lattice_layer_spacing(nf_lattice_kind kind, double L0) {
@@ -110,11 +147,17 @@ double nf_lattice_layer_spacing(nf_lattice_kind kind, double L0) {
         return L0;
     case NF_LATTICE_HEXAGONAL:
         return 1.5 * L0;
+    case NF_LATTICE_SIMPLE_CUBIC:
+        return L0;
+    case NF_LATTICE_BCC:
+    case NF_LATTICE_DIAMOND:
+        return L0 / SQRT3; /* a/2, a/4 */
     }
     return NAN;
 }
 
 double nf_lattice_row_spacing(nf_lattice_kind kind, double L0) {
+    if (nf_lattice_dim(kind) == 3) return nf_lattice_cube_edge(kind, L0);
     return kind == NF_LATTICE_HEXAGONAL ? SQRT3 * L0 : L0;
 }
 
@@ -132,6 +175,11 @@ static void rotate(double c, double s, const double v[2], double out[2]) {
 void nf_lattice_cell_get(nf_lattice_kind kind, double L0, double angle,
                          nf_lattice_cell *cell) {
     memset(cell, 0, sizeof *cell);
+    if (nf_lattice_dim(kind) == 3) {
+        nf_lattice3d_cell(kind, L0, angle, cell);
+        return;
+    }
+    cell->dim = 2;
     double a1[2], a2[2], basis[2][2] = {{0, 0}, {0, 0}};
     static const int tri_di[3] = {1, 0, -1}, tri_dj[3] = {0, 1, 1};
     static const int hex_di[3] = {0, 1, 0}, hex_dj[3] = {0, -1, -1};
@@ -168,6 +216,7 @@ void nf_lattice_cell_get(nf_lattice_kind kind, double L0, double angle,
         }
         break;
     default:
+        cell->dim = 0;
         return;
     }
     double th = reduce_angle(angle) * (M_PI / 180.0);
@@ -194,6 +243,12 @@ double nf_lattice_M(nf_lattice_kind kind, double L0, double angle) {
             return 1.0 / L0;
         case NF_LATTICE_HEXAGONAL:
             return 1.0 / (SQRT3 * L0);
+        case NF_LATTICE_SIMPLE_CUBIC:
+            return 1.0 / (L0 * L0);
+        case NF_LATTICE_BCC:
+            return 3.0 / (L0 * L0);
+        case NF_LATTICE_DIAMOND:
+            return 0.75 / (L0 * L0);
         }
         return NAN;
     }
@@ -210,14 +265,14 @@ double nf_lattice_M_counted(const nf_network *net) {
     double n = 0; /* a coarse strand of weight w stands for w fine ones in parallel */
     for (int64_t s = 0; s < net->n_strands; s++)
         if (net->crossing[s]) n += net->weight[s];
-    return n / net->w0;
+    return n / nf_network_section(net);
 }
 
 static int validate(const nf_lattice_params *p) {
-    if (p->kind != NF_LATTICE_TRIANGULAR && p->kind != NF_LATTICE_SQUARE &&
-        p->kind != NF_LATTICE_HEXAGONAL)
+    if (nf_lattice_dim(p->kind) != 2)
         return nf_error(NF_EINVAL,
-                        "network.lattice = %d: allowed triangular, square, hexagonal",
+                        "network.lattice = %d: allowed triangular, square, hexagonal, "
+                        "simple_cubic, bcc, diamond",
                         (int)p->kind);
     if (!(isfinite(p->L0) && p->L0 > 0))
         return nf_error(NF_EINVAL,
@@ -363,13 +418,13 @@ static int64_t rows_build(rows *R) {
     return n;
 }
 
-/* Crack plane of a rotated sample: h0/2, moved off any node on it. */
-static double rotated_crack_plane(const nf_network *net, double eps) {
+double nf_lattice_crack_plane_rotated(const nf_network *net, double eps) {
+    const int dim = net->dim;
     double yc = 0.5 * net->h0;
     for (int iter = 0; iter < 20; iter++) {
         double y_on = -INFINITY, y_above = INFINITY;
         for (int64_t v = 0; v < net->n_nodes; v++) {
-            double y = net->X[2 * v + 1];
+            double y = net->X[dim * v + 1];
             if (fabs(y - yc) < eps) {
                 if (y > y_on) y_on = y;
             } else if (y > yc && y < y_above) {
@@ -383,127 +438,28 @@ static double rotated_crack_plane(const nf_network *net, double eps) {
     return yc;
 }
 
-/* Remove dangling and unreachable nodes (see the file comment): sets
- * alive[v]. Returns NF_OK or NF_ENOMEM. */
-static int prune(const nf_network *net, uint8_t *alive) {
-    const int64_t n = net->n_nodes, m = net->n_strands;
-    int rc = NF_OK;
-    int64_t *off = calloc((size_t)n + 1, sizeof *off);
-    int64_t *adj = malloc((size_t)(2 * m + 1) * sizeof *adj);
-    int64_t *deg = calloc((size_t)n + 1, sizeof *deg);
-    int64_t *queue = malloc((size_t)(n + 1) * sizeof *queue);
-    if (!off || !adj || !deg || !queue) {
-        rc = nf_error(NF_ENOMEM, "lattice: out of memory pruning %lld nodes",
-                      (long long)n);
-        goto done;
-    }
-    /* adjacency of intact strands (CSR) */
-    for (int64_t s = 0; s < m; s++)
-        if (!net->broken[s]) {
-            off[net->ends[2 * s] + 1]++;
-            off[net->ends[2 * s + 1] + 1]++;
-        }
-    for (int64_t v = 0; v < n; v++)
-        off[v + 1] += off[v];
-    for (int64_t s = 0; s < m; s++)
-        if (!net->broken[s]) {
-            int64_t a = net->ends[2 * s], b = net->ends[2 * s + 1];
-            adj[off[a] + deg[a]++] = b;
-            adj[off[b] + deg[b]++] = a;
-        }
-    /* dangling free nodes, repeatedly */
-    int64_t head = 0, tail = 0;
-    for (int64_t v = 0; v < n; v++) {
-        alive[v] = 1;
-        if (deg[v] == 0 || (net->role[v] == 0 && deg[v] < 2)) {
-            alive[v] = 0;
-            queue[tail++] = v;
-        }
-    }
-    while (head < tail) {
-        int64_t v = queue[head++];
-        for (int64_t k = off[v]; k < off[v + 1]; k++) {
-            int64_t u = adj[k];
-            if (!alive[u]) continue;
-            deg[u]--;
-            if (deg[u] == 0 || (net->role[u] == 0 && deg[u] < 2)) {
-                alive[u] = 0;
-                queue[tail++] = u;
-            }
-        }
-    }
-    /* keep what a grip can reach */
-    head = tail = 0;
-    for (int64_t v = 0; v < n; v++)
-        if (alive[v] && (net->role[v] & (NF_NODE_BOTTOM | NF_NODE_TOP))) {
-            alive[v] = 2;
-            queue[tail++] = v;
-        }
-    while (head < tail) {
-        int64_t v = queue[head++];
-        for (int64_t k = off[v]; k < off[v + 1]; k++) {
-            int64_t u = adj[k];
-            if (alive[u] == 1) {
-                alive[u] = 2;
-                queue[tail++] = u;
-            }
-        }
-    }
-    for (int64_t v = 0; v < n; v++)
-        alive[v] = alive[v] == 2;
-done:
-    free(off);
-    free(adj);
-    free(deg);
-    free(queue);
-    return rc;
-}
-
-/* Copy the alive nodes and the strands between them into a new network. */
-static int compact(const nf_network *full, const uint8_t *alive, nf_network **out) {
-    int64_t *map = malloc((size_t)(full->n_nodes + 1) * sizeof *map);
-    if (!map)
-        return nf_error(NF_ENOMEM, "lattice: out of memory renumbering %lld nodes",
-                        (long long)full->n_nodes);
-    int64_t n = 0, m = 0;
-    for (int64_t v = 0; v < full->n_nodes; v++)
-        map[v] = alive[v] ? n++ : -1;
-    for (int64_t s = 0; s < full->n_strands; s++)
-        m += map[full->ends[2 * s]] >= 0 && map[full->ends[2 * s + 1]] >= 0;
-    int rc = nf_network_create(2, n, m, out);
-    if (rc < 0) {
-        free(map);
-        return rc;
-    }
-    nf_network *net = *out;
-    for (int64_t v = 0; v < full->n_nodes; v++)
-        if (map[v] >= 0) {
-            net->X[2 * map[v]] = full->X[2 * v];
-            net->X[2 * map[v] + 1] = full->X[2 * v + 1];
-            net->role[map[v]] = full->role[v];
-        }
-    int64_t k = 0;
+void nf_lattice_mark_crack(nf_network *net, double x_notch) {
+    const int dim = net->dim;
+    const double yc = net->y_crack;
     net->n_notched = 0;
-    for (int64_t s = 0; s < full->n_strands; s++) {
-        int64_t a = map[full->ends[2 * s]], b = map[full->ends[2 * s + 1]];
-        if (a < 0 || b < 0) continue;
-        net->ends[2 * k] = a;
-        net->ends[2 * k + 1] = b;
-        net->broken[k] = full->broken[s];
-        net->crossing[k] = full->crossing[s];
-        net->n_notched += full->broken[s] != 0;
-        k++;
+    for (int64_t e = 0; e < net->n_strands; e++) {
+        const double *a = &net->X[dim * net->ends[2 * e]];
+        double v[3];
+        nf_network_strand_vector(net, net->X, e, v);
+        double by = a[1] + v[1]; /* the far end, unwrapped */
+        if ((a[1] < yc) == (by < yc)) continue;
+        net->crossing[e] = 1;
+        double x = a[0] + (yc - a[1]) / v[1] * v[0];
+        if (x < x_notch) {
+            net->broken[e] = 1;
+            net->n_notched++;
+        }
     }
-    net->L0 = full->L0;
-    net->h0 = full->h0;
-    net->w0 = full->w0;
-    net->y_crack = full->y_crack;
-    free(map);
-    return NF_OK;
 }
 
 int nf_lattice_build(const nf_lattice_params *p, nf_network **out) {
     *out = NULL;
+    if (nf_lattice_dim(p->kind) == 3) return nf_lattice3d_build(p, out);
     NF_TRY(validate(p));
     const double L0 = p->L0;
     const double s = nf_lattice_layer_spacing(p->kind, L0);
@@ -530,7 +486,6 @@ int nf_lattice_build(const nf_lattice_params *p, nf_network **out) {
 
     int rc = NF_OK;
     nf_network *full = NULL;
-    uint8_t *alive = NULL;
     int64_t n = rows_build(&R);
     if (n < 0) {
         rc = nf_error(NF_ENOMEM, "lattice: out of memory for %lld lattice rows",
@@ -590,44 +545,19 @@ int nf_lattice_build(const nf_lattice_params *p, nf_network **out) {
 
     /* crack plane, crossing flags, notch */
     if (!angle0)
-        full->y_crack = rotated_crack_plane(full, TOL_PLANE * L0);
+        full->y_crack = nf_lattice_crack_plane_rotated(full, TOL_PLANE * L0);
     else if (p->kind == NF_LATTICE_HEXAGONAL) {
         int64_t mid = p->layers % 2 ? (p->layers - 1) / 2 : p->layers / 2 - 1;
         full->y_crack = (1.5 * (double)mid + 1.0) * L0; /* vertical-bond midplane */
     } else {
         full->y_crack = ((double)(p->layers / 2) + 0.5) * s; /* between two rows */
     }
-    const double yc = full->y_crack, x_notch = p->notch * R.w0;
-    for (int64_t e = 0; e < m; e++) {
-        const double *a = &full->X[2 * full->ends[2 * e]];
-        const double *b = &full->X[2 * full->ends[2 * e + 1]];
-        if ((a[1] < yc) == (b[1] < yc)) continue;
-        full->crossing[e] = 1;
-        double x = a[0] + (yc - a[1]) / (b[1] - a[1]) * (b[0] - a[0]);
-        if (x < x_notch) full->broken[e] = 1;
-    }
-
-    alive = malloc((size_t)n + 1);
-    if (!alive) {
-        rc = nf_error(NF_ENOMEM, "lattice: out of memory for %lld nodes", (long long)n);
-        goto done;
-    }
-    rc = prune(full, alive);
+    nf_lattice_mark_crack(full, p->notch * R.w0);
+    rc = nf_network_prune(&full);
     if (rc < 0) goto done;
-    int64_t n_alive = 0;
-    for (int64_t v = 0; v < n; v++)
-        n_alive += alive[v];
-    if (n_alive == n) { /* nothing pruned: the full network is the sample */
-        full->n_notched = 0;
-        for (int64_t e = 0; e < m; e++)
-            full->n_notched += full->broken[e];
-        *out = full;
-        full = NULL;
-    } else {
-        rc = compact(full, alive, out);
-    }
+    *out = full;
+    full = NULL;
 done:
-    free(alive);
     nf_network_destroy(&full);
     rows_free(&R);
     return rc;

@@ -227,7 +227,8 @@ typedef struct driver {
 
 static int record(driver *d, sample *s) {
     if (d->progress) d->progress(d->ctx, s->phase, s->h / s->net->h0, s->stretch);
-    return nf_curve_push(d->curve, s->h, s->force, s->force / s->net->w0, s->stretch);
+    return nf_curve_push(d->curve, s->h, s->force, s->force / nf_network_section(s->net),
+                         s->stretch);
 }
 
 /* Load s from its current height towards h_stop. With stop_at_rupture, stop
@@ -372,12 +373,12 @@ static int run_once(const nf_case *c, const nf_strand *law, nf_puretest_result *
     int rc = sample_create(c, law, c->lattice.notch, threads, "notched", &N);
     if (rc < 0) return rc;
     driver d = {c, notched_curve, progress, ctx, c->solver.dh_initial * N.net->h0};
-    const double h0 = N.net->h0, w0 = N.net->w0;
+    const double h0 = N.net->h0, area = nf_network_section(N.net);
     r->nodes = N.net->n_nodes;
     r->strands = N.net->n_strands;
     r->dofs = N.sys->n_free;
     r->notched_strands = N.net->n_notched;
-    r->h0 = h0, r->w0 = w0;
+    r->h0 = h0, r->w0 = N.net->w0, r->t0 = N.net->t0, r->section = area;
     r->M = nf_lattice_M(c->lattice.kind, info.L0, c->lattice.angle);
     r->M_counted = nf_lattice_M_counted(N.net);
     r->U_strand = info.U_strand;
@@ -443,8 +444,9 @@ static int run_once(const nf_case *c, const nf_strand *law, nf_puretest_result *
     r->critical_strand = N.which;
     if (N.which >= 0) {
         const int64_t *e = N.net->ends + 2 * N.which;
-        r->critical_x = 0.5 * (N.net->X[2 * e[0]] + N.net->X[2 * e[1]]);
-        r->critical_y = 0.5 * (N.net->X[2 * e[0] + 1] + N.net->X[2 * e[1] + 1]);
+        const int dim = N.net->dim;
+        r->critical_x = 0.5 * (N.net->X[dim * e[0]] + N.net->X[dim * e[1]]);
+        r->critical_y = 0.5 * (N.net->X[dim * e[0] + 1] + N.net->X[dim * e[1] + 1]);
     }
     r->notched_stats = N.st;
     if (critical && (rc = state_take(&N, critical)) < 0) goto done;
@@ -466,7 +468,7 @@ static int run_once(const nf_case *c, const nf_strand *law, nf_puretest_result *
         goto done;
     }
     U.have_prev = 0;
-    double U0 = U.U, s0 = U.force / w0;
+    double U0 = U.U, s0 = U.force / area;
     if ((rc = record(&d, &U)) < 0) goto done;
     rc = load(&d, &U, r->h_c, 0, &outcome, r->message, sizeof r->message);
     if (rc < 0) goto done;
@@ -474,7 +476,7 @@ static int run_once(const nf_case *c, const nf_strand *law, nf_puretest_result *
         r->outcome = outcome;
         goto done;
     }
-    r->gamma0 = (U.U - U0) / w0;
+    r->gamma0 = (U.U - U0) / area;
     r->gamma0_integrated = trapezoid(d.curve, h0, s0);
     double Wc, W1, sc;
     if (nf_unitcell_energy(c->lattice.kind, c->lattice.angle, law, r->h_c_over_h0, &Wc,

@@ -1,22 +1,28 @@
 /* unitcell.c - strain energy density of the infinite lattice under pure shear
- * (unitcell.h; methods.md §3).
+ * (unitcell.h; methods.md §3, §7).
  *
  * The periodic cell of nf_lattice_cell_get (rotated by angle) is deformed by
- * F = diag(1, lambda) in the sample frame. Bond b, from basis atom i to atom j,
- * has the vector r_b = F d_b + (t_j - t_i), where t are the internal shifts of
- * the basis atoms (t_0 = 0). Energy per cell and per reference area:
- *   E(t) = sum_b u(|r_b|),   W = min_t E(t) / A_cell.
- * Triangular and square lattices are Bravais (no shifts: the affine
- * deformation is exact). The hexagonal lattice has one free shift t = t_B
- * (2 unknowns), relaxed by Newton's method on
- *   g = dE/dt = sum_b f_b n_b,   H = sum_b k_b n n^T + (f_b/L_b)(I - n n^T)
- * (signs: every bond runs A -> B, so r_b grows with t). H is shifted to be
- * positive definite when it is not (compressed bonds below L0 make it
- * indefinite), steps are capped at L0/2 and backtracked (Armijo) on E, and a
- * converged point with a negative Hessian eigenvalue is left along that
- * eigenvector (a saddle is not accepted).
+ * F = diag(1, lambda) (2D) or diag(1, lambda, 1) (3D: plane strain, the
+ * pure-shear test holds x and the thickness) in the sample frame. Bond b,
+ * from basis atom i to atom j, has the vector r_b = F d_b + (t_j - t_i),
+ * where t are the internal shifts of the basis atoms (t_0 = 0). Energy per
+ * cell and per reference area (2D) or volume (3D):
+ *   E(t) = sum_b u(|r_b|),   W = min_t E(t) / V_cell.
+ * Triangular, square and simple cubic cells have one atom (no shifts: the
+ * affine deformation is exact). The hexagonal cell (2 atoms), the
+ * conventional bcc (2) and diamond (8) cells have dim (n_basis - 1) free
+ * shifts, relaxed by Newton's method on
+ *   g_m = dE/dt_m = sum_b s_bm f_b n_b,
+ *   H_mm' = sum_b s_bm s_bm' (k_b n n^T + (f_b/L_b)(I - n n^T)),
+ * s_bm = [m = to(b)] - [m = from(b)]. H is diagonalised (LAPACK dsyev) and
+ * shifted so its smallest eigenvalue is at least HESS_FLOOR of the sum of
+ * |eigenvalues| (compressed bonds below L0 make it indefinite; the floppy
+ * modes of the honeycomb and of diamond make it singular), steps are capped
+ * at L0/2 and backtracked (Armijo) on E, and a converged point with a
+ * negative eigenvalue is left along its eigenvector (a saddle is not
+ * accepted). A zero eigenvalue (a floppy mode) is accepted.
  * Nominal stress: at the relaxed shifts dE/dt = 0, so (envelope theorem)
- *   s = dW/dlambda = (1/A_cell) sum_b f_b (n_b . e_y)(d_b . e_y),
+ *   s = dW/dlambda = (1/V_cell) sum_b f_b (n_b . e_y)(d_b . e_y),
  * since dr_b/dlambda = e_y (d_b . e_y).
  * Failure: NF_EINVAL for a bad kind, strand or lambda <= 0; NF_ESOLVER if the
  * relaxation does not converge (W and s_nominal are then NAN).
@@ -40,94 +46,148 @@
 /* Bonds shorter than this / L0 are outside the law's domain (L > 0). */
 #define L_MIN 1e-12
 
+/* Shifts: atoms 1 .. n_basis-1, dim components each. */
+#define MAX_T ((NF_LATTICE_MAX_BASIS - 1) * 3)
+
+/* LAPACK: eigenvalues (ascending, in w) and eigenvectors (columns of a). */
+extern void dsyev_(const char *jobz, const char *uplo, const int *n, double *a,
+                   const int *lda, double *w, double *work, const int *lwork, int *info);
+
 typedef struct cellstate {
     const nf_lattice_cell *cell;
     const nf_strand *s;
     double lambda, L0;
+    int dim, nt; /* dimension, number of shift unknowns */
 } cellstate;
 
-/* E(t), g, H, dE/dlambda and sum |f| at shift t (of atom 1). Returns 0, or -1
- * if a bond length leaves the domain. g, H may be NULL. */
-static int eval(const cellstate *cs, const double t[2], double *E, double g[2],
-                double H[3], double *dE_dlambda, double *fsum) {
+/* E(t), g, H (nt x nt, column-major), dE/dlambda and sum |f| at shifts t.
+ * Returns 0, or -1 if a bond length leaves the domain. g, H may be NULL. */
+static int eval(const cellstate *cs, const double *t, double *E, double *g, double *H,
+                double *dE_dlambda, double *fsum) {
     const nf_lattice_cell *c = cs->cell;
-    double e = 0, de = 0, fs = 0, G[2] = {0, 0}, K[3] = {0, 0, 0};
+    const int d = cs->dim, nt = cs->nt;
+    double e = 0, de = 0, fs = 0;
+    if (g)
+        for (int i = 0; i < nt; i++)
+            g[i] = 0.0;
+    if (H)
+        for (int i = 0; i < nt * nt; i++)
+            H[i] = 0.0;
     for (int b = 0; b < c->n_bonds; b++) {
-        double sh[2] = {0, 0};
-        int sign = (c->bond_to[b] == 1) - (c->bond_from[b] == 1);
-        if (c->n_basis > 1) sh[0] = sign * t[0], sh[1] = sign * t[1];
-        double r[2] = {c->d[b][0] + sh[0], cs->lambda * c->d[b][1] + sh[1]};
-        double L = hypot(r[0], r[1]);
+        const int from = c->bond_from[b], to = c->bond_to[b];
+        double r[3];
+        for (int p = 0; p < d; p++) {
+            r[p] = (p == 1 ? cs->lambda : 1.0) * c->d[b][p];
+            if (to > 0) r[p] += t[(to - 1) * d + p];
+            if (from > 0) r[p] -= t[(from - 1) * d + p];
+        }
+        double L2 = 0;
+        for (int p = 0; p < d; p++)
+            L2 += r[p] * r[p];
+        double L = sqrt(L2);
         if (!(L > L_MIN * cs->L0)) return -1;
-        double f, k, u;
+        double f, k, u, n[3];
         nf_strand_eval(cs->s, L, &f, &k, &u);
-        double n[2] = {r[0] / L, r[1] / L};
+        for (int p = 0; p < d; p++)
+            n[p] = r[p] / L;
         e += u;
         fs += fabs(f);
-        de += f * n[1] * c->d[b][1];                      /* f (n.e_y)(d.e_y) */
-        G[0] += sign * f * n[0], G[1] += sign * f * n[1]; /* dE/dt */
-        double a = f / L;                                 /* K = k nn^T + a(I - nn^T) */
-        K[0] += k * n[0] * n[0] + a * (1 - n[0] * n[0]);
-        K[1] += (k - a) * n[0] * n[1];
-        K[2] += k * n[1] * n[1] + a * (1 - n[1] * n[1]);
+        de += f * n[1] * c->d[b][1]; /* f (n.e_y)(d.e_y) */
+        if (from == to) continue;    /* a bond to the atom's own image: no shift */
+        const int atom[2] = {to, from};
+        const double sgn[2] = {1.0, -1.0};
+        double a = f / L; /* B = k nn^T + a (I - nn^T) */
+        for (int x = 0; x < 2; x++) {
+            if (atom[x] == 0) continue;
+            const int ox = (atom[x] - 1) * d;
+            if (g)
+                for (int p = 0; p < d; p++)
+                    g[ox + p] += sgn[x] * f * n[p];
+            if (!H) continue;
+            for (int y = 0; y < 2; y++) {
+                if (atom[y] == 0) continue;
+                const int oy = (atom[y] - 1) * d;
+                for (int p = 0; p < d; p++)
+                    for (int q = 0; q < d; q++)
+                        H[(oy + q) * nt + ox + p] += sgn[x] * sgn[y] *
+                                                     ((k - a) * n[p] * n[q] + (p == q ? a : 0));
+            }
+        }
     }
     *E = e;
-    if (g) g[0] = G[0], g[1] = G[1];
-    if (H) H[0] = K[0], H[1] = K[1], H[2] = K[2];
     if (dE_dlambda) *dE_dlambda = de;
     if (fsum) *fsum = fs;
     return 0;
 }
 
-/* Eigenvalues (e0 <= e1) and the unit eigenvector v0 of e0 of [H0 H1; H1 H2]. */
-static void eig2(const double H[3], double *e0, double *e1, double v0[2]) {
-    double m = 0.5 * (H[0] + H[2]), d = 0.5 * (H[0] - H[2]);
-    double r = hypot(d, H[1]);
-    *e0 = m - r;
-    *e1 = m + r;
-    /* (H - e0 I) v = 0: v = (H1, e0 - H0) or (e0 - H2, H1) */
-    double a[2] = {H[1], *e0 - H[0]}, b[2] = {*e0 - H[2], H[1]};
-    double na = hypot(a[0], a[1]), nb = hypot(b[0], b[1]);
-    if (na < nb) a[0] = b[0], a[1] = b[1], na = nb;
-    if (na > 0)
-        v0[0] = a[0] / na, v0[1] = a[1] / na;
-    else
-        v0[0] = 1, v0[1] = 0; /* H = e0 I */
+/* Eigen-decomposition of H (nt x nt): eigenvalues ev ascending, eigenvectors
+ * as the columns of V. Returns 0, or -1 if LAPACK fails. */
+static int eig(const double *H, int nt, double *ev, double *V) {
+    double work[8 * MAX_T + 64];
+    int n = nt, lwork = (int)(sizeof work / sizeof work[0]), info = 0;
+    for (int i = 0; i < nt * nt; i++)
+        V[i] = H[i];
+    dsyev_("V", "U", &n, V, &n, ev, work, &lwork, &info);
+    return info == 0 ? 0 : -1;
 }
 
-/* Relax the shift t (in/out) to a stable minimum of E. */
-static int relax(const cellstate *cs, double t[2]) {
-    double E, g[2], H[3], fs;
+static double norm(const double *v, int n) {
+    double s = 0;
+    for (int i = 0; i < n; i++)
+        s += v[i] * v[i];
+    return sqrt(s);
+}
+
+/* Relax the shifts t (in/out) to a stable minimum of E. */
+static int relax(const cellstate *cs, double *t) {
+    const int nt = cs->nt;
+    double E, fs, g[MAX_T], H[MAX_T * MAX_T], ev[MAX_T], V[MAX_T * MAX_T];
     int escapes = 0;
     double last_step = INFINITY;
     for (int it = 0; it < MAX_NEWTON; it++) {
         if (eval(cs, t, &E, g, H, NULL, &fs) < 0) return -1;
-        double e0, e1, v0[2];
-        eig2(H, &e0, &e1, v0);
-        double hs = fabs(e0) + fabs(e1);
-        int converged = hypot(g[0], g[1]) <= GTOL * fs || last_step <= STEP_TOL * cs->L0;
+        if (eig(H, nt, ev, V) < 0) return -1;
+        double hs = 0;
+        for (int i = 0; i < nt; i++)
+            hs += fabs(ev[i]);
+        int converged = norm(g, nt) <= GTOL * fs || last_step <= STEP_TOL * cs->L0;
         if (converged) {
-            if (e0 >= -HESS_FLOOR * hs) return 0;
+            if (ev[0] >= -HESS_FLOOR * hs) return 0;
             if (escapes++ >= MAX_ESCAPES) return -1;
             /* a saddle: leave it downhill along the negative curvature */
-            double step = 1e-3 * cs->L0, sgn = g[0] * v0[0] + g[1] * v0[1] > 0 ? -1 : 1;
-            t[0] += sgn * step * v0[0];
-            t[1] += sgn * step * v0[1];
+            double gv = 0;
+            for (int i = 0; i < nt; i++)
+                gv += g[i] * V[i];
+            double step = 1e-3 * cs->L0, sgn = gv > 0 ? -1 : 1;
+            for (int i = 0; i < nt; i++)
+                t[i] += sgn * step * V[i];
             last_step = INFINITY;
             continue;
         }
         /* shifted Newton: (H + mu I) dt = -g with min eig >= HESS_FLOOR hs */
         double mu = 0;
-        if (e0 < HESS_FLOOR * hs) mu = HESS_FLOOR * hs - e0;
-        if (hs == 0) mu = 1e-300 + hypot(g[0], g[1]) / cs->L0; /* no curvature */
-        double a = H[0] + mu, b = H[1], d = H[2] + mu, det = a * d - b * b;
-        double dt[2] = {-(d * g[0] - b * g[1]) / det, -(a * g[1] - b * g[0]) / det};
-        double nrm = hypot(dt[0], dt[1]), cap = 0.5 * cs->L0;
-        if (nrm > cap) dt[0] *= cap / nrm, dt[1] *= cap / nrm;
-        double slope = g[0] * dt[0] + g[1] * dt[1], alpha = 1, Et;
+        if (ev[0] < HESS_FLOOR * hs) mu = HESS_FLOOR * hs - ev[0];
+        if (hs == 0) mu = 1e-300 + norm(g, nt) / cs->L0; /* no curvature */
+        double dt[MAX_T] = {0};
+        for (int j = 0; j < nt; j++) { /* dt = -V diag(1/(ev + mu)) V^T g */
+            double c = 0;
+            for (int i = 0; i < nt; i++)
+                c += V[j * nt + i] * g[i];
+            c /= ev[j] + mu;
+            for (int i = 0; i < nt; i++)
+                dt[i] -= c * V[j * nt + i];
+        }
+        double nrm = norm(dt, nt), cap = 0.5 * cs->L0;
+        if (nrm > cap)
+            for (int i = 0; i < nt; i++)
+                dt[i] *= cap / nrm;
+        double slope = 0, alpha = 1, Et, tt[MAX_T];
+        for (int i = 0; i < nt; i++)
+            slope += g[i] * dt[i];
         int accepted = 0;
         for (int h = 0; h < MAX_HALVINGS; h++, alpha *= 0.5) {
-            double tt[2] = {t[0] + alpha * dt[0], t[1] + alpha * dt[1]};
+            for (int i = 0; i < nt; i++)
+                tt[i] = t[i] + alpha * dt[i];
             if (eval(cs, tt, &Et, NULL, NULL, NULL, NULL) < 0) continue;
             /* Armijo, or no change beyond round-off near the minimum */
             if (Et <= E + 1e-4 * alpha * slope || fabs(Et - E) <= 1e-14 * fabs(E)) {
@@ -136,9 +196,9 @@ static int relax(const cellstate *cs, double t[2]) {
             }
         }
         if (!accepted) return -1;
-        t[0] += alpha * dt[0];
-        t[1] += alpha * dt[1];
-        last_step = alpha * hypot(dt[0], dt[1]);
+        for (int i = 0; i < nt; i++)
+            t[i] += alpha * dt[i];
+        last_step = alpha * norm(dt, nt);
     }
     return -1;
 }
@@ -160,10 +220,11 @@ int nf_unitcell_energy(nf_lattice_kind kind, double angle, const nf_strand *s,
     nf_lattice_cell_get(kind, info.L0, angle, &cell);
     if (cell.n_basis == 0)
         return nf_error(NF_EINVAL,
-                        "network.lattice = %d: allowed triangular, square, hexagonal",
+                        "network.lattice = %d: allowed triangular, square, hexagonal, "
+                        "simple_cubic, bcc, diamond",
                         (int)kind);
-    cellstate cs = {&cell, s, lambda, info.L0};
-    double t[2] = {0, 0}, E, dE;
+    cellstate cs = {&cell, s, lambda, info.L0, cell.dim, (cell.n_basis - 1) * cell.dim};
+    double t[MAX_T] = {0}, E, dE;
     if (cell.n_basis > 1 && relax(&cs, t) < 0)
         return nf_error(NF_ESOLVER,
                         "unitcell: internal relaxation of the %s cell did not converge "

@@ -348,6 +348,8 @@ static const char *const every_key[] = {
     "network.width_ratio",
     "network.angle",
     "network.notch",
+    "network.thickness",
+    "network.z_faces",
     "network.coarse",
     "network.coarse_fine_radius",
     "network.coarse_level_width",

@@ -53,6 +53,7 @@ typedef struct nf_system {
         int64_t i, j; /* its two nodes */
         double k;     /* stiffness [force/length] */
         double rest;  /* rest length [length] */
+        double offset[3]; /* added to x_j - x_i: the pair strand's periodic offset */
         double L, f;  /* length and tension at the last evaluation */
     } spring;
     int64_t n_top_y;  /* coordinates moved by the grip */

@@ -11,16 +11,17 @@
 
 #include <stdint.h>
 
-/* Node roles (bit flags) for the pure-shear boundary conditions. */
+/* Node roles (bit flags) for the pure-shear boundary conditions. In 3D the
+ * grips hold z too (bottom and top clamped); z on the sides stays free. */
 enum {
-    NF_NODE_BOTTOM = 1, /* clamped: x, y fixed */
-    NF_NODE_TOP = 2,    /* x fixed, y moved with the grip to height h */
+    NF_NODE_BOTTOM = 1, /* clamped: x, y (and z) fixed */
+    NF_NODE_TOP = 2,    /* x (and z) fixed, y moved with the grip to height h */
     NF_NODE_LEFT = 4,   /* x fixed, y free */
     NF_NODE_RIGHT = 8   /* x fixed, y free */
 };
 
 typedef struct nf_network {
-    int dim; /* spatial dimension, 2 (3 reserved) */
+    int dim; /* spatial dimension, 2 or 3 */
     int64_t n_nodes;
     int64_t n_strands;
     double *X;         /* reference positions, size dim*n_nodes [length] */
@@ -36,8 +37,14 @@ typedef struct nf_network {
                           w = m^(d-1) (methods.md §5) */
     uint8_t *broken;   /* 1 = removed (notch or rupture), size n_strands */
     uint8_t *crossing; /* 1 = crosses the crack plane y = h0/2, size n_strands */
+    double *offset;    /* NULL, or size dim*n_strands: a constant added to the
+                          end-to-end vector of strand s, x_b - x_a + offset_s
+                          (a strand that wraps round a periodic z boundary
+                          carries +-t0 e_z; all others 0) */
     double L0;         /* lattice spacing = strand initial length [length] */
     double h0, w0;     /* sample height and width [length] */
+    double t0;         /* 3D: thickness along z [length]; 0 in 2D */
+    int z_periodic;    /* 3D: 1 = the z faces are periodic (period t0), 0 = free */
     double y_crack;    /* crack plane height [length] */
     int64_t n_notched; /* strands removed to make the notch */
 } nf_network;
@@ -50,7 +57,25 @@ void nf_network_destroy(nf_network **net);
 /* Deep copy. */
 int nf_network_copy(const nf_network *src, nf_network **out);
 
+/* Allocate net->offset (zeroed) if it is NULL. NF_ENOMEM on failure. */
+int nf_network_offsets_alloc(nf_network *net);
+
+/* End-to-end vector v (size dim) of strand s at positions x (size
+ * dim*n_nodes), offset included; returns its length. */
+double nf_network_strand_vector(const nf_network *net, const double *x, int64_t s,
+                                double *v);
+
+/* Remove dangling and unreachable nodes (network.c) from a network built
+ * with default levels, spans and weights; *net is replaced by the pruned
+ * copy (or left as it is when nothing goes). NF_OK or NF_ENOMEM. */
+int nf_network_prune(nf_network **net);
+
 /* Reference length of strand s. */
 double nf_network_strand_length0(const nf_network *net, int64_t s);
+
+/* Reference area of a section y = const (the crack plane): w0 in 2D (per
+ * unit thickness), w0 * t0 in 3D [length^(d-1)]. The nominal stress is the
+ * grip force over it, gamma0 the work over it. */
+double nf_network_section(const nf_network *net);
 
 #endif

@@ -24,7 +24,8 @@ typedef enum nf_outcome {
 const char *nf_outcome_name(int outcome);
 
 /* A growing table of loading states. Columns: h [length], force [force]
- * (total on the top grip), s = force/w0 [force/length], stretch_max =
+ * (total on the top grip), s = force/section [force/length^(d-1)] (section
+ * w0 in 2D, w0 t0 in 3D), stretch_max =
  * longest intact strand / L_f [-]. */
 typedef struct nf_curve {
     int64_t n, cap;
@@ -40,7 +41,8 @@ typedef struct nf_puretest_result {
     char message[512]; /* human-readable outcome detail */
     /* sample */
     int64_t nodes, strands, dofs, notched_strands;
-    double h0, w0;       /* [length] */
+    double h0, w0, t0;   /* height, width, thickness (3D; 0 in 2D) [length] */
+    double section;      /* crack-plane reference area: w0 (2D), w0 t0 (3D) */
     double M, M_counted; /* [1/length] closed form, counted */
     /* notched sample */
     double h_c, h_c_over_h0;       /* critical height [length] */
@@ -50,7 +52,7 @@ typedef struct nf_puretest_result {
     double coarse_stretch_max;     /* longest coarse strand (L/m)/L_f at h_c [-] */
     double coarse_fine_radius;     /* fine region used (coarse = auto) [L0]; NAN if off */
     /* un-notched sample */
-    double gamma0;            /* (U(h_c) - U(h0))/w0 [force/length] */
+    double gamma0;            /* (U(h_c) - U(h0))/section [force/length^(d-2)] */
     double gamma0_integrated; /* trapezoid of s dh, a check [force/length] */
     double gamma0_cell;       /* periodic unit cell: h0 * W(h_c/h0) */
     /* the law */
