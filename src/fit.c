@@ -16,6 +16,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "netfrac/lattice.h"
 #include "netfrac/status.h"
 
 #define FLAT_LOG_X 1e-12 /* ln x spread below this: x does not vary */
@@ -112,10 +113,8 @@ static const char *jstr(const cJSON *o, const char *name) {
 }
 
 static int n_loop_of(const char *lattice) {
-    return !strcmp(lattice, "triangular")  ? 3
-           : !strcmp(lattice, "square")    ? 4
-           : !strcmp(lattice, "hexagonal") ? 6
-                                           : 0;
+    int kind = nf_lattice_by_name(lattice);
+    return kind < 0 ? 0 : nf_lattice_n_loop((nf_lattice_kind)kind);
 }
 
 /* A point from a sweep record (flat object). */

@@ -197,6 +197,10 @@ static cJSON *results_json(const nf_case *c, const nf_strand *s,
     nf_io_json_num(o, "h_c", r->h_c, &oom);
     nf_io_json_num(o, "h0", r->h0, &oom);
     nf_io_json_num(o, "w0", r->w0, &oom);
+    if (r->t0 > 0) {
+        nf_io_json_num(o, "t0", r->t0, &oom);
+        nf_io_json_num(o, "section", r->section, &oom);
+    }
     nf_io_json_num(o, "M_counted", r->M_counted, &oom);
     nf_io_json_num(o, "gamma0_integrated", r->gamma0_integrated, &oom);
     nf_io_json_num(o, "gamma0_cell", r->gamma0_cell, &oom);
@@ -282,12 +286,9 @@ int nf_io_write_vtu(const nf_state *st, const nf_strand *law, FILE *fp) {
         fprintf(fp, "<DataArray type=\"Float64\" Name=\"%s\" format=\"ascii\">\n",
                 field[q]);
         for (int64_t k = 0; k < net->n_strands; k++) {
-            const double *a = st->x + d * net->ends[2 * k];
-            const double *b = st->x + d * net->ends[2 * k + 1];
-            double L2 = 0.0;
-            for (int p = 0; p < d; p++)
-                L2 += (b[p] - a[p]) * (b[p] - a[p]);
-            double m = net->span[k], w = net->weight[k], L = sqrt(L2), f = 0.0, u = 0.0;
+            double vec[3];
+            double L = nf_network_strand_vector(net, st->x, k, vec); /* offset included */
+            double m = net->span[k], w = net->weight[k], f = 0.0, u = 0.0;
             if (!net->broken[k]) nf_strand_eval(law, L / m, &f, NULL, &u);
             double v = q == 0   ? w * f
                        : q == 1 ? L / (m * in.L_f)

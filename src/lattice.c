@@ -95,6 +95,12 @@ const char *nf_lattice_name(nf_lattice_kind kind) {
     return "unknown";
 }
 
+int nf_lattice_by_name(const char *name) {
+    for (int k = NF_LATTICE_TRIANGULAR; k <= NF_LATTICE_DIAMOND; k++)
+        if (!strcmp(name, nf_lattice_name((nf_lattice_kind)k))) return k;
+    return -1;
+}
+
 int nf_lattice_n_loop(nf_lattice_kind kind) {
     switch (kind) {
     case NF_LATTICE_TRIANGULAR:

@@ -56,6 +56,8 @@ typedef struct nf_lattice_params {
 /* Name ("triangular", ...), smallest loop size and spatial dimension (2 or
  * 3; 0 for an invalid kind) of a lattice kind. */
 const char *nf_lattice_name(nf_lattice_kind kind);
+/* The kind of a name (as nf_lattice_name gives it), or -1. */
+int nf_lattice_by_name(const char *name);
 int nf_lattice_n_loop(nf_lattice_kind kind);
 int nf_lattice_dim(nf_lattice_kind kind);
 /* Cube edge a of a 3D lattice (L0, 2 L0/sqrt3, 4 L0/sqrt3); NAN in 2D. */

@@ -252,14 +252,12 @@ static void print_summary(const nf_case *c, const nf_strand_info *in,
     const nf_solver_stats *a = &r->notched_stats, *b = &r->unnotched_stats;
     printf("netfrac %s: case '%s' (%s lattice, %lld layers, %s strand)\n", NF_VERSION,
            c->name,
-           c->lattice.kind == NF_LATTICE_TRIANGULAR ? "triangular"
-           : c->lattice.kind == NF_LATTICE_SQUARE   ? "square"
-                                                    : "hexagonal",
+           nf_lattice_name(c->lattice.kind),
            (long long)c->lattice.layers, nf_case_law_name(in->law));
     if (r->outcome != NF_OUTCOME_RUPTURE)
         printf("  outcome            %s: %s\n", nf_outcome_name(r->outcome), r->message);
     printf("  gamma0             %.6g  [force/length]\n", r->gamma0);
-    printf("  M                  %.6g  [1/length]\n", r->M);
+    printf("  M                  %.6g  [1/length%s]\n", r->M, r->t0 > 0 ? "^2" : "");
     printf("  gamma0/M           %.6g  [force*length]\n", r->gamma0_over_M);
     printf("  alpha              %.6g  = gamma0/(M f_f L_f)\n", r->alpha);
     printf("  h_c/h0             %.8g  (relative uncertainty %.2g)\n", r->h_c_over_h0,
