@@ -1,12 +1,14 @@
 #!/usr/bin/env python3
 """bench/core_table.py - the issue #2 table: alpha, h_c/h0 and cost of full
 (not coarse-grained) networks for the three 2D lattices, K2/K1 = 1, 100, 1e4,
-stretch_f = 6, Lx/L_f = 0.5, layers = 40, 80, 160, 320.
+stretch_f = 6, Lx/L_f = 0.5, layers = 40, 80, 160, 320; the same for the 3D
+lattices with --lattices simple_cubic,bcc,diamond (issue #4).
 
 Usage: python3 bench/core_table.py [--netfrac build/netfrac] [--layers 40,80]
        [--out bench/out/core_table]
 Writes <out>.csv and <out>.md. Each case runs `netfrac run` in its own
-directory and the numbers are read back from its results.json. Times are this
+directory and the numbers are read back from its results.json; the peak
+resident memory of each run is GNU time's %M (when /usr/bin/time exists). Times are this
 machine's; the per-iteration and per-factorisation times come from the same
 run, so their ratio is meaningful even on a noisy machine.
 """
@@ -34,8 +36,12 @@ def main():
                        "--set", "strand.stretch_f=6", "--set", "strand.Lx_over_Lf=0.5"]
                 for s in a.set:
                     cmd += ["--set", s]
+                if os.path.exists("/usr/bin/time"):
+                    cmd = ["/usr/bin/time", "-f", "peak_kb=%M"] + cmd
                 t0 = time.time()
                 p = subprocess.run(cmd, capture_output=True, text=True)
+                peak = [l for l in p.stderr.splitlines() if l.startswith("peak_kb=")]
+                peak_mb = int(peak[-1][8:]) / 1024 if peak else None
                 wall = time.time() - t0
                 if p.returncode != 0:
                     print(f"{lat} K2/K1={nl} layers={layers}: FAILED {p.stderr.strip()}",
@@ -58,14 +64,15 @@ def main():
                            load_steps=r["load_steps"], newton_iterations=it,
                            factorizations=fac, wall_time_s=r["wall_time_s"],
                            s_per_newton=tt / max(it, 1), s_per_factorization=tf / max(fac, 1),
-                           outcome=r["outcome"])
+                           peak_mb=peak_mb, outcome=r["outcome"])
                 rows.append(row)
                 print(f"{lat:10s} K2/K1={nl:>6s} layers={layers:>4s} alpha={row['alpha']:.6g} "
                       f"h_c/h0={row['h_c_over_h0']:.6g} wall={row['wall_time_s']:.2f}s "
                       f"({wall:.2f}s with start-up)", flush=True)
     keys = ["lattice", "nonlinearity", "layers", "nodes", "dofs", "alpha", "h_c_over_h0",
             "lake_thomas_ratio", "gamma0_vs_cell", "load_steps", "newton_iterations",
-            "factorizations", "wall_time_s", "s_per_newton", "s_per_factorization", "outcome"]
+            "factorizations", "wall_time_s", "s_per_newton", "s_per_factorization",
+            "peak_mb", "outcome"]
     with open(a.out + ".csv", "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=keys)
         w.writeheader()

@@ -5,7 +5,10 @@
  * shift of 1e-10 of the mean diagonal stiffness: modes softer than that
  * (exactly floppy mechanisms with zero force, e.g. an unloaded honeycomb
  * region) are treated as neutral rather than unstable, and they get no
- * gradient so the tiny shift does not move the answer. */
+ * gradient so the tiny shift does not move the answer. Along such modes the
+ * Newton step is round-off divided by the neutral shift: convergence is
+ * therefore a small residual with a small step or a negligible Newton
+ * decrement (-g.dx <= tol_residual * tol_step). */
 #include "netfrac/newton.h"
 
 #include <math.h>
@@ -180,11 +183,19 @@ int nf_newton_solve(nf_newton *nw, double *x, const nf_newton_params *p,
         }
         st->newton_iterations++;
         rep->iterations++;
-        if (gmax <= p->tol_residual && dmax <= p->tol_step) {
+        /* converged: a small residual and either a small step or, when the
+           step is long only along floppy modes (H nearly singular, so the
+           round-off left in g is divided by the neutral shift), a Newton
+           decrement -g.dx below tol_residual * tol_step: no energy left to
+           gain. That step is not taken (it moves along the floppy modes). */
+        int small_step = dmax <= p->tol_step;
+        int no_gain = -slope <= p->tol_residual * p->tol_step;
+        if (gmax <= p->tol_residual && (small_step || no_gain)) {
             if (stable) {
-                for (int64_t k = 0; k < n; k++)
-                    x[sys->free_coord[k]] += nw->dx[k];
-                rep->step = dmax;
+                if (small_step)
+                    for (int64_t k = 0; k < n; k++)
+                        x[sys->free_coord[k]] += nw->dx[k];
+                rep->step = small_step ? dmax : 0.0;
                 rep->reason = NF_NEWTON_CONVERGED;
                 break;
             }
