@@ -11,6 +11,7 @@
 #include <string.h>
 
 #include "netfrac/assembly.h"
+#include "netfrac/lattice.h"
 #include "netfrac/network.h"
 #include "netfrac/status.h"
 #include "netfrac/strand.h"
@@ -75,26 +76,23 @@ static void deform(const nf_network *net, double *x, double scale) {
         x[c] = net->X[c] * (c % 2 ? 1.8 : 1.1) + scale * 0.05 * sin(3.0 * c + 1.0);
 }
 
-static void check_derivatives(nf_reference ref, double nonlinearity, int spring,
-                              int hang) {
-    const double L0 = 1.0 / 6.0;
-    nf_strand *law = make_law(ref, nonlinearity);
-    nf_network *net = random_network(L0, 7);
-    net->broken[3] = 1;                  /* a removed strand must contribute nothing */
-    net->span[1] = net->weight[1] = 2.0; /* a coarse strand, F = 2 f(L/2) */
-    net->span[2] = 2.0, net->weight[2] = 0.75; /* an interface strand */
-    if (hang) { /* node 9 hangs between 8 and 10, node 10 between 6 and 14 (a chain) */
-        net->master[18] = 8, net->master[19] = 10;
-        net->master[20] = 6, net->master[21] = 14;
+/* Internal forces balance: the gradient summed over all nodes is zero. */
+static void assert_balanced(const double *g, int64_t n_nodes, int dim) {
+    double sum[3] = {0, 0, 0}, gscale = 0;
+    for (int64_t c = 0; c < dim * n_nodes; c++) {
+        sum[c % dim] += g[c];
+        gscale = fmax(gscale, fabs(g[c]));
     }
-    nf_system *sys = NULL;
-    assert_int_equal(nf_system_create(net, law, 1, &sys), NF_OK);
-    int64_t n = sys->n_full, nf = sys->n_free;
-    double *x = malloc(sizeof(double) * n), *g = malloc(sizeof(double) * n);
-    deform(net, x, L0);
-    if (spring) /* the artificial spring of the force-decay protocol, on strand 3 */
-        assert_int_equal(
-            nf_system_spring_on(sys, net->ends[7], net->ends[6], 50.0, 0.8 * L0), NF_OK);
+    for (int p = 0; p < dim; p++)
+        if (!(fabs(sum[p]) <= 1e-12 * gscale * (double)(dim * n_nodes)))
+            fail_msg("net force component %d = %g (gradient scale %g)", p, sum[p], gscale);
+}
+
+/* Gradient (every coordinate, reactions included) against central energy
+ * differences and the Hessian (free coordinates) against central gradient
+ * differences, at x; returns U(x) and leaves the gradient at x in g. */
+static double fd_check(nf_system *sys, double *x, double *g, double L0) {
+    const int64_t n = sys->n_full, nf = sys->n_free;
     double U;
     nf_system_eval(sys, x, NF_EVAL_ENERGY | NF_EVAL_GRADIENT | NF_EVAL_HESSIAN, &U);
     memcpy(g, sys->g, sizeof(double) * n);
@@ -131,11 +129,34 @@ static void check_derivatives(nf_reference ref, double nonlinearity, int spring,
                          (long long)col, H[r * nf + col], fd);
         }
     }
-    /* internal forces balance: sum of the gradient over all nodes is zero */
-    double fx = 0, fy = 0;
-    for (int64_t i = 0; i < net->n_nodes; i++)
-        fx += g[2 * i], fy += g[2 * i + 1];
-    assert_true(fabs(fx) <= 1e-12 * gscale * n && fabs(fy) <= 1e-12 * gscale * n);
+    free(gp), free(gm), free(H);
+    nf_system_eval(sys, x, NF_EVAL_ENERGY | NF_EVAL_GRADIENT, &U);
+    memcpy(g, sys->g, sizeof(double) * n);
+    return U;
+}
+
+static void check_derivatives(nf_reference ref, double nonlinearity, int spring,
+                              int hang) {
+    const double L0 = 1.0 / 6.0;
+    nf_strand *law = make_law(ref, nonlinearity);
+    nf_network *net = random_network(L0, 7);
+    net->broken[3] = 1;                  /* a removed strand must contribute nothing */
+    net->span[1] = net->weight[1] = 2.0; /* a coarse strand, F = 2 f(L/2) */
+    net->span[2] = 2.0, net->weight[2] = 0.75; /* an interface strand */
+    if (hang) { /* node 9 hangs between 8 and 10, node 10 between 6 and 14 (a chain) */
+        net->master[18] = 8, net->master[19] = 10;
+        net->master[20] = 6, net->master[21] = 14;
+    }
+    nf_system *sys = NULL;
+    assert_int_equal(nf_system_create(net, law, 1, &sys), NF_OK);
+    int64_t n = sys->n_full, nf = sys->n_free;
+    double *x = malloc(sizeof(double) * n), *g = malloc(sizeof(double) * n);
+    deform(net, x, L0);
+    if (spring) /* the artificial spring of the force-decay protocol, on strand 3 */
+        assert_int_equal(
+            nf_system_spring_on(sys, net->ends[7], net->ends[6], 50.0, 0.8 * L0), NF_OK);
+    double U = fd_check(sys, x, g, L0);
+    assert_balanced(g, net->n_nodes, 2);
     /* rigid rotation + translation leaves the energy unchanged */
     double th = 0.7, *xr = malloc(sizeof(double) * n);
     for (int64_t i = 0; i < net->n_nodes; i++) {
@@ -173,7 +194,7 @@ static void check_derivatives(nf_reference ref, double nonlinearity, int spring,
         nf_system_destroy(&psys);
         nf_network_destroy(&plain);
     }
-    free(dx), free(xr), free(gp), free(gm), free(H), free(x), free(g);
+    free(dx), free(xr), free(x), free(g);
     nf_system_destroy(&sys);
     assert_null(sys);
     nf_network_destroy(&net);
@@ -239,12 +260,65 @@ static void test_grip(void **st) {
     nf_strand_destroy(&law);
 }
 
+/* 3D: a small periodic bcc sample (strands across z = t0 carry an offset)
+ * and a diamond sample with free z faces; the artificial spring sits on a
+ * wrapped strand. Derivatives by finite differences, and the energy is
+ * unchanged by a rigid rotation about z and a translation (the offsets are
+ * along z). */
+static void check_derivatives_3d(nf_lattice_kind kind, int z_faces) {
+    const double L0 = 1.0 / 6.0;
+    nf_strand *law = make_law(NF_REF_STRESS_FREE, 100.0);
+    nf_lattice_params lp = {kind, L0, 4, 2.0, 0.0, 0.5, 2, z_faces};
+    nf_network *net = NULL;
+    assert_int_equal(nf_lattice_build(&lp, &net), NF_OK);
+    assert_int_equal(net->dim, 3);
+    nf_system *sys = NULL;
+    assert_int_equal(nf_system_create(net, law, 1, &sys), NF_OK);
+    int64_t wrapped = -1;
+    for (int64_t s = 0; net->offset && s < net->n_strands && wrapped < 0; s++)
+        if (net->offset[3 * s + 2] != 0.0 && !net->broken[s] &&
+            net->ends[2 * s] != net->ends[2 * s + 1])
+            wrapped = s;
+    assert_true(z_faces == NF_Z_PERIODIC ? wrapped >= 0 : net->offset == NULL);
+    if (wrapped >= 0)
+        assert_int_equal(nf_system_spring_on(sys, net->ends[2 * wrapped + 1],
+                                             net->ends[2 * wrapped], 50.0, 0.8 * L0),
+                         NF_OK);
+    const int64_t n = sys->n_full;
+    double *x = malloc(sizeof(double) * n), *g = malloc(sizeof(double) * n);
+    for (int64_t c = 0; c < n; c++) /* stretched, sheared, jittered */
+        x[c] = net->X[c] * (c % 3 == 1 ? 1.8 : c % 3 == 2 ? 1.05 : 1.1) +
+               0.05 * L0 * sin(3.0 * c + 1.0);
+    double U = fd_check(sys, x, g, L0);
+    assert_balanced(g, net->n_nodes, 3);
+    double th = 0.7, *xr = malloc(sizeof(double) * n), Ur;
+    for (int64_t i = 0; i < net->n_nodes; i++) {
+        xr[3 * i] = cos(th) * x[3 * i] - sin(th) * x[3 * i + 1] + 3.0;
+        xr[3 * i + 1] = sin(th) * x[3 * i] + cos(th) * x[3 * i + 1] - 2.0;
+        xr[3 * i + 2] = x[3 * i + 2] + 0.5;
+    }
+    nf_system_eval(sys, xr, NF_EVAL_ENERGY, &Ur);
+    assert_true(fabs(Ur - U) <= RIGID_TOL * fabs(U));
+    free(xr), free(x), free(g);
+    nf_system_destroy(&sys);
+    nf_network_destroy(&net);
+    nf_strand_destroy(&law);
+}
+
+static void test_derivatives_3d(void **st) {
+    (void)st;
+    check_derivatives_3d(NF_LATTICE_BCC, NF_Z_PERIODIC);
+    check_derivatives_3d(NF_LATTICE_SIMPLE_CUBIC, NF_Z_PERIODIC);
+    check_derivatives_3d(NF_LATTICE_DIAMOND, NF_Z_FREE);
+}
+
 int main(void) {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_derivatives_stress_free),
         cmocka_unit_test(test_derivatives_prestressed),
         cmocka_unit_test(test_pattern_fixed_under_rupture),
         cmocka_unit_test(test_grip),
+        cmocka_unit_test(test_derivatives_3d),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

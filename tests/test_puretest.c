@@ -14,6 +14,7 @@
 #include "netfrac/assembly.h"
 #include "netfrac/config.h"
 #include "netfrac/lattice.h"
+#include "netfrac/network.h"
 #include "netfrac/newton.h"
 #include "netfrac/puretest.h"
 #include "netfrac/status.h"
@@ -202,11 +203,147 @@ static void test_size_convergence(void **st) {
     assert_true(fabs(alpha[2] / alpha[1] - 1.0) < 0.05);
 }
 
+/* 3D affine patch test: an un-notched periodic simple cubic or bcc sample
+ * (Bravais lattices) at stretch lambda is the affine map (x, lambda y, z),
+ * with the analytic energy: simple cubic, the strands along y at lambda L0
+ * (the others stay at L0, stress-free); bcc, every strand (|d_y| = L0/sqrt3)
+ * at L0 sqrt(2/3 + lambda^2/3). */
+static void test_affine_patch_3d(void **st) {
+    (void)st;
+    const nf_lattice_kind kinds[] = {NF_LATTICE_SIMPLE_CUBIC, NF_LATTICE_BCC};
+    for (int k = 0; k < 2; k++) {
+        nf_case c;
+        small_case(&c, kinds[k], 6, 100.0);
+        nf_strand *law = case_law(&c);
+        nf_lattice_params lp = c.lattice;
+        lp.notch = 0.0;
+        nf_network *net = NULL;
+        assert_int_equal(nf_lattice_build(&lp, &net), NF_OK);
+        assert_non_null(net->offset);
+        nf_system *sys = NULL;
+        nf_newton *nw = NULL;
+        assert_int_equal(nf_system_create(net, law, 1, &sys), NF_OK);
+        assert_int_equal(nf_newton_create(sys, &nw), NF_OK);
+        const double lambda = 1.7, L0 = net->L0;
+        double *x = malloc(sizeof(double) * sys->n_full);
+        memcpy(x, net->X, sizeof(double) * sys->n_full);
+        for (int64_t q = 0; q < sys->n_free; q++) { /* start half-way, off in z */
+            int64_t cc = sys->free_coord[q];
+            if (cc % 3 == 1) x[cc] *= 1.0 + 0.5 * (lambda - 1.0);
+            if (cc % 3 == 2) x[cc] += 0.01 * L0 * sin((double)cc);
+        }
+        nf_system_apply_grip(sys, lambda * net->h0, x);
+        nf_newton_params np = {1e-10 * L0, 1e-9, 60, 5, 1e-3 * L0, 0.1 * L0};
+        nf_solver_stats stats = {0};
+        nf_newton_report rep;
+        assert_int_equal(nf_newton_solve(nw, x, &np, &stats, &rep), NF_OK);
+        assert_int_equal(rep.reason, NF_NEWTON_CONVERGED);
+        for (int64_t i = 0; i < net->n_nodes; i++) {
+            assert_true(fabs(x[3 * i] - net->X[3 * i]) < AFFINE_TOL * L0);
+            assert_true(fabs(x[3 * i + 1] - lambda * net->X[3 * i + 1]) < AFFINE_TOL * L0);
+            assert_true(fabs(x[3 * i + 2] - net->X[3 * i + 2]) < AFFINE_TOL * L0);
+        }
+        int64_t loaded = 0; /* strands with a y component (all, in bcc) */
+        for (int64_t s = 0; s < net->n_strands; s++) {
+            double v[3];
+            nf_network_strand_vector(net, net->X, s, v);
+            loaded += fabs(v[1]) > 0.1 * L0;
+        }
+        double La = kinds[k] == NF_LATTICE_BCC ? L0 * sqrt(2.0 / 3 + lambda * lambda / 3)
+                                                : lambda * L0;
+        double u;
+        nf_strand_eval(law, La, NULL, NULL, &u);
+        double want = (double)loaded * u;
+        if (kinds[k] == NF_LATTICE_BCC) assert_int_equal(loaded, net->n_strands);
+        assert_true(fabs(rep.energy - want) <= 1e-12 * rep.energy);
+        free(x);
+        nf_newton_destroy(&nw);
+        nf_system_destroy(&sys);
+        nf_network_destroy(&net);
+        nf_strand_destroy(&law);
+    }
+}
+
+/* 3D, all lengths x1e-6 and forces x1e-9: alpha, h_c/h0 unchanged and
+ * gamma0 (force per length) scaled by 1e-9/1e-6. */
+static void test_unit_invariance_3d(void **st) {
+    (void)st;
+    const nf_lattice_kind kinds[] = {NF_LATTICE_SIMPLE_CUBIC, NF_LATTICE_DIAMOND};
+    for (int k = 0; k < 2; k++) {
+        nf_case a, b;
+        small_case(&a, kinds[k], 8, 100.0);
+        b = a;
+        b.strand.L_f *= 1e-6;
+        b.strand.f_f *= 1e-9;
+        nf_puretest_result ra, rb;
+        run_case(&a, &ra);
+        run_case(&b, &rb);
+        assert_true(fabs(rb.alpha / ra.alpha - 1.0) < UNIT_TOL);
+        assert_true(fabs(rb.h_c_over_h0 / ra.h_c_over_h0 - 1.0) < UNIT_TOL);
+        assert_true(fabs(rb.gamma0 / (ra.gamma0 * 1e-3) - 1.0) < UNIT_TOL);
+    }
+}
+
+/* 3D finite periodic slab against the unit cell: bcc and diamond (the
+ * diamond cell relaxes its 21 internal shifts) agree to round-off, since the
+ * un-notched periodic slab deforms homogeneously; simple cubic has one node
+ * column more than cells along x, so gamma0 = gamma0_cell (1 + a/w0). */
+static void test_sample_vs_cell_3d(void **st) {
+    (void)st;
+    const nf_lattice_kind kinds[] = {NF_LATTICE_SIMPLE_CUBIC, NF_LATTICE_BCC,
+                                     NF_LATTICE_DIAMOND};
+    for (int k = 0; k < 3; k++) {
+        nf_case c;
+        small_case(&c, kinds[k], 8, 100.0);
+        nf_puretest_result r;
+        run_case(&c, &r);
+        double a = nf_lattice_cube_edge(kinds[k], c.lattice.L0);
+        double want = kinds[k] == NF_LATTICE_SIMPLE_CUBIC ? 1.0 + a / r.w0 : 1.0;
+        if (!(fabs(r.gamma0 / r.gamma0_cell / want - 1.0) < 1e-8))
+            fail_msg("%s: gamma0 %.12g, cell %.12g", nf_lattice_name(kinds[k]), r.gamma0,
+                     r.gamma0_cell);
+        assert_true(fabs(r.gamma0_integrated / r.gamma0 - 1.0) < 2e-2);
+    }
+}
+
+/* Periodic z faces stand for an infinitely thick sample: the answer does
+ * not depend on the thickness, and a slab with free faces approaches it as
+ * it thickens (its free faces are softer: gamma0 below the cell's by a
+ * surface term ~ 1/thickness). */
+static void test_periodic_vs_free(void **st) {
+    (void)st;
+    const int64_t t[2] = {2, 6};
+    nf_puretest_result per[2], fr[2];
+    for (int j = 0; j < 2; j++) {
+        nf_case c;
+        small_case(&c, NF_LATTICE_BCC, 6, 100.0);
+        c.lattice.thickness = t[j];
+        run_case(&c, &per[j]);
+        c.lattice.z_faces = NF_Z_FREE;
+        run_case(&c, &fr[j]);
+    }
+    assert_true(fabs(per[1].h_c_over_h0 / per[0].h_c_over_h0 - 1.0) < 1e-8);
+    assert_true(fabs(per[1].alpha / per[0].alpha - 1.0) < 1e-8);
+    double dh[2], dg[2];
+    for (int j = 0; j < 2; j++) {
+        dh[j] = fabs(fr[j].h_c_over_h0 / per[0].h_c_over_h0 - 1.0);
+        dg[j] = fabs(fr[j].gamma0 / fr[j].gamma0_cell - 1.0);
+    }
+    print_message("free vs periodic: |dh_c|/h_c %.3g -> %.3g, |gamma0/cell - 1| %.3g -> "
+                  "%.3g (thickness 2 -> 6)\n",
+                  dh[0], dh[1], dg[0], dg[1]);
+    assert_true(dh[1] < dh[0] && dg[1] < dg[0]);
+    assert_true(dg[1] < 0.6 * dg[0]); /* ~ 1/thickness */
+    assert_true(fabs(fr[1].alpha / per[0].alpha - 1.0) < 0.02);
+}
+
 int main(void) {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_affine_patch), cmocka_unit_test(test_unit_invariance),
         cmocka_unit_test(test_hc_tolerance), cmocka_unit_test(test_sample_vs_cell),
         cmocka_unit_test(test_prestressed),  cmocka_unit_test(test_size_convergence),
+        cmocka_unit_test(test_affine_patch_3d), cmocka_unit_test(test_unit_invariance_3d),
+        cmocka_unit_test(test_sample_vs_cell_3d), cmocka_unit_test(test_periodic_vs_free),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -1,0 +1,178 @@
+/* test_lattice3d.c - the 3D lattices (lattice.h, lattice3d.c): cells, strand
+ * lengths with periodic offsets, coordination, M by counting against the
+ * closed form, free against periodic z faces, rotation about z, parameter
+ * checks. */
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <cmocka.h>
+
+#include "netfrac/lattice.h"
+#include "netfrac/network.h"
+#include "netfrac/status.h"
+
+#define SQRT3   1.7320508075688772935
+#define TOL_POS 1e-9 /* positions are sums of a few lattice vectors */
+/* A sample rotated about z counts M to a few percent (as in 2D: the count
+ * over one plane depends on where it cuts the cells). */
+#define TOL_M_ROTATED 0.05
+
+#define assert_near(a, b, tol)                                                           \
+    do {                                                                                 \
+        double a_ = (a), b_ = (b);                                                       \
+        if (!(fabs(a_ - b_) <= (tol)))                                                   \
+            fail_msg("%s = %.17g, expected %.17g (tol %g)", #a, a_, b_, (double)(tol));  \
+    } while (0)
+
+static const nf_lattice_kind KINDS[3] = {NF_LATTICE_SIMPLE_CUBIC, NF_LATTICE_BCC,
+                                         NF_LATTICE_DIAMOND};
+static const int COORD[3] = {6, 8, 4};
+static const int BASIS[3] = {1, 2, 8};
+
+static nf_network *build(nf_lattice_kind kind, int64_t layers, double ratio,
+                         int64_t thickness, int z_faces, double angle, double notch) {
+    nf_lattice_params p = {kind, 1.0, layers, ratio, angle, notch, thickness, z_faces};
+    nf_network *net = NULL;
+    assert_int_equal(nf_lattice_build(&p, &net), NF_OK);
+    assert_non_null(net);
+    assert_int_equal(net->dim, 3);
+    return net;
+}
+
+/* Every bond of a cell has length L0; every atom has the lattice's
+ * coordination; M from the cell (sum |d_y| / V) equals the closed form. */
+static void test_cells(void **st) {
+    (void)st;
+    for (int k = 0; k < 3; k++) {
+        nf_lattice_cell c;
+        nf_lattice_cell_get(KINDS[k], 1.0, 0.0, &c);
+        assert_int_equal(c.dim, 3);
+        assert_int_equal(c.n_basis, BASIS[k]);
+        assert_int_equal(nf_lattice_dim(KINDS[k]), 3);
+        int deg[8] = {0};
+        double sum_dy = 0;
+        for (int b = 0; b < c.n_bonds; b++) {
+            assert_true(c.bond_to[b] >= 0);
+            assert_near(hypot(hypot(c.d[b][0], c.d[b][1]), c.d[b][2]), 1.0, 1e-14);
+            deg[c.bond_from[b]]++, deg[c.bond_to[b]]++;
+            sum_dy += fabs(c.d[b][1]);
+            /* d = basis_to + cell offset - basis_from */
+            for (int p = 0; p < 3; p++)
+                assert_near(c.basis[c.bond_to[b]][p] + c.bond_di[b] * c.a1[p] +
+                                c.bond_dj[b] * c.a2[p] + c.bond_dk[b] * c.a3[p] -
+                                c.basis[c.bond_from[b]][p],
+                            c.d[b][p], 1e-14);
+        }
+        for (int a = 0; a < c.n_basis; a++)
+            assert_int_equal(deg[a], COORD[k]);
+        assert_near(sum_dy / c.area, nf_lattice_M(KINDS[k], 1.0, 0.0), 1e-13);
+    }
+    assert_near(nf_lattice_M(NF_LATTICE_SIMPLE_CUBIC, 2.0, 0), 0.25, 1e-15);
+    assert_near(nf_lattice_M(NF_LATTICE_BCC, 1.0, 0), 3.0, 1e-15);
+    assert_near(nf_lattice_M(NF_LATTICE_DIAMOND, 1.0, 0), 0.75, 1e-15);
+    assert_int_equal(nf_lattice_n_loop(NF_LATTICE_DIAMOND), 6);
+}
+
+/* Strand lengths (offsets included) are L0 in every sample; in a periodic
+ * un-notched sample every node off the grips and sides has the full
+ * coordination, and the offsets are exactly +-t0 along z. */
+static void test_lengths_coordination(void **st) {
+    (void)st;
+    for (int k = 0; k < 3; k++)
+        for (int zf = 0; zf < 2; zf++) {
+            nf_network *net = build(KINDS[k], 8, 2.0, 3, zf, 0.0, 0.0);
+            int *deg = calloc((size_t)net->n_nodes, sizeof *deg);
+            for (int64_t s = 0; s < net->n_strands; s++) {
+                assert_near(nf_network_strand_length0(net, s), 1.0, TOL_POS);
+                deg[net->ends[2 * s]]++, deg[net->ends[2 * s + 1]]++;
+                if (net->offset) {
+                    double oz = net->offset[3 * s + 2];
+                    assert_true(oz == 0.0 || fabs(fabs(oz) - net->t0) < 1e-12);
+                    assert_true(net->offset[3 * s] == 0.0 && net->offset[3 * s + 1] == 0.0);
+                }
+            }
+            assert_true(zf == NF_Z_PERIODIC ? net->offset != NULL : net->offset == NULL);
+            for (int64_t v = 0; v < net->n_nodes; v++) {
+                double z = net->X[3 * v + 2];
+                assert_true(z > -TOL_POS && z < net->t0 + TOL_POS);
+                int face = zf == NF_Z_FREE && (z < TOL_POS || z > net->t0 - TOL_POS);
+                if (!net->role[v] && !face) assert_int_equal(deg[v], COORD[k]);
+                if (zf == NF_Z_PERIODIC) assert_true(z < net->t0 - TOL_POS);
+            }
+            free(deg);
+            nf_network_destroy(&net);
+        }
+}
+
+/* M by counting: bcc and diamond count the closed form exactly (every node
+ * row along x holds w0/a nodes per period); simple cubic has one column of
+ * nodes more than cells: M (1 + a/w0). Free faces add a layer of nodes. */
+static void test_M_counted(void **st) {
+    (void)st;
+    for (int k = 0; k < 3; k++) {
+        nf_network *net = build(KINDS[k], 12, 2.0, 2, NF_Z_PERIODIC, 0.0, 0.5);
+        double a = nf_lattice_cube_edge(KINDS[k], 1.0), M = nf_lattice_M(KINDS[k], 1.0, 0);
+        double want = KINDS[k] == NF_LATTICE_SIMPLE_CUBIC ? M * (1 + a / net->w0) : M;
+        assert_near(nf_lattice_M_counted(net), want, 1e-12 * M);
+        assert_near(net->t0, 2 * a, 1e-12);
+        /* the notch: half the crossing strands, through the whole thickness */
+        int64_t crossing = 0;
+        for (int64_t s = 0; s < net->n_strands; s++)
+            crossing += net->crossing[s];
+        assert_true(net->n_notched > 0);
+        assert_near((double)net->n_notched / (double)crossing, 0.5, 0.1);
+        nf_network_destroy(&net);
+    }
+}
+
+/* Rotated about z: strands keep length L0 and the counted M approaches
+ * sum |d_y| / V at that angle. */
+static void test_rotated(void **st) {
+    (void)st;
+    for (int k = 0; k < 3; k++) {
+        nf_network *net = build(KINDS[k], 40, 2.0, 1, NF_Z_PERIODIC, 30.0, 0.0);
+        for (int64_t s = 0; s < net->n_strands; s++)
+            assert_near(nf_network_strand_length0(net, s), 1.0, TOL_POS);
+        double M = nf_lattice_M(KINDS[k], 1.0, 30.0);
+        assert_near(nf_lattice_M_counted(net) / M, 1.0, TOL_M_ROTATED);
+        nf_network_destroy(&net);
+    }
+    /* 90 degrees: the same lattice as 0 (cubic symmetry) */
+    assert_near(nf_lattice_M(NF_LATTICE_BCC, 1.0, 90.0), 3.0, 1e-12);
+}
+
+static void expect_error(nf_lattice_params p, const char *key) {
+    nf_network *net = NULL;
+    assert_int_equal(nf_lattice_build(&p, &net), NF_EINVAL);
+    assert_null(net);
+    if (!strstr(nf_error_message(), key))
+        fail_msg("message '%s' lacks %s", nf_error_message(), key);
+}
+
+static void test_bad_parameters(void **st) {
+    (void)st;
+    nf_lattice_params good = {NF_LATTICE_BCC, 1.0, 8, 2.0, 0.0, 0.5, 2, NF_Z_PERIODIC};
+    nf_lattice_params p = good;
+    p.thickness = 0;
+    expect_error(p, "network.thickness");
+    p = good, p.z_faces = 7;
+    expect_error(p, "network.z_faces");
+    p = good, p.width_ratio = 0.1;
+    expect_error(p, "network.width_ratio");
+    p = good, p.layers = 100000, p.thickness = 100000;
+    expect_error(p, "nodes");
+}
+
+int main(void) {
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_cells),         cmocka_unit_test(test_lengths_coordination),
+        cmocka_unit_test(test_M_counted),     cmocka_unit_test(test_rotated),
+        cmocka_unit_test(test_bad_parameters),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
