@@ -29,6 +29,7 @@ add_library(netfrac_core STATIC
   src/lattice.c
   src/lattice3d.c
   src/coarse.c
+  src/coarse3d.c
   src/unitcell.c
   src/assembly.c
   src/linsolve.c

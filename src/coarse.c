@@ -325,7 +325,11 @@ static int validate(const nf_lattice_params *p, const nf_coarse_params *c) {
                         "available yet (the honeycomb's coarse cells do not nest); use "
                         "network.coarse = off");
     if (p->kind != NF_LATTICE_TRIANGULAR && p->kind != NF_LATTICE_SQUARE)
-        return nf_error(NF_EINVAL, "network.lattice = %d: unknown", (int)p->kind);
+        return nf_error(NF_EINVAL,
+                        "network.coarse = auto with network.lattice = %s: not available "
+                        "in 3D (use network.coarse = off and a periodic slab, "
+                        "network.z_faces = periodic)",
+                        nf_lattice_name(p->kind));
     if (fmod(p->angle, 360.0) != 0.0)
         return nf_error(NF_EINVAL,
                         "network.angle = %g with network.coarse = auto: coarse-graining "
@@ -353,9 +357,63 @@ static int validate(const nf_lattice_params *p, const nf_coarse_params *c) {
     return NF_OK;
 }
 
+/* R_l and the coarsest level L of a layout centred at (g->tipx, g->tipy). */
+static void layout_levels(geom *g, const nf_coarse_params *cp) {
+    g->R[0] = 0, g->R[1] = cp->fine_radius;
+    for (int l = 1; l <= MAX_LEVEL; l++)
+        g->R[l + 1] = g->R[l] + cp->level_width * ldexp(1.0, l);
+    double far = fmax(fmax(g->tipx, g->W - g->tipx), fmax(g->tipy, g->H - g->tipy));
+    g->L = 0;
+    while (g->L < cp->max_level && g->R[g->L + 1] < far)
+        g->L++;
+}
+
+/* Steps (1) and (2): root cells of level L over the bounding box, refined,
+ * then balanced. s is the layer spacing. */
+static int grow_tree(const geom *g, leaves *lv, int tri, double s) {
+    double M = ldexp(1.0, g->L);
+    int64_t j1 = (int64_t)ceil(g->H / (s * M)) + 1;
+    int64_t i0 = (int64_t)floor(-0.5 * (double)j1 * (tri ? 1.0 : 0.0)) - 2;
+    int64_t i1 = (int64_t)ceil(g->W / M) + 2;
+    for (int64_t j = -1; j <= j1; j++)
+        for (int64_t i = i0; i <= i1; i++)
+            for (int up = 1; up >= (tri ? 0 : 1); up--) {
+                cell c = {g->L, up, i, j};
+                NF_TRY(refine(g, lv, &c));
+            }
+    return balance(g, lv);
+}
+
+int nf_coarse_square_leaves(double W, double H, double tipx, double tipy,
+                            const nf_coarse_params *cp, nf_coarse_leaf **out,
+                            int64_t *n) {
+    *out = NULL, *n = 0;
+    geom g;
+    memset(&g, 0, sizeof g);
+    g.square = 1;
+    g.b1[0] = 1, g.b2[1] = 1;
+    g.W = W, g.H = H, g.tipx = tipx, g.tipy = tipy;
+    layout_levels(&g, cp);
+    leaves lv = {0};
+    int rc = hmap_init(&lv.map, 1024);
+    if (rc >= 0) rc = grow_tree(&g, &lv, 0, 1.0);
+    nf_coarse_leaf *L = rc >= 0 ? malloc(((size_t)lv.n + 1) * sizeof *L) : NULL;
+    if (!L) {
+        rc = nf_error(NF_ENOMEM, "out of memory building the coarse layout");
+    } else {
+        for (int64_t k = 0; k < lv.n; k++)
+            if (lv.alive[k]) L[(*n)++] = (nf_coarse_leaf){lv.c[k].level, lv.c[k].i, lv.c[k].j};
+        *out = L;
+    }
+    free(lv.c), free(lv.alive);
+    hmap_free(&lv.map);
+    return rc < 0 ? rc : NF_OK;
+}
+
 int nf_coarse_build(const nf_lattice_params *p, const nf_coarse_params *cp,
                     nf_network **out) {
     *out = NULL;
+    if (nf_lattice_dim(p->kind) == 3) return nf_coarse3d_build(p, cp, out);
     NF_TRY(validate(p, cp));
     const int tri = p->kind == NF_LATTICE_TRIANGULAR;
     geom g;
@@ -369,13 +427,7 @@ int nf_coarse_build(const nf_lattice_params *p, const nf_coarse_params *cp,
     const double y_crack = ((double)(p->layers / 2) + 0.5) * s;
     g.tipx = cp->tip_fraction * g.W, g.tipy = y_crack;
     /* R_l: the distance from the tip beyond which level l is allowed */
-    g.R[0] = 0, g.R[1] = cp->fine_radius;
-    for (int l = 1; l <= MAX_LEVEL; l++)
-        g.R[l + 1] = g.R[l] + cp->level_width * ldexp(1.0, l);
-    double far = fmax(fmax(g.tipx, g.W - g.tipx), fmax(g.tipy, g.H - g.tipy));
-    g.L = 0;
-    while (g.L < cp->max_level && g.R[g.L + 1] < far)
-        g.L++;
+    layout_levels(&g, cp);
 
     leaves lv = {0};
     hmap sites = {0}, emap = {0};
@@ -388,21 +440,7 @@ int nf_coarse_build(const nf_lattice_params *p, const nf_coarse_params *cp,
     int rc = hmap_init(&lv.map, 1024);
     if (rc < 0) goto oom;
 
-    /* (1) root cells of level L over the bounding box, refined */
-    {
-        double M = ldexp(1.0, g.L);
-        int64_t j1 = (int64_t)ceil(g.H / (s * M)) + 1;
-        int64_t i0 = (int64_t)floor(-0.5 * (double)j1 * (tri ? 1.0 : 0.0)) - 2;
-        int64_t i1 = (int64_t)ceil(g.W / M) + 2;
-        for (int64_t j = -1; j <= j1; j++)
-            for (int64_t i = i0; i <= i1; i++)
-                for (int up = 1; up >= (tri ? 0 : 1); up--) {
-                    cell c = {g.L, up, i, j};
-                    if ((rc = refine(&g, &lv, &c)) < 0) goto oom;
-                }
-    }
-    /* (2) balance */
-    if ((rc = balance(&g, &lv)) < 0) goto oom;
+    if ((rc = grow_tree(&g, &lv, tri, s)) < 0) goto oom;
 
     /* (3) nodes: vertices of live leaves inside the sample */
     if ((rc = hmap_init(&sites, (size_t)lv.n * 2)) < 0) goto oom;

@@ -1,8 +1,8 @@
 /* network.c - the network container (network.h): allocation, deep copy,
  * strand vectors and pruning.
  *
- * Pruning (nf_network_prune): free nodes (no role) with fewer than 2 intact
- * strands are removed, repeatedly, as are nodes left with no intact strand;
+ * Pruning (nf_network_prune): free nodes (no role, not a master of a hanging
+ * node) with fewer than 2 intact strands are removed, repeatedly;
  * then nodes with no path of intact strands to a BOTTOM or TOP node. Only
  * degree < 2 is pruned (degree-2 kinks stay). Strands with a removed end go
  * too (a notched strand included). Nodes are renumbered compactly, in their
@@ -170,9 +170,20 @@ static int prune(const nf_network *net, uint8_t *alive) {
         }
     /* dangling free nodes, repeatedly */
     int64_t head = 0, tail = 0;
+    /* a master of a hanging node carries the hanging node's strands: it
+       counts as held (like a node with a role) */
+    uint8_t *held = calloc((size_t)n + 1, 1);
+    if (!held) {
+        rc = nf_error(NF_ENOMEM, "network: out of memory pruning %lld nodes", (long long)n);
+        goto done;
+    }
+    for (int64_t v = 0; v < n; v++) /* 1: has a role, 3: is a master */
+        if (net->master[2 * v] >= 0) held[net->master[2 * v]] = held[net->master[2 * v + 1]] = 3;
+    for (int64_t v = 0; v < n; v++)
+        held[v] |= net->role[v] != 0;
     for (int64_t v = 0; v < n; v++) {
         alive[v] = 1;
-        if (deg[v] == 0 || (net->role[v] == 0 && deg[v] < 2)) {
+        if ((deg[v] == 0 && held[v] != 3) || (!held[v] && deg[v] < 2)) {
             alive[v] = 0;
             queue[tail++] = v;
         }
@@ -183,7 +194,7 @@ static int prune(const nf_network *net, uint8_t *alive) {
             int64_t u = adj[k];
             if (!alive[u]) continue;
             deg[u]--;
-            if (deg[u] == 0 || (net->role[u] == 0 && deg[u] < 2)) {
+            if ((deg[u] == 0 && held[u] != 3) || (!held[u] && deg[u] < 2)) {
                 alive[u] = 0;
                 queue[tail++] = u;
             }
@@ -208,6 +219,11 @@ static int prune(const nf_network *net, uint8_t *alive) {
     }
     for (int64_t v = 0; v < n; v++)
         alive[v] = alive[v] == 2;
+    /* the masters of a kept hanging node stay */
+    for (int64_t v = 0; v < n; v++)
+        if (alive[v] && net->master[2 * v] >= 0)
+            alive[net->master[2 * v]] = alive[net->master[2 * v + 1]] = 1;
+    free(held);
 done:
     free(off);
     free(adj);
@@ -241,6 +257,10 @@ static int compact(const nf_network *full, const uint8_t *alive, nf_network **ou
             for (int d = 0; d < dim; d++)
                 net->X[dim * map[v] + d] = full->X[dim * v + d];
             net->role[map[v]] = full->role[v];
+            if (full->master[2 * v] >= 0) {
+                net->master[2 * map[v]] = map[full->master[2 * v]];
+                net->master[2 * map[v] + 1] = map[full->master[2 * v + 1]];
+            }
         }
     int64_t k = 0;
     net->n_notched = 0;
@@ -251,6 +271,9 @@ static int compact(const nf_network *full, const uint8_t *alive, nf_network **ou
         net->ends[2 * k + 1] = b;
         net->broken[k] = full->broken[s];
         net->crossing[k] = full->crossing[s];
+        net->level[k] = full->level[s];
+        net->span[k] = full->span[s];
+        net->weight[k] = full->weight[s];
         if (full->offset)
             for (int d = 0; d < dim; d++)
                 net->offset[dim * k + d] = full->offset[dim * s + d];

@@ -53,7 +53,7 @@ static double affine_energy(const nf_network *net, const nf_strand *law, double 
     assert_int_equal(nf_system_create(net, law, 1, &sys), NF_OK);
     double *x = malloc(sizeof(double) * sys->n_full);
     for (int64_t k = 0; k < sys->n_full; k++)
-        x[k] = net->X[k] * (k % 2 ? lambda : 1.0);
+        x[k] = net->X[k] * (k % net->dim == 1 ? lambda : 1.0);
     double U;
     nf_system_eval(sys, x, NF_EVAL_ENERGY | NF_EVAL_GRADIENT, &U);
     *gmax = 0;
@@ -203,12 +203,94 @@ static void test_bad_layouts(void **st) {
     assert_null(net);
 }
 
+/* 3D (coarse3d.c): the periodic one-cell slab. The all-fine bcc tree is the
+ * full bcc slab (nodes, strands, notch, affine energy); with levels, the
+ * patch test holds (affine energy of the full slab, affine state in
+ * equilibrium) and h_c and gamma0 follow the full network; simple cubic's
+ * is the lifted square network; diamond, free faces and thick slabs are
+ * refused with a message naming the key. */
+static void test_coarse_3d(void **st) {
+    (void)st;
+    nf_case c;
+    nf_case_default(&c);
+    c.lattice.kind = NF_LATTICE_BCC;
+    c.lattice.thickness = 1;
+    c.lattice.layers = 12;
+    nf_strand *law = law_for(&c);
+    nf_network *tree = build(&c, c.lattice.notch, 0), *full = NULL;
+    assert_int_equal(nf_lattice_build(&c.lattice, &full), NF_OK);
+    assert_int_equal(tree->n_nodes, full->n_nodes);
+    assert_int_equal(tree->n_strands, full->n_strands);
+    assert_int_equal(tree->n_notched, full->n_notched);
+    double g1, g2, U1 = affine_energy(tree, law, 1.3, &g1),
+                   U2 = affine_energy(full, law, 1.3, &g2);
+    assert_true(fabs(U1 - U2) <= PATCH_TOL * U2);
+    nf_network_destroy(&tree);
+    nf_network_destroy(&full);
+    /* patch test at 96 layers */
+    c.lattice.layers = 96;
+    c.coarse.fine_radius = 4;
+    c.coarse.level_width = 2; /* more levels in a small sample */
+    nf_network *coarse = build(&c, 0.0, 12), *fine = build(&c, 0.0, 0);
+    int64_t hanging = 0, maxlevel = 0;
+    for (int64_t i = 0; i < coarse->n_nodes; i++)
+        hanging += coarse->master[2 * i] >= 0;
+    for (int64_t s = 0; s < coarse->n_strands; s++)
+        if (coarse->level[s] > maxlevel) maxlevel = coarse->level[s];
+    assert_true(coarse->n_nodes < fine->n_nodes / 4 && hanging > 0 && maxlevel >= 3);
+    double gc, gf, Uc = affine_energy(coarse, law, 1.7, &gc), Uf = affine_energy(fine, law, 1.7, &gf);
+    print_message("bcc slab: %lld nodes (full %lld), levels 0..%lld: U %.15g vs %.15g\n",
+                  (long long)coarse->n_nodes, (long long)fine->n_nodes, (long long)maxlevel,
+                  Uc, Uf);
+    assert_true(fabs(Uc - Uf) <= PATCH_TOL * Uf);
+    assert_true(gc <= 1e-12 * Uf && gf <= 1e-12 * Uf);
+    assert_true(fabs(nf_lattice_M_counted(coarse) / nf_lattice_M_counted(fine) - 1) < 1e-12);
+    nf_network_destroy(&coarse);
+    nf_network_destroy(&fine);
+    /* the pure-shear test, coarse vs full, 32 layers */
+    c.lattice.layers = 32;
+    c.solver.threads = 1;
+    nf_puretest_result rf, rc;
+    c.coarse_mode = NF_COARSE_OFF;
+    assert_int_equal(nf_puretest_run(&c, law, &rf, NULL, NULL, NULL, NULL, NULL), NF_OK);
+    c.coarse_mode = NF_COARSE_AUTO;
+    assert_int_equal(nf_puretest_run(&c, law, &rc, NULL, NULL, NULL, NULL, NULL), NF_OK);
+    assert_int_equal(rf.outcome, NF_OUTCOME_RUPTURE);
+    assert_int_equal(rc.outcome, NF_OUTCOME_RUPTURE);
+    print_message("bcc 32 layers: h_c/h0 %.8g (coarse, %lld nodes) vs %.8g (full, %lld); "
+                  "gamma0 %.8g vs %.8g\n",
+                  rc.h_c_over_h0, (long long)rc.nodes, rf.h_c_over_h0, (long long)rf.nodes,
+                  rc.gamma0, rf.gamma0);
+    assert_true(rc.nodes < rf.nodes);
+    assert_true(fabs(rc.h_c / rf.h_c - 1) < HC_TOL);
+    assert_true(fabs(rc.gamma0 / rf.gamma0 - 1) < GAMMA_TOL);
+    nf_strand_destroy(&law);
+    /* refusals */
+    const struct {
+        nf_lattice_kind kind;
+        int64_t thickness;
+        int z_faces;
+        const char *key;
+    } bad[] = {{NF_LATTICE_DIAMOND, 1, NF_Z_PERIODIC, "diamond"},
+               {NF_LATTICE_BCC, 1, NF_Z_FREE, "network.z_faces"},
+               {NF_LATTICE_SIMPLE_CUBIC, 2, NF_Z_PERIODIC, "network.thickness"}};
+    for (int k = 0; k < 3; k++) {
+        nf_lattice_params lp = c.lattice;
+        lp.kind = bad[k].kind, lp.thickness = bad[k].thickness, lp.z_faces = bad[k].z_faces;
+        nf_network *net = NULL;
+        assert_int_equal(nf_coarse_build(&lp, &c.coarse, &net), NF_EINVAL);
+        assert_null(net);
+        assert_non_null(strstr(nf_error_message(), bad[k].key));
+    }
+}
+
 int main(void) {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_all_fine_is_full),
         cmocka_unit_test(test_patch),
         cmocka_unit_test(test_coarse_vs_full),
         cmocka_unit_test(test_bad_layouts),
+        cmocka_unit_test(test_coarse_3d),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -337,6 +337,23 @@ static void test_periodic_vs_free(void **st) {
     assert_true(fabs(fr[1].alpha / per[0].alpha - 1.0) < 0.02);
 }
 
+/* An independent route: the periodic simple cubic slab is the square
+ * lattice. By the mirror symmetry z -> -z about every node plane the z
+ * displacements vanish, the strands along z stay at L0 (no force), and the
+ * x-y strands form the square lattice of the same spacing: alpha and h_c/h0
+ * agree with the 2D square lattice to the solver tolerance. */
+static void test_simple_cubic_is_square(void **st) {
+    (void)st;
+    nf_case a, b;
+    small_case(&a, NF_LATTICE_SIMPLE_CUBIC, 12, 100.0);
+    small_case(&b, NF_LATTICE_SQUARE, 12, 100.0);
+    nf_puretest_result ra, rb;
+    run_case(&a, &ra);
+    run_case(&b, &rb);
+    assert_true(fabs(ra.h_c_over_h0 / rb.h_c_over_h0 - 1.0) < 1e-7);
+    assert_true(fabs(ra.alpha / rb.alpha - 1.0) < 1e-7);
+}
+
 int main(void) {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_affine_patch), cmocka_unit_test(test_unit_invariance),
@@ -344,6 +361,7 @@ int main(void) {
         cmocka_unit_test(test_prestressed),  cmocka_unit_test(test_size_convergence),
         cmocka_unit_test(test_affine_patch_3d), cmocka_unit_test(test_unit_invariance_3d),
         cmocka_unit_test(test_sample_vs_cell_3d), cmocka_unit_test(test_periodic_vs_free),
+        cmocka_unit_test(test_simple_cubic_is_square),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -42,4 +42,24 @@ typedef struct nf_coarse_params {
 int nf_coarse_build(const nf_lattice_params *p, const nf_coarse_params *c,
                     nf_network **out);
 
+/* The leaves of the square cell tree of a layout: cell (i, j) of level l
+ * spans [m i, m (i+1)] x [m j, m (j+1)], m = 2^l, in units of the level-0
+ * spacing, over a sample [0, W] x [0, H] with the crack tip at (tipx, tipy)
+ * (same refinement and 2:1 balance as nf_coarse_build). The 3D builder
+ * (coarse3d.c) fills these cells with its own lattice. *out is malloc'd. */
+typedef struct nf_coarse_leaf {
+    int level;
+    int64_t i, j;
+} nf_coarse_leaf;
+int nf_coarse_square_leaves(double W, double H, double tipx, double tipy,
+                            const nf_coarse_params *cp, nf_coarse_leaf **out,
+                            int64_t *n);
+
+/* nf_coarse_build for the 3D lattices (coarse3d.c): a periodic slab one
+ * cube cell thick, coarse-grained in x and y. simple_cubic and bcc; NF_EINVAL
+ * for diamond (its coarse atoms are not fine lattice sites), free z faces
+ * or a thickness other than 1, naming the key. */
+int nf_coarse3d_build(const nf_lattice_params *p, const nf_coarse_params *c,
+                      nf_network **out);
+
 #endif

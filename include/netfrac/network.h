@@ -65,9 +65,9 @@ int nf_network_offsets_alloc(nf_network *net);
 double nf_network_strand_vector(const nf_network *net, const double *x, int64_t s,
                                 double *v);
 
-/* Remove dangling and unreachable nodes (network.c) from a network built
- * with default levels, spans and weights; *net is replaced by the pruned
- * copy (or left as it is when nothing goes). NF_OK or NF_ENOMEM. */
+/* Remove dangling and unreachable nodes (network.c); the masters of a kept
+ * hanging node are kept. *net is replaced by the pruned copy (or left as it
+ * is when nothing goes). NF_OK or NF_ENOMEM. */
 int nf_network_prune(nf_network **net);
 
 /* Reference length of strand s. */
