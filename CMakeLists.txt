@@ -15,6 +15,8 @@ pkg_check_modules(INIH REQUIRED IMPORTED_TARGET inih)
 pkg_check_modules(CJSON REQUIRED IMPORTED_TARGET libcjson)
 pkg_check_modules(CMOCKA IMPORTED_TARGET cmocka)
 pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot)
+# GSL: the nonlinear least squares of fit-strand and identify (libgsl-dev).
+pkg_check_modules(GSL REQUIRED IMPORTED_TARGET gsl)
 find_package(OpenMP)
 # Debian ships no CMake or pkg-config file for CHOLMOD: find it by hand.
 find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
@@ -24,6 +26,7 @@ find_library(SUITESPARSECONFIG_LIBRARY suitesparseconfig REQUIRED)
 add_library(netfrac_core STATIC
   src/status.c
   src/strand.c
+  src/measured.c
   src/network.c
   src/lattice.c
   src/coarse.c
@@ -42,7 +45,7 @@ add_library(netfrac_core STATIC
   src/decay.c
 )
 target_include_directories(netfrac_core PUBLIC include PRIVATE src ${CHOLMOD_INCLUDE_DIR})
-target_link_libraries(netfrac_core PUBLIC PkgConfig::INIH PkgConfig::CJSON PkgConfig::PLPLOT
+target_link_libraries(netfrac_core PUBLIC PkgConfig::INIH PkgConfig::CJSON PkgConfig::PLPLOT PkgConfig::GSL
   ${CHOLMOD_LIBRARY} ${SUITESPARSECONFIG_LIBRARY} m)
 if(OpenMP_C_FOUND)
   target_link_libraries(netfrac_core PUBLIC OpenMP::OpenMP_C)

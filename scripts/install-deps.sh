@@ -3,7 +3,7 @@
 # Used by `make run` and `make test`; safe to run again.
 set -euo pipefail
 pkgs=(cmake make gcc pkg-config libsuitesparse-dev libinih-dev libcjson-dev
-      libcmocka-dev libopenblas0-pthread libplplot-dev plplot-driver-cairo python3)
+      libcmocka-dev libopenblas0-pthread libplplot-dev plplot-driver-cairo libgsl-dev python3)
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

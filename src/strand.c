@@ -30,6 +30,7 @@
  */
 #include "netfrac/strand.h"
 
+#include "netfrac/measured.h"
 #include "netfrac/status.h"
 
 #include <errno.h>
@@ -285,6 +286,9 @@ struct nf_strand {
 /* Table knots closer than this fraction of the largest force count as zero
  * force (stress-free start): round-off of measured or converted data. */
 #define TABLE_ZERO_FORCE_TOL 1e-12
+/* Fewest table rows, in the whole table and between L0 and L_f: a cubic
+ * Hermite with estimated slopes needs three secants to show a curvature. */
+#define TABLE_MIN_POINTS 4
 
 /* ---- table: monotone cubic Hermite ---------------------------------------- */
 
@@ -379,113 +383,26 @@ static void table_setup(nf_strand *s) {
     }
 }
 
-/* Strip a '#' comment and surrounding blanks in place; returns the start. */
-static char *trim(char *line) {
-    char *hash = strchr(line, '#');
-    if (hash) *hash = '\0';
-    while (*line == ' ' || *line == '\t')
-        line++;
-    size_t len = strlen(line);
-    while (len > 0 && strchr(" \t\r\n", line[len - 1]))
-        line[--len] = '\0';
-    return line;
-}
-
-/* Parse "a, b" as two finite numbers. */
-static int parse_pair(const char *text, double *a, double *b) {
-    char *end;
-    errno = 0;
-    *a = strtod(text, &end);
-    if (end == text) return 0;
-    while (*end == ' ' || *end == '\t')
-        end++;
-    if (*end != ',') return 0;
-    const char *p = end + 1;
-    *b = strtod(p, &end);
-    if (end == p) return 0;
-    while (*end == ' ' || *end == '\t')
-        end++;
-    return *end == '\0' && isfinite(*a) && isfinite(*b);
-}
-
-/* Read p->table into s->tL, s->tF (scaled by the units). */
+/* Read p->table into s->tL, s->tF (scaled by the units), with room for the
+ * slopes td and energies tW (measured.h checks format and monotonicity). */
 static int table_load(const nf_strand_params *p, nf_strand *s) {
-    const char *path = p->table;
-    FILE *fp = fopen(path, "r");
-    if (!fp)
-        return nf_error(NF_EIO, "strand.table = %s: cannot open (%s)", path,
-                        strerror(errno));
-    int rc = NF_OK;
-    char *line = NULL;
-    size_t cap = 0;
-    int64_t row = 0, nmax = 0, prev_row = 0;
-    double prev_a = 0.0, prev_b = 0.0;
-    int seen_line = 0;
-    s->n = 0;
-    while (getline(&line, &cap, fp) >= 0) {
-        row++;
-        char *text = trim(line);
-        if (*text == '\0') continue;
-        double a, b;
-        if (!parse_pair(text, &a, &b)) {
-            if (!seen_line) { /* a header */
-                seen_line = 1;
-                continue;
-            }
-            rc = nf_error(NF_EINVAL,
-                          "strand.table = %s: row %lld: cannot read \"%.60s\" as "
-                          "length,force (two finite numbers)",
-                          path, (long long)row, text);
-            goto done;
-        }
-        seen_line = 1;
-        if (s->n > 0 && !(a > prev_a)) {
-            rc = nf_error(NF_EINVAL,
-                          "strand.table = %s: row %lld: length %.15g is not greater than "
-                          "%.15g (row %lld); lengths must increase strictly",
-                          path, (long long)row, a, prev_a, (long long)prev_row);
-            goto done;
-        }
-        if (s->n > 0 && !(b > prev_b)) {
-            rc = nf_error(
-                NF_EINVAL,
-                "strand.table = %s: row %lld: force %.15g is not greater than "
-                "%.15g (row %lld); forces must increase strictly (a monotonic law)",
-                path, (long long)row, b, prev_b, (long long)prev_row);
-            goto done;
-        }
-        if (s->n == nmax) {
-            int64_t nn = nmax ? 2 * nmax : 64;
-            double *mem = realloc(s->tL, (size_t)(4 * nn) * sizeof(double));
-            if (!mem) {
-                rc = nf_error(NF_ENOMEM, "strand.table = %s: out of memory at row %lld",
-                              path, (long long)row);
-                goto done;
-            }
-            if (s->n > 0) memmove(mem + nn, mem + nmax, (size_t)s->n * sizeof(double));
-            s->tL = mem, s->tF = mem + nn, nmax = nn;
-        }
-        s->tL[s->n] = a * p->table_length_unit;
-        s->tF[s->n] = b * p->table_force_unit;
-        s->n++;
-        prev_a = a, prev_b = b, prev_row = row;
+    nf_measured m;
+    NF_TRY(nf_measured_read(p->table, "strand.table", "length,force",
+                            p->table_length_unit, p->table_force_unit, TABLE_MIN_POINTS,
+                            &m));
+    int64_t n = m.n;
+    s->tL = malloc((size_t)(4 * n) * sizeof(double));
+    if (!s->tL) {
+        nf_measured_free(&m);
+        return nf_error(NF_ENOMEM, "strand.table = %s: out of memory (%lld rows)",
+                        p->table, (long long)n);
     }
-    if (ferror(fp)) {
-        rc =
-            nf_error(NF_EIO, "strand.table = %s: read error (%s)", path, strerror(errno));
-        goto done;
-    }
-    if (s->n < 4) {
-        rc = nf_error(NF_EINVAL,
-                      "strand.table = %s: %lld data rows; at least 4 are needed", path,
-                      (long long)s->n);
-        goto done;
-    }
-    s->td = s->tF + nmax, s->tW = s->tF + 2 * nmax;
-done:
-    free(line);
-    fclose(fp);
-    return rc;
+    s->tF = s->tL + n, s->td = s->tL + 2 * n, s->tW = s->tL + 3 * n;
+    memcpy(s->tL, m.x, (size_t)n * sizeof(double));
+    memcpy(s->tF, m.y, (size_t)n * sizeof(double));
+    s->n = n;
+    nf_measured_free(&m);
+    return NF_OK;
 }
 
 /* ---- parameters ----------------------------------------------------------- */
@@ -683,6 +600,11 @@ static int create_table(const nf_strand_params *p, nf_strand *s) {
     int64_t n = s->n;
     double fbig = fmax(fabs(s->tF[0]), fabs(s->tF[n - 1]));
     s->L0 = GIVEN(p->L0) ? p->L0 : s->tL[0];
+    if (!(s->L0 >= s->tL[0] && s->L0 < s->tL[n - 1])) /* coverage of L0..L_f */
+        return bad("L0", s->L0,
+                   "outside the lengths of strand.table = %s (%.15g to %.15g in case "
+                   "units); the table must cover L0..L_f, not be extrapolated",
+                   p->table, s->tL[0], s->tL[n - 1]);
     if (sf) { /* snap a knot at L0 with round-off force to exactly zero */
         int64_t i = s->L0 <= s->tL[0] ? 0 : table_seg(s->tL, n, s->L0);
         if (s->tL[i] == s->L0 && fabs(s->tF[i]) <= TABLE_ZERO_FORCE_TOL * fbig)
@@ -720,6 +642,15 @@ static int create_table(const nf_strand_params *p, nf_strand *s) {
                    "last tabulated force (%.15g)",
                    s->f_L0, s->tF[n - 1]);
     s->L_f = s->f_f == s->tF[n - 1] ? s->tL[n - 1] : table_length(s, s->f_f);
+    int64_t inside = 0; /* knots in [L0, L_f]: the curve the strand uses */
+    for (int64_t i = 0; i < n; i++)
+        inside += s->tL[i] >= s->L0 && s->tL[i] <= s->L_f;
+    if (inside < TABLE_MIN_POINTS)
+        return nf_error(
+            NF_EINVAL,
+            "strand.table = %s: %lld rows between L0 = %.15g and L_f = %.15g; "
+            "at least %d are needed to interpolate the curve the strand uses",
+            p->table, (long long)inside, s->L0, s->L_f, TABLE_MIN_POINTS);
     double Lz = table_length(s, 0.0), fz, Wz;
     table_eval(s, Lz, &fz, &s->k0, &Wz); /* stiffness at zero force */
     return NF_OK;

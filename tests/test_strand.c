@@ -603,11 +603,39 @@ static void expect_table_error(const char *name, int code, const char *what) {
 }
 
 static void test_table_rejects(void **state) {
-    expect_table_error("strand_bad_length.csv", NF_EINVAL, "row 4: length 1.9");
-    expect_table_error("strand_bad_force.csv", NF_EINVAL, "row 4: force 2");
+    expect_table_error("strand_bad_length.csv", NF_EINVAL, "line 4: length 1.9");
+    expect_table_error("strand_bad_force.csv", NF_EINVAL, "line 4: force 2");
     expect_table_error("strand_few.csv", NF_EINVAL, "3 data rows");
-    expect_table_error("strand_malformed.csv", NF_EINVAL, "row 4");
+    expect_table_error("strand_malformed.csv", NF_EINVAL, "line 4");
     expect_table_error("strand_no_such_file.csv", NF_EIO, "cannot open");
+}
+
+/* The table must cover L0..L_f with enough rows: L0 outside the tabulated
+ * lengths, or too few rows between L0 and L_f, are refused by name. */
+static void test_table_coverage(void **state) {
+    static const struct {
+        double L0, f_f;
+        const char *what;
+    } cases[] = {
+        {0.5, NAN, "strand.L0 = 0.5: outside the lengths"},  /* below the table */
+        {3.0, NAN, "strand.L0 = 3: outside the lengths"},    /* at its end */
+        {2.2, NAN, "2 rows between L0 = 2.2 and L_f = 3"},   /* too few rows used */
+        {1.2, 2.1, "2 rows between L0 = 1.2 and L_f = 2.0"}, /* f_f low in the table */
+    };
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+        nf_strand_params p;
+        nf_strand_params_init(&p);
+        p.law = NF_LAW_TABLE;
+        p.reference = NF_REF_PRESTRESSED;
+        p.table = data_path("strand_prestressed.csv");
+        p.L0 = cases[i].L0, p.f_f = cases[i].f_f;
+        nf_strand *s = NULL;
+        assert_int_equal(nf_strand_create(&p, &s), NF_EINVAL);
+        assert_null(s);
+        const char *msg = nf_error_message();
+        if (!strstr(msg, cases[i].what) || !strstr(msg, "strand_prestressed.csv"))
+            fail_msg("case %zu: message \"%s\" lacks \"%s\"", i, msg, cases[i].what);
+    }
 }
 
 /* ---- bad parameters ------------------------------------------------------------- */
@@ -765,6 +793,7 @@ int main(void) {
         cmocka_unit_test(test_table_shape),
         cmocka_unit_test(test_table_prestressed),
         cmocka_unit_test(test_table_rejects),
+        cmocka_unit_test(test_table_coverage),
         cmocka_unit_test(test_bad_params),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
