@@ -27,6 +27,10 @@ add_library(netfrac_core STATIC
   src/status.c
   src/strand.c
   src/measured.c
+  src/lsq.c
+  src/strandfit.c
+  src/identify.c
+  src/predict.c
   src/network.c
   src/lattice.c
   src/coarse.c
@@ -51,7 +55,7 @@ if(OpenMP_C_FOUND)
   target_link_libraries(netfrac_core PUBLIC OpenMP::OpenMP_C)
 endif()
 
-add_executable(netfrac src/cli/main.c)
+add_executable(netfrac src/cli/main.c src/cli/lab.c)
 target_link_libraries(netfrac PRIVATE netfrac_core)
 set_target_properties(netfrac PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 

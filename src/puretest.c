@@ -494,7 +494,8 @@ static int run_once(const nf_case *c, const nf_strand *law, nf_puretest_result *
 done:
     if (N.net) r->notched_stats = N.st;
     if (U.net) r->unnotched_stats = U.st;
-    if (critical && r->outcome != NF_OUTCOME_RUPTURE) nf_state_free(critical); /* outcome > 0 only */
+    if (critical && r->outcome != NF_OUTCOME_RUPTURE)
+        nf_state_free(critical); /* outcome > 0 only */
     sample_free(&N);
     sample_free(&U);
     nf_curve_free(&own);
@@ -525,4 +526,35 @@ int nf_puretest_run(const nf_case *c, const nf_strand *law, nf_puretest_result *
     }
     r->wall_time_s = nf_clock() - t_start;
     return rc;
+}
+
+/* The un-notched sample alone, loaded from h0 to h_stop (identify's check of
+ * an identified law against the measured curve, methods.md §8). */
+int nf_puretest_unnotched(const nf_case *c, const nf_strand *law, double h_stop_over_h0,
+                          nf_curve *curve, int *outcome, char *msg, size_t msg_len) {
+    sample U;
+    *outcome = NF_OUTCOME_NONE;
+    msg[0] = '\0';
+    int rc =
+        sample_create(c, law, 0.0, resolve_threads(c->solver.threads), "un-notched", &U);
+    if (rc < 0) return rc;
+    driver d = {c, curve, NULL, NULL, c->solver.dh_initial * U.net->h0};
+    const double h0 = U.net->h0;
+    int reason;
+    predict(&U, h0);
+    rc = solve_at(&U, h0, &reason);
+    if (rc < 0) goto done;
+    if (reason != NF_NEWTON_CONVERGED) {
+        *outcome = NF_OUTCOME_DIVERGED;
+        snprintf(msg, msg_len, "un-notched sample: no equilibrium at h0 (Newton: %s)",
+                 nf_newton_reason_name(reason));
+        goto done;
+    }
+    U.have_prev = 0;
+    if ((rc = record(&d, &U)) < 0) goto done;
+    rc = load(&d, &U, h_stop_over_h0 * h0, 0, outcome, msg, msg_len);
+    if (rc >= 0 && *outcome == 0) *outcome = 1; /* reached h_stop */
+done:
+    sample_free(&U);
+    return rc < 0 ? rc : NF_OK;
 }

@@ -5,6 +5,7 @@
 #ifndef NETFRAC_PURETEST_H
 #define NETFRAC_PURETEST_H
 
+#include <stddef.h>
 #include <stdint.h>
 
 #include "netfrac/config.h"
@@ -81,5 +82,12 @@ typedef void (*nf_progress_fn)(void *ctx, const char *phase, double h_over_h0,
 int nf_puretest_run(const nf_case *c, const nf_strand *s, nf_puretest_result *r,
                     nf_curve *notched, nf_curve *unnotched, nf_state *critical,
                     nf_progress_fn progress, void *ctx);
+
+/* The un-notched sample alone, loaded from h0 to h_stop_over_h0 * h0, its
+ * states appended to curve (h, force, s, stretch_max); nothing breaks.
+ * Returns NF_OK with *outcome = 1 when h_stop was reached or a negative
+ * nf_outcome with msg; negative on an error. */
+int nf_puretest_unnotched(const nf_case *c, const nf_strand *law, double h_stop_over_h0,
+                          nf_curve *curve, int *outcome, char *msg, size_t msg_len);
 
 #endif

@@ -27,6 +27,8 @@
 #include "netfrac/sweep.h"
 #include "netfrac/version.h"
 
+#include "lab.h"
+
 enum { EXIT_RESULT = 0, EXIT_ERROR = 1, EXIT_USAGE = 2, EXIT_NO_ANSWER = 3 };
 
 #define DEFAULT_OUT    "out"
@@ -54,6 +56,12 @@ static const char usage_main[] =
     "                    run the case and draw its figures (PNG, SVG)\n"
     "  export-lammps [CASE.ini] [--set ...] [--out DIR]\n"
     "                    the network at h_c as LAMMPS data, bond table, input\n"
+    "  fit-strand CASE.ini [--fit-L0] [--out DIR]\n"
+    "                    fit m-FJC K1, K2, Lx to the case's measured strand table\n"
+    "  identify CASE.ini CURVE.csv [--w0 W0] [--check-sample] [--out DIR]\n"
+    "                    the strand law from a measured un-notched pure-shear curve\n"
+    "  predict [CASE.ini] [--simulate] [--table] [--out DIR]\n"
+    "                    gamma0 by the scaling law (measured alpha) and Lake-Thomas\n"
     "  keys              list every case-file key with default, unit and range\n"
     "\n"
     "options:\n"
@@ -1022,6 +1030,12 @@ int main(int argc, char **argv) {
         code = cmd_figures(argc - 2, argv + 2);
     } else if (!strcmp(cmd, "export-lammps")) {
         code = cmd_export_lammps(argc - 2, argv + 2);
+    } else if (!strcmp(cmd, "fit-strand")) {
+        code = nf_cli_fit_strand(argc - 2, argv + 2);
+    } else if (!strcmp(cmd, "identify")) {
+        code = nf_cli_identify(argc - 2, argv + 2);
+    } else if (!strcmp(cmd, "predict")) {
+        code = nf_cli_predict(argc - 2, argv + 2);
     } else if (!strcmp(cmd, "keys")) {
         code = cmd_keys(argc - 2, argv + 2);
     } else {

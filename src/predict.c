@@ -1,0 +1,106 @@
+/* predict.c - Gamma0 by the scaling law and by Lake-Thomas, and the one table
+ * of alpha measured by netfrac (predict.h; methods.md §8).
+ *
+ * Provenance of the table. Triangular and square: coarse-grained samples of
+ * 4,000 layers (the SPEC §5 reference size), `python3 bench/coarse_study.py
+ * converge`, doc/benchmarks.md §4; spread = max - min of alpha over 400,
+ * 800, 1,600 and 4,000 layers. Hexagonal (no coarse-graining yet): full
+ * networks of 80 layers, `python3 bench/core_table.py --lattices hexagonal
+ * --layers 40,80 --nonlinearity ...`, doc/benchmarks.md §1; spread = alpha(80)
+ * - alpha(40), which says the honeycomb is not size-converged. Every row:
+ * m-FJC, stress-free, L_f/L0 = 6, Lx/L_f = 0.5, angle 0, h_c to 1e-8.
+ * Rerun those commands and edit this table (and methods.md §8) together.
+ */
+#include "netfrac/predict.h"
+
+#include <math.h>
+
+#include "netfrac/status.h"
+
+#define SRC_COARSE                                                                       \
+    "doc/benchmarks.md §4: coarse-grained, 4000 layers; spread over 400-4000"
+#define SRC_FULL                                                                         \
+    "doc/benchmarks.md §1: full network, 80 layers; spread = alpha(80) - alpha(40)"
+
+static const nf_alpha_row table[] = {
+    {NF_LATTICE_TRIANGULAR, 1, 0.82849, 0.00545, 4000, SRC_COARSE},
+    {NF_LATTICE_TRIANGULAR, 100, 0.70957, 0.00491, 4000, SRC_COARSE},
+    {NF_LATTICE_TRIANGULAR, 1e4, 0.73366, 0.05535, 4000, SRC_COARSE},
+    {NF_LATTICE_SQUARE, 1, 1.04811, 0.00321, 4000, SRC_COARSE},
+    {NF_LATTICE_SQUARE, 100, 1.30078, 0.00162, 4000, SRC_COARSE},
+    {NF_LATTICE_SQUARE, 1e4, 1.51564, 0.08627, 4000, SRC_COARSE},
+    {NF_LATTICE_HEXAGONAL, 1, 1.84840, 0.04203, 80, SRC_FULL},
+    {NF_LATTICE_HEXAGONAL, 100, 2.43722, 0.19944, 80, SRC_FULL},
+    {NF_LATTICE_HEXAGONAL, 1e4, 1.96695, 0.32004, 80, SRC_FULL},
+};
+#define NROWS ((int)(sizeof table / sizeof table[0]))
+
+const nf_alpha_row *nf_predict_alpha_table(int *n) {
+    *n = NROWS;
+    return table;
+}
+
+const char *nf_predict_basis_name(int basis) {
+    return basis == NF_ALPHA_INTERPOLATED ? "interpolated"
+           : basis == NF_ALPHA_NEAREST    ? "nearest"
+                                          : "range";
+}
+
+/* alpha and spread of lattice kind at nonlinearity r (NAN: no K2/K1). */
+static int lookup(nf_lattice_kind kind, double r, double *alpha, double *spread,
+                  int *basis) {
+    int lo = -1, hi = -1;
+    for (int i = 0; i < NROWS; i++)
+        if (table[i].kind == kind) {
+            if (lo < 0) lo = i;
+            hi = i;
+        }
+    if (lo < 0)
+        return nf_error(NF_EINVAL,
+                        "network.lattice = %s: predict has no measured alpha for this "
+                        "lattice (tabulated: triangular, square, hexagonal)",
+                        nf_lattice_name(kind));
+    if (isnan(r)) {
+        double amin = INFINITY, amax = -INFINITY, smax = 0;
+        for (int i = lo; i <= hi; i++) {
+            amin = fmin(amin, table[i].alpha), amax = fmax(amax, table[i].alpha);
+            smax = fmax(smax, table[i].spread);
+        }
+        *alpha = 0.5 * (amin + amax);
+        *spread = 0.5 * (amax - amin) + smax;
+        *basis = NF_ALPHA_RANGE;
+        return NF_OK;
+    }
+    if (r <= table[lo].K2_over_K1 || r >= table[hi].K2_over_K1) {
+        int e = r <= table[lo].K2_over_K1 ? lo : hi;
+        *alpha = table[e].alpha, *spread = table[e].spread;
+        *basis = r == table[e].K2_over_K1 ? NF_ALPHA_INTERPOLATED : NF_ALPHA_NEAREST;
+        return NF_OK;
+    }
+    int i = lo;
+    while (table[i + 1].K2_over_K1 < r)
+        i++;
+    double t = (log10(r) - log10(table[i].K2_over_K1)) /
+               (log10(table[i + 1].K2_over_K1) - log10(table[i].K2_over_K1));
+    *alpha = (1 - t) * table[i].alpha + t * table[i + 1].alpha;
+    *spread = (1 - t) * table[i].spread + t * table[i + 1].spread;
+    *basis = NF_ALPHA_INTERPOLATED;
+    return NF_OK;
+}
+
+int nf_predict_gamma0(nf_lattice_kind kind, double angle, const nf_strand *s,
+                      nf_prediction *p) {
+    nf_strand_info in;
+    nf_strand_get_info(s, &in);
+    p->f_f = in.f_f, p->L_f = in.L_f, p->L0 = in.L0, p->U_strand = in.U_strand;
+    p->K2_over_K1 = in.law == NF_LAW_MFJC ? in.K2 / in.K1 : NAN;
+    NF_TRY(lookup(kind, p->K2_over_K1, &p->alpha, &p->alpha_spread, &p->basis));
+    p->M = nf_lattice_M(kind, in.L0, angle);
+    double scale = p->M * p->f_f * p->L_f; /* Gamma0 = alpha M f_f L_f */
+    p->gamma0 = p->alpha * scale;
+    p->gamma0_lo = (p->alpha - p->alpha_spread) * scale;
+    p->gamma0_hi = (p->alpha + p->alpha_spread) * scale;
+    p->gamma0_LT = p->M * p->U_strand; /* Lake-Thomas */
+    p->ratio_to_LT = p->gamma0 / p->gamma0_LT;
+    return NF_OK;
+}
