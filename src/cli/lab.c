@@ -29,8 +29,9 @@
 
 enum { EXIT_RESULT = 0, EXIT_ERROR = 1, EXIT_USAGE = 2, EXIT_NO_ANSWER = 3 };
 
-#define MAX_FILES  6   /* output files of one command (plots aside) */
-#define CURVE_ROWS 200 /* rows of a fitted curve in plots */
+#define MAX_FILES    6    /* output files of one command (plots aside) */
+#define CURVE_ROWS   200  /* rows of a fitted curve in plots */
+#define CHECK_DH_MAX 0.02 /* load step / h0 of identify --check-sample */
 
 /* ---- arguments ------------------------------------------------------------ */
 
@@ -461,6 +462,7 @@ static const char usage_identify[] =
     "  --force-unit Y      factor: curve force unit -> case force unit (default 1)\n"
     "  --check-sample      also load the finite un-notched sample of the case\n"
     "                      (network.layers) with the identified law and compare\n"
+    "                      (load steps of at most 0.02 h0)\n"
     "  --set section.key=value   override one key (repeatable)\n"
     "  --out DIR           output directory (default: out; created)\n"
     "  -h, --help          this help\n"
@@ -574,6 +576,9 @@ int nf_cli_identify(int argc, char **argv) {
     char samp_msg[512] = "";
     if (check) {
         double lmax = lambda[m.n - 1];
+        /* load steps fine enough that the sample's curve, interpolated
+         * linearly between them, is compared and not its polygon */
+        fc.solver.dh_max = fmin(fc.solver.dh_max, CHECK_DH_MAX);
         rc = nf_puretest_unnotched(&fc, law, lmax, &sample, &samp_outcome, samp_msg,
                                    sizeof samp_msg);
         if (rc < 0) goto failed;
