@@ -88,14 +88,20 @@ static int lookup(nf_lattice_kind kind, double r, double *alpha, double *spread,
     return NF_OK;
 }
 
-int nf_predict_gamma0(nf_lattice_kind kind, double angle, const nf_strand *s,
+int nf_predict_gamma0(nf_lattice_kind kind, double angle, const nf_strand *s, double M,
                       nf_prediction *p) {
     nf_strand_info in;
     nf_strand_get_info(s, &in);
     p->f_f = in.f_f, p->L_f = in.L_f, p->L0 = in.L0, p->U_strand = in.U_strand;
     p->K2_over_K1 = in.law == NF_LAW_MFJC ? in.K2 / in.K1 : NAN;
     NF_TRY(lookup(kind, p->K2_over_K1, &p->alpha, &p->alpha_spread, &p->basis));
-    p->M = nf_lattice_M(kind, in.L0, angle);
+    if (!isnan(M) && !(M > 0 && isfinite(M)))
+        return nf_error(NF_EINVAL,
+                        "--M = %g: must be a positive number of strands per "
+                        "unit length of the crack plane",
+                        M);
+    p->M_given = !isnan(M);
+    p->M = p->M_given ? M : nf_lattice_M(kind, in.L0, angle);
     double scale = p->M * p->f_f * p->L_f; /* Gamma0 = alpha M f_f L_f */
     p->gamma0 = p->alpha * scale;
     p->gamma0_lo = (p->alpha - p->alpha_spread) * scale;

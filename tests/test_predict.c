@@ -34,7 +34,7 @@ static void test_rows_and_interpolation(void **state) {
     for (int i = 0; i < n; i++) { /* at a row: that row */
         nf_strand *s = mfjc(t[i].K2_over_K1);
         nf_prediction p;
-        assert_int_equal(nf_predict_gamma0(t[i].kind, 0.0, s, &p), NF_OK);
+        assert_int_equal(nf_predict_gamma0(t[i].kind, 0.0, s, NAN, &p), NF_OK);
         assert_true(fabs(p.K2_over_K1 / t[i].K2_over_K1 - 1) < 1e-9);
         assert_true(fabs(p.alpha - t[i].alpha) < 1e-9 &&
                     p.basis == NF_ALPHA_INTERPOLATED);
@@ -50,12 +50,12 @@ static void test_rows_and_interpolation(void **state) {
     /* K2/K1 = 1000: halfway in log10 between the rows 100 and 1e4 */
     nf_strand *s = mfjc(1000.0);
     nf_prediction p;
-    assert_int_equal(nf_predict_gamma0(NF_LATTICE_SQUARE, 0.0, s, &p), NF_OK);
+    assert_int_equal(nf_predict_gamma0(NF_LATTICE_SQUARE, 0.0, s, NAN, &p), NF_OK);
     assert_true(fabs(p.alpha - 0.5 * (t[4].alpha + t[5].alpha)) < 1e-9);
     nf_strand_destroy(&s);
     /* outside the table: the nearest row, said so */
     s = mfjc(3e4);
-    assert_int_equal(nf_predict_gamma0(NF_LATTICE_SQUARE, 0.0, s, &p), NF_OK);
+    assert_int_equal(nf_predict_gamma0(NF_LATTICE_SQUARE, 0.0, s, NAN, &p), NF_OK);
     assert_true(p.alpha == t[5].alpha && p.basis == NF_ALPHA_NEAREST);
     nf_strand_destroy(&s);
 }
@@ -67,9 +67,22 @@ static void test_no_nonlinearity(void **state) {
     nf_strand *s = NULL;
     assert_int_equal(nf_strand_create(&q, &s), NF_OK);
     nf_prediction p;
-    assert_int_equal(nf_predict_gamma0(NF_LATTICE_TRIANGULAR, 0.0, s, &p), NF_OK);
+    assert_int_equal(nf_predict_gamma0(NF_LATTICE_TRIANGULAR, 0.0, s, NAN, &p), NF_OK);
     assert_true(isnan(p.K2_over_K1) && p.basis == NF_ALPHA_RANGE);
     assert_true(p.alpha > 0.70957 && p.alpha < 0.82849 && p.alpha_spread > 0.05);
+    nf_strand_destroy(&s);
+}
+
+/* A measured M replaces the lattice's closed form; a bad one is refused. */
+static void test_given_M(void **state) {
+    nf_strand *s = mfjc(100.0);
+    nf_prediction p, pm;
+    assert_int_equal(nf_predict_gamma0(NF_LATTICE_SQUARE, 0.0, s, NAN, &p), NF_OK);
+    assert_int_equal(nf_predict_gamma0(NF_LATTICE_SQUARE, 0.0, s, 7.0, &pm), NF_OK);
+    assert_true(pm.M_given && !p.M_given && pm.M == 7.0);
+    assert_true(fabs(pm.gamma0 / p.gamma0 - 7.0 / p.M) < TOL);
+    assert_int_equal(nf_predict_gamma0(NF_LATTICE_SQUARE, 0.0, s, -1.0, &pm), NF_EINVAL);
+    assert_non_null(strstr(nf_error_message(), "--M = -1"));
     nf_strand_destroy(&s);
 }
 
@@ -77,6 +90,7 @@ int main(void) {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_rows_and_interpolation),
         cmocka_unit_test(test_no_nonlinearity),
+        cmocka_unit_test(test_given_M),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

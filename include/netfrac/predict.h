@@ -46,16 +46,19 @@ typedef struct nf_prediction {
     double f_f, L_f, L0, U_strand; /* the strand [force], [length], [force*length] */
     double K2_over_K1;             /* NAN when the law has none */
     double M;                      /* strands crossing the crack plane [1/length] */
-    double alpha, alpha_spread;    /* from the table [-] */
-    int basis;                     /* nf_alpha_basis */
+    int M_given;                /* 1: M from the caller, 0: the lattice's closed form */
+    double alpha, alpha_spread; /* from the table [-] */
+    int basis;                  /* nf_alpha_basis */
     double gamma0, gamma0_lo, gamma0_hi; /* alpha M f_f L_f, +- spread [force/length] */
     double gamma0_LT;                    /* M U_strand [force/length] */
     double ratio_to_LT;                  /* gamma0 / gamma0_LT [-] */
 } nf_prediction;
 
-/* Predict for strand s on lattice kind at angle (degrees). NF_EINVAL when the
- * table has no row for the lattice. */
-int nf_predict_gamma0(nf_lattice_kind kind, double angle, const nf_strand *s,
+/* Predict for strand s on lattice kind at angle (degrees). M: the strands
+ * crossing the crack plane per unit length, measured (e.g. the areal chain
+ * density of a gel), or NAN for the lattice's closed form at spacing L0.
+ * NF_EINVAL when the table has no row for the lattice or M is not > 0. */
+int nf_predict_gamma0(nf_lattice_kind kind, double angle, const nf_strand *s, double M,
                       nf_prediction *p);
 
 /* "interpolated", "nearest", "range". */

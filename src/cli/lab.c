@@ -739,8 +739,8 @@ done:
 /* ---- predict -------------------------------------------------------------- */
 
 static const char usage_predict[] =
-    "usage: netfrac predict [CASE.ini] [--set section.key=value ...] [--simulate]\n"
-    "                       [--out DIR] [--table]\n"
+    "usage: netfrac predict [CASE.ini] [--set section.key=value ...] [--M M]\n"
+    "                       [--simulate] [--out DIR] [--table]\n"
     "\n"
     "Predicts the intrinsic fracture energy of the case's network from its strand\n"
     "and lattice, side by side:\n"
@@ -748,13 +748,16 @@ static const char usage_predict[] =
     "                K2/K1 from netfrac's measured runs (interpolated in\n"
     "                log10 K2/K1; with its spread over sample sizes);\n"
     "  Lake-Thomas   gamma0_LT = M U_strand, U_strand = int_L0^L_f f dL.\n"
-    "M is the lattice's closed form (spacing strand.L0). alpha was measured with\n"
+    "M is the lattice's closed form (spacing strand.L0) unless --M gives it (e.g.\n"
+    "a measured areal density of chains). alpha was measured with\n"
     "L_f/L0 = 6 and Lx/L_f = 0.5; the output says where the strand differs.\n"
     "With --simulate the case's pure-shear test is also run (as netfrac run).\n"
     "Writes DIR/predict.json (every input, both predictions, the alpha used and\n"
     "its provenance, the simulation) and DIR/case.ini.\n"
     "\n"
     "  --set section.key=value   override one key (repeatable)\n"
+    "  --M M                     strands crossing the crack plane per unit length\n"
+    "                            (default: the lattice's closed form)\n"
     "  --simulate                also run the full pure-shear simulation\n"
     "  --table                   print the table of alpha with its provenance\n"
     "  --out DIR                 output directory (default: out; created)\n"
@@ -778,7 +781,9 @@ static void print_alpha_table(void) {
 
 int nf_cli_predict(int argc, char **argv) {
     int simulate = 0, table = 0;
+    const char *M_text = NULL;
     const lab_opt opts[] = {{"--simulate", 0, NULL, &simulate},
+                            {"--M", 1, &M_text, NULL},
                             {"--table", 0, NULL, &table},
                             {NULL, 0, NULL, NULL}};
     lab_args a;
@@ -797,7 +802,9 @@ int nf_cli_predict(int argc, char **argv) {
         (rc = make_strand(&c, &law)) < 0)
         goto failed;
     nf_prediction pr;
-    if ((rc = nf_predict_gamma0(c.lattice.kind, c.lattice.angle, law, &pr)) < 0)
+    double M = NAN;
+    if ((code = number_opt("predict", "--M", M_text, &M))) goto done;
+    if ((rc = nf_predict_gamma0(c.lattice.kind, c.lattice.angle, law, M, &pr)) < 0)
         goto failed;
     nf_strand_info in;
     nf_strand_get_info(law, &in);
@@ -828,6 +835,7 @@ int nf_cli_predict(int argc, char **argv) {
     cJSON *jp = cJSON_AddObjectToObject(root, "prediction");
     nf_io_json_str(jp, "lattice", nf_lattice_name(c.lattice.kind), &oom);
     nf_io_json_num(jp, "M", pr.M, &oom);
+    nf_io_json_str(jp, "M_source", pr.M_given ? "--M" : "lattice closed form", &oom);
     nf_io_json_num(jp, "K2_over_K1", pr.K2_over_K1, &oom);
     nf_io_json_num(jp, "alpha", pr.alpha, &oom);
     nf_io_json_num(jp, "alpha_spread", pr.alpha_spread, &oom);
@@ -868,7 +876,8 @@ int nf_cli_predict(int argc, char **argv) {
            nf_lattice_name(c.lattice.kind), nf_case_law_name(in.law));
     printf("  f_f, L_f, L0       %.6g [force], %.6g, %.6g [length]\n", pr.f_f, pr.L_f,
            pr.L0);
-    printf("  M                  %.6g  [1/length]\n", pr.M);
+    printf("  M                  %.6g  [1/length] (%s)\n", pr.M,
+           pr.M_given ? "given by --M" : "the lattice's closed form at L0");
     printf("  U_strand           %.6g  [force*length]\n", pr.U_strand);
     if (isnan(pr.K2_over_K1))
         printf("  alpha              %.4g +- %.2g  (no K2/K1 for law = %s: the middle of "
