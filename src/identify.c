@@ -13,16 +13,21 @@
 #include "netfrac/identify.h"
 
 #include <math.h>
+#include <stdlib.h>
 #include <string.h>
 
+#include "netfrac/puretest.h"
 #include "netfrac/status.h"
 #include "netfrac/unitcell.h"
 
 #define MAX_ITER 200
+/* On the finite sample each evaluation loads it once: keep the budget small. */
+#define MAX_ITER_SAMPLE 30
 
 typedef struct model {
     const nf_identify_input *in;
     double smax;
+    const nf_case *sample; /* NULL: the unit cell; else its finite sample */
 } model;
 
 int nf_identify_cell_stress(nf_lattice_kind kind, double angle, const nf_strand *s,
@@ -49,6 +54,18 @@ static int residuals(const double *u, void *ctx, double *r) {
     nf_strand *s = NULL;
     if (make_law(in, K1, K2, Lx, &s) < 0) return -1;
     int rc = 0;
+    if (m->sample) { /* one loading of the finite sample through every lambda_i */
+        int outcome;
+        char msg[256];
+        if (nf_puretest_unnotched_at(m->sample, s, in->lambda, in->n, r, &outcome, msg,
+                                     sizeof msg) < 0 ||
+            outcome < 0)
+            rc = -1;
+        for (int64_t i = 0; i < in->n && rc == 0; i++)
+            r[i] = (r[i] - in->s[i]) / m->smax;
+        nf_strand_destroy(&s);
+        return rc;
+    }
     for (int64_t i = 0; i < in->n && rc == 0; i++) {
         double sv;
         if (nf_identify_cell_stress(in->kind, in->angle, s, in->lambda[i], &sv) < 0)
@@ -58,6 +75,37 @@ static int residuals(const double *u, void *ctx, double *r) {
     }
     nf_strand_destroy(&s);
     return rc;
+}
+
+/* Parameters, standard errors and fit quality of the best run r->lsq. */
+static int quality(const model *m, nf_identify_result *r) {
+    const double *u = r->lsq.p, *sd = r->lsq.sd;
+    r->K1 = exp(u[0]), r->K2 = exp(u[1]), r->Lx = exp(u[2]);
+    r->K1_sd = r->K1 * sd[0], r->K2_sd = r->K2 * sd[1], r->Lx_sd = r->Lx * sd[2];
+    const nf_identify_input *in = m->in;
+    double *res = malloc((size_t)in->n * sizeof *res);
+    if (!res) return nf_error(NF_ENOMEM, "identify: out of memory");
+    if (residuals(u, (void *)m, res) < 0) {
+        free(res);
+        return nf_error(NF_ESOLVER,
+                        "identify: the identified law (K1 = %g, K2 = %g, Lx = "
+                        "%g) cannot be evaluated",
+                        r->K1, r->K2, r->Lx);
+    }
+    double ss = 0, mean = 0, tot = 0, mx = 0;
+    for (int64_t i = 0; i < in->n; i++)
+        mean += in->s[i] / (double)in->n;
+    for (int64_t i = 0; i < in->n; i++) {
+        double d = res[i] * m->smax;
+        ss += d * d, tot += (in->s[i] - mean) * (in->s[i] - mean);
+        mx = fmax(mx, fabs(d));
+    }
+    free(res);
+    r->rms_rel = sqrt(ss / (double)in->n) / m->smax;
+    r->max_rel = mx / m->smax;
+    r->r2 = tot > 0 ? 1 - ss / tot : NAN;
+    nf_error_clear();
+    return NF_OK;
 }
 
 int nf_identify_mfjc(const nf_identify_input *in, nf_identify_result *r) {
@@ -74,7 +122,7 @@ int nf_identify_mfjc(const nf_identify_input *in, nf_identify_result *r) {
     if (!(in->f_f > 0 && isfinite(in->f_f)))
         return nf_error(NF_EINVAL, "strand.f_f = %g: must be a positive rupture force",
                         in->f_f);
-    model m = {in, 0};
+    model m = {in, 0, NULL};
     double lmax = 0;
     for (int64_t i = 0; i < in->n; i++) {
         m.smax = fmax(m.smax, fabs(in->s[i]));
@@ -113,28 +161,28 @@ int nf_identify_mfjc(const nf_identify_input *in, nf_identify_result *r) {
             best = lr.cost;
             r->lsq = lr;
         }
-    nf_error_clear();
     if (!isfinite(best))
         return nf_error(NF_EINVAL, "identify: no m-FJC start could be evaluated on the "
                                    "unit cell for this curve");
-    const double *u = r->lsq.p, *sd = r->lsq.sd;
-    r->K1 = exp(u[0]), r->K2 = exp(u[1]), r->Lx = exp(u[2]);
-    r->K1_sd = r->K1 * sd[0], r->K2_sd = r->K2 * sd[1], r->Lx_sd = r->Lx * sd[2];
-    double ss = 0, mean = 0, tot = 0, mx = 0;
-    nf_strand *s = NULL;
-    NF_TRY(make_law(in, r->K1, r->K2, r->Lx, &s));
+    return quality(&m, r);
+}
+
+int nf_identify_refine_sample(const nf_identify_input *in, const nf_case *c,
+                              nf_identify_result *r) {
+    model m = {in, 0, c};
     for (int64_t i = 0; i < in->n; i++)
-        mean += in->s[i] / (double)in->n;
-    for (int64_t i = 0; i < in->n; i++) {
-        double sv = NAN;
-        nf_identify_cell_stress(in->kind, in->angle, s, in->lambda[i], &sv);
-        double d = sv - in->s[i];
-        ss += d * d, tot += (in->s[i] - mean) * (in->s[i] - mean);
-        mx = fmax(mx, fabs(d));
-    }
-    nf_strand_destroy(&s);
-    r->rms_rel = sqrt(ss / (double)in->n) / m.smax;
-    r->max_rel = mx / m.smax;
-    r->r2 = tot > 0 ? 1 - ss / tot : NAN;
-    return NF_OK;
+        m.smax = fmax(m.smax, fabs(in->s[i]));
+    double u0[3] = {log(r->K1), log(r->K2), log(r->Lx)};
+    nf_lsq_result lr;
+    int rc = nf_lsq_solve(residuals, &m, in->n, 3, u0, MAX_ITER_SAMPLE, &lr);
+    if (rc == NF_EINVAL)
+        return nf_error(NF_ESOLVER,
+                        "identify --model sample: the %lld-layer sample has "
+                        "no equilibrium along the curve with the unit cell's "
+                        "law",
+                        (long long)c->lattice.layers);
+    NF_TRY(rc);
+    r->lsq = lr;
+    r->starts = 1;
+    return quality(&m, r);
 }

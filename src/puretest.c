@@ -557,3 +557,43 @@ done:
     sample_free(&U);
     return rc < 0 ? rc : NF_OK;
 }
+
+/* The un-notched sample loaded through the stretches lambda[0..n-1]
+ * (increasing, >= 1) in turn, each an equilibrium at exactly that height;
+ * s[i] = grip force / w0 there (identify --model sample, methods.md §8). */
+int nf_puretest_unnotched_at(const nf_case *c, const nf_strand *law, const double *lambda,
+                             int64_t n, double *s, int *outcome, char *msg,
+                             size_t msg_len) {
+    sample U;
+    nf_curve own = {0};
+    *outcome = NF_OUTCOME_NONE;
+    msg[0] = '\0';
+    int rc =
+        sample_create(c, law, 0.0, resolve_threads(c->solver.threads), "un-notched", &U);
+    if (rc < 0) return rc;
+    driver d = {c, &own, NULL, NULL, c->solver.dh_initial * U.net->h0};
+    const double h0 = U.net->h0, w0 = U.net->w0;
+    int reason;
+    predict(&U, h0);
+    rc = solve_at(&U, h0, &reason);
+    if (rc < 0) goto done;
+    if (reason != NF_NEWTON_CONVERGED) {
+        *outcome = NF_OUTCOME_DIVERGED;
+        snprintf(msg, msg_len, "un-notched sample: no equilibrium at h0 (Newton: %s)",
+                 nf_newton_reason_name(reason));
+        goto done;
+    }
+    U.have_prev = 0;
+    for (int64_t i = 0; i < n; i++) {
+        if (lambda[i] * h0 > U.h) {
+            rc = load(&d, &U, lambda[i] * h0, 0, outcome, msg, msg_len);
+            if (rc < 0 || *outcome < 0) goto done;
+        }
+        s[i] = U.force / w0;
+    }
+    *outcome = 1;
+done:
+    sample_free(&U);
+    nf_curve_free(&own);
+    return rc < 0 ? rc : NF_OK;
+}

@@ -17,6 +17,7 @@
 
 #include <stdint.h>
 
+#include "netfrac/config.h"
 #include "netfrac/lattice.h"
 #include "netfrac/lsq.h"
 #include "netfrac/strand.h"
@@ -44,6 +45,16 @@ typedef struct nf_identify_result {
  * not); NF_EINVAL for bad input (n < 4, lambda not > 1 somewhere, L0 or f_f
  * not positive) or when no start can be evaluated; NF_ENOMEM. */
 int nf_identify_mfjc(const nf_identify_input *in, nf_identify_result *r);
+
+/* Refine r (from nf_identify_mfjc) on the finite un-notched sample of case c
+ * (its network and solver keys; the strand comes from the parameters): the
+ * same least squares with s(lambda_i) from nf_puretest_unnotched_at, one
+ * start at r's law. Removes the unit cell's finite-size bias when c has the
+ * measured sample's layers; costs one sample loading per evaluation. NF_OK
+ * with r replaced when the run converged to a lower cost (r->lsq.reason
+ * says), NF_ESOLVER if the sample has no equilibrium at r's law. */
+int nf_identify_refine_sample(const nf_identify_input *in, const nf_case *c,
+                              nf_identify_result *r);
 
 /* The unit-cell nominal stress s(lambda) [force/length] of a law (for the
  * curves written by identify). NF_ESOLVER if the cell does not relax. */

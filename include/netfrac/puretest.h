@@ -90,4 +90,12 @@ int nf_puretest_run(const nf_case *c, const nf_strand *s, nf_puretest_result *r,
 int nf_puretest_unnotched(const nf_case *c, const nf_strand *law, double h_stop_over_h0,
                           nf_curve *curve, int *outcome, char *msg, size_t msg_len);
 
+/* The un-notched sample loaded through the stretches lambda (size n,
+ * increasing, >= 1), an equilibrium at each; s[i] = grip force / w0 there
+ * [force/length]. *outcome = 1 when all were reached, else a negative
+ * nf_outcome with msg; negative return on an error. */
+int nf_puretest_unnotched_at(const nf_case *c, const nf_strand *law, const double *lambda,
+                             int64_t n, double *s, int *outcome, char *msg,
+                             size_t msg_len);
+
 #endif

@@ -442,7 +442,7 @@ done:
 static const char usage_identify[] =
     "usage: netfrac identify CASE.ini CURVE.csv [--set section.key=value ...]\n"
     "                        [--h0 H0] [--w0 W0] [--length-unit X] [--force-unit Y]\n"
-    "                        [--check-sample] [--out DIR]\n"
+    "                        [--model cell|sample] [--check-sample] [--out DIR]\n"
     "\n"
     "The inverse method: finds the m-FJC strand law (K1, K2, Lx) whose simulated\n"
     "un-notched pure-shear response matches a measured one, by least squares on\n"
@@ -460,6 +460,10 @@ static const char usage_identify[] =
     "                      per unit width, as s in unnotched.csv of netfrac run)\n"
     "  --length-unit X     factor: curve length unit -> case length unit (default 1)\n"
     "  --force-unit Y      factor: curve force unit -> case force unit (default 1)\n"
+    "  --model M           cell (default): fit on the unit cell; sample: then refine\n"
+    "                      on the finite un-notched sample of network.layers (the\n"
+    "                      measured sample's size; removes the cell's finite-size\n"
+    "                      bias of ~0.5/layers; one sample loading per evaluation)\n"
     "  --check-sample      also load the finite un-notched sample of the case\n"
     "                      (network.layers) with the identified law and compare\n"
     "                      (load steps of at most 0.02 h0)\n"
@@ -485,11 +489,15 @@ static double curve_at(const nf_curve *c, double h) {
 
 int nf_cli_identify(int argc, char **argv) {
     const char *h0_text = NULL, *w0_text = NULL, *lu_text = NULL, *fu_text = NULL;
+    const char *model = "cell";
     int check = 0;
-    const lab_opt opts[] = {
-        {"--h0", 1, &h0_text, NULL},          {"--w0", 1, &w0_text, NULL},
-        {"--length-unit", 1, &lu_text, NULL}, {"--force-unit", 1, &fu_text, NULL},
-        {"--check-sample", 0, NULL, &check},  {NULL, 0, NULL, NULL}};
+    const lab_opt opts[] = {{"--h0", 1, &h0_text, NULL},
+                            {"--w0", 1, &w0_text, NULL},
+                            {"--length-unit", 1, &lu_text, NULL},
+                            {"--force-unit", 1, &fu_text, NULL},
+                            {"--check-sample", 0, NULL, &check},
+                            {"--model", 1, &model, NULL},
+                            {NULL, 0, NULL, NULL}};
     lab_args a;
     nf_case c, fc;
     nf_strand *law = NULL;
@@ -515,6 +523,11 @@ int nf_cli_identify(int argc, char **argv) {
         (code = number_opt("identify", "--length-unit", lu_text, &lu)) ||
         (code = number_opt("identify", "--force-unit", fu_text, &fu)))
         goto done;
+    int on_sample = !strcmp(model, "sample");
+    if (!on_sample && strcmp(model, "cell")) {
+        code = usage_error("identify", "--model '%s': allowed cell, sample", model);
+        goto done;
+    }
     if ((rc = load_case(a.pos[0], &a, &c)) < 0) goto failed;
     if (!nf_case_is_given(&c, "strand.L0") || !nf_case_is_given(&c, "strand.f_f")) {
         rc = nf_error(NF_EINVAL,
@@ -555,6 +568,10 @@ int nf_cli_identify(int argc, char **argv) {
                             m.n};
     nf_identify_result r;
     if ((rc = nf_identify_mfjc(&in, &r)) < 0) goto failed;
+    nf_identify_result rcell = r;
+    if (on_sample && r.lsq.reason > 0 &&
+        (rc = nf_identify_refine_sample(&in, &c, &r)) < 0)
+        goto failed;
     if (r.lsq.reason < 0) {
         fprintf(stderr,
                 "netfrac: identify: the least-squares fit did not converge (%s after "
@@ -611,7 +628,11 @@ int nf_cli_identify(int argc, char **argv) {
     nf_io_json_num(ji, "length_unit", lu, &oom);
     nf_io_json_num(ji, "force_unit", fu, &oom);
     nf_io_json_num(ji, "lambda_max", lambda[m.n - 1], &oom);
-    nf_io_json_str(ji, "model", "periodic unit cell (unitcell.h)", &oom);
+    nf_io_json_str(ji, "model",
+                   on_sample ? "finite un-notched sample (network.layers), from the unit "
+                               "cell's law"
+                             : "periodic unit cell (unitcell.h)",
+                   &oom);
     cJSON *jf = cJSON_AddObjectToObject(root, "identified");
     nf_io_json_str(jf, "law", "mfjc", &oom);
     nf_io_json_str(jf, "residual", "(s_cell(lambda_i) - s_i) / max s", &oom);
@@ -627,6 +648,13 @@ int nf_cli_identify(int argc, char **argv) {
     nf_io_json_num(jf, "r2", r.r2, &oom);
     nf_io_json_int(jf, "iterations", r.lsq.iterations, &oom);
     nf_io_json_int(jf, "starts", r.starts, &oom);
+    if (on_sample) {
+        cJSON *jc = cJSON_AddObjectToObject(root, "identified_on_unit_cell");
+        nf_io_json_num(jc, "K1", rcell.K1, &oom);
+        nf_io_json_num(jc, "K2", rcell.K2, &oom);
+        nf_io_json_num(jc, "Lx", rcell.Lx, &oom);
+        nf_io_json_num(jc, "rms_rel", rcell.rms_rel, &oom);
+    }
     if (check) {
         cJSON *js = cJSON_AddObjectToObject(root, "sample_check");
         nf_io_json_int(js, "layers", c.lattice.layers, &oom);
@@ -701,8 +729,13 @@ int nf_cli_identify(int argc, char **argv) {
            "%.4g\n",
            NF_VERSION, a.pos[1], nf_lattice_name(c.lattice.kind), c.strand.L0,
            (long long)m.n, lambda[m.n - 1]);
-    printf(
-        "  model     periodic unit cell (large-sample limit of the un-notched sample)\n");
+    if (on_sample)
+        printf("  model     the finite un-notched sample, %lld layers (on the unit cell: "
+               "K1 %.6g, K2 %.6g, Lx %.6g)\n",
+               (long long)c.lattice.layers, rcell.K1, rcell.K2, rcell.Lx);
+    else
+        printf("  model     periodic unit cell (large-sample limit of the un-notched "
+               "sample)\n");
     printf("  K1        %.6g +- %.2g  [force]\n", r.K1, r.K1_sd);
     printf("  K2        %.6g +- %.2g  [force]\n", r.K2, r.K2_sd);
     printf("  Lx        %.6g +- %.2g  [length]\n", r.Lx, r.Lx_sd);

@@ -91,6 +91,25 @@ else
     bad "identify ran"
 fi
 
+# 2b. --model sample removes the unit cell's finite-size bias: a 10-layer
+# square sample (force per width 5% above the cell's), noise-free
+sed 's/layers = 16/layers = 10\nlattice = square/' "$tmp/true.ini" >"$tmp/sq.ini"
+sed 's/layers = 16/layers = 10\nlattice = square/' "$tmp/lab.ini" >"$tmp/sqlab.ini"
+"$NF" run "$tmp/sq.ini" --out "$tmp/sq" >/dev/null 2>"$tmp/stderr" || bad "the square run"
+"$NF" identify "$tmp/sqlab.ini" "$tmp/sq/unnotched.csv" --out "$tmp/sqc" >/dev/null 2>&1
+if "$NF" identify "$tmp/sqlab.ini" "$tmp/sq/unnotched.csv" --model sample --out "$tmp/sqs" \
+    >"$tmp/stdout" 2>"$tmp/stderr"; then
+    K1=$(json "$tmp/sq/results.json" "d['derived']['K1']")
+    ec=$(json "$tmp/sqc/identify.json" "'%.3g' % (d['identified']['K1']/$K1-1)")
+    es=$(json "$tmp/sqs/identify.json" "'%.3g' % (d['identified']['K1']/$K1-1)")
+    # cell: the 5% bias; sample: Newton's tolerance and the FD Jacobian (1e-6)
+    python3 -c "import sys; c,s=map(float,sys.argv[1:]); sys.exit(not(abs(c-0.05)<0.005 and abs(s)<1e-6))" \
+        "$ec" "$es" && ok "identify --model sample: K1 off by $es (unit cell: $ec)" ||
+        bad "identify --model sample: K1 off by $es (unit cell: $ec)"
+else
+    bad "identify --model sample ran"
+fi
+
 # 3. predict (and --simulate) on the identified case
 if "$NF" predict "$tmp/id/case.ini" --simulate --out "$tmp/pr" >"$tmp/stdout" 2>"$tmp/stderr"; then
     line=$(json "$tmp/pr/predict.json" "'%g %g %g' % (d['prediction']['gamma0'], \
