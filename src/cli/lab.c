@@ -594,9 +594,11 @@ int nf_cli_identify(int argc, char **argv) {
     if (check) {
         double lmax = lambda[m.n - 1];
         /* load steps fine enough that the sample's curve, interpolated
-         * linearly between them, is compared and not its polygon */
-        fc.solver.dh_max = fmin(fc.solver.dh_max, CHECK_DH_MAX);
-        rc = nf_puretest_unnotched(&fc, law, lmax, &sample, &samp_outcome, samp_msg,
+         * linearly between them, is compared and not its polygon (on a copy:
+         * case.ini keeps the user's solver keys) */
+        nf_case cc = fc;
+        cc.solver.dh_max = fmin(cc.solver.dh_max, CHECK_DH_MAX);
+        rc = nf_puretest_unnotched(&cc, law, lmax, &sample, &samp_outcome, samp_msg,
                                    sizeof samp_msg);
         if (rc < 0) goto failed;
         if (samp_outcome > 0) {
