@@ -16,6 +16,8 @@ pkg_check_modules(LAPACK REQUIRED IMPORTED_TARGET lapack)
 pkg_check_modules(CJSON REQUIRED IMPORTED_TARGET libcjson)
 pkg_check_modules(CMOCKA IMPORTED_TARGET cmocka)
 pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot)
+# GSL: the nonlinear least squares of fit-strand and identify (libgsl-dev).
+pkg_check_modules(GSL REQUIRED IMPORTED_TARGET gsl)
 find_package(OpenMP)
 # Debian ships no CMake or pkg-config file for CHOLMOD: find it by hand.
 find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
@@ -25,6 +27,11 @@ find_library(SUITESPARSECONFIG_LIBRARY suitesparseconfig REQUIRED)
 add_library(netfrac_core STATIC
   src/status.c
   src/strand.c
+  src/measured.c
+  src/lsq.c
+  src/strandfit.c
+  src/identify.c
+  src/predict.c
   src/network.c
   src/lattice.c
   src/lattice3d.c
@@ -46,13 +53,13 @@ add_library(netfrac_core STATIC
 )
 target_include_directories(netfrac_core PUBLIC include PRIVATE src ${CHOLMOD_INCLUDE_DIR})
 target_link_libraries(netfrac_core PUBLIC PkgConfig::INIH PkgConfig::CJSON PkgConfig::PLPLOT
-  PkgConfig::LAPACK
+  PkgConfig::GSL PkgConfig::LAPACK
   ${CHOLMOD_LIBRARY} ${SUITESPARSECONFIG_LIBRARY} m)
 if(OpenMP_C_FOUND)
   target_link_libraries(netfrac_core PUBLIC OpenMP::OpenMP_C)
 endif()
 
-add_executable(netfrac src/cli/main.c)
+add_executable(netfrac src/cli/main.c src/cli/lab.c)
 target_link_libraries(netfrac PRIVATE netfrac_core)
 set_target_properties(netfrac PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
