@@ -320,6 +320,7 @@ void nf_system_destroy(nf_system **p) {
     free(s->f_strand);
     free(s->L_strand);
     free(s->k_strand);
+    free(s->springs);
     free(s);
     *p = NULL;
 }
@@ -362,48 +363,55 @@ static inline void strand_law(const nf_system *sys, int64_t s, double L, double 
     if (u) *u = w * m * um;
 }
 
-/* The first strand joining nodes i and j with exactly the two terms i, j:
- * the artificial spring uses its Hessian slots (its blocks are symmetric, so
- * the strand's direction does not matter). -1 if there is none. */
-static int64_t pair_strand(const nf_system *sys, int64_t i, int64_t j) {
+int nf_system_springs_on(nf_system *sys, int64_t n, const int64_t *strand,
+                         const double *k, const double *rest) {
     const nf_network *net = sys->net;
-    for (int64_t s = 0; s < net->n_strands; s++) {
-        int64_t a = net->ends[2 * s], b = net->ends[2 * s + 1];
-        if (((a == i && b == j) || (a == j && b == i)) &&
-            sys->term_ptr[s + 1] - sys->term_ptr[s] == 2)
-            return s;
+    if (n < 1 || !strand || !k || !rest)
+        return nf_error(NF_EINVAL, "artificial springs: %lld springs (expected >= 1)",
+                        (long long)n);
+    for (int64_t q = 0; q < n; q++) {
+        int64_t s = strand[q];
+        if (s < 0 || s >= net->n_strands)
+            return nf_error(
+                NF_EINVAL,
+                "artificial spring %lld: strand %lld out of range (the network "
+                "has %lld strands)",
+                (long long)q, (long long)s, (long long)net->n_strands);
+        if (sys->term_ptr[s + 1] - sys->term_ptr[s] < 2)
+            return nf_error(NF_EINVAL,
+                            "artificial spring %lld on strand %lld: the strand joins a "
+                            "node to itself",
+                            (long long)q, (long long)s);
+        if (!(k[q] > 0) || !(rest[q] > 0) || !isfinite(k[q]) || !isfinite(rest[q]))
+            return nf_error(NF_EINVAL,
+                            "artificial spring %lld on strand %lld: k = %g, rest = %g "
+                            "(expected k > 0, rest > 0)",
+                            (long long)q, (long long)s, k[q], rest[q]);
     }
-    return -1;
-}
-
-int nf_system_spring_on(nf_system *sys, int64_t i, int64_t j, double k, double rest) {
-    const nf_network *net = sys->net;
-    if (i < 0 || j < 0 || i >= net->n_nodes || j >= net->n_nodes ||
-        net->master[2 * i] >= 0 || net->master[2 * j] >= 0)
-        return nf_error(NF_EINVAL,
-                        "artificial spring between nodes %lld and %lld: a node is a hanging "
-                        "node of a coarse-graining transition (raise "
-                        "network.coarse_fine_radius so the bridging strand is fine)",
-                        (long long)i, (long long)j);
-    if (pair_strand(sys, i, j) < 0 || !(k > 0) || !(rest > 0))
-        return nf_error(
-            NF_EINVAL,
-            "artificial spring between nodes %lld and %lld (k = %g, rest = %g): "
-            "the nodes must share a strand (neither hanging), k > 0, rest > 0",
-            (long long)i, (long long)j, k, rest);
-    int64_t s = pair_strand(sys, i, j);
-    double sign = net->ends[2 * s] == i ? 1.0 : -1.0; /* offset runs ends[0] -> ends[1] */
-    for (int p = 0; p < 3; p++)
-        sys->spring.offset[p] =
-            net->offset && p < sys->dim ? sign * net->offset[sys->dim * s + p] : 0.0;
-    sys->spring.active = 1;
-    sys->spring.i = i, sys->spring.j = j;
-    sys->spring.k = k, sys->spring.rest = rest;
+    if (n > sys->spring_cap) {
+        nf_spring *a = realloc(sys->springs, (size_t)n * sizeof *a);
+        if (!a)
+            return nf_error(NF_ENOMEM, "out of memory for %lld artificial springs",
+                            (long long)n);
+        sys->springs = a;
+        sys->spring_cap = n;
+    }
+    for (int64_t q = 0; q < n; q++) {
+        nf_spring *sp = sys->springs + q;
+        sp->strand = strand[q];
+        sp->k = k[q], sp->rest = rest[q];
+        sp->L = sp->f = 0.0;
+    }
+    sys->n_springs = n;
     return NF_OK;
 }
 
-void nf_system_spring_off(nf_system *sys) {
-    sys->spring.active = 0;
+void nf_system_spring_rest(nf_system *sys, int64_t q, double rest) {
+    if (q >= 0 && q < sys->n_springs) sys->springs[q].rest = rest;
+}
+
+void nf_system_springs_off(nf_system *sys) {
+    sys->n_springs = 0;
 }
 
 /* Unit vector n and length L of strand s at x: Delta = sum_k a_k x_k + o_s
@@ -430,9 +438,39 @@ static inline double strand_vector(const nf_system *sys, const double *x, int64_
     return L;
 }
 
+/* Add tension f and stiffness k of a force law on the geometry of strand s
+ * (length L, direction n) to the gradient and/or the Hessian: a strand, or
+ * an artificial spring on its terms and slots. */
+static void scatter(nf_system *sys, int64_t s, int what, double f, double k, double L,
+                    const double *n) {
+    const int d = sys->dim;
+    const int64_t t0 = sys->term_ptr[s], t1 = sys->term_ptr[s + 1];
+    if (what & NF_EVAL_GRADIENT)
+        for (int64_t a = t0; a < t1; a++) {
+            double *ga = sys->g + d * sys->term_node[a];
+            for (int p = 0; p < d; p++)
+                ga[p] += sys->term_coef[a] * f * n[p]; /* a_k f n */
+        }
+    if (!(what & NF_EVAL_HESSIAN)) return;
+    double t = f / L;
+    double B[3][3];
+    for (int p = 0; p < d; p++)
+        for (int q = 0; q < d; q++)
+            B[p][q] =
+                (k - t) * n[p] * n[q] + (p == q ? t : 0.0); /* k nn' + f/L (I-nn') */
+    const int64_t *sl = sys->slot + sys->slot_ptr[s];
+    int64_t m = 0;
+    for (int64_t a = t0; a < t1; a++)
+        for (int64_t b = a; b < t1; b++) {
+            double c = sys->term_coef[a] * sys->term_coef[b]; /* a_k a_l B */
+            for (int p = 0; p < d; p++)
+                for (int q = (a == b ? p : 0); q < d; q++, m++)
+                    if (sl[m] >= 0) sys->Ax[sl[m]] += c * B[p][q];
+        }
+}
+
 void nf_system_eval(nf_system *sys, const double *x, int what, double *U) {
     const nf_network *net = sys->net;
-    const int d = sys->dim;
     const int64_t nS = net->n_strands;
     double energy = 0.0;
     int need_f = what & (NF_EVAL_GRADIENT | NF_EVAL_HESSIAN);
@@ -455,21 +493,13 @@ void nf_system_eval(nf_system *sys, const double *x, int what, double *U) {
         if (need_k) sys->k_strand[s] = k;
         sys->L_strand[s] = L;
     }
-    double sp_n[3] = {0, 0, 0}, sp_L = 0;
-    if (sys->spring.active) {
-        const double *xi = x + d * sys->spring.i, *xj = x + d * sys->spring.j;
-        double L2 = 0;
-        for (int p = 0; p < d; p++) {
-            sp_n[p] = xj[p] - xi[p] + sys->spring.offset[p];
-            L2 += sp_n[p] * sp_n[p];
-        }
-        sp_L = sqrt(L2);
-        for (int p = 0; p < d; p++)
-            sp_n[p] /= sp_L;
-        double e = sp_L - sys->spring.rest;
-        energy += 0.5 * sys->spring.k * e * e;
-        sys->spring.L = sp_L;
-        sys->spring.f = sys->spring.k * e;
+    for (int64_t q = 0; q < sys->n_springs; q++) { /* u = k/2 (L - rest)^2 */
+        nf_spring *sp = sys->springs + q;
+        double n[3];
+        double L = strand_vector(sys, x, sp->strand, n), e = L - sp->rest;
+        energy += 0.5 * sp->k * e * e;
+        sp->L = L;
+        sp->f = sp->k * e;
     }
     if (U) *U = energy;
     if (!need_f) return;
@@ -481,98 +511,54 @@ void nf_system_eval(nf_system *sys, const double *x, int what, double *U) {
         if (net->broken[s]) continue;
         double n[3];
         double L = strand_vector(sys, x, s, n);
-        double f = sys->f_strand[s];
-        const int64_t t0 = sys->term_ptr[s], t1 = sys->term_ptr[s + 1];
-        if (what & NF_EVAL_GRADIENT)
-            for (int64_t k = t0; k < t1; k++) {
-                double *gk = sys->g + d * sys->term_node[k];
-                for (int p = 0; p < d; p++)
-                    gk[p] += sys->term_coef[k] * f * n[p]; /* a_k f n */
-            }
-        if (!(what & NF_EVAL_HESSIAN)) continue;
-        double k = sys->k_strand[s];
-        double t = f / L;
-        double B[3][3];
+        scatter(sys, s, what, sys->f_strand[s], sys->k_strand[s], L, n);
+    }
+    for (int64_t q = 0; q < sys->n_springs; q++) {
+        const nf_spring *sp = sys->springs + q;
+        double n[3];
+        double L = strand_vector(sys, x, sp->strand, n);
+        scatter(sys, sp->strand, what, sp->f, sp->k, L, n);
+    }
+}
+
+/* End-to-end vector v (size dim) of strand s at x + t dx (dx over the free
+ * coordinates), offset included; returns its length. */
+static inline double strand_vector_along(const nf_system *sys, const double *x,
+                                         const double *dx, double t, int64_t s,
+                                         double *v) {
+    const nf_network *net = sys->net;
+    const int d = sys->dim;
+    for (int p = 0; p < d; p++)
+        v[p] = net->offset ? net->offset[d * s + p] : 0.0;
+    for (int64_t k = sys->term_ptr[s]; k < sys->term_ptr[s + 1]; k++) {
+        const int64_t *dk = sys->dof + d * sys->term_node[k];
+        const double *xk = x + d * sys->term_node[k];
         for (int p = 0; p < d; p++)
-            for (int q = 0; q < d; q++)
-                B[p][q] =
-                    (k - t) * n[p] * n[q] + (p == q ? t : 0.0); /* k nn' + f/L (I-nn') */
-        const int64_t *sl = sys->slot + sys->slot_ptr[s];
-        int64_t m = 0;
-        for (int64_t a = t0; a < t1; a++)
-            for (int64_t b = a; b < t1; b++) {
-                double c = sys->term_coef[a] * sys->term_coef[b]; /* a_k a_l B */
-                for (int p = 0; p < d; p++)
-                    for (int q = (a == b ? p : 0); q < d; q++, m++)
-                        if (sl[m] >= 0) sys->Ax[sl[m]] += c * B[p][q];
-            }
+            v[p] += sys->term_coef[k] * (xk[p] + (dk[p] >= 0 ? t * dx[dk[p]] : 0.0));
     }
-    if (sys->spring.active) {
-        const int64_t i = sys->spring.i, j = sys->spring.j;
-        const double f = sys->spring.f, k = sys->spring.k, t = f / sp_L;
-        if (what & NF_EVAL_GRADIENT)
-            for (int p = 0; p < d; p++) {
-                sys->g[d * i + p] -= f * sp_n[p];
-                sys->g[d * j + p] += f * sp_n[p];
-            }
-        if (what & NF_EVAL_HESSIAN) {
-            /* the pair's strand has the terms (i, -1), (j, +1) in some order:
-               its slots hold [B, -B; -B, B] in the same layout */
-            int64_t s = pair_strand(sys, i, j);
-            const int64_t *sl = sys->slot + sys->slot_ptr[s];
-            const int64_t t0 = sys->term_ptr[s];
-            double B[3][3];
-            for (int p = 0; p < d; p++)
-                for (int q = 0; q < d; q++)
-                    B[p][q] = (k - t) * sp_n[p] * sp_n[q] + (p == q ? t : 0.0);
-            int64_t m = 0;
-            for (int64_t a = t0; a < t0 + 2; a++)
-                for (int64_t b = a; b < t0 + 2; b++) {
-                    double c = a == b ? 1.0 : -1.0;
-                    for (int p = 0; p < d; p++)
-                        for (int q = (a == b ? p : 0); q < d; q++, m++)
-                            if (sl[m] >= 0) sys->Ax[sl[m]] += c * B[p][q];
-                }
-        }
-    }
+    double L2 = 0;
+    for (int p = 0; p < d; p++)
+        L2 += v[p] * v[p];
+    return sqrt(L2);
 }
 
 double nf_system_energy_along(const nf_system *sys, const double *x, const double *dx,
                               double t) {
     const nf_network *net = sys->net;
-    const int d = sys->dim;
     double energy = 0.0;
 #pragma omp parallel for schedule(static) reduction(+ : energy) num_threads(sys->threads) \
     if (sys->threads > 1 && net->n_strands > PARALLEL_MIN_STRANDS)
     for (int64_t s = 0; s < net->n_strands; s++) {
         if (net->broken[s]) continue;
-        double v[3] = {0, 0, 0};
-        if (net->offset)
-            for (int p = 0; p < d; p++)
-                v[p] = net->offset[d * s + p];
-        for (int64_t k = sys->term_ptr[s]; k < sys->term_ptr[s + 1]; k++) {
-            const int64_t *dk = sys->dof + d * sys->term_node[k];
-            const double *xk = x + d * sys->term_node[k];
-            for (int p = 0; p < d; p++)
-                v[p] += sys->term_coef[k] * (xk[p] + (dk[p] >= 0 ? t * dx[dk[p]] : 0.0));
-        }
-        double u, L2 = 0;
-        for (int p = 0; p < d; p++)
-            L2 += v[p] * v[p];
-        strand_law(sys, s, sqrt(L2), NULL, NULL, &u);
+        double v[3], u;
+        strand_law(sys, s, strand_vector_along(sys, x, dx, t, s, v), NULL, NULL, &u);
         energy += u;
     }
-    if (sys->spring.active) {
-        double L2 = 0;
-        for (int p = 0; p < d; p++) {
-            int64_t ci = d * sys->spring.i + p, cj = d * sys->spring.j + p;
-            double xi = x[ci] + (sys->dof[ci] >= 0 ? t * dx[sys->dof[ci]] : 0.0);
-            double xj = x[cj] + (sys->dof[cj] >= 0 ? t * dx[sys->dof[cj]] : 0.0);
-            double v = xj - xi + sys->spring.offset[p];
-            L2 += v * v;
-        }
-        double e = sqrt(L2) - sys->spring.rest;
-        energy += 0.5 * sys->spring.k * e * e;
+    for (int64_t q = 0; q < sys->n_springs; q++) {
+        const nf_spring *sp = sys->springs + q;
+        double v[3];
+        double e = strand_vector_along(sys, x, dx, t, sp->strand, v) - sp->rest;
+        energy += 0.5 * sp->k * e * e;
     }
     return energy;
 }

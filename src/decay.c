@@ -1,11 +1,11 @@
 /* decay.c - the post-rupture force-decay protocol (decay.h; methods.md §6).
  *
  * Method. A copy of the notched sample at h_c has its bridging strand marked
- * broken and an artificial spring u = k/2 (D - rest)^2 put between the
- * strand's ends, with k = decay.stiffness * dF/dL of the strand at h_c and
- * rest = L_c - f_c/k: at the critical positions the spring pulls exactly as
- * the strand did, so the first state is the critical one. The grip stays at
- * h_c. Each step lengthens rest by dr and re-equilibrates by Newton from a
+ * broken and an artificial spring u = k/2 (D - rest)^2 put on it (between
+ * the strand's ends, with its periodic offset), with k = decay.stiffness *
+ * dF/dL of the strand at h_c and rest = L_c - f_c/k: at the critical
+ * positions the spring pulls exactly as the strand did, so the first state
+ * is the critical one. The grip stays at h_c. Each step lengthens rest by dr and re-equilibrates by Newton from a
  * linear extrapolation of the last two states. dr adapts to the force
  * change: a step is retried smaller when |dF| > REJECT * df_max * scale,
  * and the next step is scaled by SAFETY * df_max * scale / |dF| (limited to
@@ -213,8 +213,7 @@ int nf_decay_run(const nf_state *critical, int64_t strand, const nf_strand *law,
         goto done;
     }
     w.net->broken[strand] = 1;
-    if ((rc = nf_system_spring_on(sys, r->node_i, r->node_j, r->k_spring, rest)) < 0)
-        goto done;
+    if ((rc = nf_system_springs_on(sys, 1, &strand, &r->k_spring, &rest)) < 0) goto done;
 
     nf_newton_params np;
     np.tol_step = c->solver.newton_tol * in.L0;
@@ -238,7 +237,7 @@ int nf_decay_run(const nf_state *critical, int64_t strand, const nf_strand *law,
     }
     double *t = w.x;
     w.x = w.x_try, w.x_try = t;
-    double F = sys->spring.f, D = sys->spring.L;
+    double F = sys->springs[0].f, D = sys->springs[0].L;
     double stretch = nf_system_stretch_max(sys, NULL, NULL);
     r->stretch_max_other = stretch;
     if ((rc = curve_push(cv, D, F, rep.energy - 0.5 * F * F / r->k_spring, rep.energy,
@@ -266,9 +265,7 @@ int nf_decay_run(const nf_state *critical, int64_t strand, const nf_strand *law,
                 w.x_try[q] += a * (w.x[q] - w.x_prev[q]);
             }
         }
-        if ((rc = nf_system_spring_on(sys, r->node_i, r->node_j, r->k_spring,
-                                      rest + dr)) < 0)
-            goto done;
+        nf_system_spring_rest(sys, 0, rest + dr);
         nf_system_apply_grip(sys, r->h, w.x_try);
         if ((rc = nf_newton_solve(w.nw, w.x_try, &np, &r->stats, &rep)) < 0) goto done;
         if (rep.reason != NF_NEWTON_CONVERGED) {
@@ -286,7 +283,7 @@ int nf_decay_run(const nf_state *critical, int64_t strand, const nf_strand *law,
             dr = fmax(0.5 * dr, dr_min);
             continue;
         }
-        double F_new = sys->spring.f, D_new = sys->spring.L;
+        double F_new = sys->springs[0].f, D_new = sys->springs[0].L;
         double target = p->df_max * fmax(fabs(F), FORCE_FLOOR * f_f);
         double dF = fabs(F_new - F);
         if (dF > REJECT * target && dr > dr_min) {
@@ -341,7 +338,7 @@ int nf_decay_run(const nf_state *critical, int64_t strand, const nf_strand *law,
                      p->force_tol, Da / L_f, (long long)r->steps);
         }
         /* the cut network, fully relaxed from the last state */
-        nf_system_spring_off(sys);
+        nf_system_springs_off(sys);
         memcpy(w.x_try, w.x, bytes);
         if ((rc = nf_newton_solve(w.nw, w.x_try, &np, &r->stats, &rep)) < 0) goto done;
         if (rep.reason == NF_NEWTON_CONVERGED) {

@@ -85,7 +85,8 @@ static void assert_balanced(const double *g, int64_t n_nodes, int dim) {
     }
     for (int p = 0; p < dim; p++)
         if (!(fabs(sum[p]) <= 1e-12 * gscale * (double)(dim * n_nodes)))
-            fail_msg("net force component %d = %g (gradient scale %g)", p, sum[p], gscale);
+            fail_msg("net force component %d = %g (gradient scale %g)", p, sum[p],
+                     gscale);
 }
 
 /* Gradient (every coordinate, reactions included) against central energy
@@ -152,9 +153,14 @@ static void check_derivatives(nf_reference ref, double nonlinearity, int spring,
     int64_t n = sys->n_full, nf = sys->n_free;
     double *x = malloc(sizeof(double) * n), *g = malloc(sizeof(double) * n);
     deform(net, x, L0);
-    if (spring) /* the artificial spring of the force-decay protocol, on strand 3 */
-        assert_int_equal(
-            nf_system_spring_on(sys, net->ends[7], net->ends[6], 50.0, 0.8 * L0), NF_OK);
+    if (spring) { /* the artificial springs of the force-decay protocol: on the
+                     broken strand 3, on the coarse strand 1 and on strand 5, each
+                     with its own stiffness and rest length */
+        const int64_t on[3] = {3, 1, 5};
+        const double k[3] = {50.0, 20.0, 80.0}, rest[3] = {0.8 * L0, 1.3 * L0, 0.5 * L0};
+        assert_int_equal(nf_system_springs_on(sys, 3, on, k, rest), NF_OK);
+        assert_int_equal(sys->n_springs, 3);
+    }
     double U = fd_check(sys, x, g, L0);
     assert_balanced(g, net->n_nodes, 2);
     /* rigid rotation + translation leaves the energy unchanged */
@@ -184,7 +190,7 @@ static void check_derivatives(nf_reference ref, double nonlinearity, int spring,
             plain->master[i] = -1;
         assert_int_equal(nf_system_create(plain, law, 1, &psys), NF_OK);
         nf_system_place_hanging(sys, x);
-        nf_system_spring_off(sys); /* compare the strands alone */
+        nf_system_springs_off(sys); /* compare the strands alone */
         assert_true(fabs(x[20] - 0.5 * (x[12] + x[28])) < 1e-15 * L0 + 1e-15 &&
                     fabs(x[18] - 0.5 * (x[16] + x[20])) < 1e-15 * L0 + 1e-15);
         double Uh, Up;
@@ -206,6 +212,53 @@ static void test_derivatives_stress_free(void **st) {
     check_derivatives(NF_REF_STRESS_FREE, 100.0, 0, 0);
     check_derivatives(NF_REF_STRESS_FREE, 1.0, 1, 0);
     check_derivatives(NF_REF_STRESS_FREE, 100.0, 0, 1);
+    check_derivatives(NF_REF_STRESS_FREE, 100.0, 1, 1); /* springs on hanging nodes */
+}
+
+/* The springs' bookkeeping: each carries u = k/2 (L - rest)^2 on its
+ * strand's length, a set replaces the one before, off removes all, and bad
+ * sets are refused (naming the spring) leaving the earlier set. */
+static void test_springs(void **st) {
+    (void)st;
+    const double L0 = 1.0;
+    nf_strand *law = make_law(NF_REF_STRESS_FREE, 10.0);
+    nf_network *net = random_network(L0, 11);
+    nf_system *sys = NULL;
+    assert_int_equal(nf_system_create(net, law, 1, &sys), NF_OK);
+    double *x = malloc(sizeof(double) * sys->n_full), U0, U;
+    deform(net, x, L0);
+    nf_system_eval(sys, x, NF_EVAL_ENERGY | NF_EVAL_GRADIENT, &U0);
+    const int64_t on[2] = {0, 4};
+    const double k[2] = {3.0, 7.0}, rest[2] = {0.9, 1.1};
+    assert_int_equal(nf_system_springs_on(sys, 2, on, k, rest), NF_OK);
+    nf_system_eval(sys, x, NF_EVAL_ENERGY | NF_EVAL_GRADIENT, &U);
+    double e0 = sys->L_strand[0] - 0.9, e4 = sys->L_strand[4] - 1.1;
+    assert_true(fabs(U - U0 - 1.5 * e0 * e0 - 3.5 * e4 * e4) < 1e-12 * fabs(U));
+    assert_true(fabs(sys->springs[0].L - sys->L_strand[0]) < 1e-15 * L0);
+    assert_true(fabs(sys->springs[1].f - 7.0 * e4) < 1e-14);
+    nf_system_spring_rest(sys, 1, 1.2); /* move one */
+    nf_system_spring_rest(sys, 5, 1.2); /* no spring 5: ignored */
+    nf_system_eval(sys, x, NF_EVAL_ENERGY, &U);
+    e4 = sys->L_strand[4] - 1.2;
+    assert_true(fabs(U - U0 - 1.5 * e0 * e0 - 3.5 * e4 * e4) < 1e-12 * fabs(U));
+    const int64_t bad_s[2] = {0, net->n_strands};
+    const double bad_k[2] = {3.0, -1.0};
+    assert_int_equal(nf_system_springs_on(sys, 2, bad_s, k, rest), NF_EINVAL);
+    assert_non_null(strstr(nf_error_message(), "out of range"));
+    assert_int_equal(nf_system_springs_on(sys, 2, on, bad_k, rest), NF_EINVAL);
+    assert_non_null(strstr(nf_error_message(), "spring 1"));
+    assert_int_equal(nf_system_springs_on(sys, 0, on, k, rest), NF_EINVAL);
+    assert_int_equal(sys->n_springs, 2); /* the earlier set stays */
+    assert_int_equal(nf_system_springs_on(sys, 1, on + 1, k + 1, rest + 1), NF_OK);
+    assert_int_equal(sys->n_springs, 1);
+    assert_int_equal(sys->springs[0].strand, 4);
+    nf_system_springs_off(sys);
+    nf_system_eval(sys, x, NF_EVAL_ENERGY, &U);
+    assert_true(U == U0);
+    free(x);
+    nf_system_destroy(&sys);
+    nf_network_destroy(&net);
+    nf_strand_destroy(&law);
 }
 
 static void test_derivatives_prestressed(void **st) {
@@ -260,15 +313,17 @@ static void test_grip(void **st) {
     nf_strand_destroy(&law);
 }
 
-/* 3D: a small periodic bcc sample (strands across z = t0 carry an offset)
- * and a diamond sample with free z faces; the artificial spring sits on a
- * wrapped strand. Derivatives by finite differences, and the energy is
- * unchanged by a rigid rotation about z and a translation (the offsets are
- * along z). */
-static void check_derivatives_3d(nf_lattice_kind kind, int z_faces) {
+/* 3D: small periodic bcc and simple cubic samples (strands across z = t0
+ * carry an offset), a periodic bcc slab one cell thick (pairs of strands
+ * join the same two nodes with different offsets) and a diamond sample with
+ * free z faces. Artificial springs sit on a wrapped strand, on every other
+ * strand joining the same two nodes, and on the first strand with distinct
+ * ends. Derivatives by finite differences, and the energy is unchanged by a
+ * rigid rotation about z and a translation (the offsets are along z). */
+static void check_derivatives_3d(nf_lattice_kind kind, int z_faces, int64_t thickness) {
     const double L0 = 1.0 / 6.0;
     nf_strand *law = make_law(NF_REF_STRESS_FREE, 100.0);
-    nf_lattice_params lp = {kind, L0, 4, 2.0, 0.0, 0.5, 2, z_faces};
+    nf_lattice_params lp = {kind, L0, 4, 2.0, 0.0, 0.5, thickness, z_faces};
     nf_network *net = NULL;
     assert_int_equal(nf_lattice_build(&lp, &net), NF_OK);
     assert_int_equal(net->dim, 3);
@@ -280,14 +335,33 @@ static void check_derivatives_3d(nf_lattice_kind kind, int z_faces) {
             net->ends[2 * s] != net->ends[2 * s + 1])
             wrapped = s;
     assert_true(z_faces == NF_Z_PERIODIC ? wrapped >= 0 : net->offset == NULL);
-    if (wrapped >= 0)
-        assert_int_equal(nf_system_spring_on(sys, net->ends[2 * wrapped + 1],
-                                             net->ends[2 * wrapped], 50.0, 0.8 * L0),
-                         NF_OK);
+    int64_t on[8], n_on = 0, twins = 0;
+    double k[8], rest[8];
+    if (wrapped >= 0) {
+        on[n_on++] = wrapped;
+        for (int64_t s = 0; s < net->n_strands && n_on < 6; s++) {
+            const int64_t *e = net->ends + 2 * s, *ew = net->ends + 2 * wrapped;
+            if (s != wrapped &&
+                ((e[0] == ew[0] && e[1] == ew[1]) || (e[0] == ew[1] && e[1] == ew[0])))
+                on[n_on++] = s, twins++;
+        }
+    }
+    for (int64_t s = 0; s < net->n_strands; s++)
+        if (net->ends[2 * s] != net->ends[2 * s + 1] && s != wrapped) {
+            on[n_on++] = s;
+            break;
+        }
+    for (int64_t q = 0; q < n_on; q++)
+        k[q] = 50.0 + 10.0 * (double)q, rest[q] = (0.8 + 0.05 * (double)q) * L0;
+    assert_int_equal(nf_system_springs_on(sys, n_on, on, k, rest), NF_OK);
+    if (kind == NF_LATTICE_BCC && thickness == 1 && z_faces == NF_Z_PERIODIC)
+        assert_true(twins >= 1); /* the case a node-pair spring got wrong */
     const int64_t n = sys->n_full;
     double *x = malloc(sizeof(double) * n), *g = malloc(sizeof(double) * n);
     for (int64_t c = 0; c < n; c++) /* stretched, sheared, jittered */
-        x[c] = net->X[c] * (c % 3 == 1 ? 1.8 : c % 3 == 2 ? 1.05 : 1.1) +
+        x[c] = net->X[c] * (c % 3 == 1   ? 1.8
+                            : c % 3 == 2 ? 1.05
+                                         : 1.1) +
                0.05 * L0 * sin(3.0 * c + 1.0);
     double U = fd_check(sys, x, g, L0);
     assert_balanced(g, net->n_nodes, 3);
@@ -307,15 +381,17 @@ static void check_derivatives_3d(nf_lattice_kind kind, int z_faces) {
 
 static void test_derivatives_3d(void **st) {
     (void)st;
-    check_derivatives_3d(NF_LATTICE_BCC, NF_Z_PERIODIC);
-    check_derivatives_3d(NF_LATTICE_SIMPLE_CUBIC, NF_Z_PERIODIC);
-    check_derivatives_3d(NF_LATTICE_DIAMOND, NF_Z_FREE);
+    check_derivatives_3d(NF_LATTICE_BCC, NF_Z_PERIODIC, 2);
+    check_derivatives_3d(NF_LATTICE_BCC, NF_Z_PERIODIC, 1);
+    check_derivatives_3d(NF_LATTICE_SIMPLE_CUBIC, NF_Z_PERIODIC, 2);
+    check_derivatives_3d(NF_LATTICE_DIAMOND, NF_Z_FREE, 2);
 }
 
 int main(void) {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_derivatives_stress_free),
         cmocka_unit_test(test_derivatives_prestressed),
+        cmocka_unit_test(test_springs),
         cmocka_unit_test(test_pattern_fixed_under_rupture),
         cmocka_unit_test(test_grip),
         cmocka_unit_test(test_derivatives_3d),

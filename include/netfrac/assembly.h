@@ -6,8 +6,9 @@
  *   [H_ii, H_jj, H_ij] += [B, B, -B].
  * A strand of span m and weight w (network.h) carries F(L) = w f(L/m): a
  * coarse strand of level l in the bulk has m = 2^l, w = m^(d-1)
- * (methods.md §5). One artificial linear spring between two nodes can be
- * added (the force-decay protocol, methods.md §6).
+ * (methods.md §5). Artificial linear springs, each on the geometry of a
+ * strand (its ends and periodic offset), can be added (the force-decay
+ * protocol, methods.md §6).
  *
  * The unknowns are the free node coordinates (dof map from the node roles).
  * The Hessian's sparsity pattern (upper triangle, compressed columns) is
@@ -21,6 +22,17 @@
 
 #include "netfrac/network.h"
 #include "netfrac/strand.h"
+
+/* An artificial linear spring u = k/2 (L - rest)^2 on the geometry of strand
+ * `strand`: L = |sum_k a_k x_k + o_s| over the strand's terms and periodic
+ * offset, so it joins the strand's ends (across a periodic boundary when the
+ * strand does) and uses the strand's Hessian slots. */
+typedef struct nf_spring {
+    int64_t strand; /* the strand whose ends it joins */
+    double k;       /* stiffness [force/length] */
+    double rest;    /* rest length [length] */
+    double L, f;    /* length [length] and tension [force] at the last evaluation */
+} nf_spring;
 
 typedef struct nf_system {
     const nf_network *net; /* not owned */
@@ -48,19 +60,14 @@ typedef struct nf_system {
                            hang_ptr[h] .. hang_ptr[h+1]-1 */
     int64_t *hang_master;
     double *hang_coef;
-    struct {
-        int active;
-        int64_t i, j; /* its two nodes */
-        double k;     /* stiffness [force/length] */
-        double rest;  /* rest length [length] */
-        double offset[3]; /* added to x_j - x_i: the pair strand's periodic offset */
-        double L, f;  /* length and tension at the last evaluation */
-    } spring;
-    int64_t n_top_y;  /* coordinates moved by the grip */
-    int64_t *top_y;   /* size n_top_y */
-    double *g;        /* gradient workspace over all coordinates, size n_full */
-    double *f_strand; /* force of each strand at the last evaluation, size n_strands */
-    double *L_strand; /* length of each strand at the last evaluation, size n_strands */
+    int64_t n_springs;  /* active artificial springs */
+    int64_t spring_cap; /* allocated */
+    nf_spring *springs; /* size spring_cap */
+    int64_t n_top_y;    /* coordinates moved by the grip */
+    int64_t *top_y;     /* size n_top_y */
+    double *g;          /* gradient workspace over all coordinates, size n_full */
+    double *f_strand;   /* force of each strand at the last evaluation, size n_strands */
+    double *L_strand;   /* length of each strand at the last evaluation, size n_strands */
     double *k_strand; /* stiffness df/dL at the last Hessian evaluation, size n_strands */
     int threads;      /* OpenMP threads for assembly (1 = serial) */
 } nf_system;
@@ -93,11 +100,17 @@ void nf_system_eval(nf_system *sys, const double *x, int what, double *U);
 double nf_system_energy_along(const nf_system *sys, const double *x, const double *dx,
                               double t);
 
-/* Add (or move) the artificial spring u = k/2 (L - rest)^2 between nodes i
- * and j; both must already share a strand (so the pattern holds the pair).
- * Returns NF_EINVAL otherwise. nf_system_spring_off() removes it. */
-int nf_system_spring_on(nf_system *sys, int64_t i, int64_t j, double k, double rest);
-void nf_system_spring_off(nf_system *sys);
+/* Put n artificial springs (replacing any before): spring q on strand
+ * strand[q] (which must join two distinct nodes; it may be broken), with
+ * stiffness k[q] > 0 and rest length rest[q] > 0. Storage grows only when n
+ * exceeds every earlier set. NF_EINVAL naming the spring, NF_ENOMEM; on
+ * failure the earlier set stays. */
+int nf_system_springs_on(nf_system *sys, int64_t n, const int64_t *strand,
+                         const double *k, const double *rest);
+/* Move the rest length of spring q (ignored if there is no spring q). */
+void nf_system_spring_rest(nf_system *sys, int64_t q, double rest);
+/* Remove every artificial spring. */
+void nf_system_springs_off(nf_system *sys);
 
 /* Total force on the grip (sum of the top-y reactions) from sys->g [force]. */
 double nf_system_grip_force(const nf_system *sys);
