@@ -1,27 +1,30 @@
 /* decay.c - the post-rupture force-decay protocol (decay.h; methods.md §6).
  *
- * Method. A copy of the notched sample at h_c has its bridging strand marked
- * broken and an artificial spring u = k/2 (D - rest)^2 put on it (between
- * the strand's ends, with its periodic offset), with k = decay.stiffness *
- * dF/dL of the strand at h_c and rest = L_c - f_c/k: at the critical
- * positions the spring pulls exactly as the strand did, so the first state
- * is the critical one. The grip stays at h_c. Each step lengthens rest by dr and re-equilibrates by Newton from a
- * linear extrapolation of the last two states. dr adapts to the force
- * change: a step is retried smaller when |dF| > REJECT * df_max * scale,
- * and the next step is scaled by SAFETY * df_max * scale / |dF| (limited to
- * [SHRINK_MIN, GROW_MAX] and to decay.step_max * L_f), scale = max(|F|,
- * FORCE_FLOOR * f_f): relative control where the force is large, absolute
- * below FORCE_FLOOR * f_f, so the approach to F = 0 takes finitely many
- * steps. Newton failures halve dr; below decay.step_min * L_f the protocol
- * stops (an outcome). It ends when F < decay.force_tol * f_f or D >=
- * decay.max_distance * L_f.
+ * Method. A copy of the notched sample at h_c has its bridging strand, and
+ * every strand equivalent to it (decay.h), marked broken and an artificial
+ * spring u = k/2 (D - rest)^2 put on each, between the strand's ends (with
+ * its periodic offset), with k = decay.stiffness * dF/dL of the bridging
+ * strand at h_c and rest_q = L_q - f_q/k: at the critical positions each
+ * spring pulls exactly as its strand did, so the first state is the critical
+ * one. The grip stays at h_c. Each step lengthens every rest by the same dr
+ * and re-equilibrates by Newton from a linear extrapolation of the last two
+ * states. dr adapts to the force change: a step is retried smaller when
+ * max_q |dF_q| > REJECT * df_max * scale, and the next step is scaled by
+ * SAFETY * df_max * scale / max_q |dF_q| (limited to [SHRINK_MIN, GROW_MAX]
+ * and to decay.step_max * L_f), scale = max(|F|, FORCE_FLOOR * f_f), F the
+ * mean tension: relative control where the force is large, absolute below
+ * FORCE_FLOOR * f_f, so the approach to F = 0 takes finitely many steps.
+ * Newton failures halve dr; below decay.step_min * L_f the protocol stops
+ * (an outcome). It ends when max_q F_q < decay.force_tol * f_f or the mean
+ * D >= decay.max_distance * L_f.
  *
- * Energies. U_nonlocal = trapezoid of F dD over the recorded curve; the
- * strand energy of the network U_net = U_all - F^2/(2k) drops by the same
- * amount (dU_net/dD = -F at equilibrium), which is checked. Finally the
- * spring is removed and the network relaxed from the last state (U_cut):
- * U_intact - u(L_c) - U_cut is the nonlocal release of a full relaxation,
- * the area plus the tail below force_tol.
+ * Energies. U_nonlocal = sum_q trapezoid of F_q dD_q / n (the springs' work
+ * per strand); the strand energy of the network U_net = U_all - sum_q
+ * F_q^2/(2k) drops by n times that (dU_net/dD_q = -F_q at equilibrium),
+ * which is checked. Finally the springs are removed and the network relaxed
+ * from the last state (U_cut): (U_intact - sum_q u(L_q) - U_cut) / n is the
+ * nonlocal release per strand of a full relaxation, the area plus the tail
+ * below force_tol.
  */
 #include "netfrac/decay.h"
 
@@ -51,6 +54,7 @@
 #define SHRINK_MIN    0.1    /* largest shrink of a retried step */
 #define MAX_STEPS     200000 /* a runaway guard, never reached by a sane case */
 #define STRAND_POINTS 201    /* the strand's own curve in the figure */
+#define POSITION_TOL  1e-6   /* / L0: reference positions of images agree to round-off */
 
 const char *nf_decay_end_name(int end) {
     switch (end) {
@@ -70,26 +74,28 @@ const char *nf_decay_end_name(int end) {
 void nf_decay_curve_free(nf_decay_curve *c) {
     if (!c) return;
     free(c->D), free(c->F), free(c->U_net), free(c->U_all), free(c->rest);
-    free(c->stretch_max);
+    free(c->stretch_max), free(c->work), free(c->spread);
     memset(c, 0, sizeof *c);
 }
 
 static int curve_push(nf_decay_curve *c, double D, double F, double U_net, double U_all,
-                      double rest, double stretch_max) {
+                      double rest, double stretch_max, double work, double spread) {
     if (c->n == c->cap) {
         int64_t cap = c->cap ? 2 * c->cap : 256;
-        double *a[6] = {c->D, c->F, c->U_net, c->U_all, c->rest, c->stretch_max};
-        for (int k = 0; k < 6; k++) {
+        double *a[8] = {c->D,    c->F,           c->U_net, c->U_all,
+                        c->rest, c->stretch_max, c->work,  c->spread};
+        for (int k = 0; k < 8; k++) {
             double *p = realloc(a[k], (size_t)cap * sizeof *p);
             if (!p) return nf_error(NF_ENOMEM, "out of memory growing the decay curve");
             a[k] = p;
         }
         c->D = a[0], c->F = a[1], c->U_net = a[2], c->U_all = a[3], c->rest = a[4];
-        c->stretch_max = a[5];
+        c->stretch_max = a[5], c->work = a[6], c->spread = a[7];
         c->cap = cap;
     }
     c->D[c->n] = D, c->F[c->n] = F, c->U_net[c->n] = U_net, c->U_all[c->n] = U_all;
     c->rest[c->n] = rest, c->stretch_max[c->n] = stretch_max;
+    c->work[c->n] = work, c->spread[c->n] = spread;
     c->n++;
     return NF_OK;
 }
@@ -132,12 +138,28 @@ static int check_params(const nf_decay_params *p) {
     return NF_OK;
 }
 
+/* Force, stiffness and energy of strand s of net at length L: F = w f(L/m),
+ * dF/dL = (w/m) f'(L/m), U = w m u(L/m) (methods.md §5). */
+static void strand_law_at(const nf_network *net, const nf_strand *law, int64_t s,
+                          double L, double *F, double *K, double *U) {
+    const double m = net->span[s], wt = net->weight[s];
+    double f1, k1, u1;
+    nf_strand_eval(law, L / m, &f1, &k1, &u1);
+    if (F) *F = wt * f1;
+    if (K) *K = (wt / m) * k1;
+    if (U) *U = wt * m * u1;
+}
+
 /* The protocol's working state. */
 typedef struct work {
-    nf_network *net; /* owned copy, bridging strand broken */
+    nf_network *net; /* owned copy, the equivalent strands broken */
     nf_system *sys;
     nf_newton *nw;
     double *x, *x_prev, *x_try; /* size n_full each */
+    int64_t n_eq;               /* the equivalent strands, critical first */
+    int64_t *eq;                /* size n_eq */
+    double *k, *rest;           /* their springs, size n_eq each */
+    double *F, *D;              /* tension and length at the last accepted state */
 } work;
 
 static void work_free(work *w) {
@@ -145,7 +167,90 @@ static void work_free(work *w) {
     nf_system_destroy(&w->sys);
     nf_network_destroy(&w->net);
     free(w->x), free(w->x_prev), free(w->x_try);
+    free(w->eq), free(w->k), free(w->rest), free(w->F), free(w->D);
     memset(w, 0, sizeof *w);
+}
+
+/* Reference x, y of the midpoint of strand s and of its end-to-end vector,
+ * the latter with its sign fixed (first nonzero component positive). */
+static void strand_xy(const nf_network *net, int64_t s, double mid[2], double v[2]) {
+    const int d = net->dim;
+    const double *Xa = net->X + d * net->ends[2 * s],
+                 *Xb = net->X + d * net->ends[2 * s + 1];
+    for (int p = 0; p < 2; p++) {
+        v[p] = Xb[p] - Xa[p] + (net->offset ? net->offset[d * s + p] : 0.0);
+        mid[p] = Xa[p] + 0.5 * v[p];
+    }
+    const double L0 = net->L0;
+    if (v[0] < -POSITION_TOL * L0 || (fabs(v[0]) <= POSITION_TOL * L0 && v[1] < 0))
+        v[0] = -v[0], v[1] = -v[1];
+}
+
+/* The strands equivalent to the critical strand b at the state last
+ * evaluated (L_strand): b first, then every other intact fine strand that
+ * is an image of b under the z-symmetries of the slab (translation along z,
+ * mirror z -> -z: the same reference x, y of the midpoint and of the
+ * end-to-end vector, to POSITION_TOL L0), so it crosses the crack plane if
+ * b does, with |L - L_b| <= NF_DECAY_EQUIVALENT_TOL * L_f. In 2D only b
+ * itself has its x, y. Allocates w->eq and the per-spring arrays. */
+static int find_equivalents(work *w, int64_t b, double L_f) {
+    const nf_network *net = w->net;
+    const double *L = w->sys->L_strand, tol = POSITION_TOL * net->L0;
+    double mb[2], vb[2];
+    strand_xy(net, b, mb, vb);
+    int64_t n = 1;
+    for (int pass = 0; pass < 2; pass++) {
+        if (pass == 1) {
+            const size_t sz = (size_t)n;
+            w->eq = malloc(sz * sizeof *w->eq);
+            w->k = malloc(sz * sizeof *w->k), w->rest = malloc(sz * sizeof *w->rest);
+            w->F = malloc(sz * sizeof *w->F), w->D = malloc(sz * sizeof *w->D);
+            if (!w->eq || !w->k || !w->rest || !w->F || !w->D)
+                return nf_error(NF_ENOMEM, "out of memory for %lld decay springs",
+                                (long long)n);
+            w->eq[0] = b;
+        }
+        n = 1;
+        for (int64_t s = 0; s < net->n_strands; s++) {
+            if (s == b || net->broken[s] || net->level[s] != 0 ||
+                net->crossing[s] != net->crossing[b] ||
+                !(fabs(L[s] - L[b]) <= NF_DECAY_EQUIVALENT_TOL * L_f))
+                continue;
+            double ms[2], vs[2];
+            strand_xy(net, s, ms, vs);
+            if (!(fabs(ms[0] - mb[0]) <= tol && fabs(ms[1] - mb[1]) <= tol &&
+                  fabs(vs[0] - vb[0]) <= tol && fabs(vs[1] - vb[1]) <= tol))
+                continue;
+            if (pass == 1) w->eq[n] = s;
+            n++;
+        }
+    }
+    w->n_eq = n;
+    return NF_OK;
+}
+
+/* The springs' state after an evaluation: mean tension and length, the
+ * largest tension and the largest |D_q - D|. */
+static void spring_state(const nf_system *sys, double *F, double *D, double *F_max,
+                         double *spread) {
+    const int64_t n = sys->n_springs;
+    double sf = 0.0, sd = 0.0, fm = -INFINITY, sp = 0.0;
+    for (int64_t q = 0; q < n; q++) {
+        sf += sys->springs[q].f, sd += sys->springs[q].L;
+        fm = fmax(fm, sys->springs[q].f);
+    }
+    sf /= (double)n, sd /= (double)n;
+    for (int64_t q = 0; q < n; q++)
+        sp = fmax(sp, fabs(sys->springs[q].L - sd));
+    *F = sf, *D = sd, *F_max = fm, *spread = sp;
+}
+
+/* The springs' total energy sum_q F_q^2 / (2 k_q). */
+static double spring_energy(const nf_system *sys) {
+    double e = 0.0;
+    for (int64_t q = 0; q < sys->n_springs; q++)
+        e += 0.5 * sys->springs[q].f * sys->springs[q].f / sys->springs[q].k;
+    return e;
 }
 
 int nf_decay_run(const nf_state *critical, int64_t strand, const nf_strand *law,
@@ -194,14 +299,9 @@ int nf_decay_run(const nf_state *critical, int64_t strand, const nf_strand *law,
     /* the intact state at h_c: its energy and the bridging strand */
     nf_system *sys = w.sys;
     nf_system_eval(sys, w.x, NF_EVAL_ENERGY | NF_EVAL_GRADIENT, &r->U_intact);
-    const double m = w.net->span[strand], wt = w.net->weight[strand];
-    double f1, k1, u1;
     r->node_i = w.net->ends[2 * strand], r->node_j = w.net->ends[2 * strand + 1];
     r->L_start = sys->L_strand[strand];
-    nf_strand_eval(law, r->L_start / m, &f1, &k1, &u1);
-    r->f_start = wt * f1;        /* F = w f(L/m) */
-    r->k_strand = (wt / m) * k1; /* dF/dL */
-    r->u_start = wt * m * u1;    /* U = w m u(L/m) */
+    strand_law_at(w.net, law, strand, r->L_start, &r->f_start, &r->k_strand, &r->u_start);
     r->k_spring = p->stiffness * (r->k_strand > 0 ? r->k_strand : f_f / L_f);
     double rest = r->L_start - r->f_start / r->k_spring; /* spring force = f_start */
     if (!(rest > 0)) {
@@ -212,8 +312,22 @@ int nf_decay_run(const nf_state *critical, int64_t strand, const nf_strand *law,
                      p->stiffness);
         goto done;
     }
-    w.net->broken[strand] = 1;
-    if ((rc = nf_system_springs_on(sys, 1, &strand, &r->k_spring, &rest)) < 0) goto done;
+    /* every strand equivalent to it gets its own spring, all lengthened
+       together (methods.md §6) */
+    if ((rc = find_equivalents(&w, strand, L_f)) < 0) goto done;
+    const int64_t n_eq = w.n_eq;
+    r->n_springs = n_eq;
+    double u_sum = 0.0; /* the stored energy of the strands replaced */
+    for (int64_t q = 0; q < n_eq; q++) {
+        const int64_t s = w.eq[q];
+        double Fq, uq;
+        strand_law_at(w.net, law, s, sys->L_strand[s], &Fq, NULL, &uq);
+        w.k[q] = r->k_spring;
+        w.rest[q] = q == 0 ? rest : sys->L_strand[s] - Fq / r->k_spring;
+        u_sum += uq;
+        w.net->broken[s] = 1;
+    }
+    if ((rc = nf_system_springs_on(sys, n_eq, w.eq, w.k, w.rest)) < 0) goto done;
 
     nf_newton_params np;
     np.tol_step = c->solver.newton_tol * in.L0;
@@ -237,11 +351,15 @@ int nf_decay_run(const nf_state *critical, int64_t strand, const nf_strand *law,
     }
     double *t = w.x;
     w.x = w.x_try, w.x_try = t;
-    double F = sys->springs[0].f, D = sys->springs[0].L;
-    double stretch = nf_system_stretch_max(sys, NULL, NULL);
+    double F, D, F_max, spread;
+    spring_state(sys, &F, &D, &F_max, &spread);
+    for (int64_t q = 0; q < n_eq; q++)
+        w.F[q] = sys->springs[q].f, w.D[q] = sys->springs[q].L;
+    double stretch = nf_system_stretch_max(sys, NULL, NULL), work_sum = 0.0;
     r->stretch_max_other = stretch;
-    if ((rc = curve_push(cv, D, F, rep.energy - 0.5 * F * F / r->k_spring, rep.energy,
-                         rest, stretch)) < 0)
+    r->D_spread = spread;
+    if ((rc = curve_push(cv, D, F, rep.energy - spring_energy(sys), rep.energy, rest,
+                         stretch, 0.0, spread)) < 0)
         goto done;
 
     double dr = FIRST_STEP * L_f, dr_prev = 0.0;
@@ -265,7 +383,8 @@ int nf_decay_run(const nf_state *critical, int64_t strand, const nf_strand *law,
                 w.x_try[q] += a * (w.x[q] - w.x_prev[q]);
             }
         }
-        nf_system_spring_rest(sys, 0, rest + dr);
+        for (int64_t q = 0; q < n_eq; q++)
+            nf_system_spring_rest(sys, q, w.rest[q] + dr);
         nf_system_apply_grip(sys, r->h, w.x_try);
         if ((rc = nf_newton_solve(w.nw, w.x_try, &np, &r->stats, &rep)) < 0) goto done;
         if (rep.reason != NF_NEWTON_CONVERGED) {
@@ -283,9 +402,11 @@ int nf_decay_run(const nf_state *critical, int64_t strand, const nf_strand *law,
             dr = fmax(0.5 * dr, dr_min);
             continue;
         }
-        double F_new = sys->springs[0].f, D_new = sys->springs[0].L;
+        double F_new, D_new, F_max_new, spread_new, dF = 0.0;
+        spring_state(sys, &F_new, &D_new, &F_max_new, &spread_new);
+        for (int64_t q = 0; q < n_eq; q++)
+            dF = fmax(dF, fabs(sys->springs[q].f - w.F[q]));
         double target = p->df_max * fmax(fabs(F), FORCE_FLOOR * f_f);
-        double dF = fabs(F_new - F);
         if (dF > REJECT * target && dr > dr_min) {
             r->rejected++;
             dr = fmax(dr * fmax(SHRINK_MIN, SAFETY * target / dF), dr_min);
@@ -293,16 +414,25 @@ int nf_decay_run(const nf_state *critical, int64_t strand, const nf_strand *law,
         }
         /* accept */
         t = w.x_prev, w.x_prev = w.x, w.x = w.x_try, w.x_try = t;
+        double dW = 0.0; /* the springs' work over the step, trapezoid each */
+        for (int64_t q = 0; q < n_eq; q++) {
+            const nf_spring *sp = sys->springs + q;
+            dW += 0.5 * (sp->f + w.F[q]) * (sp->L - w.D[q]);
+            w.F[q] = sp->f, w.D[q] = sp->L;
+            w.rest[q] += dr;
+        }
+        work_sum += dW / (double)n_eq; /* per strand */
         rest += dr, dr_prev = dr;
-        F = F_new, D = D_new;
+        F = F_new, D = D_new, F_max = F_max_new;
         stretch = nf_system_stretch_max(sys, NULL, NULL);
         r->stretch_max_other = fmax(r->stretch_max_other, stretch);
+        r->D_spread = fmax(r->D_spread, spread_new);
         r->steps++;
         r->stats.load_steps++;
-        if ((rc = curve_push(cv, D, F, rep.energy - 0.5 * F * F / r->k_spring, rep.energy,
-                             rest, stretch)) < 0)
+        if ((rc = curve_push(cv, D, F, rep.energy - spring_energy(sys), rep.energy, rest,
+                             stretch, work_sum, spread_new)) < 0)
             goto done;
-        if (F < p->force_tol * f_f) {
+        if (F_max < p->force_tol * f_f) {
             r->end = NF_DECAY_FORCE_TOL;
         } else if (D >= p->max_distance * L_f) {
             r->end = NF_DECAY_MAX_DISTANCE;
@@ -317,11 +447,9 @@ int nf_decay_run(const nf_state *critical, int64_t strand, const nf_strand *law,
 
     if (r->end > 0) {
         const int64_t n = cv->n;
-        double area = 0.0;
-        for (int64_t k = 1; k < n; k++)
-            area += 0.5 * (cv->F[k] + cv->F[k - 1]) * (cv->D[k] - cv->D[k - 1]);
+        const double area = work_sum;
         r->U_nonlocal = area;
-        r->U_net_drop = cv->U_net[0] - cv->U_net[n - 1];
+        r->U_net_drop = (cv->U_net[0] - cv->U_net[n - 1]) / (double)n_eq;
         r->balance_error = area != 0 ? fabs(r->U_net_drop - area) / fabs(area) : NAN;
         r->D_last = cv->D[n - 1], r->F_last = cv->F[n - 1];
         if (r->end == NF_DECAY_FORCE_TOL) {
@@ -343,7 +471,7 @@ int nf_decay_run(const nf_state *critical, int64_t strand, const nf_strand *law,
         if ((rc = nf_newton_solve(w.nw, w.x_try, &np, &r->stats, &rep)) < 0) goto done;
         if (rep.reason == NF_NEWTON_CONVERGED) {
             r->U_cut = rep.energy;
-            r->U_release_direct = r->U_intact - r->u_start - r->U_cut;
+            r->U_release_direct = (r->U_intact - u_sum - r->U_cut) / (double)n_eq;
         }
     }
     rc = NF_OK;
@@ -381,6 +509,9 @@ static cJSON *results_json(const nf_case *c, const nf_strand *law,
     nf_io_json_num(o, "U_strand", r->U_strand, &oom);
     nf_io_json_num(o, "U_nonlocal", r->U_nonlocal, &oom);
     nf_io_json_num(o, "U_total", U_total, &oom);
+    nf_io_json_int(o, "n_springs", r->n_springs, &oom);
+    nf_io_json_num(o, "equivalent_tol_over_Lf", NF_DECAY_EQUIVALENT_TOL, &oom);
+    nf_io_json_num(o, "distance_spread_over_Lf", r->D_spread / in.L_f, &oom);
     nf_io_json_num(o, "gamma0_over_M", pt->gamma0_over_M, &oom);
     nf_io_json_num(o, "relative_difference",
                    (U_total - pt->gamma0_over_M) / pt->gamma0_over_M, &oom);
@@ -495,9 +626,14 @@ static int write_figure(const char *base, const nf_case *c, const nf_strand *law
         x[k] = cv->D[k] / in.L_f, y[k] = cv->F[k] / in.f_f;
     if (isfinite(r->end_distance))
         snprintf(ends, sizeof ends, ", ends at %.3g L#df#u", r->end_distance / in.L_f);
-    snprintf(label, sizeof label,
-             "nonlocal, the decay: U#dnonlocal#u = %.4g f#df#u L#df#u%s",
-             r->U_nonlocal / fL, ends);
+    if (r->n_springs > 1) /* energies per strand of the equivalent strands cut */
+        snprintf(label, sizeof label,
+                 "nonlocal, %lld strands: U#dnonlocal#u = %.4g f#df#u L#df#u each%s",
+                 (long long)r->n_springs, r->U_nonlocal / fL, ends);
+    else
+        snprintf(label, sizeof label,
+                 "nonlocal, the decay: U#dnonlocal#u = %.4g f#df#u L#df#u%s",
+                 r->U_nonlocal / fL, ends);
     if ((rc = nf_plot_area(p, x, z, y, n, label, 1)) < 0) goto done;
     if ((rc = nf_plot_series(p, x, y, n, NULL, 1, NF_PLOT_SOLID)) < 0) goto done;
     /* the sum against gamma0/M: a legend entry only */
@@ -546,10 +682,12 @@ int nf_decay_write(const char *dir, const nf_case *c, const nf_strand *law,
     }
     /* decay.csv */
     if ((rc = nf_io_temp_open(dir, "decay.csv", &f[W_CSV], &fp)) < 0) goto done;
-    fprintf(fp, "distance,force,U_network,U_with_spring,rest,stretch_max_other\n");
+    fprintf(fp, "distance,force,U_network,U_with_spring,rest,stretch_max_other,work,"
+                "distance_spread\n");
     for (int64_t k = 0; k < cv->n; k++)
-        fprintf(fp, "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n", cv->D[k], cv->F[k],
-                cv->U_net[k], cv->U_all[k], cv->rest[k], cv->stretch_max[k]);
+        fprintf(fp, "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n", cv->D[k],
+                cv->F[k], cv->U_net[k], cv->U_all[k], cv->rest[k], cv->stretch_max[k],
+                cv->work[k], cv->spread[k]);
     rc = nf_io_temp_close(&f[W_CSV], fp);
     if (rc < 0) goto done;
     /* case.ini */

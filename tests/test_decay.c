@@ -1,8 +1,9 @@
 /* test_decay.c - the post-rupture force-decay protocol (decay.h, methods.md
  * §6) on tiny networks: the energy balance, insensitivity to the spring's
  * stiffness, the nonlocal release against an independent computation (intact
- * minus cut network at the frozen boundary), the relaxation length, bad
- * inputs, and atomic output files. */
+ * minus cut network at the frozen boundary), the relaxation length, the 3D
+ * protocol (every strand equivalent to the bridging one cut), bad inputs,
+ * and atomic output files. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -35,6 +36,14 @@ extern int nf__io_fail_at; /* io.c: make the k-th file step fail */
 /* Intact - cut vs u(L_c) + area: the trapezoid error (~1e-6 relative at
  * df_max = 0.01) plus the tail below force_tol = 1e-4 f_f (~1e-8). */
 #define INDEPENDENT_TOL 2e-5
+/* 3D, 8 layers: U_strand + U_nonlocal vs gamma0/M. A finite-size gap of the
+ * tiny sample (2D at 8 layers: -6% to +7%; measured here +6.7% for bcc and
+ * diamond, -5.8% for simple cubic); cutting only one of bcc's equivalent
+ * strands gave -54%. */
+#define SUM_3D_TOL 0.1
+/* The per-strand energies of thickness 1 and 2 (periodic z): the same state
+ * repeated, so equal up to Newton's tolerance and round-off. */
+#define THICKNESS_TOL 1e-6
 
 static void small_case(nf_case *c, nf_lattice_kind kind, int64_t layers, double nonlin) {
     nf_case_default(c);
@@ -109,6 +118,9 @@ static void test_energy_balance(void **st) {
     assert_true(d.U_nonlocal > 0 && d.U_strand > 0);
     assert_true(rel(d.U_strand, in.U_strand) < 1e-15);
     assert_true(d.steps > 20);
+    assert_int_equal(d.n_springs, 1); /* 2D: no equivalent strand */
+    assert_true(d.D_spread == 0.0);
+    assert_true(rel(cv.work[cv.n - 1], d.U_nonlocal) < 1e-15);
     nf_decay_curve_free(&cv);
     nf_state_free(&crit);
     nf_strand_destroy(&s);
@@ -236,6 +248,61 @@ static void test_relaxation_length(void **st) {
     }
 }
 
+/* 3D, periodic z: the bridging strand's equivalents (bcc: the mirror pair
+ * d = (1/2, -1/2, +-1/2) a of each cell along z; simple cubic and diamond:
+ * one per cell) are all cut and lengthened together. Their count doubles
+ * from thickness 1 to 2 while the per-strand energies stay; they stay
+ * equivalent (spread ~ round-off); the energy balance holds and the full
+ * relaxation agrees with the area; U_strand + U_nonlocal matches gamma0/M
+ * within SUM_3D_TOL. */
+static void test_3d_equivalents(void **st) {
+    (void)st;
+    const nf_lattice_kind kinds[3] = {NF_LATTICE_BCC, NF_LATTICE_SIMPLE_CUBIC,
+                                      NF_LATTICE_DIAMOND};
+    const int64_t per_cell[3] = {2, 1, 1};
+    for (int q = 0; q < 3; q++) {
+        nf_decay_result d[2];
+        double g_over_M[2];
+        for (int64_t t = 1; t <= 2; t++) {
+            nf_case c;
+            small_case(&c, kinds[q], 8, 100.0);
+            c.lattice.thickness = t;
+            c.lattice.z_faces = NF_Z_PERIODIC;
+            c.decay.force_tol = 1e-4; /* a small tail */
+            c.decay.df_max = 0.01;    /* a fine curve */
+            nf_strand *s = case_law(&c);
+            nf_strand_info in;
+            nf_strand_get_info(s, &in);
+            nf_puretest_result r;
+            nf_state crit = {0};
+            critical_state(&c, s, &r, &crit);
+            nf_decay_result *e = &d[t - 1];
+            decay(&crit, r.critical_strand, s, &c, e, NULL);
+            g_over_M[t - 1] = r.gamma0_over_M;
+            const double U = e->U_strand + e->U_nonlocal;
+            print_message(
+                "%s, thickness %lld: %lld springs, U_strand %.6g + U_nonlocal "
+                "%.6g = %.6g f_f L_f vs gamma0/M %.6g (%+.3g); relaxation "
+                "%.4g L_f\n",
+                nf_lattice_name(kinds[q]), (long long)t, (long long)e->n_springs,
+                e->U_strand / (in.f_f * in.L_f), e->U_nonlocal / (in.f_f * in.L_f),
+                U / (in.f_f * in.L_f), r.gamma0_over_M / (in.f_f * in.L_f),
+                (U - r.gamma0_over_M) / r.gamma0_over_M, e->relaxation_length / in.L_f);
+            assert_int_equal(e->n_springs, per_cell[q] * t);
+            assert_true(e->D_spread < 1e-9 * in.L_f);
+            assert_true(e->balance_error < NF_DECAY_BALANCE_TOL);
+            assert_true(rel(e->U_release_direct, e->U_nonlocal) < INDEPENDENT_TOL);
+            assert_true(rel(U, r.gamma0_over_M) < SUM_3D_TOL);
+            assert_true(e->relaxation_length > 0);
+            nf_state_free(&crit);
+            nf_strand_destroy(&s);
+        }
+        assert_true(rel(g_over_M[1], g_over_M[0]) < THICKNESS_TOL);
+        assert_true(rel(d[1].U_nonlocal, d[0].U_nonlocal) < THICKNESS_TOL);
+        assert_true(rel(d[1].end_distance, d[0].end_distance) < THICKNESS_TOL);
+    }
+}
+
 /* Bad inputs are NF_EINVAL with a message naming the problem; a spring too
  * soft for a positive rest length is refused. A terminal distance reached
  * first is an outcome. */
@@ -355,6 +422,7 @@ int main(void) {
         cmocka_unit_test(test_stiffness_insensitive),
         cmocka_unit_test(test_against_cut_network),
         cmocka_unit_test(test_relaxation_length),
+        cmocka_unit_test(test_3d_equivalents),
         cmocka_unit_test(test_bad_input),
         cmocka_unit_test(test_write_atomic),
     };

@@ -98,7 +98,10 @@ static const char usage_decay[] =
     "a stiff spring that is lengthened step by step until its force falls below\n"
     "decay.force_tol * f_f. The area under the force-distance curve is the energy\n"
     "released nonlocally (U_nonlocal); U_strand is the local part; their sum is\n"
-    "compared with gamma0/M. Writes DIR/decay.csv, DIR/decay.png, DIR/decay.svg,\n"
+    "compared with gamma0/M. In 3D every strand equivalent to the bridging one (same\n"
+    "stretch at h_c: its images along the crack front) gets its own spring, all\n"
+    "lengthened together, and the energies are per strand. Writes DIR/decay.csv,\n"
+    "DIR/decay.png, DIR/decay.svg,\n"
     "DIR/case.ini and DIR/results.json ([decay] keys: netfrac keys).\n"
     "\n"
     "  --set section.key=value   override one key (repeatable), e.g.\n"
@@ -404,6 +407,12 @@ static int cmd_decay(int argc, char **argv) {
            NF_VERSION, c.name, nf_lattice_name(c.lattice.kind),
            (long long)c.lattice.layers, nf_case_law_name(in.law));
     if (dr.end != NF_DECAY_FORCE_TOL) printf("  note               %s\n", dr.message);
+    printf("  springs            %lld  (the bridging strand and its equivalents, cut "
+           "together; energies per strand)\n",
+           (long long)dr.n_springs);
+    if (dr.n_springs > 1)
+        printf("  spread             %.3g L_f  (largest |D_q - D| over the decay)\n",
+               dr.D_spread / in.L_f);
     printf("  U_strand           %.6g f_f L_f  (local)\n", dr.U_strand / fL);
     printf("  U_nonlocal         %.6g f_f L_f  (area under the decay)\n",
            dr.U_nonlocal / fL);

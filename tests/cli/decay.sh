@@ -27,7 +27,7 @@ for f in decay.csv decay.png decay.svg case.ini results.json; do
     [ -s "$tmp/out/$f" ] && ok "$f written" || bad "$f missing"
 done
 head -1 "$tmp/out/decay.csv" |
-    grep -qx "distance,force,U_network,U_with_spring,rest,stretch_max_other" &&
+    grep -qx "distance,force,U_network,U_with_spring,rest,stretch_max_other,work,distance_spread" &&
     ok "decay.csv header" || bad "decay.csv header"
 if python3 - "$tmp/out/results.json" "$tmp/out/decay.csv" <<'PY'; then
 import csv, json, math, sys
@@ -38,7 +38,7 @@ assert doc["case"]["network"]["layers"] == 6
 assert doc["case"]["decay"]["stiffness"] == 1000
 for k in ("U_strand", "U_nonlocal", "U_total", "gamma0_over_M", "relative_difference",
           "end_distance_over_Lf", "relaxation_length_over_Lf", "n_loop",
-          "spring_stiffness", "energy_balance_error", "steps"):
+          "spring_stiffness", "energy_balance_error", "steps", "n_springs"):
     assert k in r and r[k] is not None, k
 assert r["U_strand"] > 0 and r["U_nonlocal"] > 0
 assert math.isclose(r["U_total"], r["U_strand"] + r["U_nonlocal"], rel_tol=1e-12)
@@ -53,6 +53,9 @@ assert len(rows) == r["steps"] + 1
 area = sum(0.5 * (float(a["force"]) + float(b["force"])) *
            (float(b["distance"]) - float(a["distance"])) for a, b in zip(rows, rows[1:]))
 assert math.isclose(area, r["U_nonlocal"], rel_tol=1e-9), (area, r["U_nonlocal"])
+assert r["n_springs"] == 1  # 2D: the bridging strand has no equivalent
+assert math.isclose(float(rows[-1]["work"]), r["U_nonlocal"], rel_tol=1e-12)
+assert all(float(row["distance_spread"]) == 0 for row in rows)
 PY
     ok "results.json: keys, U_total, energy balance, the area of decay.csv"
 else
