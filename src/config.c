@@ -139,7 +139,7 @@ static const key_def keys[] = {
     KD("network", "angle", lattice.angle, "0", "degrees", ANY,
        "lattice rotation, counter-clockwise"),
     KD("network", "notch", lattice.notch, "0.5", "-", OO(0, 1), "crack length / w0"),
-    KI("network", "thickness", lattice.thickness, "2", "-", CC(1, 100000),
+    KI("network", "thickness", lattice.thickness, "1", "-", CC(1, 100000),
        "3D: sample thickness t0 in cube cells (along the crack front z)"),
     KE("network", "z_faces", lattice.z_faces, "periodic", z_faces_names,
        "3D: z faces periodic (an infinitely thick sample) or free"),
