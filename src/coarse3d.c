@@ -144,9 +144,11 @@ static int build_bcc(const nf_lattice_params *p, const nf_coarse_params *cp,
     const double a = nf_lattice_cube_edge(p->kind, p->L0);
     const double H = 0.5 * (double)p->layers, W = p->width_ratio * H; /* units of a */
     const double y_crack = 0.5 * ((double)(p->layers / 2) + 0.5);
+    nf_coarse_params tree = *cp; /* the tree's unit is a; fine_radius is in L0 */
+    tree.fine_radius = cp->fine_radius * p->L0 / a;
     nf_coarse_leaf *L = NULL;
     int64_t nL = 0;
-    NF_TRY(nf_coarse_square_leaves(W, H, cp->tip_fraction * W, y_crack, cp, &L, &nL));
+    NF_TRY(nf_coarse_square_leaves(W, H, cp->tip_fraction * W, y_crack, &tree, &L, &nL));
     sites S = {0};
     strands T = {0};
     nf_network *net = NULL;

@@ -144,7 +144,7 @@ static const key_def keys[] = {
     KE("network", "z_faces", lattice.z_faces, "periodic", z_faces_names,
        "3D: z faces periodic (an infinitely thick sample) or free"),
     KE("network", "coarse", coarse_mode, "off", coarse_names,
-       "coarse-grain far from the crack tip (triangular, square; angle 0)"),
+       "coarse-grain far from the crack tip (triangular, square, bcc, simple_cubic; angle 0)"),
     KD("network", "coarse_fine_radius", coarse.fine_radius, "24", "L0", GE(1),
        "coarse: half-size of the fully resolved box around the crack tip"),
     KD("network", "coarse_level_width", coarse.level_width, "8", "-", GE(2),
