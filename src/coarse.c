@@ -344,12 +344,14 @@ static int validate(const nf_lattice_params *p, const nf_coarse_params *c) {
     if (c->max_level < 0 || c->max_level > MAX_LEVEL)
         return nf_error(NF_EINVAL, "network.coarse_max_level = %lld: must be in [0, %d]",
                         (long long)c->max_level, MAX_LEVEL);
-    double span = (double)p->layers * p->width_ratio; /* cell indices are packed in 29 bits */
+    double span =
+        (double)p->layers * p->width_ratio; /* cell indices are packed in 29 bits */
     if (span > 1e8)
-        return nf_error(NF_EINVAL,
-                        "network.layers = %lld, network.width_ratio = %g: the coarse layout "
-                        "holds samples up to 1e8 layers x width_ratio",
-                        (long long)p->layers, p->width_ratio);
+        return nf_error(
+            NF_EINVAL,
+            "network.layers = %lld, network.width_ratio = %g: the coarse layout "
+            "holds samples up to 1e8 layers x width_ratio",
+            (long long)p->layers, p->width_ratio);
     if (!(p->L0 > 0) || p->layers < 2 || !(p->width_ratio > 0) ||
         !(p->notch >= 0 && p->notch < 1))
         return nf_error(NF_EINVAL, "network: L0 > 0, layers >= 2, width_ratio > 0, notch "
@@ -402,7 +404,8 @@ int nf_coarse_square_leaves(double W, double H, double tipx, double tipy,
         rc = nf_error(NF_ENOMEM, "out of memory building the coarse layout");
     } else {
         for (int64_t k = 0; k < lv.n; k++)
-            if (lv.alive[k]) L[(*n)++] = (nf_coarse_leaf){lv.c[k].level, lv.c[k].i, lv.c[k].j};
+            if (lv.alive[k])
+                L[(*n)++] = (nf_coarse_leaf){lv.c[k].level, lv.c[k].i, lv.c[k].j};
         *out = L;
     }
     free(lv.c), free(lv.alive);

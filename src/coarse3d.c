@@ -40,23 +40,25 @@
 
 static int validate(const nf_lattice_params *p) {
     if (p->kind == NF_LATTICE_DIAMOND)
-        return nf_error(NF_EINVAL,
-                        "network.coarse = auto with network.lattice = diamond: not "
-                        "available (the coarse diamond's atoms are not fine lattice sites); "
-                        "use network.coarse = off");
+        return nf_error(
+            NF_EINVAL,
+            "network.coarse = auto with network.lattice = diamond: not "
+            "available (the coarse diamond's atoms are not fine lattice sites); "
+            "use network.coarse = off");
     if (p->kind != NF_LATTICE_SIMPLE_CUBIC && p->kind != NF_LATTICE_BCC)
         return nf_error(NF_EINVAL, "network.lattice = %s: not a 3D lattice",
                         nf_lattice_name(p->kind));
     if (p->z_faces != NF_Z_PERIODIC)
-        return nf_error(NF_EINVAL,
-                        "network.z_faces = free with network.coarse = auto: the coarse 3D "
-                        "sample is a periodic slab (network.z_faces = periodic)");
+        return nf_error(
+            NF_EINVAL, "network.z_faces = free with network.coarse = auto: the coarse 3D "
+                       "sample is a periodic slab (network.z_faces = periodic)");
     if (p->thickness != 1)
-        return nf_error(NF_EINVAL,
-                        "network.thickness = %lld with network.coarse = auto: the coarse 3D "
-                        "slab is one cube cell thick (a periodic answer does not depend on "
-                        "the thickness); set network.thickness = 1",
-                        (long long)p->thickness);
+        return nf_error(
+            NF_EINVAL,
+            "network.thickness = %lld with network.coarse = auto: the coarse 3D "
+            "slab is one cube cell thick (a periodic answer does not depend on "
+            "the thickness); set network.thickness = 1",
+            (long long)p->thickness);
     if (fmod(p->angle, 360.0) != 0.0)
         return nf_error(NF_EINVAL,
                         "network.angle = %g with network.coarse = auto: coarse-graining "
@@ -201,12 +203,14 @@ static int build_bcc(const nf_lattice_params *p, const nf_coarse_params *cp,
         int64_t m = INT64_C(1) << L[k].level, P = 2 * m * L[k].i, Q = 2 * m * L[k].j;
         int64_t *c = site(&S, P + m, Q + m);
         if (!c || *c < 0) continue;
-        const int64_t cP[4] = {P, P + 2 * m, P + 2 * m, P}, cQ[4] = {Q, Q, Q + 2 * m, Q + 2 * m};
+        const int64_t cP[4] = {P, P + 2 * m, P + 2 * m, P},
+                      cQ[4] = {Q, Q, Q + 2 * m, Q + 2 * m};
         for (int v = 0; v < 4; v++) {
             int64_t *q = site(&S, cP[v], cQ[v]);
             if (!q || *q < 0) continue;
             for (int sgn = -1; sgn <= 1; sgn += 2)
-                if (strand_add(&T, *c, *q, L[k].level, 0.5 * (double)(sgn * m)) < 0) goto oom;
+                if (strand_add(&T, *c, *q, L[k].level, 0.5 * (double)(sgn * m)) < 0)
+                    goto oom;
         }
         /* hanging nodes: the midpoint of an edge of this leaf that is a node */
         if (L[k].level == 0) continue;

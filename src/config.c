@@ -66,9 +66,8 @@ typedef struct key_def {
 
 static const char *const law_names[] = {"mfjc", "linear", "table", NULL};
 static const char *const reference_names[] = {"stress-free", "prestressed", NULL};
-static const char *const lattice_names[] = {"triangular",   "square", "hexagonal",
-                                            "simple_cubic", "bcc",    "diamond",
-                                            NULL};
+static const char *const lattice_names[] = {
+    "triangular", "square", "hexagonal", "simple_cubic", "bcc", "diamond", NULL};
 static const char *const z_faces_names[] = {"periodic", "free", NULL};
 static const char *const coarse_names[] = {"off", "auto", NULL};
 _Static_assert(NF_LAW_TABLE == 2 && NF_REF_PRESTRESSED == 1 && NF_LATTICE_DIAMOND == 5 &&
@@ -144,7 +143,8 @@ static const key_def keys[] = {
     KE("network", "z_faces", lattice.z_faces, "periodic", z_faces_names,
        "3D: z faces periodic (an infinitely thick sample) or free"),
     KE("network", "coarse", coarse_mode, "off", coarse_names,
-       "coarse-grain far from the crack tip (triangular, square, bcc, simple_cubic; angle 0)"),
+       "coarse-grain far from the crack tip (triangular, square, bcc, simple_cubic; "
+       "angle 0)"),
     KD("network", "coarse_fine_radius", coarse.fine_radius, "24", "L0", GE(1),
        "coarse: half-size of the fully resolved box around the crack tip"),
     KD("network", "coarse_level_width", coarse.level_width, "8", "-", GE(2),

@@ -44,14 +44,14 @@
 
 #include "netfrac/status.h"
 
-#define SQRT3    1.7320508075688772935
-#define TOL_CLIP 1e-9 /* clipping tolerance / L0 */
+#define SQRT3     1.7320508075688772935
+#define TOL_CLIP  1e-9 /* clipping tolerance / L0 */
 #define TOL_PLANE 1e-6 /* node-on-plane distance / a, rotated crack plane */
 #define MAX_NODES 2e8  /* 3D samples this big do not fit a direct solver */
 
 /* Unrotated cell in units of a: basis and bond vectors. */
-static int cell_units(nf_lattice_kind kind, double basis[][3], double vec[][3],
-                      int *from, int *n_basis) {
+static int cell_units(nf_lattice_kind kind, double basis[][3], double vec[][3], int *from,
+                      int *n_basis) {
     static const double fcc[4][3] = {{0, 0, 0}, {0, .5, .5}, {.5, 0, .5}, {.5, .5, 0}};
     static const double v4[4][3] = {{1, 1, 1}, {1, -1, -1}, {-1, 1, -1}, {-1, -1, 1}};
     int nb = 0, n = 0;
@@ -113,7 +113,8 @@ void nf_lattice3d_cell(nf_lattice_kind kind, double L0, double angle,
         cell->a1[p] = e1[p], cell->a2[p] = e2[p], cell->a3[p] = e3[p];
     for (int k = 0; k < nb; k++)
         for (int p = 0; p < 3; p++)
-            cell->basis[k][p] = basis[k][0] * e1[p] + basis[k][1] * e2[p] + basis[k][2] * e3[p];
+            cell->basis[k][p] =
+                basis[k][0] * e1[p] + basis[k][1] * e2[p] + basis[k][2] * e3[p];
     for (int b = 0; b < nbond; b++) {
         double q[3]; /* the bond's end, in cell units */
         for (int p = 0; p < 3; p++)
@@ -197,8 +198,8 @@ typedef struct grid {
 static void position(const grid *G, int64_t i, int64_t j, int64_t k, int b, double *x) {
     const nf_lattice_cell *c = &G->cell;
     for (int p = 0; p < 3; p++)
-        x[p] = G->origin[p] + c->basis[b][p] + (double)i * c->a1[p] + (double)j * c->a2[p] +
-               (double)k * c->a3[p];
+        x[p] = G->origin[p] + c->basis[b][p] + (double)i * c->a1[p] +
+               (double)j * c->a2[p] + (double)k * c->a3[p];
 }
 
 static int inside(const grid *G, const double *x) {
@@ -209,8 +210,8 @@ static int inside(const grid *G, const double *x) {
 }
 
 static int64_t *slot(const grid *G, int64_t i, int64_t j, int64_t k, int b) {
-    if (i < G->i0 || i >= G->i0 + G->ni || j < G->j0 || j >= G->j0 + G->nj ||
-        k < G->k0 || k >= G->k0 + G->nk)
+    if (i < G->i0 || i >= G->i0 + G->ni || j < G->j0 || j >= G->j0 + G->nj || k < G->k0 ||
+        k >= G->k0 + G->nk)
         return NULL;
     int64_t q = (((k - G->k0) * G->nj + (j - G->j0)) * G->ni + (i - G->i0));
     return &G->map[q * G->cell.n_basis + b];
@@ -257,9 +258,11 @@ int nf_lattice3d_build(const nf_lattice_params *p, nf_network **out) {
     /* cell range: the box corners in cell coordinates, one cell of margin */
     double umin = INFINITY, umax = -INFINITY, vmin = INFINITY, vmax = -INFINITY;
     for (int q = 0; q < 4; q++) {
-        double x = (q & 1 ? G.w0 : 0.0) - G.origin[0], y = (q & 2 ? G.h0 : 0.0) - G.origin[1];
+        double x = (q & 1 ? G.w0 : 0.0) - G.origin[0],
+               y = (q & 2 ? G.h0 : 0.0) - G.origin[1];
         double u = (cth * x + sth * y) / a, v = (-sth * x + cth * y) / a;
-        umin = fmin(umin, u), umax = fmax(umax, u), vmin = fmin(vmin, v), vmax = fmax(vmax, v);
+        umin = fmin(umin, u), umax = fmax(umax, u), vmin = fmin(vmin, v),
+        vmax = fmax(vmax, v);
     }
     G.i0 = (int64_t)floor(umin) - 1, G.ni = (int64_t)ceil(umax) + 2 - G.i0;
     G.j0 = (int64_t)floor(vmin) - 1, G.nj = (int64_t)ceil(vmax) + 2 - G.j0;

@@ -44,11 +44,13 @@ int nf_network_create(int dim, int64_t n_nodes, int64_t n_strands, nf_network **
     net->weight = malloc(ns * sizeof *net->weight);
     net->broken = calloc(ns, sizeof *net->broken);
     net->crossing = calloc(ns, sizeof *net->crossing);
-    if (!net->X || !net->role || !net->master || !net->ends || !net->level || !net->span || !net->weight ||
-        !net->broken || !net->crossing)
+    if (!net->X || !net->role || !net->master || !net->ends || !net->level ||
+        !net->span || !net->weight || !net->broken || !net->crossing)
         goto oom;
-    for (size_t s = 0; s < ns; s++) net->span[s] = net->weight[s] = 1.0; /* fine strands */
-    for (size_t i = 0; i < 2 * nn; i++) net->master[i] = -1;             /* no hanging */
+    for (size_t s = 0; s < ns; s++)
+        net->span[s] = net->weight[s] = 1.0; /* fine strands */
+    for (size_t i = 0; i < 2 * nn; i++)
+        net->master[i] = -1; /* no hanging */
     *out = net;
     return NF_OK;
 oom:
@@ -174,11 +176,13 @@ static int prune(const nf_network *net, uint8_t *alive) {
        counts as held (like a node with a role) */
     uint8_t *held = calloc((size_t)n + 1, 1);
     if (!held) {
-        rc = nf_error(NF_ENOMEM, "network: out of memory pruning %lld nodes", (long long)n);
+        rc = nf_error(NF_ENOMEM, "network: out of memory pruning %lld nodes",
+                      (long long)n);
         goto done;
     }
     for (int64_t v = 0; v < n; v++) /* 1: has a role, 3: is a master */
-        if (net->master[2 * v] >= 0) held[net->master[2 * v]] = held[net->master[2 * v + 1]] = 3;
+        if (net->master[2 * v] >= 0)
+            held[net->master[2 * v]] = held[net->master[2 * v + 1]] = 3;
     for (int64_t v = 0; v < n; v++)
         held[v] |= net->role[v] != 0;
     for (int64_t v = 0; v < n; v++) {

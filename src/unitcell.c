@@ -109,8 +109,8 @@ static int eval(const cellstate *cs, const double *t, double *E, double *g, doub
                 const int oy = (atom[y] - 1) * d;
                 for (int p = 0; p < d; p++)
                     for (int q = 0; q < d; q++)
-                        H[(oy + q) * nt + ox + p] += sgn[x] * sgn[y] *
-                                                     ((k - a) * n[p] * n[q] + (p == q ? a : 0));
+                        H[(oy + q) * nt + ox + p] +=
+                            sgn[x] * sgn[y] * ((k - a) * n[p] * n[q] + (p == q ? a : 0));
             }
         }
     }

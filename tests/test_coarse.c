@@ -175,8 +175,8 @@ static void test_coarse_vs_full(void **st) {
         assert_true(fabs(dh) < HC_TOL && fabs(dg) < GAMMA_TOL);
         assert_true(coarse.coarse_stretch_max < 0.9);
         /* counted M: coarse crossing strands count with their weight */
-        print_message("  M counted %.6g (full %.6g), closed form %.6g\n", coarse.M_counted,
-                      full.M_counted, coarse.M);
+        print_message("  M counted %.6g (full %.6g), closed form %.6g\n",
+                      coarse.M_counted, full.M_counted, coarse.M);
         assert_true(fabs(coarse.M_counted / full.M_counted - 1.0) < 0.02);
         nf_strand_destroy(&law);
     }
@@ -238,13 +238,15 @@ static void test_coarse_3d(void **st) {
     for (int64_t s = 0; s < coarse->n_strands; s++)
         if (coarse->level[s] > maxlevel) maxlevel = coarse->level[s];
     assert_true(coarse->n_nodes < fine->n_nodes / 4 && hanging > 0 && maxlevel >= 3);
-    double gc, gf, Uc = affine_energy(coarse, law, 1.7, &gc), Uf = affine_energy(fine, law, 1.7, &gf);
+    double gc, gf, Uc = affine_energy(coarse, law, 1.7, &gc),
+                   Uf = affine_energy(fine, law, 1.7, &gf);
     print_message("bcc slab: %lld nodes (full %lld), levels 0..%lld: U %.15g vs %.15g\n",
-                  (long long)coarse->n_nodes, (long long)fine->n_nodes, (long long)maxlevel,
-                  Uc, Uf);
+                  (long long)coarse->n_nodes, (long long)fine->n_nodes,
+                  (long long)maxlevel, Uc, Uf);
     assert_true(fabs(Uc - Uf) <= PATCH_TOL * Uf);
     assert_true(gc <= 1e-12 * Uf && gf <= 1e-12 * Uf);
-    assert_true(fabs(nf_lattice_M_counted(coarse) / nf_lattice_M_counted(fine) - 1) < 1e-12);
+    assert_true(fabs(nf_lattice_M_counted(coarse) / nf_lattice_M_counted(fine) - 1) <
+                1e-12);
     nf_network_destroy(&coarse);
     nf_network_destroy(&fine);
     /* the pure-shear test, coarse vs full, 32 layers */
@@ -259,8 +261,8 @@ static void test_coarse_3d(void **st) {
     assert_int_equal(rc.outcome, NF_OUTCOME_RUPTURE);
     print_message("bcc 32 layers: h_c/h0 %.8g (coarse, %lld nodes) vs %.8g (full, %lld); "
                   "gamma0 %.8g vs %.8g\n",
-                  rc.h_c_over_h0, (long long)rc.nodes, rf.h_c_over_h0, (long long)rf.nodes,
-                  rc.gamma0, rf.gamma0);
+                  rc.h_c_over_h0, (long long)rc.nodes, rf.h_c_over_h0,
+                  (long long)rf.nodes, rc.gamma0, rf.gamma0);
     assert_true(rc.nodes < rf.nodes);
     assert_true(fabs(rc.h_c / rf.h_c - 1) < HC_TOL);
     assert_true(fabs(rc.gamma0 / rf.gamma0 - 1) < GAMMA_TOL);
@@ -276,7 +278,8 @@ static void test_coarse_3d(void **st) {
                {NF_LATTICE_SIMPLE_CUBIC, 2, NF_Z_PERIODIC, "network.thickness"}};
     for (int k = 0; k < 3; k++) {
         nf_lattice_params lp = c.lattice;
-        lp.kind = bad[k].kind, lp.thickness = bad[k].thickness, lp.z_faces = bad[k].z_faces;
+        lp.kind = bad[k].kind, lp.thickness = bad[k].thickness,
+        lp.z_faces = bad[k].z_faces;
         nf_network *net = NULL;
         assert_int_equal(nf_coarse_build(&lp, &c.coarse, &net), NF_EINVAL);
         assert_null(net);
@@ -286,10 +289,8 @@ static void test_coarse_3d(void **st) {
 
 int main(void) {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_all_fine_is_full),
-        cmocka_unit_test(test_patch),
-        cmocka_unit_test(test_coarse_vs_full),
-        cmocka_unit_test(test_bad_layouts),
+        cmocka_unit_test(test_all_fine_is_full), cmocka_unit_test(test_patch),
+        cmocka_unit_test(test_coarse_vs_full),   cmocka_unit_test(test_bad_layouts),
         cmocka_unit_test(test_coarse_3d),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -93,7 +93,8 @@ static void test_lengths_coordination(void **st) {
                 if (net->offset) {
                     double oz = net->offset[3 * s + 2];
                     assert_true(oz == 0.0 || fabs(fabs(oz) - net->t0) < 1e-12);
-                    assert_true(net->offset[3 * s] == 0.0 && net->offset[3 * s + 1] == 0.0);
+                    assert_true(net->offset[3 * s] == 0.0 &&
+                                net->offset[3 * s + 1] == 0.0);
                 }
             }
             assert_true(zf == NF_Z_PERIODIC ? net->offset != NULL : net->offset == NULL);
@@ -116,7 +117,8 @@ static void test_M_counted(void **st) {
     (void)st;
     for (int k = 0; k < 3; k++) {
         nf_network *net = build(KINDS[k], 12, 2.0, 2, NF_Z_PERIODIC, 0.0, 0.5);
-        double a = nf_lattice_cube_edge(KINDS[k], 1.0), M = nf_lattice_M(KINDS[k], 1.0, 0);
+        double a = nf_lattice_cube_edge(KINDS[k], 1.0),
+               M = nf_lattice_M(KINDS[k], 1.0, 0);
         double want = KINDS[k] == NF_LATTICE_SIMPLE_CUBIC ? M * (1 + a / net->w0) : M;
         assert_near(nf_lattice_M_counted(net), want, 1e-12 * M);
         assert_near(net->t0, 2 * a, 1e-12);
@@ -170,8 +172,10 @@ static void test_bad_parameters(void **st) {
 
 int main(void) {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_cells),         cmocka_unit_test(test_lengths_coordination),
-        cmocka_unit_test(test_M_counted),     cmocka_unit_test(test_rotated),
+        cmocka_unit_test(test_cells),
+        cmocka_unit_test(test_lengths_coordination),
+        cmocka_unit_test(test_M_counted),
+        cmocka_unit_test(test_rotated),
         cmocka_unit_test(test_bad_parameters),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

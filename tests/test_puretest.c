@@ -240,7 +240,8 @@ static void test_affine_patch_3d(void **st) {
         assert_int_equal(rep.reason, NF_NEWTON_CONVERGED);
         for (int64_t i = 0; i < net->n_nodes; i++) {
             assert_true(fabs(x[3 * i] - net->X[3 * i]) < AFFINE_TOL * L0);
-            assert_true(fabs(x[3 * i + 1] - lambda * net->X[3 * i + 1]) < AFFINE_TOL * L0);
+            assert_true(fabs(x[3 * i + 1] - lambda * net->X[3 * i + 1]) <
+                        AFFINE_TOL * L0);
             assert_true(fabs(x[3 * i + 2] - net->X[3 * i + 2]) < AFFINE_TOL * L0);
         }
         int64_t loaded = 0; /* strands with a y component (all, in bcc) */
@@ -250,7 +251,7 @@ static void test_affine_patch_3d(void **st) {
             loaded += fabs(v[1]) > 0.1 * L0;
         }
         double La = kinds[k] == NF_LATTICE_BCC ? L0 * sqrt(2.0 / 3 + lambda * lambda / 3)
-                                                : lambda * L0;
+                                               : lambda * L0;
         double u;
         nf_strand_eval(law, La, NULL, NULL, &u);
         double want = (double)loaded * u;
@@ -356,11 +357,16 @@ static void test_simple_cubic_is_square(void **st) {
 
 int main(void) {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_affine_patch), cmocka_unit_test(test_unit_invariance),
-        cmocka_unit_test(test_hc_tolerance), cmocka_unit_test(test_sample_vs_cell),
-        cmocka_unit_test(test_prestressed),  cmocka_unit_test(test_size_convergence),
-        cmocka_unit_test(test_affine_patch_3d), cmocka_unit_test(test_unit_invariance_3d),
-        cmocka_unit_test(test_sample_vs_cell_3d), cmocka_unit_test(test_periodic_vs_free),
+        cmocka_unit_test(test_affine_patch),
+        cmocka_unit_test(test_unit_invariance),
+        cmocka_unit_test(test_hc_tolerance),
+        cmocka_unit_test(test_sample_vs_cell),
+        cmocka_unit_test(test_prestressed),
+        cmocka_unit_test(test_size_convergence),
+        cmocka_unit_test(test_affine_patch_3d),
+        cmocka_unit_test(test_unit_invariance_3d),
+        cmocka_unit_test(test_sample_vs_cell_3d),
+        cmocka_unit_test(test_periodic_vs_free),
         cmocka_unit_test(test_simple_cubic_is_square),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
