@@ -7,7 +7,9 @@
  * 800, 1,600 and 4,000 layers. Hexagonal (no coarse-graining yet): full
  * networks of 80 layers, `python3 bench/core_table.py --lattices hexagonal
  * --layers 40,80 --nonlinearity ...`, doc/benchmarks.md §1; spread = alpha(80)
- * - alpha(40), which says the honeycomb is not size-converged. Every row:
+ * - alpha(40), which says the honeycomb is not size-converged. Simple cubic
+ * (periodic z): the square rows, by the exact equivalence of methods.md §7
+ * (test_puretest.c checks it). Every row:
  * m-FJC, stress-free, L_f/L0 = 6, Lx/L_f = 0.5, angle 0, h_c to 1e-8.
  * Rerun those commands and edit this table (and methods.md §8) together.
  */
@@ -19,6 +21,8 @@
 
 #define SRC_COARSE                                                                       \
     "doc/benchmarks.md §4: coarse-grained, 4000 layers; spread over 400-4000"
+#define SRC_SC                                                                           \
+    "methods.md §7: periodic simple cubic = square lattice; the square rows"
 #define SRC_FULL                                                                         \
     "doc/benchmarks.md §1: full network, 80 layers; spread = alpha(80) - alpha(40)"
 
@@ -32,6 +36,10 @@ static const nf_alpha_row table[] = {
     {NF_LATTICE_HEXAGONAL, 1, 1.84840, 0.04203, 80, SRC_FULL},
     {NF_LATTICE_HEXAGONAL, 100, 2.43722, 0.19944, 80, SRC_FULL},
     {NF_LATTICE_HEXAGONAL, 1e4, 1.96695, 0.32004, 80, SRC_FULL},
+    /* the periodic simple cubic slab is the square lattice (methods §7) */
+    {NF_LATTICE_SIMPLE_CUBIC, 1, 1.04811, 0.00321, 4000, SRC_SC},
+    {NF_LATTICE_SIMPLE_CUBIC, 100, 1.30078, 0.00162, 4000, SRC_SC},
+    {NF_LATTICE_SIMPLE_CUBIC, 1e4, 1.51564, 0.08627, 4000, SRC_SC},
 };
 #define NROWS ((int)(sizeof table / sizeof table[0]))
 
@@ -58,7 +66,7 @@ static int lookup(nf_lattice_kind kind, double r, double *alpha, double *spread,
     if (lo < 0)
         return nf_error(NF_EINVAL,
                         "network.lattice = %s: predict has no measured alpha for this "
-                        "lattice (tabulated: triangular, square, hexagonal)",
+                        "lattice (tabulated: triangular, square, hexagonal, simple_cubic)",
                         nf_lattice_name(kind));
     if (isnan(r)) {
         double amin = INFINITY, amax = -INFINITY, smax = 0;

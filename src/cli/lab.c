@@ -911,8 +911,8 @@ int nf_cli_predict(int argc, char **argv) {
            nf_lattice_name(c.lattice.kind), nf_case_law_name(in.law));
     printf("  f_f, L_f, L0       %.6g [force], %.6g, %.6g [length]\n", pr.f_f, pr.L_f,
            pr.L0);
-    printf("  M                  %.6g  [1/length] (%s)\n", pr.M,
-           pr.M_given ? "given by --M" : "the lattice's closed form at L0");
+    printf("  M                  %.6g  [1/length%s] (%s)\n", pr.M,
+           nf_lattice_dim(c.lattice.kind) == 3 ? "^2" : "", pr.M_given ? "given by --M" : "the lattice's closed form at L0");
     printf("  U_strand           %.6g  [force*length]\n", pr.U_strand);
     if (isnan(pr.K2_over_K1))
         printf("  alpha              %.4g +- %.2g  (no K2/K1 for law = %s: the middle of "
