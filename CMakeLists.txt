@@ -16,6 +16,15 @@ pkg_check_modules(CJSON REQUIRED IMPORTED_TARGET libcjson)
 pkg_check_modules(CMOCKA IMPORTED_TARGET cmocka)
 pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot)
 find_package(OpenMP)
+# PETSc/MPI backend (solver.backend = petsc): optional, on when pkg-config
+# finds PETSc (Debian: petsc-dev). -DNETFRAC_PETSC=OFF builds without it.
+option(NETFRAC_PETSC "build the PETSc/MPI backend if PETSc is found" ON)
+if(NETFRAC_PETSC)
+  pkg_check_modules(PETSC IMPORTED_TARGET PETSc)
+  if(PETSC_FOUND)
+    find_package(MPI COMPONENTS C)
+  endif()
+endif()
 # Debian ships no CMake or pkg-config file for CHOLMOD: find it by hand.
 find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
 find_library(CHOLMOD_LIBRARY cholmod REQUIRED)
@@ -40,12 +49,22 @@ add_library(netfrac_core STATIC
   src/lammps.c
   src/figures.c
   src/decay.c
+  src/petsc_backend.c
 )
 target_include_directories(netfrac_core PUBLIC include PRIVATE src ${CHOLMOD_INCLUDE_DIR})
 target_link_libraries(netfrac_core PUBLIC PkgConfig::INIH PkgConfig::CJSON PkgConfig::PLPLOT
   ${CHOLMOD_LIBRARY} ${SUITESPARSECONFIG_LIBRARY} m)
 if(OpenMP_C_FOUND)
   target_link_libraries(netfrac_core PUBLIC OpenMP::OpenMP_C)
+endif()
+if(PETSC_FOUND AND MPI_C_FOUND)
+  target_compile_definitions(netfrac_core PRIVATE NF_HAVE_PETSC=1)
+  target_link_libraries(netfrac_core PUBLIC PkgConfig::PETSC MPI::MPI_C)
+  set(NETFRAC_HAVE_PETSC ON)
+  message(STATUS "netfrac: PETSc ${PETSC_VERSION} backend on")
+else()
+  set(NETFRAC_HAVE_PETSC OFF)
+  message(STATUS "netfrac: PETSc not found, backend off (solver.backend = cholmod only)")
 endif()
 
 add_executable(netfrac src/cli/main.c)

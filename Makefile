@@ -2,12 +2,16 @@
 BUILD ?= build
 JOBS ?= 2
 
-.PHONY: all deps build run test bench report clean format
+.PHONY: all deps deps-petsc build run test bench report clean format
 
 all: build
 
 deps:
 	@bash scripts/install-deps.sh
+
+# the optional PETSc/MPI backend (solver.backend = petsc) and its MPI tests
+deps-petsc:
+	@bash scripts/install-deps.sh --petsc
 
 $(BUILD)/CMakeCache.txt: | deps
 	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release
@@ -18,7 +22,10 @@ build: deps $(BUILD)/CMakeCache.txt
 run: build
 	./$(BUILD)/netfrac run --out out
 
-test: build
+# with the PETSc backend: reconfigure so a freshly installed PETSc is found
+test: deps-petsc build
+	cmake -S . -B $(BUILD) >/dev/null
+	cmake --build $(BUILD) -j $(JOBS)
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
 
 bench: build

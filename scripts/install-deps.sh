@@ -1,9 +1,12 @@
 #!/usr/bin/env bash
 # Install the Debian packages netfrac needs, only those missing.
 # Used by `make run` and `make test`; safe to run again.
+# --petsc: also the optional PETSc/MPI backend (petsc-dev with OpenMPI,
+# MUMPS, hypre, PTScotch; mpirun), as `make test` and CI use it.
 set -euo pipefail
 pkgs=(cmake make gcc pkg-config libsuitesparse-dev libinih-dev libcjson-dev
       libcmocka-dev libopenblas0-pthread libplplot-dev plplot-driver-cairo python3)
+[ "${1:-}" = "--petsc" ] && pkgs+=(petsc-dev mpi-default-bin)
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

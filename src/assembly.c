@@ -380,11 +380,12 @@ int nf_system_spring_on(nf_system *sys, int64_t i, int64_t j, double k, double r
     const nf_network *net = sys->net;
     if (i < 0 || j < 0 || i >= net->n_nodes || j >= net->n_nodes ||
         net->master[2 * i] >= 0 || net->master[2 * j] >= 0)
-        return nf_error(NF_EINVAL,
-                        "artificial spring between nodes %lld and %lld: a node is a hanging "
-                        "node of a coarse-graining transition (raise "
-                        "network.coarse_fine_radius so the bridging strand is fine)",
-                        (long long)i, (long long)j);
+        return nf_error(
+            NF_EINVAL,
+            "artificial spring between nodes %lld and %lld: a node is a hanging "
+            "node of a coarse-graining transition (raise "
+            "network.coarse_fine_radius so the bridging strand is fine)",
+            (long long)i, (long long)j);
     if (pair_strand(sys, i, j) < 0 || !(k > 0) || !(rest > 0))
         return nf_error(
             NF_EINVAL,
@@ -421,6 +422,22 @@ static inline double strand_vector(const nf_system *sys, const double *x, int64_
     return L;
 }
 
+double nf_system_strand_eval(const nf_system *sys, const double *x, int64_t s, double *n,
+                             double *f, double *k, double *u) {
+    double L = strand_vector(sys, x, s, n);
+    strand_law(sys, s, L, f, k, u);
+    return L;
+}
+
+void nf_system_strand_block(int d, const double *n, double L, double f, double k,
+                            double B[3][3]) {
+    double t = f / L;
+    for (int p = 0; p < d; p++)
+        for (int q = 0; q < d; q++)
+            B[p][q] =
+                (k - t) * n[p] * n[q] + (p == q ? t : 0.0); /* k nn' + f/L (I-nn') */
+}
+
 void nf_system_eval(nf_system *sys, const double *x, int what, double *U) {
     const nf_network *net = sys->net;
     const int d = sys->dim;
@@ -438,9 +455,9 @@ void nf_system_eval(nf_system *sys, const double *x, int what, double *U) {
             continue;
         }
         double n[3];
-        double L = strand_vector(sys, x, s, n);
         double f, k, u;
-        strand_law(sys, s, L, need_f ? &f : NULL, need_k ? &k : NULL, &u);
+        double L = nf_system_strand_eval(sys, x, s, n, need_f ? &f : NULL,
+                                         need_k ? &k : NULL, &u);
         energy += u;
         if (need_f) sys->f_strand[s] = f;
         if (need_k) sys->k_strand[s] = k;
@@ -481,13 +498,8 @@ void nf_system_eval(nf_system *sys, const double *x, int what, double *U) {
                     gk[p] += sys->term_coef[k] * f * n[p]; /* a_k f n */
             }
         if (!(what & NF_EVAL_HESSIAN)) continue;
-        double k = sys->k_strand[s];
-        double t = f / L;
         double B[3][3];
-        for (int p = 0; p < d; p++)
-            for (int q = 0; q < d; q++)
-                B[p][q] =
-                    (k - t) * n[p] * n[q] + (p == q ? t : 0.0); /* k nn' + f/L (I-nn') */
+        nf_system_strand_block(d, n, L, f, sys->k_strand[s], B);
         const int64_t *sl = sys->slot + sys->slot_ptr[s];
         int64_t m = 0;
         for (int64_t a = t0; a < t1; a++)
@@ -500,7 +512,7 @@ void nf_system_eval(nf_system *sys, const double *x, int what, double *U) {
     }
     if (sys->spring.active) {
         const int64_t i = sys->spring.i, j = sys->spring.j;
-        const double f = sys->spring.f, k = sys->spring.k, t = f / sp_L;
+        const double f = sys->spring.f, k = sys->spring.k;
         if (what & NF_EVAL_GRADIENT)
             for (int p = 0; p < d; p++) {
                 sys->g[d * i + p] -= f * sp_n[p];
@@ -513,9 +525,7 @@ void nf_system_eval(nf_system *sys, const double *x, int what, double *U) {
             const int64_t *sl = sys->slot + sys->slot_ptr[s];
             const int64_t t0 = sys->term_ptr[s];
             double B[3][3];
-            for (int p = 0; p < d; p++)
-                for (int q = 0; q < d; q++)
-                    B[p][q] = (k - t) * sp_n[p] * sp_n[q] + (p == q ? t : 0.0);
+            nf_system_strand_block(d, sp_n, sp_L, f, k, B);
             int64_t m = 0;
             for (int64_t a = t0; a < t0 + 2; a++)
                 for (int64_t b = a; b < t0 + 2; b++) {

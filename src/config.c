@@ -68,6 +68,8 @@ static const char *const law_names[] = {"mfjc", "linear", "table", NULL};
 static const char *const reference_names[] = {"stress-free", "prestressed", NULL};
 static const char *const lattice_names[] = {"triangular", "square", "hexagonal", NULL};
 static const char *const coarse_names[] = {"off", "auto", NULL};
+static const char *const backend_names[] = {"cholmod", "petsc", NULL};
+static const char *const petsc_solver_names[] = {"direct", "iterative", NULL};
 _Static_assert(NF_LAW_TABLE == 2 && NF_REF_PRESTRESSED == 1 && NF_LATTICE_HEXAGONAL == 2,
                "name tables follow the enums");
 
@@ -161,6 +163,12 @@ static const key_def keys[] = {
        "give up if nothing breaks below this stretch h/h0"),
     KI("solver", "threads", solver.threads, "0", "-", GE(0),
        "worker threads (0 = all cores)"),
+    KE("solver", "backend", solver.backend, "cholmod", backend_names,
+       "equilibrium solver: CHOLMOD here, or PETSc over the MPI ranks"),
+    KE("solver", "petsc_solver", solver.petsc_solver, "direct", petsc_solver_names,
+       "petsc: MUMPS Cholesky with inertia, or CG + GAMG"),
+    KS("solver", "petsc_options", solver.petsc_options, "", 0,
+       "petsc: extra options, e.g. -ksp_rtol 1e-12 -pc_type hypre"),
 
     KB("output", "curves", write_curves, "true", "write notched.csv, unnotched.csv"),
     KB("output", "vtk", write_vtk, "false",

@@ -13,6 +13,7 @@
 #include <string.h>
 #include <time.h>
 
+#include "netfrac/petsc_backend.h"
 #include "netfrac/status.h"
 
 #define NEUTRAL_SHIFT   1e-10 /* relative to the mean diagonal: "zero" stiffness */
@@ -26,8 +27,9 @@
 struct nf_newton {
     nf_system *sys;
     nf_linsolve *ls;
-    double *gf; /* gradient over free coordinates, size n_free */
-    double *dx; /* Newton step, size n_free */
+    double *gf;      /* gradient over free coordinates, size n_free */
+    double *dx;      /* Newton step, size n_free */
+    nf_petsc *petsc; /* solver.backend = petsc: every solve goes there */
 };
 
 double nf_clock(void) {
@@ -72,9 +74,25 @@ int nf_newton_create(nf_system *sys, nf_newton **out) {
     return NF_OK;
 }
 
+int nf_newton_create_with(nf_system *sys, const nf_solver_params *sp, nf_newton **out) {
+    if (!sp || sp->backend == NF_BACKEND_CHOLMOD) return nf_newton_create(sys, out);
+    *out = NULL;
+    nf_newton *nw = calloc(1, sizeof *nw);
+    if (!nw) return nf_error(NF_ENOMEM, "out of memory creating the Newton solver");
+    nw->sys = sys;
+    int rc = nf_petsc_create(sys, sp, &nw->petsc);
+    if (rc < 0) {
+        free(nw);
+        return rc;
+    }
+    *out = nw;
+    return NF_OK;
+}
+
 void nf_newton_destroy(nf_newton **p) {
     if (!p || !*p) return;
     nf_newton *nw = *p;
+    nf_petsc_destroy(&nw->petsc);
     nf_linsolve_destroy(&nw->ls);
     free(nw->gf);
     free(nw->dx);
@@ -89,7 +107,8 @@ static double mean_diagonal(const nf_system *sys) {
     for (int64_t c = 0; c < sys->n_free; c++)
         sum += fabs(sys->Ax[sys->Ap[c + 1] - 1]);
     double mean = sys->n_free > 0 ? sum / (double)sys->n_free : 1.0;
-    return isfinite(mean) && mean > 0 ? mean : 1.0; /* all-zero (unloaded floppy) Hessian */
+    return isfinite(mean) && mean > 0 ? mean
+                                      : 1.0; /* all-zero (unloaded floppy) Hessian */
 }
 
 /* Factorise H + sigma I with the first sigma of the ladder that works:
@@ -117,7 +136,7 @@ static int factor_shifted(nf_newton *nw, double dscale, double start, double *si
 }
 
 /* Deterministic pseudo-random perturbation of the free coordinates. */
-static void perturb(const nf_system *sys, double *x, double size, int64_t seed) {
+void nf__newton_perturb(const nf_system *sys, double *x, double size, int64_t seed) {
     uint64_t r = 0x9E3779B97F4A7C15ull ^ (uint64_t)seed;
     for (int64_t k = 0; k < sys->n_free; k++) {
         r = r * 6364136223846793005ull + 1442695040888963407ull;
@@ -128,6 +147,7 @@ static void perturb(const nf_system *sys, double *x, double size, int64_t seed) 
 
 int nf_newton_solve(nf_newton *nw, double *x, const nf_newton_params *p,
                     nf_solver_stats *st, nf_newton_report *rep) {
+    if (nw->petsc) return nf_petsc_solve(nw->petsc, x, p, st, rep);
     nf_system *sys = nw->sys;
     const int64_t n = sys->n_free;
     memset(rep, 0, sizeof *rep);
@@ -152,7 +172,8 @@ int nf_newton_solve(nf_newton *nw, double *x, const nf_newton_params *p,
         /* a snap-through (shifted steps along negative curvature) may take
            many iterations while the energy keeps falling: those get a budget
            of their own, 9 x max_iter, before the load step is cut */
-        if (it >= p->max_iter + (escaping < 9 * p->max_iter ? escaping : 9 * p->max_iter)) {
+        if (it >=
+            p->max_iter + (escaping < 9 * p->max_iter ? escaping : 9 * p->max_iter)) {
             rep->reason = NF_NEWTON_MAX_ITER;
             break;
         }
@@ -195,7 +216,7 @@ int nf_newton_solve(nf_newton *nw, double *x, const nf_newton_params *p,
             }
             rep->escapes++;
             st->saddle_escapes++;
-            perturb(sys, x, p->escape_size, rep->escapes);
+            nf__newton_perturb(sys, x, p->escape_size, rep->escapes);
             continue;
         }
         /* Armijo backtracking on the energy */

@@ -104,6 +104,7 @@ typedef struct sample {
     double coarse;       /* longest coarse strand / (m L_f) */
     nf_solver_stats st;
     nf_newton_params np;
+    char detail[160]; /* the backend's words on the last failed solve */
 } sample;
 
 static void sample_free(sample *s) {
@@ -151,7 +152,7 @@ static int sample_create(const nf_case *c, const nf_strand *law, double notch,
     double t0 = nf_clock();
     rc = nf_system_create(s->net, law, threads, &s->sys);
     if (rc < 0) goto fail;
-    rc = nf_newton_create(s->sys, &s->nw);
+    rc = nf_newton_create_with(s->sys, &c->solver, &s->nw);
     if (rc < 0) goto fail;
     s->st.analyses = 1;
     s->st.t_factor += nf_clock() - t0; /* the symbolic analysis */
@@ -184,6 +185,7 @@ static int solve_at(sample *s, double h, int *reason) {
     nf_system_apply_grip(s->sys, h, s->x_try);
     NF_TRY(nf_newton_solve(s->nw, s->x_try, &s->np, &s->st, &rep));
     *reason = rep.reason;
+    memcpy(s->detail, rep.detail, sizeof s->detail);
     if (rep.reason != NF_NEWTON_CONVERGED) return NF_OK;
     double *t = s->x_prev;
     s->x_prev = s->x, s->x = s->x_try, s->x_try = t;
@@ -259,10 +261,10 @@ static int load(driver *d, sample *s, double h_stop, int stop_at_rupture, int *o
                 *outcome = reason == NF_NEWTON_UNSTABLE ? NF_OUTCOME_NO_STABLE_MINIMUM
                                                         : NF_OUTCOME_DIVERGED;
                 snprintf(msg, msg_len,
-                         "%s sample: no equilibrium at h/h0 = %.9g (Newton: %s) with the "
-                         "load step cut to %.3g h0 < solver.dh_min = %.3g",
+                         "%s sample: no equilibrium at h/h0 = %.9g (Newton: %s%s%s) with "
+                         "the load step cut to %.3g h0 < solver.dh_min = %.3g",
                          s->phase, (s->h + dh) / h0, nf_newton_reason_name(reason),
-                         d->dh / h0, sp->dh_min);
+                         s->detail[0] ? "; " : "", s->detail, d->dh / h0, sp->dh_min);
                 return NF_OK;
             }
             continue;
@@ -311,8 +313,9 @@ static int refine(driver *d, sample *s, double *h_c, double *rel_width, int *out
             *outcome = NF_OUTCOME_DIVERGED;
             snprintf(msg, msg_len,
                      "notched sample: no equilibrium at h/h0 = %.12g while "
-                     "locating h_c (Newton: %s)",
-                     hm / s->net->h0, nf_newton_reason_name(reason));
+                     "locating h_c (Newton: %s%s%s)",
+                     hm / s->net->h0, nf_newton_reason_name(reason),
+                     s->detail[0] ? "; " : "", s->detail);
             break;
         }
         double rm = s->stretch - 1.0;
@@ -390,8 +393,8 @@ static int run_once(const nf_case *c, const nf_strand *law, nf_puretest_result *
     if (reason != NF_NEWTON_CONVERGED) {
         r->outcome = NF_OUTCOME_DIVERGED;
         snprintf(r->message, sizeof r->message,
-                 "notched sample: no equilibrium at h0 (Newton: %s)",
-                 nf_newton_reason_name(reason));
+                 "notched sample: no equilibrium at h0 (Newton: %s%s%s)",
+                 nf_newton_reason_name(reason), N.detail[0] ? "; " : "", N.detail);
         goto done;
     }
     N.have_prev = 0;
@@ -461,8 +464,8 @@ static int run_once(const nf_case *c, const nf_strand *law, nf_puretest_result *
     if (reason != NF_NEWTON_CONVERGED) {
         r->outcome = NF_OUTCOME_DIVERGED;
         snprintf(r->message, sizeof r->message,
-                 "un-notched sample: no equilibrium at h0 (Newton: %s)",
-                 nf_newton_reason_name(reason));
+                 "un-notched sample: no equilibrium at h0 (Newton: %s%s%s)",
+                 nf_newton_reason_name(reason), U.detail[0] ? "; " : "", U.detail);
         goto done;
     }
     U.have_prev = 0;
@@ -494,7 +497,8 @@ static int run_once(const nf_case *c, const nf_strand *law, nf_puretest_result *
 done:
     if (N.net) r->notched_stats = N.st;
     if (U.net) r->unnotched_stats = U.st;
-    if (critical && r->outcome != NF_OUTCOME_RUPTURE) nf_state_free(critical); /* outcome > 0 only */
+    if (critical && r->outcome != NF_OUTCOME_RUPTURE)
+        nf_state_free(critical); /* outcome > 0 only */
     sample_free(&N);
     sample_free(&U);
     nf_curve_free(&own);

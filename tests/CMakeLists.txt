@@ -17,3 +17,33 @@ foreach(script ${NF_CLI_TESTS})
   get_filename_component(name ${script} NAME_WE)
   add_test(NAME cli_${name} COMMAND bash ${script} $<TARGET_FILE:netfrac> ${CMAKE_CURRENT_SOURCE_DIR}/data)
 endforeach()
+# The PETSc/MPI backend (built when PETSc is found): PETSc on 1 and 2 ranks
+# against CHOLMOD, direct and iterative, and the failure path.
+if(NETFRAC_HAVE_PETSC AND MPIEXEC_EXECUTABLE)
+  set(NF_MPI_AGREE ${CMAKE_CURRENT_SOURCE_DIR}/mpi/agree.sh)
+  # direct (MUMPS): 1e-8 relative, the h_c tolerance of the case
+  add_test(NAME mpi_agree_triangular_direct COMMAND bash ${NF_MPI_AGREE}
+    $<TARGET_FILE:netfrac> ${MPIEXEC_EXECUTABLE} 1e-8 direct --set network.layers=12)
+  add_test(NAME mpi_agree_square_direct COMMAND bash ${NF_MPI_AGREE}
+    $<TARGET_FILE:netfrac> ${MPIEXEC_EXECUTABLE} 1e-8 direct
+    ${CMAKE_SOURCE_DIR}/examples/square_k2k1_1e4.ini --set network.layers=12)
+  add_test(NAME mpi_agree_hexagonal_direct COMMAND bash ${NF_MPI_AGREE}
+    $<TARGET_FILE:netfrac> ${MPIEXEC_EXECUTABLE} 1e-8 direct
+    --set network.lattice=hexagonal --set network.layers=8)
+  # iterative (CG + GAMG, ksp_rtol 1e-10): Newton's own tolerances still
+  # decide convergence, so h_c is held to the same 1e-8 (solver.hc_tol)
+  add_test(NAME mpi_agree_triangular_iterative COMMAND bash ${NF_MPI_AGREE}
+    $<TARGET_FILE:netfrac> ${MPIEXEC_EXECUTABLE} 1e-8 iterative --set network.layers=12)
+  # square: GAMG's smoothers are an indefinite PC on its nearly singular
+  # Hessian; BoomerAMG is not
+  add_test(NAME mpi_agree_square_iterative COMMAND bash ${NF_MPI_AGREE}
+    $<TARGET_FILE:netfrac> ${MPIEXEC_EXECUTABLE} 1e-8 iterative
+    ${CMAKE_SOURCE_DIR}/examples/square_k2k1_1e4.ini --set network.layers=12
+    "--set=solver.petsc_options=-pc_type hypre")
+  add_test(NAME mpi_failure COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi/failure.sh
+    $<TARGET_FILE:netfrac> ${MPIEXEC_EXECUTABLE})
+  # MPI runs share two cores with everything else: one at a time
+  set_tests_properties(mpi_agree_triangular_direct mpi_agree_square_direct
+    mpi_agree_hexagonal_direct mpi_agree_triangular_iterative
+    mpi_agree_square_iterative mpi_failure PROPERTIES RUN_SERIAL TRUE)
+endif()

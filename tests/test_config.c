@@ -68,6 +68,9 @@ static void test_defaults(void **state) {
     assert_true(c.solver.hc_tol == 1e-8);
     assert_true(c.solver.h_max_over_h0 == 20.0);
     assert_int_equal(c.solver.threads, 0);
+    assert_int_equal(c.solver.backend, NF_BACKEND_CHOLMOD);
+    assert_int_equal(c.solver.petsc_solver, NF_PETSC_DIRECT);
+    assert_string_equal(c.solver.petsc_options, "");
     assert_int_equal(c.write_curves, 1);
     assert_int_equal(c.write_vtk, 0);
     assert_int_equal(nf_case_validate(&c), NF_OK);
@@ -361,6 +364,9 @@ static const char *const every_key[] = {
     "solver.hc_tol",
     "solver.h_max_over_h0",
     "solver.threads",
+    "solver.backend",
+    "solver.petsc_solver",
+    "solver.petsc_options",
     "output.curves",
     "output.vtk",
     "decay.stiffness",
@@ -601,7 +607,8 @@ static void test_long_line(void **state) {
     assert_true(fd >= 0);
     FILE *fp = fdopen(fd, "w");
     fprintf(fp, "[case]\nname = ");
-    for (int i = 0; i < 250; i++) fputc('x', fp);
+    for (int i = 0; i < 250; i++)
+        fputc('x', fp);
     fputc('\n', fp);
     fclose(fp);
     nf_case c;

@@ -87,6 +87,19 @@ enum { NF_EVAL_ENERGY = 1, NF_EVAL_GRADIENT = 2, NF_EVAL_HESSIAN = 4 };
  * when the gradient is asked for. */
 void nf_system_eval(nf_system *sys, const double *x, int what, double *U);
 
+/* One strand's kernel, the one nf_system_eval uses (for backends that
+ * assemble their own share of the strands): strand s at x (size n_full)
+ * gives its unit vector n (size dim), returns its length L, and stores its
+ * force f, stiffness k = dF/dL and energy u (each may be NULL). Its gradient
+ * on term node t_k is a_k f n (sys->term_coef, term_node); its Hessian block
+ * between terms k, l is a_k a_l B. Broken flags are not looked at. */
+double nf_system_strand_eval(const nf_system *sys, const double *x, int64_t s, double *n,
+                             double *f, double *k, double *u);
+
+/* B = k n n' + (f/L)(I - n n') (d x d in the top-left of B). */
+void nf_system_strand_block(int d, const double *n, double L, double f, double k,
+                            double B[3][3]);
+
 /* Energy only at x + t*dx over the free coordinates (dx size n_free), for the
  * line search; does not touch sys->g. */
 double nf_system_energy_along(const nf_system *sys, const double *x, const double *dx,

@@ -17,6 +17,7 @@
 
 #include "netfrac/assembly.h"
 #include "netfrac/linsolve.h"
+#include "netfrac/solver.h"
 
 /* Work counters and where the time went [s]. */
 typedef struct nf_solver_stats {
@@ -55,11 +56,19 @@ typedef struct nf_newton_report {
     double step;     /* last max|dx| [length] */
     double energy;   /* total energy at the end [force*length] */
     int64_t escapes;
+    char detail[160]; /* backend's own words on a failure (PETSc's SNES/KSP
+                         converged reasons), "" if none */
 } nf_newton_report;
 
 typedef struct nf_newton nf_newton; /* workspace, allocated once */
 
 int nf_newton_create(nf_system *sys, nf_newton **out);
+
+/* The same with the backend of sp (sp->backend, and for NF_BACKEND_PETSC
+ * its petsc_* keys): every later nf_newton_solve goes to that backend. With
+ * PETSc the call is collective over MPI_COMM_WORLD. NF_EINVAL if the backend
+ * is not built in. */
+int nf_newton_create_with(nf_system *sys, const nf_solver_params *sp, nf_newton **out);
 void nf_newton_destroy(nf_newton **nw);
 
 /* Minimise from x (size n_full; prescribed coordinates already set by
@@ -68,6 +77,11 @@ void nf_newton_destroy(nf_newton **nw);
  * rep->reason) or a negative status on an error. */
 int nf_newton_solve(nf_newton *nw, double *x, const nf_newton_params *p,
                     nf_solver_stats *stats, nf_newton_report *rep);
+
+/* The deterministic saddle-escape perturbation of the free coordinates of x
+ * (size n_full), amplitude size, seeded by escape number: shared by the
+ * backends so they leave a saddle the same way. */
+void nf__newton_perturb(const nf_system *sys, double *x, double size, int64_t seed);
 
 /* Seconds on a monotonic clock. */
 double nf_clock(void);

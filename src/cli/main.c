@@ -21,6 +21,7 @@
 #include "netfrac/io.h"
 #include "netfrac/lammps.h"
 #include "netfrac/lattice.h"
+#include "netfrac/petsc_backend.h"
 #include "netfrac/puretest.h"
 #include "netfrac/status.h"
 #include "netfrac/strand.h"
@@ -285,13 +286,16 @@ static void print_summary(const nf_case *c, const nf_strand_info *in,
  * there is no answer. Returns 0 or an exit code. */
 static int run_test(nf_case *c, nf_strand *s, nf_puretest_result *r, nf_curve *notched,
                     nf_curve *unnotched, nf_state *critical) {
-    progress_ctx pc = {isatty(STDERR_FILENO), 0};
+    /* with MPI every rank runs the same test; rank 0 alone speaks */
+    const int quiet = nf_petsc_rank() != 0;
+    progress_ctx pc = {isatty(STDERR_FILENO) && !quiet, 0};
     memset(r, 0, sizeof *r);
     int rc = nf_puretest_run(c, s, r, notched, unnotched, critical, progress, &pc);
     if (pc.shown) fprintf(stderr, "\r\033[K");
-    if (rc < 0) return fail(rc);
+    if (rc < 0) return quiet ? (rc == NF_EINVAL ? EXIT_USAGE : EXIT_ERROR) : fail(rc);
     if (r->outcome < 0) {
-        fprintf(stderr, "netfrac: %s: %s\n", nf_outcome_name(r->outcome), r->message);
+        if (!quiet)
+            fprintf(stderr, "netfrac: %s: %s\n", nf_outcome_name(r->outcome), r->message);
         return EXIT_NO_ANSWER;
     }
     if (r->outcome == NF_OUTCOME_NONE) {
@@ -336,6 +340,8 @@ static int cmd_run(int argc, char **argv) {
     code = run_test(&c, s, &r, c.write_curves ? &notched : NULL,
                     c.write_curves ? &unnotched : NULL, c.write_vtk ? &critical : NULL);
     if (code) goto done;
+    code = EXIT_RESULT;
+    if (nf_petsc_rank() != 0) goto done; /* rank 0 writes the outputs */
     rc = nf_io_write_run(a.out, &c, s, &r, c.write_curves ? &notched : NULL,
                          c.write_curves ? &unnotched : NULL,
                          c.write_vtk ? &critical : NULL);
@@ -345,7 +351,6 @@ static int cmd_run(int argc, char **argv) {
     }
     nf_strand_get_info(s, &info);
     print_summary(&c, &info, &r, a.out);
-    code = EXIT_RESULT;
 done:
     nf_curve_free(&notched);
     nf_curve_free(&unnotched);
@@ -997,6 +1002,7 @@ done:
 
 int main(int argc, char **argv) {
     int code;
+    nf_petsc_take_options(&argc, argv); /* -snes_*, -ksp_*, -pc_*, ... for PETSc */
     if (argc < 2) {
         fputs(usage_main, stderr);
         return EXIT_USAGE;
@@ -1032,5 +1038,6 @@ int main(int argc, char **argv) {
         fprintf(stderr, "netfrac: error: cannot write to standard output\n");
         if (code == EXIT_RESULT) code = EXIT_ERROR;
     }
+    nf_petsc_finalize();
     return code;
 }
