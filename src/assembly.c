@@ -380,12 +380,11 @@ int nf_system_spring_on(nf_system *sys, int64_t i, int64_t j, double k, double r
     const nf_network *net = sys->net;
     if (i < 0 || j < 0 || i >= net->n_nodes || j >= net->n_nodes ||
         net->master[2 * i] >= 0 || net->master[2 * j] >= 0)
-        return nf_error(
-            NF_EINVAL,
-            "artificial spring between nodes %lld and %lld: a node is a hanging "
-            "node of a coarse-graining transition (raise "
-            "network.coarse_fine_radius so the bridging strand is fine)",
-            (long long)i, (long long)j);
+        return nf_error(NF_EINVAL,
+                        "artificial spring between nodes %lld and %lld: a node is a hanging "
+                        "node of a coarse-graining transition (raise "
+                        "network.coarse_fine_radius so the bridging strand is fine)",
+                        (long long)i, (long long)j);
     if (pair_strand(sys, i, j) < 0 || !(k > 0) || !(rest > 0))
         return nf_error(
             NF_EINVAL,

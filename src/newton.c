@@ -107,8 +107,7 @@ static double mean_diagonal(const nf_system *sys) {
     for (int64_t c = 0; c < sys->n_free; c++)
         sum += fabs(sys->Ax[sys->Ap[c + 1] - 1]);
     double mean = sys->n_free > 0 ? sum / (double)sys->n_free : 1.0;
-    return isfinite(mean) && mean > 0 ? mean
-                                      : 1.0; /* all-zero (unloaded floppy) Hessian */
+    return isfinite(mean) && mean > 0 ? mean : 1.0; /* all-zero (unloaded floppy) Hessian */
 }
 
 /* Factorise H + sigma I with the first sigma of the ladder that works:
@@ -172,8 +171,7 @@ int nf_newton_solve(nf_newton *nw, double *x, const nf_newton_params *p,
         /* a snap-through (shifted steps along negative curvature) may take
            many iterations while the energy keeps falling: those get a budget
            of their own, 9 x max_iter, before the load step is cut */
-        if (it >=
-            p->max_iter + (escaping < 9 * p->max_iter ? escaping : 9 * p->max_iter)) {
+        if (it >= p->max_iter + (escaping < 9 * p->max_iter ? escaping : 9 * p->max_iter)) {
             rep->reason = NF_NEWTON_MAX_ITER;
             break;
         }

@@ -497,8 +497,7 @@ static int run_once(const nf_case *c, const nf_strand *law, nf_puretest_result *
 done:
     if (N.net) r->notched_stats = N.st;
     if (U.net) r->unnotched_stats = U.st;
-    if (critical && r->outcome != NF_OUTCOME_RUPTURE)
-        nf_state_free(critical); /* outcome > 0 only */
+    if (critical && r->outcome != NF_OUTCOME_RUPTURE) nf_state_free(critical); /* outcome > 0 only */
     sample_free(&N);
     sample_free(&U);
     nf_curve_free(&own);
