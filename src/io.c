@@ -23,6 +23,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include "netfrac/petsc_backend.h"
 #include "netfrac/status.h"
 #include "netfrac/version.h"
 
@@ -191,6 +192,9 @@ static cJSON *results_json(const nf_case *c, const nf_strand *s,
                    &oom);
     nf_io_json_int(o, "factorizations", a->factorizations + b->factorizations, &oom);
     nf_io_json_num(o, "wall_time_s", r->wall_time_s, &oom);
+    /* solver.backend = petsc: the ranks the run was spread over */
+    nf_io_json_int(o, "mpi_ranks", c->solver.backend == NF_BACKEND_PETSC ? nf_petsc_size() : 1,
+                   &oom);
     nf_io_json_str(o, "outcome", nf_outcome_name(r->outcome), &oom);
     nf_io_json_int(o, "outcome_code", r->outcome, &oom);
     nf_io_json_str(o, "message", r->message, &oom);

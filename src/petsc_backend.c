@@ -902,7 +902,12 @@ int nf_petsc_solve(nf_petsc *ps, double *x, const nf_newton_params *p,
     for (;;) {
         ps->saddle = 0;
         PCHK(energy_at(ps, ps->X, &ps->U));
+        /* the KSP solves: what SNESSolve spends outside our callbacks */
+        double t_in = st->t_assembly + st->t_factor + st->t_linesearch, t0 = nf_clock();
         PCHK(SNESSolve(ps->snes, NULL, ps->X));
+        st->t_solve +=
+            fmax(0.0, nf_clock() - t0 -
+                          (st->t_assembly + st->t_factor + st->t_linesearch - t_in));
         SNESConvergedReason sr;
         PCHK(SNESGetConvergedReason(ps->snes, &sr));
         if (sr > 0) {
