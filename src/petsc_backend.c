@@ -159,9 +159,9 @@ int nf_petsc_available(void) {
 
 /* PETSc option families a user may pass on the command line. */
 static int is_petsc_option(const char *a) {
-    static const char *const prefix[] = {
-        "-snes_",    "-ksp_",   "-pc_",     "-mat_",       "-log_", "-info",
-        "-options_", "-malloc", "-memory_", "-help_petsc", NULL};
+    static const char *const prefix[] = {"-snes_",    "-ksp_",   "-pc_",     "-mat_",
+                                         "-mg_",      "-sub_",   "-log_",    "-info",
+                                         "-options_", "-malloc", "-memory_", NULL};
     if (a[0] != '-' || a[1] == '-') return 0;
     for (int i = 0; prefix[i]; i++)
         if (!strncmp(a, prefix[i], strlen(prefix[i]))) return 1;
@@ -632,13 +632,24 @@ done:
     return rc;
 }
 
-/* -mat_mumps_icntl_13 1 unless given: MUMPS then counts the inertia on
- * every rank instead of leaving the root front to ScaLAPACK, which does not
- * report it. */
+/* Defaults PETSc's options can override. -mat_mumps_icntl_13 1: MUMPS then
+ * counts the inertia on every rank instead of leaving the root front to
+ * ScaLAPACK, which does not report it. */
 static void default_options(void) {
-    PetscBool set = PETSC_FALSE;
-    PetscOptionsHasName(NULL, NULL, "-mat_mumps_icntl_13", &set);
-    if (!set) PetscOptionsSetValue(NULL, "-mat_mumps_icntl_13", "1");
+    /* -mg_levels_ksp_chebyshev_esteig 0,0.05,0,1.5 unless given: with
+     * PETSc's 1.1 margin on the largest eigenvalue estimate GAMG's
+     * Chebyshev smoothers became an indefinite preconditioner
+     * (KSP_DIVERGED_INDEFINITE_PC, then no stable minimum) on the triangular
+     * lattice at 40 layers near h_c; 1.5 cured it */
+    static const char *const def[][2] = {
+        {"-mat_mumps_icntl_13", "1"},
+        {"-mg_levels_ksp_chebyshev_esteig", "0,0.05,0,1.5"},
+    };
+    for (size_t i = 0; i < sizeof def / sizeof def[0]; i++) {
+        PetscBool set = PETSC_FALSE;
+        PetscOptionsHasName(NULL, NULL, def[i][0], &set);
+        if (!set) PetscOptionsSetValue(NULL, def[i][0], def[i][1]);
+    }
 }
 
 int nf_petsc_create(nf_system *sys, const nf_solver_params *sp, nf_petsc **out) {

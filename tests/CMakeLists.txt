@@ -34,16 +34,19 @@ if(NETFRAC_HAVE_PETSC AND MPIEXEC_EXECUTABLE)
   # decide convergence, so h_c is held to the same 1e-8 (solver.hc_tol)
   add_test(NAME mpi_agree_triangular_iterative COMMAND bash ${NF_MPI_AGREE}
     $<TARGET_FILE:netfrac> ${MPIEXEC_EXECUTABLE} 1e-8 iterative --set network.layers=12)
-  # square: GAMG's smoothers are an indefinite PC on its nearly singular
-  # Hessian; BoomerAMG is not
   add_test(NAME mpi_agree_square_iterative COMMAND bash ${NF_MPI_AGREE}
     $<TARGET_FILE:netfrac> ${MPIEXEC_EXECUTABLE} 1e-8 iterative
-    ${CMAKE_SOURCE_DIR}/examples/square_k2k1_1e4.ini --set network.layers=12
-    "--set=solver.petsc_options=-pc_type hypre")
+    ${CMAKE_SOURCE_DIR}/examples/square_k2k1_1e4.ini --set network.layers=12)
+  # options pass through (case key and command line): BoomerAMG instead of GAMG
+  add_test(NAME mpi_agree_square_hypre COMMAND bash ${NF_MPI_AGREE}
+    $<TARGET_FILE:netfrac> ${MPIEXEC_EXECUTABLE} 1e-8 iterative
+    ${CMAKE_SOURCE_DIR}/examples/square_k2k1_1e4.ini --set network.layers=10
+    "--set=solver.petsc_options=-pc_type hypre" -ksp_rtol 1e-11)
   add_test(NAME mpi_failure COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi/failure.sh
     $<TARGET_FILE:netfrac> ${MPIEXEC_EXECUTABLE})
   # MPI runs share two cores with everything else: one at a time
   set_tests_properties(mpi_agree_triangular_direct mpi_agree_square_direct
     mpi_agree_hexagonal_direct mpi_agree_triangular_iterative
-    mpi_agree_square_iterative mpi_failure PROPERTIES RUN_SERIAL TRUE)
+    mpi_agree_square_iterative mpi_agree_square_hypre mpi_failure
+    PROPERTIES RUN_SERIAL TRUE)
 endif()

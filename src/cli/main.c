@@ -332,9 +332,15 @@ static int cmd_run(int argc, char **argv) {
         goto done;
     }
     int rc = load_case(&a, &c);
+    if (rc >= 0 && nf_petsc_size() > 1 && c.solver.backend != NF_BACKEND_PETSC)
+        rc = nf_error(NF_EINVAL,
+                      "%d MPI ranks with solver.backend = cholmod: every rank "
+                      "would solve the whole case; set solver.backend = petsc",
+                      nf_petsc_size());
     if (rc >= 0) rc = make_strand(&c, &s);
     if (rc < 0) {
-        code = fail(rc);
+        code =
+            nf_petsc_rank() == 0 ? fail(rc) : (rc == NF_EINVAL ? EXIT_USAGE : EXIT_ERROR);
         goto done;
     }
     code = run_test(&c, s, &r, c.write_curves ? &notched : NULL,
@@ -1014,6 +1020,14 @@ int main(int argc, char **argv) {
     } else if (!strcmp(cmd, "--version") || !strcmp(cmd, "-V")) {
         printf("netfrac %s\n", NF_VERSION);
         code = EXIT_RESULT;
+    } else if (nf_petsc_size() > 1 && strcmp(cmd, "run") != 0) {
+        /* every rank would write the same files */
+        if (nf_petsc_rank() == 0)
+            fprintf(stderr,
+                    "netfrac: '%s' runs in one process; of the commands only 'run' "
+                    "spreads over MPI ranks (solver.backend = petsc)\n",
+                    cmd);
+        code = EXIT_USAGE;
     } else if (!strcmp(cmd, "run")) {
         code = cmd_run(argc - 2, argv + 2);
     } else if (!strcmp(cmd, "strand")) {
