@@ -42,11 +42,15 @@ if(NETFRAC_HAVE_PETSC AND MPIEXEC_EXECUTABLE)
     $<TARGET_FILE:netfrac> ${MPIEXEC_EXECUTABLE} 1e-8 iterative
     ${CMAKE_SOURCE_DIR}/examples/square_k2k1_1e4.ini --set network.layers=10
     "--set=solver.petsc_options=-pc_type hypre" -ksp_rtol 1e-11)
+  # coarse-grained: hanging nodes expand a strand over up to 16 terms
+  add_test(NAME mpi_agree_coarse_direct COMMAND bash ${NF_MPI_AGREE}
+    $<TARGET_FILE:netfrac> ${MPIEXEC_EXECUTABLE} 1e-8 direct --set network.coarse=auto
+    --set network.layers=64 --set network.coarse_fine_radius=8)
   add_test(NAME mpi_failure COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi/failure.sh
     $<TARGET_FILE:netfrac> ${MPIEXEC_EXECUTABLE})
   # MPI runs share two cores with everything else: one at a time
   set_tests_properties(mpi_agree_triangular_direct mpi_agree_square_direct
     mpi_agree_hexagonal_direct mpi_agree_triangular_iterative
-    mpi_agree_square_iterative mpi_agree_square_hypre mpi_failure
+    mpi_agree_square_iterative mpi_agree_square_hypre mpi_agree_coarse_direct mpi_failure
     PROPERTIES RUN_SERIAL TRUE)
 endif()
