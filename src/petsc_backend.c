@@ -800,6 +800,9 @@ int nf_petsc_create(nf_system *sys, const nf_solver_params *sp, nf_petsc **out) 
            (KSP_DIVERGED_INDEFINITE_PC): -pc_type hypre works there */
         PCHK(KSPSetType(ps->ksp, KSPCG));
         PCHK(PCSetType(pc, PCGAMG));
+        /* the pattern never changes: keep the coarse spaces across Newton
+           iterations, only the Galerkin products are redone */
+        PCHK(PCGAMGSetReuseInterpolation(pc, PETSC_TRUE));
         PCHK(KSPSetTolerances(ps->ksp, 1e-10, 1e-50, PETSC_DEFAULT, 10000));
     }
     PCHK(SNESSetFromOptions(ps->snes));
