@@ -78,6 +78,10 @@ static const char usage_run[] =
     "  --out DIR                 output directory (default: out; created)\n"
     "  -h, --help                this help\n"
     "\n"
+    "With --set solver.backend=petsc under mpirun/srun the equilibria are solved\n"
+    "by PETSc over the ranks; PETSc's options (-snes_*, -ksp_*, -pc_*, -mat_*,\n"
+    "-log_view, ...) after the case file go to PETSc (doc/cluster.md).\n"
+    "\n"
     "Exit codes: 0 result, 1 error, 2 invalid input, 3 the test gave no answer.\n";
 
 static const char usage_strand[] =
