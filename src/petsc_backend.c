@@ -795,9 +795,9 @@ int nf_petsc_create(nf_system *sys, const nf_solver_params *sp, nf_petsc **out) 
         PCHK(PCFactorSetMatSolverType(pc, MATSOLVERMUMPS));
     } else {
         /* GAMG: 5x faster than BoomerAMG on the triangular lattice (40
-           layers); on the nearly singular Hessians of the square and
-           hexagonal lattices its Chebyshev smoothers make an indefinite PC
-           (KSP_DIVERGED_INDEFINITE_PC): -pc_type hypre works there */
+           layers), with the Chebyshev margin of default_options (PETSc's
+           own made it an indefinite PC near h_c); -pc_type hypre is the
+           alternative */
         PCHK(KSPSetType(ps->ksp, KSPCG));
         PCHK(PCSetType(pc, PCGAMG));
         /* the pattern never changes: keep the coarse spaces across Newton
