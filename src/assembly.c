@@ -438,6 +438,22 @@ static inline double strand_vector(const nf_system *sys, const double *x, int64_
     return L;
 }
 
+double nf_system_strand_eval(const nf_system *sys, const double *x, int64_t s, double *n,
+                             double *f, double *k, double *u) {
+    double L = strand_vector(sys, x, s, n);
+    strand_law(sys, s, L, f, k, u);
+    return L;
+}
+
+void nf_system_strand_block(int d, const double *n, double L, double f, double k,
+                            double B[3][3]) {
+    double t = f / L;
+    for (int p = 0; p < d; p++)
+        for (int q = 0; q < d; q++)
+            B[p][q] =
+                (k - t) * n[p] * n[q] + (p == q ? t : 0.0); /* k nn' + f/L (I-nn') */
+}
+
 /* Add tension f and stiffness k of a force law on the geometry of strand s
  * (length L, direction n) to the gradient and/or the Hessian: a strand, or
  * an artificial spring on its terms and slots. */
@@ -452,12 +468,8 @@ static void scatter(nf_system *sys, int64_t s, int what, double f, double k, dou
                 ga[p] += sys->term_coef[a] * f * n[p]; /* a_k f n */
         }
     if (!(what & NF_EVAL_HESSIAN)) return;
-    double t = f / L;
     double B[3][3];
-    for (int p = 0; p < d; p++)
-        for (int q = 0; q < d; q++)
-            B[p][q] =
-                (k - t) * n[p] * n[q] + (p == q ? t : 0.0); /* k nn' + f/L (I-nn') */
+    nf_system_strand_block(d, n, L, f, k, B);
     const int64_t *sl = sys->slot + sys->slot_ptr[s];
     int64_t m = 0;
     for (int64_t a = t0; a < t1; a++)
@@ -485,9 +497,9 @@ void nf_system_eval(nf_system *sys, const double *x, int what, double *U) {
             continue;
         }
         double n[3];
-        double L = strand_vector(sys, x, s, n);
         double f, k, u;
-        strand_law(sys, s, L, need_f ? &f : NULL, need_k ? &k : NULL, &u);
+        double L = nf_system_strand_eval(sys, x, s, n, need_f ? &f : NULL,
+                                         need_k ? &k : NULL, &u);
         energy += u;
         if (need_f) sys->f_strand[s] = f;
         if (need_k) sys->k_strand[s] = k;

@@ -21,6 +21,7 @@
 #include "netfrac/io.h"
 #include "netfrac/lammps.h"
 #include "netfrac/lattice.h"
+#include "netfrac/petsc_backend.h"
 #include "netfrac/puretest.h"
 #include "netfrac/status.h"
 #include "netfrac/strand.h"
@@ -84,6 +85,10 @@ static const char usage_run[] =
     "                            --set network.layers=8 --set strand.f_f=2\n"
     "  --out DIR                 output directory (default: out; created)\n"
     "  -h, --help                this help\n"
+    "\n"
+    "With --set solver.backend=petsc under mpirun/srun the equilibria are solved\n"
+    "by PETSc over the ranks; PETSc's options (-snes_*, -ksp_*, -pc_*, -mat_*,\n"
+    "-log_view, ...) after the case file go to PETSc (doc/cluster.md).\n"
     "\n"
     "Exit codes: 0 result, 1 error, 2 invalid input, 3 the test gave no answer.\n";
 
@@ -294,13 +299,16 @@ static void print_summary(const nf_case *c, const nf_strand_info *in,
  * there is no answer. Returns 0 or an exit code. */
 static int run_test(nf_case *c, nf_strand *s, nf_puretest_result *r, nf_curve *notched,
                     nf_curve *unnotched, nf_state *critical) {
-    progress_ctx pc = {isatty(STDERR_FILENO), 0};
+    /* with MPI every rank runs the same test; rank 0 alone speaks */
+    const int quiet = nf_petsc_rank() != 0;
+    progress_ctx pc = {isatty(STDERR_FILENO) && !quiet, 0};
     memset(r, 0, sizeof *r);
     int rc = nf_puretest_run(c, s, r, notched, unnotched, critical, progress, &pc);
     if (pc.shown) fprintf(stderr, "\r\033[K");
-    if (rc < 0) return fail(rc);
+    if (rc < 0) return quiet ? (rc == NF_EINVAL ? EXIT_USAGE : EXIT_ERROR) : fail(rc);
     if (r->outcome < 0) {
-        fprintf(stderr, "netfrac: %s: %s\n", nf_outcome_name(r->outcome), r->message);
+        if (!quiet)
+            fprintf(stderr, "netfrac: %s: %s\n", nf_outcome_name(r->outcome), r->message);
         return EXIT_NO_ANSWER;
     }
     if (r->outcome == NF_OUTCOME_NONE) {
@@ -337,14 +345,22 @@ static int cmd_run(int argc, char **argv) {
         goto done;
     }
     int rc = load_case(&a, &c);
+    if (rc >= 0 && nf_petsc_size() > 1 && c.solver.backend != NF_BACKEND_PETSC)
+        rc = nf_error(NF_EINVAL,
+                      "%d MPI ranks with solver.backend = cholmod: every rank "
+                      "would solve the whole case; set solver.backend = petsc",
+                      nf_petsc_size());
     if (rc >= 0) rc = make_strand(&c, &s);
     if (rc < 0) {
-        code = fail(rc);
+        code =
+            nf_petsc_rank() == 0 ? fail(rc) : (rc == NF_EINVAL ? EXIT_USAGE : EXIT_ERROR);
         goto done;
     }
     code = run_test(&c, s, &r, c.write_curves ? &notched : NULL,
                     c.write_curves ? &unnotched : NULL, c.write_vtk ? &critical : NULL);
     if (code) goto done;
+    code = EXIT_RESULT;
+    if (nf_petsc_rank() != 0) goto done; /* rank 0 writes the outputs */
     rc = nf_io_write_run(a.out, &c, s, &r, c.write_curves ? &notched : NULL,
                          c.write_curves ? &unnotched : NULL,
                          c.write_vtk ? &critical : NULL);
@@ -354,7 +370,6 @@ static int cmd_run(int argc, char **argv) {
     }
     nf_strand_get_info(s, &info);
     print_summary(&c, &info, &r, a.out);
-    code = EXIT_RESULT;
 done:
     nf_curve_free(&notched);
     nf_curve_free(&unnotched);
@@ -1012,6 +1027,7 @@ done:
 
 int main(int argc, char **argv) {
     int code;
+    nf_petsc_take_options(&argc, argv); /* -snes_*, -ksp_*, -pc_*, ... for PETSc */
     if (argc < 2) {
         fputs(usage_main, stderr);
         return EXIT_USAGE;
@@ -1023,6 +1039,14 @@ int main(int argc, char **argv) {
     } else if (!strcmp(cmd, "--version") || !strcmp(cmd, "-V")) {
         printf("netfrac %s\n", NF_VERSION);
         code = EXIT_RESULT;
+    } else if (nf_petsc_size() > 1 && strcmp(cmd, "run") != 0) {
+        /* every rank would write the same files */
+        if (nf_petsc_rank() == 0)
+            fprintf(stderr,
+                    "netfrac: '%s' runs in one process; of the commands only 'run' "
+                    "spreads over MPI ranks (solver.backend = petsc)\n",
+                    cmd);
+        code = EXIT_USAGE;
     } else if (!strcmp(cmd, "run")) {
         code = cmd_run(argc - 2, argv + 2);
     } else if (!strcmp(cmd, "strand")) {
@@ -1053,5 +1077,6 @@ int main(int argc, char **argv) {
         fprintf(stderr, "netfrac: error: cannot write to standard output\n");
         if (code == EXIT_RESULT) code = EXIT_ERROR;
     }
+    nf_petsc_finalize();
     return code;
 }
