@@ -656,9 +656,9 @@ int nf_petsc_create(nf_system *sys, const nf_solver_params *sp, nf_petsc **out) 
     *out = NULL;
     int rc = initialise(sp);
     if (rc < 0) return rc;
-    if (sys->spring.active)
+    if (sys->n_springs > 0)
         return nf_error(NF_EINVAL, "solver.backend = petsc does not carry the force "
-                                   "decay's spring (run `netfrac decay` with cholmod)");
+                                   "decay's springs (run `netfrac decay` with cholmod)");
     nf_petsc *ps = calloc(1, sizeof *ps);
     int *owner = NULL;
     PetscInt *nnz_d = NULL, *nnz_o = NULL;

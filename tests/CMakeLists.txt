@@ -46,11 +46,19 @@ if(NETFRAC_HAVE_PETSC AND MPIEXEC_EXECUTABLE)
   add_test(NAME mpi_agree_coarse_direct COMMAND bash ${NF_MPI_AGREE}
     $<TARGET_FILE:netfrac> ${MPIEXEC_EXECUTABLE} 1e-8 direct --set network.coarse=auto
     --set network.layers=64 --set network.coarse_fine_radius=8)
+  # 3D: periodic z offsets and three coordinates per node reach the backend
+  add_test(NAME mpi_agree_bcc_direct COMMAND bash ${NF_MPI_AGREE}
+    $<TARGET_FILE:netfrac> ${MPIEXEC_EXECUTABLE} 1e-8 direct --set network.lattice=bcc
+    --set network.layers=8 --set network.thickness=2)
+  add_test(NAME mpi_agree_diamond_direct COMMAND bash ${NF_MPI_AGREE}
+    $<TARGET_FILE:netfrac> ${MPIEXEC_EXECUTABLE} 1e-8 direct --set network.lattice=diamond
+    --set network.layers=8)
   add_test(NAME mpi_failure COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi/failure.sh
     $<TARGET_FILE:netfrac> ${MPIEXEC_EXECUTABLE})
   # MPI runs share two cores with everything else: one at a time
   set_tests_properties(mpi_agree_triangular_direct mpi_agree_square_direct
     mpi_agree_hexagonal_direct mpi_agree_triangular_iterative
-    mpi_agree_square_iterative mpi_agree_square_hypre mpi_agree_coarse_direct mpi_failure
+    mpi_agree_square_iterative mpi_agree_square_hypre mpi_agree_coarse_direct
+    mpi_agree_bcc_direct mpi_agree_diamond_direct mpi_failure
     PROPERTIES RUN_SERIAL TRUE)
 endif()
