@@ -14,8 +14,9 @@
  * simple_cubic: the periodic slab is the square lattice of spacing a in x-y
  *   with the z strands joining a node to its own image (constant length a, no
  *   energy, dropped): the 2D square coarse network (coarse.c), lifted to z = 0.
- * bcc: the square cell tree of coarse.c (edge m a per leaf; 2:1 balance,
- *   fine sides, whole-row grips) filled with bcc cells: the 4 corners and
+ * bcc: the square cell tree of coarse.c (edge m a per leaf; 2:1 balance;
+ *   cells that cross a side or a grip are refined, a cell whose edge lies on
+ *   one keeps its level) filled with bcc cells: the 4 corners and
  *   the body centre of each leaf are nodes, and the centre is joined to each
  *   corner by two strands, with z components +-m a/2 (the two corners above
  *   and below, one node in the slab). Every strand belongs to one leaf, so
@@ -25,8 +26,9 @@
  *   hanging node tied to that edge's midpoint (not across the notch).
  * diamond: refused; its coarse atoms at 2a (fcc + (1/4,1/4,1/4)) are not
  *   fine diamond sites, so coarse and fine levels do not share nodes.
- * Roles, crack plane, notch and pruning as in lattice3d.c (the sides are
- * fine, so LEFT/RIGHT are the nodes within a of the side).
+ * Roles, crack plane, notch and pruning as in lattice3d.c: LEFT/RIGHT are
+ * the nodes within a of a side (where a coarse cell meets the side, its
+ * corners on it; the fine lattice also holds its first centres).
  */
 #include <math.h>
 #include <stdlib.h>

@@ -137,9 +137,9 @@ int nf_figure_network(const nf_state *critical, const nf_strand *s,
             v[k] = NAN;
             continue;
         }
-        const double *a = critical->x + d * net->ends[2 * k];
-        const double *b = critical->x + d * net->ends[2 * k + 1];
-        double L = hypot(b[0] - a[0], b[1] - a[1]), m = net->span[k], u = 0.0;
+        double vec[3]; /* 3D: z and the periodic offset count */
+        double L = nf_network_strand_vector(net, critical->x, k, vec), m = net->span[k],
+               u = 0.0;
         nf_strand_eval(s, L / m, NULL, NULL, &u);
         /* a coarse strand stores E = w m u(L/m) for the w m fine strands it stands
          * for: colour by the energy of each of them, u(L/m), comparable across

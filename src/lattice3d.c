@@ -19,7 +19,9 @@
  *   faces (every node has 0 <= z < t0; a bond reaching cell k' outside wraps
  *   to k' mod thickness and its strand carries the offset (k' - k'') / thickness
  *   * t0 e_z); with free z faces the box is [0, t0] closed, both face layers
- *   included, and no strand wraps.
+ *   included, and no strand wraps. A bond from a node to its own periodic
+ *   image (simple cubic one cell thick: the bond along z) has the constant
+ *   length t0 and no energy to vary: it is not made a strand.
  * Crack plane: angle 0: y_crack = (floor(layers/2) + 1/2) s, midway between two
  *   atom layers (as for the triangular and square lattices); other angles:
  *   h0/2 moved off any node level (lattice.c).
@@ -297,7 +299,7 @@ int nf_lattice3d_build(const nf_lattice_params *p, nf_network **out) {
                         int64_t v = *slot(&G, i, j, k, G.cell.bond_from[e]);
                         double dz;
                         int64_t u = v < 0 ? -1 : neighbour(&G, i, j, k, e, &dz);
-                        if (u < 0) continue;
+                        if (u < 0 || u == v) continue; /* a node's own image: no strand */
                         if (pass == 1) {
                             net->ends[2 * m] = v;
                             net->ends[2 * m + 1] = u;

@@ -214,6 +214,7 @@ static void test_affine_patch_3d(void **st) {
     for (int k = 0; k < 2; k++) {
         nf_case c;
         small_case(&c, kinds[k], 6, 100.0);
+        c.lattice.thickness = 2; /* strands wrap round z (one cell: only bcc's do) */
         nf_strand *law = case_law(&c);
         nf_lattice_params lp = c.lattice;
         lp.notch = 0.0;
