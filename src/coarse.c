@@ -118,6 +118,7 @@ typedef struct cell {
 
 typedef struct geom {
     int square;          /* 1 square cells, 0 triangles */
+    int hex;             /* 1 honeycomb: triangles of its B sublattice hold stars */
     double b1[2], b2[2]; /* level-0 lattice vectors (L0 = 1) */
     double W, H;         /* sample width, height (L0 = 1) */
     double tipx, tipy;   /* layout centre */
@@ -319,12 +320,8 @@ typedef struct edge_acc {
 } edge_acc;
 
 static int validate(const nf_lattice_params *p, const nf_coarse_params *c) {
-    if (p->kind == NF_LATTICE_HEXAGONAL)
-        return nf_error(NF_EINVAL,
-                        "network.coarse = auto with network.lattice = hexagonal: not "
-                        "available yet (the honeycomb's coarse cells do not nest); use "
-                        "network.coarse = off");
-    if (p->kind != NF_LATTICE_TRIANGULAR && p->kind != NF_LATTICE_SQUARE)
+    if (p->kind != NF_LATTICE_TRIANGULAR && p->kind != NF_LATTICE_SQUARE &&
+        p->kind != NF_LATTICE_HEXAGONAL)
         return nf_error(NF_EINVAL, "network.lattice = %d: unknown", (int)p->kind);
     if (fmod(p->angle, 360.0) != 0.0)
         return nf_error(NF_EINVAL,
@@ -340,12 +337,14 @@ static int validate(const nf_lattice_params *p, const nf_coarse_params *c) {
     if (c->max_level < 0 || c->max_level > MAX_LEVEL)
         return nf_error(NF_EINVAL, "network.coarse_max_level = %lld: must be in [0, %d]",
                         (long long)c->max_level, MAX_LEVEL);
-    double span = (double)p->layers * p->width_ratio; /* cell indices are packed in 29 bits */
+    double span =
+        (double)p->layers * p->width_ratio; /* cell indices are packed in 29 bits */
     if (span > 1e8)
-        return nf_error(NF_EINVAL,
-                        "network.layers = %lld, network.width_ratio = %g: the coarse layout "
-                        "holds samples up to 1e8 layers x width_ratio",
-                        (long long)p->layers, p->width_ratio);
+        return nf_error(
+            NF_EINVAL,
+            "network.layers = %lld, network.width_ratio = %g: the coarse layout "
+            "holds samples up to 1e8 layers x width_ratio",
+            (long long)p->layers, p->width_ratio);
     if (!(p->L0 > 0) || p->layers < 2 || !(p->width_ratio > 0) ||
         !(p->notch >= 0 && p->notch < 1))
         return nf_error(NF_EINVAL, "network: L0 > 0, layers >= 2, width_ratio > 0, notch "
@@ -357,16 +356,26 @@ int nf_coarse_build(const nf_lattice_params *p, const nf_coarse_params *cp,
                     nf_network **out) {
     *out = NULL;
     NF_TRY(validate(p, cp));
-    const int tri = p->kind == NF_LATTICE_TRIANGULAR;
+    const int hex = p->kind == NF_LATTICE_HEXAGONAL;
+    const int tri = p->kind == NF_LATTICE_TRIANGULAR || hex;
     geom g;
     memset(&g, 0, sizeof g);
     g.square = !tri;
-    g.b1[0] = 1, g.b1[1] = 0;
-    g.b2[0] = tri ? 0.5 : 0.0, g.b2[1] = tri ? 0.5 * SQRT3 : 1.0;
+    g.hex = hex;
+    /* the honeycomb's cells are triangles of its B sublattice, a triangular
+       lattice of spacing sqrt3 L0 with rows at the B rows y = 1.5 J */
+    const double sp = hex ? SQRT3 : 1.0;
+    g.b1[0] = sp, g.b1[1] = 0;
+    g.b2[0] = tri ? 0.5 * sp : 0.0, g.b2[1] = tri ? 0.5 * SQRT3 * sp : 1.0;
     const double s = g.b2[1]; /* layer spacing (L0 = 1) */
+    const double d_row = sp;  /* in-row spacing of the level-0 nodes */
     g.H = (double)p->layers * s;
     g.W = p->width_ratio * g.H;
-    const double y_crack = ((double)(p->layers / 2) + 0.5) * s;
+    double y_crack = ((double)(p->layers / 2) + 0.5) * s;
+    if (hex) { /* the vertical-bond midplane nearest h0/2, as lattice.c */
+        int64_t mid = p->layers % 2 ? (p->layers - 1) / 2 : p->layers / 2 - 1;
+        y_crack = 1.5 * (double)mid + 1.0;
+    }
     g.tipx = cp->tip_fraction * g.W, g.tipy = y_crack;
     /* R_l: the distance from the tip beyond which level l is allowed */
     g.R[0] = 0, g.R[1] = cp->fine_radius;
@@ -383,6 +392,7 @@ int nf_coarse_build(const nf_lattice_params *p, const nf_coarse_params *cp,
     int64_t *master = NULL, *keep = NULL, *deg = NULL;
     double *X = NULL;
     int *node_level = NULL; /* coarsest leaf touching each node */
+    uint8_t *centre = NULL; /* honeycomb: 1 for the centre of a star */
     nf_network *net = NULL;
     int64_t nE = 0, capE = 0, nN = 0;
     int rc = hmap_init(&lv.map, 1024);
@@ -432,6 +442,37 @@ int nf_coarse_build(const nf_lattice_params *p, const nf_coarse_params *cp,
             nN++;
         }
     }
+    /* honeycomb: the centre of every star (methods.md §5): a level-0 up cell's
+       is the A atom of the full lattice; a coarse cell's is its centroid, a
+       node of that cell alone. Only centres inside the sample. */
+    int64_t nB = nN;
+    if (hex) {
+        for (int64_t k = 0; k < lv.n; k++) {
+            if (!lv.alive[k] || (lv.c[k].level == 0 && !lv.c[k].up)) continue;
+            int64_t I[4], J[4];
+            cell_vertices(&g, &lv.c[k], I, J);
+            double x = 0, y = 0;
+            for (int v = 0; v < 3; v++) {
+                double px, py;
+                site_pos(&g, I[v], J[v], &px, &py);
+                x += px / 3, y += py / 3;
+            }
+            if (x < -TOL || x > g.W + TOL || y < -TOL || y > g.H + TOL) continue;
+            double *nx = realloc(X, 2 * ((size_t)nN + 1) * sizeof *X);
+            if (!nx) goto oom;
+            X = nx;
+            int *nl = realloc(node_level, ((size_t)nN + 1) * sizeof *nl);
+            if (!nl) goto oom;
+            node_level = nl;
+            X[2 * nN] = x, X[2 * nN + 1] = y;
+            node_level[nN] = lv.c[k].level;
+            nN++;
+        }
+    }
+    centre = calloc((size_t)nN + 1, 1);
+    if (!centre) goto oom;
+    for (int64_t i = nB; i < nN; i++)
+        centre[i] = 1;
     master = malloc(2 * ((size_t)nN + 1) * sizeof *master);
     if (!master) goto oom;
     for (int64_t i = 0; i < 2 * nN; i++)
@@ -459,9 +500,40 @@ int nf_coarse_build(const nf_lattice_params *p, const nf_coarse_params *cp,
         }
     }
 
-    /* (4) strands: every leaf gives m/2 to each of its edges */
+    /* (4) strands: every leaf gives m/2 to each of its edges; honeycomb: every
+       leaf holds a star of span m whose weight counts the fine stars in it */
     if ((rc = hmap_init(&emap, (size_t)lv.n * 3)) < 0) goto oom;
-    for (int64_t k = 0; k < lv.n; k++) {
+    for (int64_t k = 0, q = nB; hex && k < lv.n; k++) {
+        if (!lv.alive[k] || (lv.c[k].level == 0 && !lv.c[k].up)) continue;
+        const cell *c = &lv.c[k];
+        int64_t I[4], J[4];
+        cell_vertices(&g, c, I, J);
+        double x = 0, y = 0;
+        for (int v = 0; v < 3; v++) {
+            double px, py;
+            site_pos(&g, I[v], J[v], &px, &py);
+            x += px / 3, y += py / 3;
+        }
+        if (x < -TOL || x > g.W + TOL || y < -TOL || y > g.H + TOL) continue;
+        int64_t ctr = q++; /* centres were numbered in this same order */
+        double m = ldexp(1.0, c->level);
+        /* m(m+1)/2 fine stars in an up cell, m(m-1)/2 in a down cell: each
+           one's energy is m w W(F) */
+        double w = c->up ? 0.5 * (m + 1) : 0.5 * (m - 1);
+        for (int v = 0; v < 3; v++) {
+            int64_t *pv = hmap_get(&sites, site_key(I[v], J[v]));
+            if (!pv) continue;
+            if (nE == capE) {
+                capE = capE ? 2 * capE : 4096;
+                edge_acc *ne = realloc(E, (size_t)capE * sizeof *ne);
+                if (!ne) goto oom;
+                E = ne;
+            }
+            E[nE++] =
+                (edge_acc){*pv < ctr ? *pv : ctr, *pv < ctr ? ctr : *pv, c->level, w, 0};
+        }
+    }
+    for (int64_t k = 0; !hex && k < lv.n; k++) {
         if (!lv.alive[k]) continue;
         const cell *c = &lv.c[k];
         int64_t I[4], J[4];
@@ -523,7 +595,9 @@ int nf_coarse_build(const nf_lattice_params *p, const nf_coarse_params *cp,
        it is within one cell (of the coarsest level touching it) of the side:
        a row that exists only inside a finer region does not reach a side */
     {
-        int64_t rows = p->layers + 1;
+        /* rows of equal y; the honeycomb's B and A rows are 1 and 1/2 L0 apart */
+        const double row_unit = hex ? 0.5 : s;
+        int64_t rows = (int64_t)llround(g.H / row_unit) + 1;
         int64_t *first = malloc((size_t)rows * sizeof *first),
                 *last = malloc((size_t)rows * sizeof *last);
         if (!first || !last) {
@@ -533,8 +607,8 @@ int nf_coarse_build(const nf_lattice_params *p, const nf_coarse_params *cp,
         for (int64_t r = 0; r < rows; r++)
             first[r] = last[r] = -1;
         for (int64_t i = 0; i < nN; i++) {
-            if (master[2 * i] >= 0) continue;
-            int64_t r = (int64_t)llround(X[2 * i + 1] / s);
+            if (master[2 * i] >= 0 || (centre[i] && node_level[i] > 0)) continue;
+            int64_t r = (int64_t)llround(X[2 * i + 1] / row_unit);
             if (r < 0 || r >= rows) continue;
             if (first[r] < 0 || X[2 * i] < X[2 * first[r]]) first[r] = i;
             if (last[r] < 0 || X[2 * i] > X[2 * last[r]]) last[r] = i;
@@ -543,9 +617,9 @@ int nf_coarse_build(const nf_lattice_params *p, const nf_coarse_params *cp,
         }
         for (int64_t r = 0; r < rows; r++) {
             int64_t a = first[r], b = last[r];
-            if (a >= 0 && X[2 * a] < ldexp(1.0, node_level[a]) - TOL)
+            if (a >= 0 && X[2 * a] < d_row * ldexp(1.0, node_level[a]) - TOL)
                 role[a] |= NF_NODE_LEFT;
-            if (b >= 0 && X[2 * b] > g.W - ldexp(1.0, node_level[b]) + TOL)
+            if (b >= 0 && X[2 * b] > g.W - d_row * ldexp(1.0, node_level[b]) + TOL)
                 role[b] |= NF_NODE_RIGHT;
         }
         free(first), free(last);
@@ -628,6 +702,6 @@ done:
     hmap_free(&lv.map);
     hmap_free(&sites);
     hmap_free(&emap);
-    free(E), free(master), free(keep), free(deg), free(X), free(node_level);
+    free(E), free(master), free(keep), free(deg), free(X), free(node_level), free(centre);
     return rc;
 }

@@ -16,12 +16,14 @@
 #include "netfrac/coarse.h"
 #include "netfrac/config.h"
 #include "netfrac/lattice.h"
+#include "netfrac/newton.h"
 #include "netfrac/puretest.h"
 #include "netfrac/status.h"
 
-#define PATCH_TOL 1e-11 /* affine energy: the same sum in another order */
-#define HC_TOL    5e-3  /* issue #3: coarse vs full h_c within 0.5% */
-#define GAMMA_TOL 1e-2  /* ... and gamma0 within 1% */
+#define PATCH_TOL     1e-11 /* affine energy: the same sum in another order */
+#define HC_TOL        5e-3  /* issue #3: coarse vs full h_c within 0.5% */
+#define GAMMA_TOL     1e-2  /* ... and gamma0 within 1% */
+#define HEX_FORCE_TOL 1e-10 /* net corner force / f_f: star centres relaxed to 1e-12 */
 
 static nf_strand *law_for(nf_case *c) {
     nf_strand_params sp;
@@ -64,14 +66,104 @@ static double affine_energy(const nf_network *net, const nf_strand *law, double 
     return U;
 }
 
+/* Energy of the honeycomb's homogeneous state at stretch lambda with its
+ * cell corners (the B atoms, rows y = 1.5 J L0) held at their affine places
+ * and the star centres relaxed (the unit cell's internal shift). The corners
+ * are clamped in a copy whose reference positions are the affine ones (a
+ * strand's rest length is m L0, not its drawn length). *fmax: the largest
+ * net force on a corner at least `margin` from the sample boundary (*fnet): 0 when
+ * the relaxed homogeneous state is an equilibrium, as in the full lattice. */
+static double cell_state_energy(const nf_network *net, const nf_strand *law,
+                                double lambda, double margin, double *fnet) {
+    nf_network *cp = NULL;
+    assert_int_equal(nf_network_copy(net, &cp), NF_OK);
+    uint8_t *corner = calloc((size_t)cp->n_nodes, 1);
+    for (int64_t i = 0; i < cp->n_nodes; i++) {
+        double r = cp->X[2 * i + 1] / (1.5 * cp->L0);
+        corner[i] = fabs(r - (double)llround(r)) < 1e-9;
+        cp->X[2 * i + 1] *= lambda;
+        if (corner[i] && cp->master[2 * i] < 0)
+            cp->role[i] = NF_NODE_BOTTOM;
+        else if (!corner[i])
+            cp->role[i] = 0;
+    }
+    nf_system *sys = NULL;
+    nf_newton *nw = NULL;
+    assert_int_equal(nf_system_create(cp, law, 1, &sys), NF_OK);
+    assert_int_equal(nf_newton_create(sys, &nw), NF_OK);
+    double *x = malloc(sizeof(double) * sys->n_full);
+    memcpy(x, cp->X, sizeof(double) * sys->n_full);
+    nf_system_apply_grip(sys, cp->h0, x);
+    nf_newton_params np = {1e-12 * cp->L0, 1e-12, 100, 5, 1e-3 * cp->L0, 0.1 * cp->L0};
+    nf_solver_stats stats = {0};
+    nf_newton_report rep;
+    assert_int_equal(nf_newton_solve(nw, x, &np, &stats, &rep), NF_OK);
+    assert_int_equal(rep.reason, NF_NEWTON_CONVERGED);
+    double U;
+    nf_system_eval(sys, x, NF_EVAL_ENERGY | NF_EVAL_GRADIENT, &U);
+    *fnet = 0;
+    const double d = margin * cp->L0;
+    for (int64_t i = 0; i < cp->n_nodes; i++) {
+        const double *p = net->X + 2 * i;
+        if (!corner[i] || cp->master[2 * i] >= 0 || p[0] < d || p[0] > cp->w0 - d ||
+            p[1] < d || p[1] > cp->h0 - d)
+            continue;
+        *fnet = fmax(*fnet, hypot(sys->g[2 * i], sys->g[2 * i + 1]));
+    }
+    free(x), free(corner);
+    nf_newton_destroy(&nw);
+    nf_system_destroy(&sys);
+    nf_network_destroy(&cp);
+    return U;
+}
+
+/* The honeycomb's patch test: its relaxed homogeneous state (corners affine,
+ * star centres shifted) has the same energy coarse and fine, and is an
+ * equilibrium of the coarse network too: no net force on any corner, at
+ * transitions and hanging nodes included (methods.md §5). */
+static void test_patch_hexagonal(void **st) {
+    (void)st;
+    nf_case c;
+    nf_case_default(&c);
+    c.lattice.kind = NF_LATTICE_HEXAGONAL;
+    c.lattice.layers = 128;
+    c.coarse.fine_radius = 8;
+    c.coarse.level_width = 4;
+    nf_strand *law = law_for(&c);
+    nf_network *coarse = build(&c, 0.0, 12), *fine = build(&c, 0.0, 0);
+    int64_t hanging = 0, maxlevel = 0;
+    for (int64_t i = 0; i < coarse->n_nodes; i++)
+        hanging += coarse->master[2 * i] >= 0;
+    for (int64_t s = 0; s < coarse->n_strands; s++)
+        if (coarse->level[s] > maxlevel) maxlevel = coarse->level[s];
+    assert_true(coarse->n_nodes < fine->n_nodes / 4);
+    assert_true(hanging > 0 && maxlevel >= 3);
+    const double lambdas[2] = {1.3, 2.5};
+    for (int k = 0; k < 2; k++) {
+        double fc, ff;
+        double Uc = cell_state_energy(coarse, law, lambdas[k], 3, &fc),
+               Uf = cell_state_energy(fine, law, lambdas[k], 3, &ff);
+        print_message("hexagonal, lambda %.1f: %lld nodes (full %lld), levels 0..%lld: U "
+                      "%.15g vs %.15g (%+.1e), corner force %.1e vs %.1e\n",
+                      lambdas[k], (long long)coarse->n_nodes, (long long)fine->n_nodes,
+                      (long long)maxlevel, Uc, Uf, Uc / Uf - 1, fc, ff);
+        assert_true(fabs(Uc - Uf) <= PATCH_TOL * Uf);
+        assert_true(fc <= HEX_FORCE_TOL && ff <= HEX_FORCE_TOL);
+    }
+    nf_network_destroy(&coarse);
+    nf_network_destroy(&fine);
+    nf_strand_destroy(&law);
+}
+
 static void test_all_fine_is_full(void **st) {
     (void)st;
-    const nf_lattice_kind kinds[2] = {NF_LATTICE_TRIANGULAR, NF_LATTICE_SQUARE};
-    for (int k = 0; k < 2; k++) {
+    const nf_lattice_kind kinds[3] = {NF_LATTICE_TRIANGULAR, NF_LATTICE_SQUARE,
+                                      NF_LATTICE_HEXAGONAL};
+    for (int k = 0; k < 3; k++) {
         nf_case c;
         nf_case_default(&c);
         c.lattice.kind = kinds[k];
-        c.lattice.layers = 12;
+        c.lattice.layers = 12 + (k == 2); /* the honeycomb: both crack-plane parities */
         nf_strand *law = law_for(&c);
         nf_network *tree = build(&c, c.lattice.notch, 0), *full = NULL;
         assert_int_equal(nf_lattice_build(&c.lattice, &full), NF_OK);
@@ -175,8 +267,8 @@ static void test_coarse_vs_full(void **st) {
         assert_true(fabs(dh) < HC_TOL && fabs(dg) < GAMMA_TOL);
         assert_true(coarse.coarse_stretch_max < 0.9);
         /* counted M: coarse crossing strands count with their weight */
-        print_message("  M counted %.6g (full %.6g), closed form %.6g\n", coarse.M_counted,
-                      full.M_counted, coarse.M);
+        print_message("  M counted %.6g (full %.6g), closed form %.6g\n",
+                      coarse.M_counted, full.M_counted, coarse.M);
         assert_true(fabs(coarse.M_counted / full.M_counted - 1.0) < 0.02);
         nf_strand_destroy(&law);
     }
@@ -189,10 +281,6 @@ static void test_bad_layouts(void **st) {
     c.lattice.L0 = 1;
     nf_coarse_params cp = c.coarse;
     nf_network *net = NULL;
-    c.lattice.kind = NF_LATTICE_HEXAGONAL;
-    assert_int_equal(nf_coarse_build(&c.lattice, &cp, &net), NF_EINVAL);
-    assert_non_null(strstr(nf_error_message(), "hexagonal"));
-    c.lattice.kind = NF_LATTICE_TRIANGULAR;
     c.lattice.angle = 15;
     assert_int_equal(nf_coarse_build(&c.lattice, &cp, &net), NF_EINVAL);
     assert_non_null(strstr(nf_error_message(), "network.angle"));
@@ -205,9 +293,8 @@ static void test_bad_layouts(void **st) {
 
 int main(void) {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_all_fine_is_full),
-        cmocka_unit_test(test_patch),
-        cmocka_unit_test(test_coarse_vs_full),
+        cmocka_unit_test(test_all_fine_is_full), cmocka_unit_test(test_patch),
+        cmocka_unit_test(test_patch_hexagonal),  cmocka_unit_test(test_coarse_vs_full),
         cmocka_unit_test(test_bad_layouts),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
