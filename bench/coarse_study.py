@@ -7,13 +7,17 @@ Usage:
   python3 bench/coarse_study.py converge  [--layers 50,100,...,4000]
   python3 bench/coarse_study.py reference
 Common options: --netfrac build/netfrac --out bench/out/coarse --lattices ...
-  --nonlinearity 1,100,10000
+  --nonlinearity 1,100,10000 --threads N (solver.threads; default netfrac's)
+The honeycomb: --lattices hexagonal (its full networks are slow: 80 layers take
+  about 5 minutes, 160 layers most of an hour on this machine).
 
 validate: runs each case coarse (network.coarse = auto) and full; full results
   may be taken from a core_table.csv of bench/core_table.py (same cases, full
   networks) instead of rerunning them. Writes <out>_validate.{csv,md}.
 converge: alpha against h0 (layers), coarse; <out>_converge.{csv,md} and the
-  plot <out>_converge.png/.svg (drawn by build/bench/plot_xy).
+  plot <out>_converge.png/.svg (drawn by build/bench/plot_xy). Rows of other
+  lattices already in <out>_converge.csv are kept (and plotted), so the
+  lattices can be run one at a time.
 reference: the triangular 4000 x 8000-layer case with the time breakdown.
 Every run's wall time and peak memory (ru_maxrss of that child) are recorded;
 ratios coarse/full come from runs on the same machine.
@@ -23,9 +27,12 @@ import argparse, csv, json, os, subprocess, sys, time
 COMMON = ["--set", "strand.stretch_f=6", "--set", "strand.Lx_over_Lf=0.5"]
 
 
+THREADS = []
+
+
 def run(netfrac, outdir, sets):
     cmd = [netfrac, "run", "--out", outdir]
-    for s in COMMON + sets:
+    for s in COMMON + THREADS + sets:
         cmd.append(s)
     t0 = time.time()
     p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
@@ -123,6 +130,16 @@ def validate(a):
 
 def converge(a):
     rows = []
+    lattices = a.lattices.split(",")
+    if os.path.exists(a.out + "_converge.csv"):
+        for r in csv.DictReader(open(a.out + "_converge.csv")):
+            if r["lattice"] in lattices:
+                continue
+            for k in ("alpha", "h_c_over_h0", "wall_s", "rss_mb"):
+                r[k] = float(r[k]) if r.get(k) not in (None, "") else None
+            r["layers"] = int(r["layers"])
+            r["nodes"] = int(r["nodes"]) if r.get("nodes") else None
+            rows.append(r)
     for lat in a.lattices.split(","):
         for nl in a.nonlinearity.split(","):
             for layers in a.layers.split(","):
@@ -141,11 +158,14 @@ def converge(a):
     if os.path.exists(plot):
         args = [plot, a.out + "_converge", "alpha against sample size (coarse-grained)",
                 "layers in h#d0#u", "#ga"]
-        for lat in a.lattices.split(","):
-            for nl in a.nonlinearity.split(","):
-                pts = [(r["layers"], r["alpha"]) for r in rows
-                       if r["lattice"] == lat and r["nonlinearity"] == nl and r["alpha"]]
-                args.append(f"{lat} K2/K1={nl}:" + ";".join(f"{x},{y}" for x, y in pts))
+        series = []
+        for r in rows:
+            if (r["lattice"], str(r["nonlinearity"])) not in series:
+                series.append((r["lattice"], str(r["nonlinearity"])))
+        for lat, nl in series:
+            pts = [(r["layers"], r["alpha"]) for r in rows
+                   if r["lattice"] == lat and str(r["nonlinearity"]) == nl and r["alpha"]]
+            args.append(f"{lat} K2/K1={nl}:" + ";".join(f"{x},{y}" for x, y in pts))
         subprocess.run(args, check=False)
 
 
@@ -181,7 +201,11 @@ def main():
                     help="directory of core_table.py runs to take full results from")
     ap.add_argument("--max-full", type=int, default=160,
                     help="largest layers for which a missing full run is run here")
+    ap.add_argument("--threads", type=int, default=None,
+                    help="solver.threads of every run (default: netfrac's, all cores)")
     a = ap.parse_args()
+    if a.threads is not None:
+        THREADS.extend(["--set", f"solver.threads={a.threads}"])
     if a.layers is None:
         a.layers = {"validate": "80,160,320", "converge": "50,100,200,400,800,1600,4000",
                     "reference": ""}[a.mode]

@@ -245,8 +245,12 @@ static int refine(const geom *g, leaves *lv, const cell *c) {
     double box[4];
     int f = classify(g, c, box);
     if (f == OUTSIDE) return NF_OK;
-    if (c->level > 0 && ((f & CUT_Y) || ((f & CUT_X) && c->level > SIDE_MAX_LEVEL) ||
-                         box_distance(g, box) < g->R[c->level])) {
+    /* honeycomb: the crack faces behind the tip are free edges like the
+       sides, kept fine (coarse faces buckled for many load steps) */
+    int face = g->hex && box[2] < g->tipy && box[3] > g->tipy && box[0] < g->tipx;
+    if (c->level > 0 &&
+        ((f & CUT_Y) || face || ((f & CUT_X) && c->level > SIDE_MAX_LEVEL) ||
+         box_distance(g, box) < g->R[c->level])) {
         cell ch[4];
         cell_children(g, c, ch);
         for (int k = 0; k < 4; k++)

@@ -22,6 +22,11 @@
 #define MAX_BACKTRACK   40
 #define ENERGY_ROUNDOFF 1e-13 /* energy changes below this (relative) are noise */
 #define NEAR_CONVERGED  1e3   /* residual within this factor of tol: test stability */
+/* A residual this far below tol is round-off: the step it still asks for
+ * lies along modes softer than residual/tol_step (near-mechanisms of a
+ * stress-free honeycomb next to a coarse region, ~1e-4 of the diagonal) and
+ * changes the energy by ~residual^2/stiffness, nothing. */
+#define ROUNDOFF_RESIDUAL 1e-5
 
 struct nf_newton {
     nf_system *sys;
@@ -89,7 +94,8 @@ static double mean_diagonal(const nf_system *sys) {
     for (int64_t c = 0; c < sys->n_free; c++)
         sum += fabs(sys->Ax[sys->Ap[c + 1] - 1]);
     double mean = sys->n_free > 0 ? sum / (double)sys->n_free : 1.0;
-    return isfinite(mean) && mean > 0 ? mean : 1.0; /* all-zero (unloaded floppy) Hessian */
+    return isfinite(mean) && mean > 0 ? mean
+                                      : 1.0; /* all-zero (unloaded floppy) Hessian */
 }
 
 /* Factorise H + sigma I with the first sigma of the ladder that works:
@@ -152,7 +158,8 @@ int nf_newton_solve(nf_newton *nw, double *x, const nf_newton_params *p,
         /* a snap-through (shifted steps along negative curvature) may take
            many iterations while the energy keeps falling: those get a budget
            of their own, 9 x max_iter, before the load step is cut */
-        if (it >= p->max_iter + (escaping < 9 * p->max_iter ? escaping : 9 * p->max_iter)) {
+        if (it >=
+            p->max_iter + (escaping < 9 * p->max_iter ? escaping : 9 * p->max_iter)) {
             rep->reason = NF_NEWTON_MAX_ITER;
             break;
         }
@@ -180,7 +187,8 @@ int nf_newton_solve(nf_newton *nw, double *x, const nf_newton_params *p,
         }
         st->newton_iterations++;
         rep->iterations++;
-        if (gmax <= p->tol_residual && dmax <= p->tol_step) {
+        if (gmax <= p->tol_residual &&
+            (dmax <= p->tol_step || gmax <= ROUNDOFF_RESIDUAL * p->tol_residual)) {
             if (stable) {
                 for (int64_t k = 0; k < n; k++)
                     x[sys->free_coord[k]] += nw->dx[k];

@@ -1,6 +1,7 @@
 /* test_coarse.c - coarse-grained samples: the all-fine tree is the full
  * lattice; the patch test (affine energy exact, affine state in
- * equilibrium); every node inside a coarse edge is tied (2:1 balance);
+ * equilibrium; the honeycomb's with its relaxed sublattice shift); every
+ * node inside a coarse edge is tied (2:1 balance);
  * coarse vs full h_c and gamma0; bad layouts rejected. */
 #include <setjmp.h>
 #include <stdarg.h>
@@ -241,15 +242,19 @@ static void test_patch(void **st) {
 /* The pure-shear test, coarse vs full, on a small sample with levels. */
 static void test_coarse_vs_full(void **st) {
     (void)st;
-    const nf_lattice_kind kinds[2] = {NF_LATTICE_TRIANGULAR, NF_LATTICE_SQUARE};
-    for (int k = 0; k < 2; k++) {
+    /* the honeycomb's full network is slow: 24 layers (levels 0..3) */
+    const nf_lattice_kind kinds[3] = {NF_LATTICE_TRIANGULAR, NF_LATTICE_SQUARE,
+                                      NF_LATTICE_HEXAGONAL};
+    const int64_t layers[3] = {64, 64, 24};
+    const double width[3] = {6, 6, 4};
+    for (int k = 0; k < 3; k++) {
         nf_case c;
         nf_case_default(&c);
         c.lattice.kind = kinds[k];
-        c.lattice.layers = 64;
+        c.lattice.layers = layers[k];
         c.solver.threads = 1;
         c.coarse.fine_radius = 12;
-        c.coarse.level_width = 6;
+        c.coarse.level_width = width[k];
         nf_strand *law = law_for(&c);
         nf_puretest_result full, coarse;
         assert_int_equal(nf_puretest_run(&c, law, &full, NULL, NULL, NULL, NULL, NULL),
@@ -260,16 +265,19 @@ static void test_coarse_vs_full(void **st) {
         assert_int_equal(full.outcome, NF_OUTCOME_RUPTURE);
         assert_int_equal(coarse.outcome, NF_OUTCOME_RUPTURE);
         double dh = coarse.h_c / full.h_c - 1, dg = coarse.gamma0 / full.gamma0 - 1;
-        print_message("%s 64 layers: nodes %lld vs %lld, h_c %+.2e, gamma0 %+.2e\n",
-                      nf_lattice_name(kinds[k]), (long long)coarse.nodes,
-                      (long long)full.nodes, dh, dg);
+        print_message("%s %lld layers: nodes %lld vs %lld, h_c %+.2e, gamma0 %+.2e\n",
+                      nf_lattice_name(kinds[k]), (long long)layers[k],
+                      (long long)coarse.nodes, (long long)full.nodes, dh, dg);
         assert_true(coarse.nodes < full.nodes);
         assert_true(fabs(dh) < HC_TOL && fabs(dg) < GAMMA_TOL);
         assert_true(coarse.coarse_stretch_max < 0.9);
         /* counted M: coarse crossing strands count with their weight */
         print_message("  M counted %.6g (full %.6g), closed form %.6g\n",
                       coarse.M_counted, full.M_counted, coarse.M);
-        assert_true(fabs(coarse.M_counted / full.M_counted - 1.0) < 0.02);
+        /* (a coarse honeycomb star's crossing arms carry the star's weight,
+           not the count of fine strands they cross: no check there) */
+        if (kinds[k] != NF_LATTICE_HEXAGONAL)
+            assert_true(fabs(coarse.M_counted / full.M_counted - 1.0) < 0.02);
         nf_strand_destroy(&law);
     }
 }
