@@ -20,7 +20,13 @@
  * lattice.c. Cells that cross the left or right edge are refined to level
  * SIDE_MAX_LEVEL (0: the full lattice's own zigzag side), and cells that
  * cross the top or bottom edge until they fit, so the grips are whole rows
- * and the sides are the full network's. */
+ * and the sides are the full network's.
+ * The honeycomb (methods.md §5): the same tree on its B sublattice (b1 =
+ * (sqrt3, 0), b2 = (sqrt3/2, 3/2), rows at the B rows y = 1.5 J); step (4)
+ * makes one star per leaf instead of edges: a centre node at the centroid
+ * (the A atom of a level-0 up cell) joined to the corners, span m, weight
+ * (m+1)/2 up, (m-1)/2 down (level-0 down cells hold none). Cells straddling
+ * the crack plane behind the tip are refined to level 0 (free faces). */
 #include "netfrac/coarse.h"
 
 #include <math.h>

@@ -136,7 +136,7 @@ static const key_def keys[] = {
        "lattice rotation, counter-clockwise"),
     KD("network", "notch", lattice.notch, "0.5", "-", OO(0, 1), "crack length / w0"),
     KE("network", "coarse", coarse_mode, "off", coarse_names,
-       "coarse-grain far from the crack tip (triangular, square; angle 0)"),
+       "coarse-grain far from the crack tip (angle 0)"),
     KD("network", "coarse_fine_radius", coarse.fine_radius, "24", "L0", GE(1),
        "coarse: half-size of the fully resolved box around the crack tip"),
     KD("network", "coarse_level_width", coarse.level_width, "8", "-", GE(2),

@@ -6,7 +6,8 @@
  * series and m^(d-1) in parallel: F(L) = m f(L/m) in 2D.
  *
  * Construction: a tree of lattice cells (triangles of the triangular
- * lattice, squares of the square lattice), each split into 4 children of half
+ * lattice and of the honeycomb's B sublattice, squares of the square
+ * lattice), each split into 4 children of half
  * the size. A cell of level l is kept whole when its distance from the tip is
  * at least R_l (R_1 = fine_radius, R_{l+1} = R_l + level_width 2^l L0), when
  * it does not cross the top or bottom edge, and when no neighbour is more
@@ -18,7 +19,15 @@
  * the midpoint of that edge, so the transition has no free hanging nodes and
  * no spurious soft modes. doc/methods.md §5 has a picture.
  *
- * Limits: triangular and square lattices at angle 0. */
+ * The honeycomb: cells are triangles of its B sublattice (a triangular
+ * lattice of spacing sqrt3 L0); every leaf holds a star, a centre node at its
+ * centroid joined to its three corners by strands of span m and weight
+ * (m+1)/2 (up cells) or (m-1)/2 (down cells; none at level 0), so each cell
+ * counts its fine stars exactly and the relaxed homogeneous state (the
+ * sublattice shift) is an equilibrium at every transition. Its crack faces
+ * behind the tip are kept fine, like the sides.
+ *
+ * Limits: angle 0. */
 #ifndef NETFRAC_COARSE_H
 #define NETFRAC_COARSE_H
 
