@@ -4,7 +4,7 @@ networks, size convergence, cost growth and the 4000-layer reference case.
 
 Usage:
   python3 bench/coarse_study.py validate  [--layers 80,160,320] [--full-csv CSV]
-  python3 bench/coarse_study.py converge  [--layers 50,100,...,4000]
+  python3 bench/coarse_study.py converge  [--layers 50,100,...,4000] [--reuse]
   python3 bench/coarse_study.py reference
 Common options: --netfrac build/netfrac --out bench/out/coarse --lattices ...
   --nonlinearity 1,100,10000 --threads N (solver.threads; default netfrac's)
@@ -30,7 +30,15 @@ COMMON = ["--set", "strand.stretch_f=6", "--set", "strand.Lx_over_Lf=0.5"]
 THREADS = []
 
 
-def run(netfrac, outdir, sets):
+def run(netfrac, outdir, sets, reuse=False):
+    """One netfrac run; with reuse, the results.json of an earlier run in outdir
+    (its wall time is netfrac's own, its memory unknown)."""
+    done = os.path.join(outdir, "results.json")
+    if reuse and os.path.exists(done):
+        r = json.load(open(done))["results"]
+        r["wall"] = r["wall_time_s"]
+        r["rss_mb"] = float("nan")
+        return r
     cmd = [netfrac, "run", "--out", outdir]
     for s in COMMON + THREADS + sets:
         cmd.append(s)
@@ -133,8 +141,9 @@ def converge(a):
     lattices = a.lattices.split(",")
     if os.path.exists(a.out + "_converge.csv"):
         for r in csv.DictReader(open(a.out + "_converge.csv")):
-            if r["lattice"] in lattices:
-                continue
+            if (r["lattice"] in lattices and r["nonlinearity"] in a.nonlinearity.split(",")
+                    and r["layers"] in a.layers.split(",")):
+                continue  # run again below
             for k in ("alpha", "h_c_over_h0", "wall_s", "rss_mb"):
                 r[k] = float(r[k]) if r.get(k) not in (None, "") else None
             r["layers"] = int(r["layers"])
@@ -144,7 +153,7 @@ def converge(a):
         for nl in a.nonlinearity.split(","):
             for layers in a.layers.split(","):
                 r = run(a.netfrac, f"{a.out}_runs/v_{lat}_{nl}_{layers}",
-                        sets_for(lat, nl, layers, True))
+                        sets_for(lat, nl, layers, True), a.reuse)
                 row = dict(lattice=lat, nonlinearity=nl, layers=int(layers),
                            alpha=r.get("alpha"), h_c_over_h0=r.get("h_c_over_h0"),
                            nodes=r.get("nodes"), wall_s=r["wall"], rss_mb=r["rss_mb"],
@@ -201,6 +210,8 @@ def main():
                     help="directory of core_table.py runs to take full results from")
     ap.add_argument("--max-full", type=int, default=160,
                     help="largest layers for which a missing full run is run here")
+    ap.add_argument("--reuse", action="store_true",
+                    help="converge: take the results of runs already in the run directories")
     ap.add_argument("--threads", type=int, default=None,
                     help="solver.threads of every run (default: netfrac's, all cores)")
     a = ap.parse_args()
