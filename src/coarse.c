@@ -320,6 +320,22 @@ static int balance(const geom *g, leaves *lv) {
     return NF_OK;
 }
 
+/* Honeycomb: does leaf c hold a star, and where is its centre (the centroid;
+ * for a level-0 up cell the full lattice's A atom)? Only centres inside the
+ * sample count. */
+static int star_centre(const geom *g, const cell *c, double *x, double *y) {
+    if (c->level == 0 && !c->up) return 0; /* the honeycomb's own down cells */
+    int64_t I[4], J[4];
+    cell_vertices(g, c, I, J);
+    *x = *y = 0;
+    for (int v = 0; v < 3; v++) {
+        double px, py;
+        site_pos(g, I[v], J[v], &px, &py);
+        *x += px / 3, *y += py / 3;
+    }
+    return *x >= -TOL && *x <= g->W + TOL && *y >= -TOL && *y <= g->H + TOL;
+}
+
 /* ---- the network ------------------------------------------------------------ */
 
 typedef struct edge_acc {
@@ -458,16 +474,8 @@ int nf_coarse_build(const nf_lattice_params *p, const nf_coarse_params *cp,
     int64_t nB = nN;
     if (hex) {
         for (int64_t k = 0; k < lv.n; k++) {
-            if (!lv.alive[k] || (lv.c[k].level == 0 && !lv.c[k].up)) continue;
-            int64_t I[4], J[4];
-            cell_vertices(&g, &lv.c[k], I, J);
-            double x = 0, y = 0;
-            for (int v = 0; v < 3; v++) {
-                double px, py;
-                site_pos(&g, I[v], J[v], &px, &py);
-                x += px / 3, y += py / 3;
-            }
-            if (x < -TOL || x > g.W + TOL || y < -TOL || y > g.H + TOL) continue;
+            double x, y;
+            if (!lv.alive[k] || !star_centre(&g, &lv.c[k], &x, &y)) continue;
             double *nx = realloc(X, 2 * ((size_t)nN + 1) * sizeof *X);
             if (!nx) goto oom;
             X = nx;
@@ -514,17 +522,11 @@ int nf_coarse_build(const nf_lattice_params *p, const nf_coarse_params *cp,
        leaf holds a star of span m whose weight counts the fine stars in it */
     if ((rc = hmap_init(&emap, (size_t)lv.n * 3)) < 0) goto oom;
     for (int64_t k = 0, q = nB; hex && k < lv.n; k++) {
-        if (!lv.alive[k] || (lv.c[k].level == 0 && !lv.c[k].up)) continue;
+        double x, y;
+        if (!lv.alive[k] || !star_centre(&g, &lv.c[k], &x, &y)) continue;
         const cell *c = &lv.c[k];
         int64_t I[4], J[4];
         cell_vertices(&g, c, I, J);
-        double x = 0, y = 0;
-        for (int v = 0; v < 3; v++) {
-            double px, py;
-            site_pos(&g, I[v], J[v], &px, &py);
-            x += px / 3, y += py / 3;
-        }
-        if (x < -TOL || x > g.W + TOL || y < -TOL || y > g.H + TOL) continue;
         int64_t ctr = q++; /* centres were numbered in this same order */
         double m = ldexp(1.0, c->level);
         /* m(m+1)/2 fine stars in an up cell, m(m-1)/2 in a down cell: each
