@@ -167,6 +167,9 @@ def converge(a):
     if os.path.exists(plot):
         args = [plot, a.out + "_converge", "alpha against sample size (coarse-grained)",
                 "layers in h#d0#u", "#ga"]
+        al = [r["alpha"] for r in rows if r["alpha"]]
+        if al:  # headroom: the legend sits in the top left corner
+            args += [f"ymin={0.8 * min(al):.3g}", f"ymax={max(al) + 1.3 * (max(al) - min(al)):.3g}"]
         series = []
         for r in rows:
             if (r["lattice"], str(r["nonlinearity"])) not in series:

@@ -1,7 +1,7 @@
 /* plot_xy.c - draw x-y series given on the command line with netfrac's
  * plot module (PNG + SVG), for the benchmark scripts.
  * Usage: plot_xy PATH TITLE XLABEL YLABEL [ymin=A ymax=B] "label:x,y;..." ...
- * (log x axis) */
+ * (log x axis; series past the 8 colours repeat them, dashed) */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -36,7 +36,10 @@ int main(int argc, char **argv) {
         int n = 0;
         for (char *tok = strtok(colon + 1, ";"); tok && n < 256; tok = strtok(NULL, ";"))
             if (sscanf(tok, "%lf,%lf", &x[n], &y[n]) == 2) n++;
-        nf_plot_series(p, x, y, n, spec, (a - first) % NF_PLOT_COLORS, NF_PLOT_SOLID);
+        /* past the palette, colours repeat with dashed lines */
+        int dashed = a - first >= NF_PLOT_COLORS;
+        nf_plot_series(p, x, y, n, spec, (a - first) % NF_PLOT_COLORS,
+                       dashed ? NF_PLOT_DASHED : NF_PLOT_SOLID);
         nf_plot_series(p, x, y, n, NULL, (a - first) % NF_PLOT_COLORS, NF_PLOT_MARKERS);
         free(spec);
     }
