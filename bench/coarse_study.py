@@ -4,16 +4,20 @@ networks, size convergence, cost growth and the 4000-layer reference case.
 
 Usage:
   python3 bench/coarse_study.py validate  [--layers 80,160,320] [--full-csv CSV]
-  python3 bench/coarse_study.py converge  [--layers 50,100,...,4000]
+  python3 bench/coarse_study.py converge  [--layers 50,100,...,4000] [--reuse]
   python3 bench/coarse_study.py reference
 Common options: --netfrac build/netfrac --out bench/out/coarse --lattices ...
-  --nonlinearity 1,100,10000
+  --nonlinearity 1,100,10000 --threads N (solver.threads; default netfrac's)
+The honeycomb: --lattices hexagonal (its full networks are slow: 80 layers take
+  about 5 minutes, 160 layers most of an hour on this machine).
 
 validate: runs each case coarse (network.coarse = auto) and full; full results
   may be taken from a core_table.csv of bench/core_table.py (same cases, full
   networks) instead of rerunning them. Writes <out>_validate.{csv,md}.
 converge: alpha against h0 (layers), coarse; <out>_converge.{csv,md} and the
-  plot <out>_converge.png/.svg (drawn by build/bench/plot_xy).
+  plot <out>_converge.png/.svg (drawn by build/bench/plot_xy). Rows of other
+  lattices already in <out>_converge.csv are kept (and plotted), so the
+  lattices can be run one at a time.
 reference: the triangular 4000 x 8000-layer case with the time breakdown.
 Every run's wall time and peak memory (ru_maxrss of that child) are recorded;
 ratios coarse/full come from runs on the same machine.
@@ -23,9 +27,20 @@ import argparse, csv, json, os, subprocess, sys, time
 COMMON = ["--set", "strand.stretch_f=6", "--set", "strand.Lx_over_Lf=0.5"]
 
 
-def run(netfrac, outdir, sets):
+THREADS = []
+
+
+def run(netfrac, outdir, sets, reuse=False):
+    """One netfrac run; with reuse, the results.json of an earlier run in outdir
+    (its wall time is netfrac's own, its memory unknown)."""
+    done = os.path.join(outdir, "results.json")
+    if reuse and os.path.exists(done):
+        r = json.load(open(done))["results"]
+        r["wall"] = r["wall_time_s"]
+        r["rss_mb"] = float("nan")
+        return r
     cmd = [netfrac, "run", "--out", outdir]
-    for s in COMMON + sets:
+    for s in COMMON + THREADS + sets:
         cmd.append(s)
     t0 = time.time()
     p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
@@ -123,11 +138,22 @@ def validate(a):
 
 def converge(a):
     rows = []
+    lattices = a.lattices.split(",")
+    if os.path.exists(a.out + "_converge.csv"):
+        for r in csv.DictReader(open(a.out + "_converge.csv")):
+            if (r["lattice"] in lattices and r["nonlinearity"] in a.nonlinearity.split(",")
+                    and r["layers"] in a.layers.split(",")):
+                continue  # run again below
+            for k in ("alpha", "h_c_over_h0", "wall_s", "rss_mb"):
+                r[k] = float(r[k]) if r.get(k) not in (None, "") else None
+            r["layers"] = int(r["layers"])
+            r["nodes"] = int(r["nodes"]) if r.get("nodes") else None
+            rows.append(r)
     for lat in a.lattices.split(","):
         for nl in a.nonlinearity.split(","):
             for layers in a.layers.split(","):
                 r = run(a.netfrac, f"{a.out}_runs/v_{lat}_{nl}_{layers}",
-                        sets_for(lat, nl, layers, True))
+                        sets_for(lat, nl, layers, True), a.reuse)
                 row = dict(lattice=lat, nonlinearity=nl, layers=int(layers),
                            alpha=r.get("alpha"), h_c_over_h0=r.get("h_c_over_h0"),
                            nodes=r.get("nodes"), wall_s=r["wall"], rss_mb=r["rss_mb"],
@@ -141,11 +167,17 @@ def converge(a):
     if os.path.exists(plot):
         args = [plot, a.out + "_converge", "alpha against sample size (coarse-grained)",
                 "layers in h#d0#u", "#ga"]
-        for lat in a.lattices.split(","):
-            for nl in a.nonlinearity.split(","):
-                pts = [(r["layers"], r["alpha"]) for r in rows
-                       if r["lattice"] == lat and r["nonlinearity"] == nl and r["alpha"]]
-                args.append(f"{lat} K2/K1={nl}:" + ";".join(f"{x},{y}" for x, y in pts))
+        al = [r["alpha"] for r in rows if r["alpha"]]
+        if al:  # headroom: the legend sits in the top left corner
+            args += [f"ymin={0.8 * min(al):.3g}", f"ymax={max(al) + 1.3 * (max(al) - min(al)):.3g}"]
+        series = []
+        for r in rows:
+            if (r["lattice"], str(r["nonlinearity"])) not in series:
+                series.append((r["lattice"], str(r["nonlinearity"])))
+        for lat, nl in series:
+            pts = [(r["layers"], r["alpha"]) for r in rows
+                   if r["lattice"] == lat and str(r["nonlinearity"]) == nl and r["alpha"]]
+            args.append(f"{lat} K2/K1={nl}:" + ";".join(f"{x},{y}" for x, y in pts))
         subprocess.run(args, check=False)
 
 
@@ -181,7 +213,13 @@ def main():
                     help="directory of core_table.py runs to take full results from")
     ap.add_argument("--max-full", type=int, default=160,
                     help="largest layers for which a missing full run is run here")
+    ap.add_argument("--reuse", action="store_true",
+                    help="converge: take the results of runs already in the run directories")
+    ap.add_argument("--threads", type=int, default=None,
+                    help="solver.threads of every run (default: netfrac's, all cores)")
     a = ap.parse_args()
+    if a.threads is not None:
+        THREADS.extend(["--set", f"solver.threads={a.threads}"])
     if a.layers is None:
         a.layers = {"validate": "80,160,320", "converge": "50,100,200,400,800,1600,4000",
                     "reference": ""}[a.mode]

@@ -20,7 +20,13 @@
  * lattice.c. Cells that cross the left or right edge are refined to level
  * SIDE_MAX_LEVEL (0: the full lattice's own zigzag side), and cells that
  * cross the top or bottom edge until they fit, so the grips are whole rows
- * and the sides are the full network's. */
+ * and the sides are the full network's.
+ * The honeycomb (methods.md §5): the same tree on its B sublattice (b1 =
+ * (sqrt3, 0), b2 = (sqrt3/2, 3/2), rows at the B rows y = 1.5 J); step (4)
+ * makes one star per leaf instead of edges: a centre node at the centroid
+ * (the A atom of a level-0 up cell) joined to the corners, span m, weight
+ * (m+1)/2 up, (m-1)/2 down (level-0 down cells hold none). Cells straddling
+ * the crack plane behind the tip are refined to level 0 (free faces). */
 #include "netfrac/coarse.h"
 
 #include <math.h>
@@ -118,6 +124,8 @@ typedef struct cell {
 
 typedef struct geom {
     int square;          /* 1 square cells, 0 triangles */
+    int hex;             /* 1 honeycomb: triangles of its B sublattice hold stars */
+    int fine_faces;      /* 1: cells on the crack plane behind the tip are fine */
     double b1[2], b2[2]; /* level-0 lattice vectors (L0 = 1) */
     double W, H;         /* sample width, height (L0 = 1) */
     double tipx, tipy;   /* layout centre */
@@ -244,8 +252,14 @@ static int refine(const geom *g, leaves *lv, const cell *c) {
     double box[4];
     int f = classify(g, c, box);
     if (f == OUTSIDE) return NF_OK;
-    if (c->level > 0 && ((f & CUT_Y) || ((f & CUT_X) && c->level > SIDE_MAX_LEVEL) ||
-                         box_distance(g, box) < g->R[c->level])) {
+    /* honeycomb and 3D bcc: the crack faces behind the tip are free edges
+       like the sides, kept fine (coarse honeycomb faces buckled for many load
+       steps; a coarse bcc cell cut by the notch leaves an untied, floppy
+       midpoint node) */
+    int face = g->fine_faces && box[2] < g->tipy && box[3] > g->tipy && box[0] < g->tipx;
+    if (c->level > 0 &&
+        ((f & CUT_Y) || face || ((f & CUT_X) && c->level > SIDE_MAX_LEVEL) ||
+         box_distance(g, box) < g->R[c->level])) {
         cell ch[4];
         cell_children(g, c, ch);
         for (int k = 0; k < 4; k++)
@@ -309,6 +323,22 @@ static int balance(const geom *g, leaves *lv) {
     return NF_OK;
 }
 
+/* Honeycomb: does leaf c hold a star, and where is its centre (the centroid;
+ * for a level-0 up cell the full lattice's A atom)? Only centres inside the
+ * sample count. */
+static int star_centre(const geom *g, const cell *c, double *x, double *y) {
+    if (c->level == 0 && !c->up) return 0; /* the honeycomb's own down cells */
+    int64_t I[4], J[4];
+    cell_vertices(g, c, I, J);
+    *x = *y = 0;
+    for (int v = 0; v < 3; v++) {
+        double px, py;
+        site_pos(g, I[v], J[v], &px, &py);
+        *x += px / 3, *y += py / 3;
+    }
+    return *x >= -TOL && *x <= g->W + TOL && *y >= -TOL && *y <= g->H + TOL;
+}
+
 /* ---- the network ------------------------------------------------------------ */
 
 typedef struct edge_acc {
@@ -319,17 +349,9 @@ typedef struct edge_acc {
 } edge_acc;
 
 static int validate(const nf_lattice_params *p, const nf_coarse_params *c) {
-    if (p->kind == NF_LATTICE_HEXAGONAL)
-        return nf_error(NF_EINVAL,
-                        "network.coarse = auto with network.lattice = hexagonal: not "
-                        "available yet (the honeycomb's coarse cells do not nest); use "
-                        "network.coarse = off");
-    if (p->kind != NF_LATTICE_TRIANGULAR && p->kind != NF_LATTICE_SQUARE)
-        return nf_error(NF_EINVAL,
-                        "network.coarse = auto with network.lattice = %s: not available "
-                        "in 3D (use network.coarse = off and a periodic slab, "
-                        "network.z_faces = periodic)",
-                        nf_lattice_name(p->kind));
+    if (p->kind != NF_LATTICE_TRIANGULAR && p->kind != NF_LATTICE_SQUARE &&
+        p->kind != NF_LATTICE_HEXAGONAL)
+        return nf_error(NF_EINVAL, "network.lattice = %d: unknown", (int)p->kind);
     if (fmod(p->angle, 360.0) != 0.0)
         return nf_error(NF_EINVAL,
                         "network.angle = %g with network.coarse = auto: coarse-graining "
@@ -395,6 +417,7 @@ int nf_coarse_square_leaves(double W, double H, double tipx, double tipy,
     g.square = 1;
     g.b1[0] = 1, g.b2[1] = 1;
     g.W = W, g.H = H, g.tipx = tipx, g.tipy = tipy;
+    g.fine_faces = 1;
     layout_levels(&g, cp);
     leaves lv = {0};
     int rc = hmap_init(&lv.map, 1024);
@@ -418,16 +441,27 @@ int nf_coarse_build(const nf_lattice_params *p, const nf_coarse_params *cp,
     *out = NULL;
     if (nf_lattice_dim(p->kind) == 3) return nf_coarse3d_build(p, cp, out);
     NF_TRY(validate(p, cp));
-    const int tri = p->kind == NF_LATTICE_TRIANGULAR;
+    const int hex = p->kind == NF_LATTICE_HEXAGONAL;
+    const int tri = p->kind == NF_LATTICE_TRIANGULAR || hex;
     geom g;
     memset(&g, 0, sizeof g);
     g.square = !tri;
-    g.b1[0] = 1, g.b1[1] = 0;
-    g.b2[0] = tri ? 0.5 : 0.0, g.b2[1] = tri ? 0.5 * SQRT3 : 1.0;
+    g.hex = hex;
+    g.fine_faces = hex;
+    /* the honeycomb's cells are triangles of its B sublattice, a triangular
+       lattice of spacing sqrt3 L0 with rows at the B rows y = 1.5 J */
+    const double sp = hex ? SQRT3 : 1.0;
+    g.b1[0] = sp, g.b1[1] = 0;
+    g.b2[0] = tri ? 0.5 * sp : 0.0, g.b2[1] = tri ? 0.5 * SQRT3 * sp : 1.0;
     const double s = g.b2[1]; /* layer spacing (L0 = 1) */
+    const double d_row = sp;  /* in-row spacing of the level-0 nodes */
     g.H = (double)p->layers * s;
     g.W = p->width_ratio * g.H;
-    const double y_crack = ((double)(p->layers / 2) + 0.5) * s;
+    double y_crack = ((double)(p->layers / 2) + 0.5) * s;
+    if (hex) { /* the vertical-bond midplane nearest h0/2, as lattice.c */
+        int64_t mid = p->layers % 2 ? (p->layers - 1) / 2 : p->layers / 2 - 1;
+        y_crack = 1.5 * (double)mid + 1.0;
+    }
     g.tipx = cp->tip_fraction * g.W, g.tipy = y_crack;
     /* R_l: the distance from the tip beyond which level l is allowed */
     layout_levels(&g, cp);
@@ -438,6 +472,7 @@ int nf_coarse_build(const nf_lattice_params *p, const nf_coarse_params *cp,
     int64_t *master = NULL, *keep = NULL, *deg = NULL;
     double *X = NULL;
     int *node_level = NULL; /* coarsest leaf touching each node */
+    uint8_t *centre = NULL; /* honeycomb: 1 for the centre of a star */
     nf_network *net = NULL;
     int64_t nE = 0, capE = 0, nN = 0;
     int rc = hmap_init(&lv.map, 1024);
@@ -473,6 +508,29 @@ int nf_coarse_build(const nf_lattice_params *p, const nf_coarse_params *cp,
             nN++;
         }
     }
+    /* honeycomb: the centre of every star (methods.md §5): a level-0 up cell's
+       is the A atom of the full lattice; a coarse cell's is its centroid, a
+       node of that cell alone. Only centres inside the sample. */
+    int64_t nB = nN;
+    if (hex) {
+        for (int64_t k = 0; k < lv.n; k++) {
+            double x, y;
+            if (!lv.alive[k] || !star_centre(&g, &lv.c[k], &x, &y)) continue;
+            double *nx = realloc(X, 2 * ((size_t)nN + 1) * sizeof *X);
+            if (!nx) goto oom;
+            X = nx;
+            int *nl = realloc(node_level, ((size_t)nN + 1) * sizeof *nl);
+            if (!nl) goto oom;
+            node_level = nl;
+            X[2 * nN] = x, X[2 * nN + 1] = y;
+            node_level[nN] = lv.c[k].level;
+            nN++;
+        }
+    }
+    centre = calloc((size_t)nN + 1, 1);
+    if (!centre) goto oom;
+    for (int64_t i = nB; i < nN; i++)
+        centre[i] = 1;
     master = malloc(2 * ((size_t)nN + 1) * sizeof *master);
     if (!master) goto oom;
     for (int64_t i = 0; i < 2 * nN; i++)
@@ -500,9 +558,34 @@ int nf_coarse_build(const nf_lattice_params *p, const nf_coarse_params *cp,
         }
     }
 
-    /* (4) strands: every leaf gives m/2 to each of its edges */
+    /* (4) strands: every leaf gives m/2 to each of its edges; honeycomb: every
+       leaf holds a star of span m whose weight counts the fine stars in it */
     if ((rc = hmap_init(&emap, (size_t)lv.n * 3)) < 0) goto oom;
-    for (int64_t k = 0; k < lv.n; k++) {
+    for (int64_t k = 0, q = nB; hex && k < lv.n; k++) {
+        double x, y;
+        if (!lv.alive[k] || !star_centre(&g, &lv.c[k], &x, &y)) continue;
+        const cell *c = &lv.c[k];
+        int64_t I[4], J[4];
+        cell_vertices(&g, c, I, J);
+        int64_t ctr = q++; /* centres were numbered in this same order */
+        double m = ldexp(1.0, c->level);
+        /* m(m+1)/2 fine stars in an up cell, m(m-1)/2 in a down cell: each
+           one's energy is m w W(F) */
+        double w = c->up ? 0.5 * (m + 1) : 0.5 * (m - 1);
+        for (int v = 0; v < 3; v++) {
+            int64_t *pv = hmap_get(&sites, site_key(I[v], J[v]));
+            if (!pv) continue;
+            if (nE == capE) {
+                capE = capE ? 2 * capE : 4096;
+                edge_acc *ne = realloc(E, (size_t)capE * sizeof *ne);
+                if (!ne) goto oom;
+                E = ne;
+            }
+            E[nE++] =
+                (edge_acc){*pv < ctr ? *pv : ctr, *pv < ctr ? ctr : *pv, c->level, w, 0};
+        }
+    }
+    for (int64_t k = 0; !hex && k < lv.n; k++) {
         if (!lv.alive[k]) continue;
         const cell *c = &lv.c[k];
         int64_t I[4], J[4];
@@ -564,7 +647,9 @@ int nf_coarse_build(const nf_lattice_params *p, const nf_coarse_params *cp,
        it is within one cell (of the coarsest level touching it) of the side:
        a row that exists only inside a finer region does not reach a side */
     {
-        int64_t rows = p->layers + 1;
+        /* rows of equal y; the honeycomb's B and A rows are 1 and 1/2 L0 apart */
+        const double row_unit = hex ? 0.5 : s;
+        int64_t rows = (int64_t)llround(g.H / row_unit) + 1;
         int64_t *first = malloc((size_t)rows * sizeof *first),
                 *last = malloc((size_t)rows * sizeof *last);
         if (!first || !last) {
@@ -574,8 +659,8 @@ int nf_coarse_build(const nf_lattice_params *p, const nf_coarse_params *cp,
         for (int64_t r = 0; r < rows; r++)
             first[r] = last[r] = -1;
         for (int64_t i = 0; i < nN; i++) {
-            if (master[2 * i] >= 0) continue;
-            int64_t r = (int64_t)llround(X[2 * i + 1] / s);
+            if (master[2 * i] >= 0 || (centre[i] && node_level[i] > 0)) continue;
+            int64_t r = (int64_t)llround(X[2 * i + 1] / row_unit);
             if (r < 0 || r >= rows) continue;
             if (first[r] < 0 || X[2 * i] < X[2 * first[r]]) first[r] = i;
             if (last[r] < 0 || X[2 * i] > X[2 * last[r]]) last[r] = i;
@@ -584,9 +669,9 @@ int nf_coarse_build(const nf_lattice_params *p, const nf_coarse_params *cp,
         }
         for (int64_t r = 0; r < rows; r++) {
             int64_t a = first[r], b = last[r];
-            if (a >= 0 && X[2 * a] < ldexp(1.0, node_level[a]) - TOL)
+            if (a >= 0 && X[2 * a] < d_row * ldexp(1.0, node_level[a]) - TOL)
                 role[a] |= NF_NODE_LEFT;
-            if (b >= 0 && X[2 * b] > g.W - ldexp(1.0, node_level[b]) + TOL)
+            if (b >= 0 && X[2 * b] > g.W - d_row * ldexp(1.0, node_level[b]) + TOL)
                 role[b] |= NF_NODE_RIGHT;
         }
         free(first), free(last);
@@ -669,6 +754,6 @@ done:
     hmap_free(&lv.map);
     hmap_free(&sites);
     hmap_free(&emap);
-    free(E), free(master), free(keep), free(deg), free(X), free(node_level);
+    free(E), free(master), free(keep), free(deg), free(X), free(node_level), free(centre);
     return rc;
 }

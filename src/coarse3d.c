@@ -23,7 +23,10 @@
  *   no weights are shared. Coarse nodes are fine lattice sites: a coarse
  *   centre (m >= 2) is a fine corner, at z = 0; fine centres sit at z = a/2.
  *   A corner of a finer leaf at the midpoint of a coarser leaf's edge is a
- *   hanging node tied to that edge's midpoint (not across the notch).
+ *   hanging node tied to that edge's midpoint. The cells on the crack plane
+ *   behind the tip are fine (nf_coarse_square_leaves), so no coarse cell is
+ *   cut by the notch: a tie across it would bridge the crack, and a skipped
+ *   tie would leave a loose, floppy node.
  * diamond: refused; its coarse atoms at 2a (fcc + (1/4,1/4,1/4)) are not
  *   fine diamond sites, so coarse and fine levels do not share nodes.
  * Roles, crack plane, notch and pruning as in lattice3d.c: LEFT/RIGHT are

@@ -26,6 +26,11 @@
 #define MAX_BACKTRACK   40
 #define ENERGY_ROUNDOFF 1e-13 /* energy changes below this (relative) are noise */
 #define NEAR_CONVERGED  1e3   /* residual within this factor of tol: test stability */
+/* A residual this far below tol is round-off: the step it still asks for
+ * lies along modes softer than residual/tol_step (near-mechanisms of a
+ * stress-free honeycomb next to a coarse region, ~1e-4 of the diagonal) and
+ * changes the energy by ~residual^2/stiffness, nothing. */
+#define ROUNDOFF_RESIDUAL 1e-5
 
 struct nf_newton {
     nf_system *sys;
@@ -204,13 +209,15 @@ int nf_newton_solve(nf_newton *nw, double *x, const nf_newton_params *p,
         }
         st->newton_iterations++;
         rep->iterations++;
-        /* converged: a small residual and either a small step or, when the
-           step is long only along floppy modes (H nearly singular, so the
-           round-off left in g is divided by the neutral shift), a Newton
-           decrement -g.dx below tol_residual * tol_step: no energy left to
-           gain. That step is not taken (it moves along the floppy modes). */
+        /* converged: a small residual and either a small step or no energy
+           left to gain: when the step is long only along floppy modes (H
+           nearly singular, so the round-off left in g is divided by the
+           neutral shift), the Newton decrement -g.dx is below tol_residual *
+           tol_step, or the residual is at round-off level. Such a step is
+           not taken (it moves along the floppy modes). */
         int small_step = dmax <= p->tol_step;
-        int no_gain = -slope <= p->tol_residual * p->tol_step;
+        int no_gain = -slope <= p->tol_residual * p->tol_step ||
+                      gmax <= ROUNDOFF_RESIDUAL * p->tol_residual;
         if (gmax <= p->tol_residual && (small_step || no_gain)) {
             if (stable) {
                 if (small_step)

@@ -6,7 +6,8 @@
  * series and m^(d-1) in parallel: F(L) = m f(L/m) in 2D.
  *
  * Construction: a tree of lattice cells (triangles of the triangular
- * lattice, squares of the square lattice), each split into 4 children of half
+ * lattice and of the honeycomb's B sublattice, squares of the square
+ * lattice), each split into 4 children of half
  * the size. A cell of level l is kept whole when its distance from the tip is
  * at least R_l (R_1 = fine_radius, R_{l+1} = R_l + level_width 2^l L0), when
  * it does not cross the top or bottom edge, and when no neighbour is more
@@ -18,7 +19,15 @@
  * the midpoint of that edge, so the transition has no free hanging nodes and
  * no spurious soft modes. doc/methods.md §5 has a picture.
  *
- * Limits: triangular and square lattices at angle 0. */
+ * The honeycomb: cells are triangles of its B sublattice (a triangular
+ * lattice of spacing sqrt3 L0); every leaf holds a star, a centre node at its
+ * centroid joined to its three corners by strands of span m and weight
+ * (m+1)/2 (up cells) or (m-1)/2 (down cells; none at level 0), so each cell
+ * counts its fine stars exactly and the relaxed homogeneous state (the
+ * sublattice shift) is an equilibrium at every transition. Its crack faces
+ * behind the tip are kept fine, like the sides.
+ *
+ * Limits: angle 0. */
 #ifndef NETFRAC_COARSE_H
 #define NETFRAC_COARSE_H
 
@@ -45,7 +54,9 @@ int nf_coarse_build(const nf_lattice_params *p, const nf_coarse_params *c,
 /* The leaves of the square cell tree of a layout: cell (i, j) of level l
  * spans [m i, m (i+1)] x [m j, m (j+1)], m = 2^l, in units of the level-0
  * spacing, over a sample [0, W] x [0, H] with the crack tip at (tipx, tipy)
- * (same refinement and 2:1 balance as nf_coarse_build). The 3D builder
+ * (same refinement and 2:1 balance as nf_coarse_build; the cells on the
+ * crack plane y = tipy behind the tip, x < tipx, are refined to level 0, so
+ * no coarse cell is cut by the notch). The 3D builder
  * (coarse3d.c) fills these cells with its own lattice. *out is malloc'd. */
 typedef struct nf_coarse_leaf {
     int level;
