@@ -27,6 +27,9 @@
  * sublattice shift) is an equilibrium at every transition. Its crack faces
  * behind the tip are kept fine, like the sides.
  *
+ * 3D (nf_coarse3d_build, coarse3d.c): the periodic one-cell slab of bcc or
+ * simple cubic, coarse-grained in x and y; diamond is refused.
+ *
  * Limits: angle 0. */
 #ifndef NETFRAC_COARSE_H
 #define NETFRAC_COARSE_H
