@@ -4,12 +4,15 @@
  * Provenance of the table. Triangular and square: coarse-grained samples of
  * 4,000 layers (the SPEC §5 reference size), `python3 bench/coarse_study.py
  * converge`, doc/benchmarks.md §4; spread = max - min of alpha over 400,
- * 800, 1,600 and 4,000 layers. Hexagonal (no coarse-graining yet): full
- * networks of 80 layers, `python3 bench/core_table.py --lattices hexagonal
- * --layers 40,80 --nonlinearity ...`, doc/benchmarks.md §1; spread = alpha(80)
- * - alpha(40), which says the honeycomb is not size-converged. Simple cubic
+ * 800, 1,600 and 4,000 layers. Hexagonal: coarse-grained samples of 400
+ * layers (K2/K1 = 1e4: 200, the largest run), the same command with
+ * --lattices hexagonal, doc/benchmarks.md §4; spread = max - min over
+ * 160, 200, 400 layers (1e4: 100, 160, 200; not size-converged). Simple cubic
  * (periodic z): the square rows, by the exact equivalence of methods.md §7
- * (test_puretest.c checks it). Every row:
+ * (test_puretest.c checks it). bcc (periodic z): the coarse-grained slab at
+ * 2,048 layers, `python3 bench/coarse_study.py converge --lattices bcc`,
+ * doc/benchmarks.md §6.3; spread = max - min over 512, 1,024, 2,048 layers
+ * (K2/K1 = 1e4 is not converged). Every row:
  * m-FJC, stress-free, L_f/L0 = 6, Lx/L_f = 0.5, angle 0, h_c to 1e-8.
  * Rerun those commands and edit this table (and methods.md §8) together.
  */
@@ -21,10 +24,14 @@
 
 #define SRC_COARSE                                                                       \
     "doc/benchmarks.md §4: coarse-grained, 4000 layers; spread over 400-4000"
-#define SRC_SC                                                                           \
-    "methods.md §7: periodic simple cubic = square lattice; the square rows"
-#define SRC_FULL                                                                         \
-    "doc/benchmarks.md §1: full network, 80 layers; spread = alpha(80) - alpha(40)"
+#define SRC_SC "methods.md §7: periodic simple cubic = square lattice; the square rows"
+#define SRC_BCC                                                                          \
+    "doc/benchmarks.md §6.3: coarse-grained periodic bcc slab, 2048 layers; spread "    \
+    "over "                                                                              \
+    "512-2048"
+#define SRC_HEX                                                                          \
+    "doc/benchmarks.md §4: coarse-grained, 400 layers (1e4: 200); spread over 160-400 " \
+    "(1e4: 100-200)"
 
 static const nf_alpha_row table[] = {
     {NF_LATTICE_TRIANGULAR, 1, 0.82849, 0.00545, 4000, SRC_COARSE},
@@ -33,13 +40,16 @@ static const nf_alpha_row table[] = {
     {NF_LATTICE_SQUARE, 1, 1.04811, 0.00321, 4000, SRC_COARSE},
     {NF_LATTICE_SQUARE, 100, 1.30078, 0.00162, 4000, SRC_COARSE},
     {NF_LATTICE_SQUARE, 1e4, 1.51564, 0.08627, 4000, SRC_COARSE},
-    {NF_LATTICE_HEXAGONAL, 1, 1.84840, 0.04203, 80, SRC_FULL},
-    {NF_LATTICE_HEXAGONAL, 100, 2.43722, 0.19944, 80, SRC_FULL},
-    {NF_LATTICE_HEXAGONAL, 1e4, 1.96695, 0.32004, 80, SRC_FULL},
+    {NF_LATTICE_HEXAGONAL, 1, 1.86924, 0.00660, 400, SRC_HEX},
+    {NF_LATTICE_HEXAGONAL, 100, 2.52437, 0.02727, 400, SRC_HEX},
+    {NF_LATTICE_HEXAGONAL, 1e4, 2.30154, 0.24736, 200, SRC_HEX},
     /* the periodic simple cubic slab is the square lattice (methods §7) */
     {NF_LATTICE_SIMPLE_CUBIC, 1, 1.04811, 0.00321, 4000, SRC_SC},
     {NF_LATTICE_SIMPLE_CUBIC, 100, 1.30078, 0.00162, 4000, SRC_SC},
     {NF_LATTICE_SIMPLE_CUBIC, 1e4, 1.51564, 0.08627, 4000, SRC_SC},
+    {NF_LATTICE_BCC, 1, 1.02207, 0.00506, 2048, SRC_BCC},
+    {NF_LATTICE_BCC, 100, 1.25025, 0.01056, 2048, SRC_BCC},
+    {NF_LATTICE_BCC, 1e4, 1.38109, 0.13353, 2048, SRC_BCC},
 };
 #define NROWS ((int)(sizeof table / sizeof table[0]))
 
@@ -64,10 +74,11 @@ static int lookup(nf_lattice_kind kind, double r, double *alpha, double *spread,
             hi = i;
         }
     if (lo < 0)
-        return nf_error(NF_EINVAL,
-                        "network.lattice = %s: predict has no measured alpha for this "
-                        "lattice (tabulated: triangular, square, hexagonal, simple_cubic)",
-                        nf_lattice_name(kind));
+        return nf_error(
+            NF_EINVAL,
+            "network.lattice = %s: predict has no measured alpha for this "
+            "lattice (tabulated: triangular, square, hexagonal, simple_cubic, bcc)",
+            nf_lattice_name(kind));
     if (isnan(r)) {
         double amin = INFINITY, amax = -INFINITY, smax = 0;
         for (int i = lo; i <= hi; i++) {
