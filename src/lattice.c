@@ -274,12 +274,7 @@ double nf_lattice_M_counted(const nf_network *net) {
     return n / nf_network_section(net);
 }
 
-static int validate(const nf_lattice_params *p) {
-    if (nf_lattice_dim(p->kind) != 2)
-        return nf_error(NF_EINVAL,
-                        "network.lattice = %d: allowed triangular, square, hexagonal, "
-                        "simple_cubic, bcc, diamond",
-                        (int)p->kind);
+int nf_lattice_check_sample(const nf_lattice_params *p) {
     if (!(isfinite(p->L0) && p->L0 > 0))
         return nf_error(NF_EINVAL,
                         "network.L0 = %g: must be a finite length > 0 (the strand's L0)",
@@ -295,6 +290,16 @@ static int validate(const nf_lattice_params *p) {
                         p->angle);
     if (!(p->notch >= 0 && p->notch < 1))
         return nf_error(NF_EINVAL, "network.notch = %g: must be in [0, 1)", p->notch);
+    return NF_OK;
+}
+
+static int validate(const nf_lattice_params *p) {
+    if (nf_lattice_dim(p->kind) != 2)
+        return nf_error(NF_EINVAL,
+                        "network.lattice = %d: allowed triangular, square, hexagonal, "
+                        "simple_cubic, bcc, diamond",
+                        (int)p->kind);
+    NF_TRY(nf_lattice_check_sample(p));
     double s = nf_lattice_layer_spacing(p->kind, p->L0);
     double d_row = nf_lattice_row_spacing(p->kind, p->L0);
     double h0 = (double)p->layers * s, w0 = p->width_ratio * h0;

@@ -141,21 +141,7 @@ void nf_lattice3d_cell(nf_lattice_kind kind, double L0, double angle,
 }
 
 static int validate(const nf_lattice_params *p) {
-    if (!(isfinite(p->L0) && p->L0 > 0))
-        return nf_error(NF_EINVAL,
-                        "network.L0 = %g: must be a finite length > 0 (the strand's L0)",
-                        p->L0);
-    if (p->layers < 2)
-        return nf_error(NF_EINVAL, "network.layers = %lld: must be an integer >= 2",
-                        (long long)p->layers);
-    if (!(isfinite(p->width_ratio) && p->width_ratio > 0))
-        return nf_error(NF_EINVAL, "network.width_ratio = %g: must be finite and > 0",
-                        p->width_ratio);
-    if (!isfinite(p->angle))
-        return nf_error(NF_EINVAL, "network.angle = %g: must be a finite angle [degrees]",
-                        p->angle);
-    if (!(p->notch >= 0 && p->notch < 1))
-        return nf_error(NF_EINVAL, "network.notch = %g: must be in [0, 1)", p->notch);
+    NF_TRY(nf_lattice_check_sample(p));
     if (p->thickness < 1)
         return nf_error(NF_EINVAL,
                         "network.thickness = %lld: must be an integer >= 1 (cube cells "

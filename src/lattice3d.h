@@ -18,6 +18,9 @@ int nf_lattice3d_build(const nf_lattice_params *p, nf_network **out);
  * the middle of the gap to the next node level above while a node lies
  * within eps of it. */
 double nf_lattice_crack_plane_rotated(const nf_network *net, double eps);
+/* The checks every sample shares: L0, layers, width_ratio, angle, notch
+ * (NF_EINVAL naming network.<key>, the value and what is allowed). */
+int nf_lattice_check_sample(const nf_lattice_params *p);
 /* Mark the strands crossing y = net->y_crack (crossing flags) and break those
  * whose crossing point has x < x_notch (the notch); counts n_notched. */
 void nf_lattice_mark_crack(nf_network *net, double x_notch);
