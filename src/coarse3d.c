@@ -69,6 +69,14 @@ static int validate(const nf_lattice_params *p) {
                         "network.angle = %g with network.coarse = auto: coarse-graining "
                         "needs angle 0 (rotated lattices: network.coarse = off)",
                         p->angle);
+    if (!nf_lattice_about_z(p))
+        return nf_error(NF_EINVAL,
+                        "network.crack_plane = '%d %d %d', network.crack_front = '%d %d "
+                        "%d' with network.coarse = auto: coarse-graining needs the "
+                        "default orientation (0 1 0), [0 0 1] (tilted lattices: "
+                        "network.coarse = off)",
+                        p->plane[0], p->plane[1], p->plane[2], p->front[0], p->front[1],
+                        p->front[2]);
     return NF_OK;
 }
 

@@ -41,7 +41,8 @@ _Static_assert(sizeof(nf_law_kind) == sizeof(int), "enum size");
 _Static_assert(sizeof(nf_reference) == sizeof(int), "enum size");
 _Static_assert(sizeof(nf_lattice_kind) == sizeof(int), "enum size");
 
-typedef enum key_type { KT_DOUBLE, KT_INT64, KT_BOOL, KT_ENUM, KT_STRING } key_type;
+/* KT_TRIPLE: three integers (Miller indices), stored as int[3]. */
+typedef enum key_type { KT_DOUBLE, KT_INT64, KT_BOOL, KT_ENUM, KT_STRING, KT_TRIPLE } key_type;
 
 /* Numeric range lo <(=) v <(=) hi; an infinite bound is open. */
 typedef struct range {
@@ -50,6 +51,7 @@ typedef struct range {
 } range;
 
 enum { KF_PATH = 1 }; /* string is a path, resolved against the case file dir */
+#define TRIPLE_MAX 1000 /* largest |index| of a KT_TRIPLE */
 
 typedef struct key_def {
     const char *section, *key;
@@ -97,6 +99,8 @@ _Static_assert(NF_LAW_TABLE == 2 && NF_REF_PRESTRESSED == 1 && NF_LATTICE_DIAMON
     { s, k, KT_BOOL, OFF(m), 0, def, "-", ANY, NULL, 0, what }
 #define KE(s, k, m, def, names, what)                                                    \
     { s, k, KT_ENUM, OFF(m), 0, def, "-", ANY, names, 0, what }
+#define KT(s, k, m, def, what)                                                           \
+    { s, k, KT_TRIPLE, OFF(m), 0, def, "-", ANY, NULL, 0, what }
 #define KS(s, k, m, def, flags, what)                                                    \
     {                                                                                    \
         s, k, KT_STRING, OFF(m), sizeof(((nf_case *)0)->m), def, "-", ANY, NULL, flags,  \
@@ -144,6 +148,10 @@ static const key_def keys[] = {
        "3D: sample thickness t0 in cube cells (along the crack front z)"),
     KE("network", "z_faces", lattice.z_faces, "periodic", z_faces_names,
        "3D: z faces periodic (an infinitely thick sample) or free"),
+    KT("network", "crack_plane", lattice.plane, "0 1 0",
+       "3D: crack plane (h k l) of the cubic axes, the sample's y plane"),
+    KT("network", "crack_front", lattice.front, "0 0 1",
+       "3D: crack front [u v w] (in the crack plane), the sample's z axis"),
     KE("network", "coarse", coarse_mode, "off", coarse_names,
        "coarse-grain far from the crack tip (angle 0; 3D: bcc, simple_cubic)"),
     KD("network", "coarse_fine_radius", coarse.fine_radius, "24", "L0", GE(1),
@@ -245,6 +253,10 @@ static void allowed_text(const key_def *k, char *buf, size_t n) {
     }
     if (k->type == KT_STRING) {
         snprintf(buf, n, (k->flags & KF_PATH) ? "a file path or empty" : "text");
+        return;
+    }
+    if (k->type == KT_TRIPLE) {
+        snprintf(buf, n, "three integers, not all 0, |each| <= %d", TRIPLE_MAX);
         return;
     }
     fmt_double(k->r.lo, lo, sizeof lo);
@@ -364,6 +376,25 @@ static int parse_value(const key_def *k, const char *text, void *dst,
             }
         }
         return bad_value(k, text, "unknown value");
+    case KT_TRIPLE: {
+        int v[3], used = 0;
+        const char *q = text;
+        for (int j = 0; j < 3; j++) {
+            char *end;
+            errno = 0;
+            long x = strtol(q, &end, 10);
+            if (end == q || errno == ERANGE) return bad_value(k, text, "not three integers");
+            if (x < -TRIPLE_MAX || x > TRIPLE_MAX) return bad_value(k, text, "out of range");
+            v[j] = (int)x, used |= x != 0;
+            q = end;
+            while (*q == ' ' || *q == '\t' || (*q == ',' && j < 2))
+                q++;
+        }
+        if (*q) return bad_value(k, text, "not three integers");
+        if (!used) return bad_value(k, text, "all three are 0");
+        memcpy(dst, v, sizeof v);
+        return NF_OK;
+    }
     case KT_STRING: {
         char *s = dst;
         int n;
@@ -752,6 +783,11 @@ static const char *value_text(const nf_case *c, int i, char *buf, size_t n) {
     case KT_STRING:
         snprintf(buf, n, "%s", (const char *)v);
         break;
+    case KT_TRIPLE: {
+        const int *t = v;
+        snprintf(buf, n, "%d %d %d", t[0], t[1], t[2]);
+        break;
+    }
     }
     return buf;
 }
@@ -836,6 +872,12 @@ int nf_case_validate(const nf_case *c) {
         return nf_error(NF_EINVAL,
                         "decay.step_min = '%s': must not exceed decay.step_max = '%s'", a,
                         b);
+    }
+    { /* the orientation: a tilt needs a 3D lattice, the front in the plane */
+        nf_lattice_params lp = c->lattice;
+        nf_lattice_cell cell;
+        lp.L0 = 1.0;
+        NF_TRY(nf_lattice_cell_of(&lp, &cell));
     }
     /* Values set directly in C bypass the per-key checks: repeat them. */
     for (int i = 0; i < NKEYS; i++) {
@@ -941,6 +983,13 @@ void *nf_case_to_json(const nf_case *c) {
             item = ((k->flags & KF_PATH) && !((const char *)v)[0])
                        ? cJSON_AddNullToObject(sec, k->key)
                        : cJSON_AddStringToObject(sec, k->key, (const char *)v);
+            break;
+        case KT_TRIPLE:
+            item = cJSON_CreateIntArray((const int *)v, 3);
+            if (item && !cJSON_AddItemToObject(sec, k->key, item)) {
+                cJSON_Delete(item);
+                item = NULL;
+            }
             break;
         }
         if (!item) goto oom;

@@ -182,7 +182,10 @@ void nf_lattice_cell_get(nf_lattice_kind kind, double L0, double angle,
                          nf_lattice_cell *cell) {
     memset(cell, 0, sizeof *cell);
     if (nf_lattice_dim(kind) == 3) {
-        nf_lattice3d_cell(kind, L0, angle, cell);
+        nf_lattice_params p = {.kind = kind, .L0 = L0, .angle = angle};
+        double R[3][3], period;
+        if (nf_lattice3d_frame(&p, R, &period) == NF_OK)
+            nf_lattice3d_cell(kind, L0, R, cell);
         return;
     }
     cell->dim = 2;
@@ -267,6 +270,51 @@ double nf_lattice_M(nf_lattice_kind kind, double L0, double angle) {
     return sum / cell.area; /* sum_b |b . e_y| / A_cell */
 }
 
+int nf_lattice_about_z(const nf_lattice_params *p) {
+    const int *n = p->plane, *t = p->front;
+    int plane_y = !n[0] && !n[2], front_z = !t[0] && !t[1];
+    return plane_y && front_z && n[1] >= 0 && t[2] >= 0;
+}
+
+/* A tilt (crack plane or front other than the default) needs a 3D lattice;
+ * so does a zero-free index triple that is not the default. */
+static int check_orientation(const nf_lattice_params *p) {
+    if (nf_lattice_dim(p->kind) == 3 || nf_lattice_about_z(p)) return NF_OK;
+    return nf_error(NF_EINVAL,
+                    "network.crack_plane = '%d %d %d', network.crack_front = '%d %d %d' "
+                    "with network.lattice = %s: a 2D lattice has the crack plane "
+                    "(0 1 0) and front [0 0 1] only (turn it with network.angle)",
+                    p->plane[0], p->plane[1], p->plane[2], p->front[0], p->front[1],
+                    p->front[2], nf_lattice_name(p->kind));
+}
+
+double nf_lattice_z_period(const nf_lattice_params *p) {
+    double R[3][3], period;
+    if (nf_lattice_dim(p->kind) != 3 || nf_lattice3d_frame(p, R, &period) < 0) return NAN;
+    return period;
+}
+
+int nf_lattice_cell_of(const nf_lattice_params *p, nf_lattice_cell *cell) {
+    memset(cell, 0, sizeof *cell);
+    NF_TRY(check_orientation(p));
+    if (nf_lattice_dim(p->kind) != 3) {
+        nf_lattice_cell_get(p->kind, p->L0, p->angle, cell);
+        return NF_OK;
+    }
+    double R[3][3], period;
+    NF_TRY(nf_lattice3d_frame(p, R, &period));
+    nf_lattice3d_cell(p->kind, p->L0, R, cell);
+    return NF_OK;
+}
+
+double nf_lattice_M_of(const nf_lattice_params *p) {
+    if (nf_lattice_about_z(p)) return nf_lattice_M(p->kind, p->L0, p->angle);
+    double y_crack, M;
+    if (check_orientation(p) < 0 || nf_lattice3d_tilted_crack(p, &y_crack, &M) < 0)
+        return NAN;
+    return M;
+}
+
 double nf_lattice_M_counted(const nf_network *net) {
     double n = 0; /* a coarse strand of weight w stands for w fine ones in parallel */
     for (int64_t s = 0; s < net->n_strands; s++)
@@ -275,6 +323,7 @@ double nf_lattice_M_counted(const nf_network *net) {
 }
 
 int nf_lattice_check_sample(const nf_lattice_params *p) {
+    NF_TRY(check_orientation(p));
     if (!(isfinite(p->L0) && p->L0 > 0))
         return nf_error(NF_EINVAL,
                         "network.L0 = %g: must be a finite length > 0 (the strand's L0)",

@@ -50,6 +50,7 @@
 #define TOL_CLIP  1e-9 /* clipping tolerance / L0 */
 #define TOL_PLANE 1e-6 /* node-on-plane distance / a, rotated crack plane */
 #define MAX_NODES 2e8  /* 3D samples this big do not fit a direct solver */
+#define MAX_INDEX (INT64_C(1) << 19) /* |cell index| < this: 20 bits each in a key */
 
 /* Unrotated cell in units of a: basis and bond vectors. */
 static int cell_units(nf_lattice_kind kind, double basis[][3], double vec[][3], int *from,
@@ -98,7 +99,59 @@ static int cell_units(nf_lattice_kind kind, double basis[][3], double vec[][3], 
     return n;
 }
 
-void nf_lattice3d_cell(nf_lattice_kind kind, double L0, double angle,
+/* Indices reduced by their gcd; 0 if all are zero. */
+static int reduce3(const int in[3], int out[3]) {
+    int g = 0;
+    for (int p = 0; p < 3; p++) {
+        int a = abs(in[p]), b = g;
+        while (b) {
+            int t = a % b;
+            a = b, b = t;
+        }
+        g = a;
+    }
+    for (int p = 0; p < 3; p++)
+        out[p] = g ? in[p] / g : 0;
+    return g != 0;
+}
+
+int nf_lattice3d_frame(const nf_lattice_params *p, double R[3][3], double *period) {
+    static const int y_def[3] = {0, 1, 0}, z_def[3] = {0, 0, 1};
+    const int *hkl = p->plane, *uvw = p->front;
+    if (!hkl[0] && !hkl[1] && !hkl[2]) hkl = y_def;
+    if (!uvw[0] && !uvw[1] && !uvw[2]) uvw = z_def;
+    int n[3], t[3];
+    reduce3(hkl, n);
+    reduce3(uvw, t);
+    const int dot = n[0] * t[0] + n[1] * t[1] + n[2] * t[2];
+    if (dot != 0)
+        return nf_error(NF_EINVAL,
+                        "network.crack_front = '%d %d %d' with network.crack_plane = "
+                        "'%d %d %d': the front must lie in the crack plane (h u + k v + "
+                        "l w = %d, must be 0)",
+                        uvw[0], uvw[1], uvw[2], hkl[0], hkl[1], hkl[2], dot);
+    if (!isfinite(p->angle))
+        return nf_error(NF_EINVAL, "network.angle = %g: must be a finite angle [degrees]",
+                        p->angle);
+    double y[3], z[3], x[3], ny = 0, nz = 0;
+    for (int q = 0; q < 3; q++)
+        ny += (double)n[q] * n[q], nz += (double)t[q] * t[q];
+    for (int q = 0; q < 3; q++)
+        y[q] = n[q] / sqrt(ny), z[q] = t[q] / sqrt(nz);
+    x[0] = y[1] * z[2] - y[2] * z[1]; /* x = y cross z */
+    x[1] = y[2] * z[0] - y[0] * z[2];
+    x[2] = y[0] * z[1] - y[1] * z[0];
+    const double th = fmod(p->angle, 360.0) * (M_PI / 180.0), c = cos(th), s = sin(th);
+    for (int q = 0; q < 3; q++) { /* R = Rz(angle) R0, R0's rows x, y, z */
+        R[0][q] = c * x[q] - s * y[q];
+        R[1][q] = s * x[q] + c * y[q];
+        R[2][q] = z[q];
+    }
+    *period = nf_lattice_cube_edge(p->kind, p->L0) * sqrt(nz);
+    return NF_OK;
+}
+
+void nf_lattice3d_cell(nf_lattice_kind kind, double L0, const double R[3][3],
                        nf_lattice_cell *cell) {
     memset(cell, 0, sizeof *cell);
     double basis[NF_LATTICE_MAX_BASIS][3], vec[NF_LATTICE_MAX_BONDS][3];
@@ -106,11 +159,12 @@ void nf_lattice3d_cell(nf_lattice_kind kind, double L0, double angle,
     int nbond = cell_units(kind, basis, vec, from, &nb);
     if (nbond == 0) return;
     const double a = nf_lattice_cube_edge(kind, L0);
-    const double th = fmod(angle, 360.0) * (M_PI / 180.0), c = cos(th), s = sin(th);
     cell->dim = 3;
     cell->n_basis = nb;
     cell->n_bonds = nbond;
-    const double e1[3] = {c * a, s * a, 0}, e2[3] = {-s * a, c * a, 0}, e3[3] = {0, 0, a};
+    double e1[3], e2[3], e3[3]; /* the cube edges in the sample frame */
+    for (int p = 0; p < 3; p++)
+        e1[p] = a * R[p][0], e2[p] = a * R[p][1], e3[p] = a * R[p][2];
     for (int p = 0; p < 3; p++)
         cell->a1[p] = e1[p], cell->a2[p] = e2[p], cell->a3[p] = e3[p];
     for (int k = 0; k < nb; k++)
@@ -140,11 +194,74 @@ void nf_lattice3d_cell(nf_lattice_kind kind, double L0, double angle,
     cell->area = a * a * a;
 }
 
-static int validate(const nf_lattice_params *p) {
+/* Where the sample of a tilted lattice is placed: atom 0 of cell (0, 0, 0)
+ * at origin = c - R c, c = (w0/2, h0/2, 0) (turned about the box centre). */
+static void tilted_origin(const double R[3][3], double w0, double h0, double origin[3]) {
+    const double c[3] = {0.5 * w0, 0.5 * h0, 0.0};
+    for (int q = 0; q < 3; q++)
+        origin[q] = c[q] - (R[q][0] * c[0] + R[q][1] * c[1] + R[q][2] * c[2]);
+}
+
+static int cmp_double(const void *x, const void *y) {
+    double a = *(const double *)x, b = *(const double *)y;
+    return (a > b) - (a < b);
+}
+
+int nf_lattice3d_tilted_crack(const nf_lattice_params *p, double *y_crack, double *M) {
+    double R[3][3], period;
+    NF_TRY(nf_lattice3d_frame(p, R, &period));
+    static const int y_def[3] = {0, 1, 0};
+    int n[3];
+    reduce3(p->plane[0] || p->plane[1] || p->plane[2] ? p->plane : y_def, n);
+    nf_lattice_cell cell;
+    nf_lattice3d_cell(p->kind, p->L0, R, &cell);
+    const double a = nf_lattice_cube_edge(p->kind, p->L0);
+    const double D = a / sqrt((double)(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]));
+    const double h0 = (double)p->layers * nf_lattice_layer_spacing(p->kind, p->L0);
+    double origin[3];
+    tilted_origin(R, p->width_ratio * h0, h0, origin);
+    /* the atom planes in one spacing D of the cubic lattice's (h k l) planes */
+    double lev[NF_LATTICE_MAX_BASIS];
+    int nl = 0;
+    for (int b = 0; b < cell.n_basis; b++) {
+        double y = origin[1] + cell.basis[b][1];
+        lev[nl++] = y - D * floor(y / D);
+    }
+    qsort(lev, (size_t)nl, sizeof *lev, cmp_double);
+    const double eps = TOL_PLANE * a;
+    int m = 0; /* merged */
+    for (int i = 0; i < nl; i++)
+        if (m == 0 || lev[i] - lev[m - 1] > eps) lev[m++] = lev[i];
+    if (m > 1 && lev[m - 1] - lev[0] > D - eps) m--; /* the first again, one D up */
+    double best = -1.0, yc = 0.5 * h0, widest = 0.0;
+    for (int i = 0; i < m; i++) /* widest gap first, then nearest to h0/2 */
+        widest = fmax(widest, (i + 1 < m ? lev[i + 1] : lev[0] + D) - lev[i]);
+    for (int i = 0; i < m; i++) {
+        double gap = (i + 1 < m ? lev[i + 1] : lev[0] + D) - lev[i];
+        if (gap < widest - eps) continue;
+        double mid = lev[i] + 0.5 * gap;
+        double y = mid + D * round((0.5 * h0 - mid) / D);
+        if (best < 0 || fabs(y - 0.5 * h0) < best) best = fabs(y - 0.5 * h0), yc = y;
+    }
+    /* strands across y = yc per unit area: bond b from atom planes y_f + k D
+     * crosses it for the k with y_f + k D between yc - d_y and yc */
+    double count = 0.0;
+    for (int b = 0; b < cell.n_bonds; b++) {
+        double yf = origin[1] + cell.basis[cell.bond_from[b]][1], dy = cell.d[b][1];
+        double lo = yc - fmax(dy, 0.0), hi = yc - fmin(dy, 0.0);
+        count += floor((hi - yf) / D) - floor((lo - yf) / D);
+    }
+    *y_crack = yc;
+    *M = count * D / cell.area;
+    return NF_OK;
+}
+
+static int validate(const nf_lattice_params *p, double R[3][3], double *period) {
     NF_TRY(nf_lattice_check_sample(p));
+    NF_TRY(nf_lattice3d_frame(p, R, period));
     if (p->thickness < 1)
         return nf_error(NF_EINVAL,
-                        "network.thickness = %lld: must be an integer >= 1 (cube cells "
+                        "network.thickness = %lld: must be an integer >= 1 (periods "
                         "along z)",
                         (long long)p->thickness);
     if (p->z_faces != NF_Z_PERIODIC && p->z_faces != NF_Z_FREE)
@@ -152,17 +269,17 @@ static int validate(const nf_lattice_params *p) {
                         p->z_faces);
     const double a = nf_lattice_cube_edge(p->kind, p->L0);
     const double h0 = (double)p->layers * nf_lattice_layer_spacing(p->kind, p->L0);
-    const double w0 = p->width_ratio * h0;
+    const double w0 = p->width_ratio * h0, t0 = (double)p->thickness * *period;
     if (w0 < 2 * a)
         return nf_error(NF_EINVAL,
                         "network.width_ratio = %g: w0 = %g must span at least two cube "
                         "cells (width_ratio >= %g for %lld layers)",
                         p->width_ratio, w0, 2 * a / h0, (long long)p->layers);
     nf_lattice_cell cell;
-    nf_lattice3d_cell(p->kind, p->L0, 0.0, &cell);
-    double est = (w0 + 2 * a) * (h0 + 2 * a) * ((double)p->thickness + 1) * a /
-                 cell.area * cell.n_basis;
-    if (est > MAX_NODES)
+    nf_lattice3d_cell(p->kind, p->L0, R, &cell);
+    double est = (w0 + 2 * a) * (h0 + 2 * a) * (t0 + a) / cell.area * cell.n_basis;
+    double span = (w0 + h0 + t0) / a + 8; /* cells along any axis, at most */
+    if (est > MAX_NODES || span > MAX_INDEX)
         return nf_error(NF_EINVAL,
                         "network.layers = %lld, network.width_ratio = %g, "
                         "network.thickness = %lld: about %.3g nodes, more than the %.0e "
@@ -172,167 +289,257 @@ static int validate(const nf_lattice_params *p) {
     return NF_OK;
 }
 
-/* The cell range covering the box and its dense node map. */
-typedef struct grid {
+/* The sites of the box: the placed lattice, its nodes hashed by (cell,
+ * basis atom). */
+typedef struct sites {
     nf_lattice_cell cell;
     double origin[3];
     double w0, h0, t0, tol;
     int periodic;
-    int64_t nz; /* thickness in cells */
-    int64_t i0, j0, k0, ni, nj, nk;
-    int64_t *map; /* node of (i, j, k, b) or -1 */
-} grid;
+    int64_t wrap[3]; /* cell translation of one period t0 along z */
+    uint64_t *key;   /* open addressing, EMPTY or a packed site */
+    int64_t *node;
+    size_t mask;
+} sites;
 
-static void position(const grid *G, int64_t i, int64_t j, int64_t k, int b, double *x) {
-    const nf_lattice_cell *c = &G->cell;
+#define EMPTY UINT64_MAX
+
+static uint64_t pack(const int64_t n[3], int b) {
+    uint64_t k = 0;
     for (int p = 0; p < 3; p++)
-        x[p] = G->origin[p] + c->basis[b][p] + (double)i * c->a1[p] +
-               (double)j * c->a2[p] + (double)k * c->a3[p];
+        k = (k << 20) | (uint64_t)(n[p] + MAX_INDEX);
+    return (k << 3) | (uint64_t)b;
 }
 
-static int inside(const grid *G, const double *x) {
-    const double t = G->tol;
-    int z_ok = G->periodic ? (x[2] >= -t && x[2] < G->t0 - t)
-                           : (x[2] >= -t && x[2] <= G->t0 + t);
-    return x[0] >= -t && x[0] <= G->w0 + t && x[1] >= -t && x[1] <= G->h0 + t && z_ok;
+static size_t hash(uint64_t k) { /* splitmix64's finaliser */
+    k ^= k >> 30, k *= 0xbf58476d1ce4e5b9ULL;
+    k ^= k >> 27, k *= 0x94d049bb133111ebULL;
+    return (size_t)(k ^ (k >> 31));
 }
 
-static int64_t *slot(const grid *G, int64_t i, int64_t j, int64_t k, int b) {
-    if (i < G->i0 || i >= G->i0 + G->ni || j < G->j0 || j >= G->j0 + G->nj || k < G->k0 ||
-        k >= G->k0 + G->nk)
-        return NULL;
-    int64_t q = (((k - G->k0) * G->nj + (j - G->j0)) * G->ni + (i - G->i0));
-    return &G->map[q * G->cell.n_basis + b];
+/* The slot of key k: where it is, or the empty slot where it goes. */
+static size_t find(const sites *S, uint64_t k) {
+    size_t q = hash(k) & S->mask;
+    while (S->key[q] != EMPTY && S->key[q] != k)
+        q = (q + 1) & S->mask;
+    return q;
 }
 
-/* Node at the end of bond e of node (i, j, k), wrapped in z when periodic;
- * its z offset in *dz. -1 if outside. */
-static int64_t neighbour(const grid *G, int64_t i, int64_t j, int64_t k, int e,
-                         double *dz) {
-    const nf_lattice_cell *c = &G->cell;
-    int64_t kt = k + c->bond_dk[e], kw = kt;
-    *dz = 0.0;
-    if (G->periodic) {
-        kw = ((kt % G->nz) + G->nz) % G->nz;
-        *dz = (double)((kt - kw) / G->nz) * G->t0;
+static void position(const sites *S, const int64_t n[3], int b, double *x) {
+    const nf_lattice_cell *c = &S->cell;
+    for (int p = 0; p < 3; p++)
+        x[p] = S->origin[p] + c->basis[b][p] + (double)n[0] * c->a1[p] +
+               (double)n[1] * c->a2[p] + (double)n[2] * c->a3[p];
+}
+
+static int inside(const sites *S, const double *x) {
+    const double t = S->tol;
+    int z_ok = S->periodic ? (x[2] >= -t && x[2] < S->t0 - t)
+                           : (x[2] >= -t && x[2] <= S->t0 + t);
+    return x[0] >= -t && x[0] <= S->w0 + t && x[1] >= -t && x[1] <= S->h0 + t && z_ok;
+}
+
+/* Visit every site inside the box: cells over the box's range along the two
+ * cube axes least aligned with z, and along the third (|R[2][c]| >= 1/sqrt3)
+ * only those within 2a of the slab. visit returns < 0 to stop. */
+typedef int (*site_fn)(sites *S, const int64_t n[3], int b, const double *x, void *ctx);
+
+static int for_sites(sites *S, const double R[3][3], double a, site_fn visit, void *ctx) {
+    int cz = 0;
+    for (int c = 1; c < 3; c++)
+        if (fabs(R[2][c]) > fabs(R[2][cz])) cz = c;
+    const int ca = cz == 0 ? 1 : 0, cb = cz == 2 ? 1 : 2;
+    double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+    for (int q = 0; q < 8; q++) { /* box corners in cell coordinates */
+        double y[3] = {(q & 1 ? S->w0 : 0.0) - S->origin[0],
+                       (q & 2 ? S->h0 : 0.0) - S->origin[1],
+                       (q & 4 ? S->t0 : 0.0) - S->origin[2]};
+        for (int c = 0; c < 3; c++) {
+            double u = (R[0][c] * y[0] + R[1][c] * y[1] + R[2][c] * y[2]) / a;
+            lo[c] = fmin(lo[c], u), hi[c] = fmax(hi[c], u);
+        }
     }
-    const int64_t *q = slot(G, i + c->bond_di[e], j + c->bond_dj[e], kw, c->bond_to[e]);
-    return q ? *q : -1;
+    const double rz = a * R[2][cz];
+    int64_t n[3];
+    for (n[ca] = (int64_t)floor(lo[ca]) - 2; n[ca] <= (int64_t)ceil(hi[ca]) + 2; n[ca]++)
+        for (n[cb] = (int64_t)floor(lo[cb]) - 2; n[cb] <= (int64_t)ceil(hi[cb]) + 2;
+             n[cb]++) {
+            double z0 = S->origin[2] + a * (R[2][ca] * (double)n[ca] +
+                                            R[2][cb] * (double)n[cb]);
+            double k1 = (-2 * a - z0) / rz, k2 = (S->t0 + 2 * a - z0) / rz;
+            int64_t klo = (int64_t)floor(fmin(k1, k2)), khi = (int64_t)ceil(fmax(k1, k2));
+            for (n[cz] = klo; n[cz] <= khi; n[cz]++)
+                for (int b = 0; b < S->cell.n_basis; b++) {
+                    double x[3];
+                    position(S, n, b, x);
+                    if (inside(S, x)) NF_TRY(visit(S, n, b, x, ctx));
+                }
+        }
+    return NF_OK;
+}
+
+static int count_site(sites *S, const int64_t n[3], int b, const double *x, void *ctx) {
+    (void)S, (void)n, (void)b, (void)x;
+    ++*(int64_t *)ctx;
+    return NF_OK;
+}
+
+typedef struct placing {
+    double *X; /* 3 per node */
+    int64_t next;
+    int64_t *cell_of; /* 4 per node: the cell (3) and basis atom */
+} placing;
+
+static int place_site(sites *S, const int64_t n[3], int b, const double *x, void *ctx) {
+    placing *P = ctx;
+    const int64_t v = P->next++;
+    const uint64_t k = pack(n, b);
+    const size_t q = find(S, k);
+    S->key[q] = k;
+    S->node[q] = v;
+    memcpy(&P->X[3 * v], x, 3 * sizeof *x);
+    for (int p = 0; p < 3; p++)
+        P->cell_of[4 * v + p] = n[p];
+    P->cell_of[4 * v + 3] = b;
+    return NF_OK;
+}
+
+/* Node at the end of bond e of node v (in cell n), wrapped in z when
+ * periodic; its z offset in *dz. -1 if outside. */
+static int64_t neighbour(const sites *S, const double *X, int64_t v, const int64_t n[3],
+                         int e, double *dz) {
+    const nf_lattice_cell *c = &S->cell;
+    int64_t m[3] = {n[0] + c->bond_di[e], n[1] + c->bond_dj[e], n[2] + c->bond_dk[e]};
+    *dz = 0.0;
+    if (S->periodic) {
+        double z = X[3 * v + 2] + c->d[e][2];
+        int64_t w = (int64_t)floor((z + S->tol) / S->t0);
+        for (int p = 0; p < 3; p++)
+            m[p] -= w * S->wrap[p];
+        *dz = (double)w * S->t0;
+    }
+    for (int p = 0; p < 3; p++)
+        if (m[p] <= -MAX_INDEX || m[p] >= MAX_INDEX) return -1;
+    const size_t q = find(S, pack(m, c->bond_to[e]));
+    return S->key[q] == EMPTY ? -1 : S->node[q];
 }
 
 int nf_lattice3d_build(const nf_lattice_params *p, nf_network **out) {
     *out = NULL;
-    NF_TRY(validate(p));
-    grid G;
-    memset(&G, 0, sizeof G);
+    double R[3][3], period;
+    NF_TRY(validate(p, R, &period));
+    sites S;
+    memset(&S, 0, sizeof S);
     const double L0 = p->L0, a = nf_lattice_cube_edge(p->kind, L0);
     const double s = nf_lattice_layer_spacing(p->kind, L0);
-    const double angle = fmod(p->angle, 360.0);
-    const int angle0 = angle == 0.0;
-    nf_lattice3d_cell(p->kind, L0, angle, &G.cell);
-    const int nb = G.cell.n_basis;
-    G.h0 = (double)p->layers * s;
-    G.w0 = p->width_ratio * G.h0;
-    G.nz = p->thickness;
-    G.t0 = (double)p->thickness * a;
-    G.tol = TOL_CLIP * L0;
-    G.periodic = p->z_faces == NF_Z_PERIODIC;
-    const double th = angle * (M_PI / 180.0), cth = cos(th), sth = sin(th);
-    if (!angle0) { /* origin = c + Rot(-c), c the box centre */
-        double cx = 0.5 * G.w0, cy = 0.5 * G.h0;
-        G.origin[0] = cx - (cth * cx - sth * cy);
-        G.origin[1] = cy - (sth * cx + cth * cy);
+    const int plain = nf_lattice_about_z(p) && fmod(p->angle, 360.0) == 0.0;
+    nf_lattice3d_cell(p->kind, L0, R, &S.cell);
+    S.h0 = (double)p->layers * s;
+    S.w0 = p->width_ratio * S.h0;
+    S.t0 = (double)p->thickness * period;
+    S.tol = TOL_CLIP * L0;
+    S.periodic = p->z_faces == NF_Z_PERIODIC;
+    {
+        int t[3];
+        static const int z_def[3] = {0, 0, 1};
+        reduce3(p->front[0] || p->front[1] || p->front[2] ? p->front : z_def, t);
+        for (int q = 0; q < 3; q++)
+            S.wrap[q] = p->thickness * t[q];
     }
-    /* cell range: the box corners in cell coordinates, one cell of margin */
-    double umin = INFINITY, umax = -INFINITY, vmin = INFINITY, vmax = -INFINITY;
-    for (int q = 0; q < 4; q++) {
-        double x = (q & 1 ? G.w0 : 0.0) - G.origin[0],
-               y = (q & 2 ? G.h0 : 0.0) - G.origin[1];
-        double u = (cth * x + sth * y) / a, v = (-sth * x + cth * y) / a;
-        umin = fmin(umin, u), umax = fmax(umax, u), vmin = fmin(vmin, v),
-        vmax = fmax(vmax, v);
-    }
-    G.i0 = (int64_t)floor(umin) - 1, G.ni = (int64_t)ceil(umax) + 2 - G.i0;
-    G.j0 = (int64_t)floor(vmin) - 1, G.nj = (int64_t)ceil(vmax) + 2 - G.j0;
-    G.k0 = G.periodic ? 0 : -1, G.nk = G.periodic ? G.nz : G.nz + 2;
-    size_t nmap = (size_t)(G.ni * G.nj * G.nk * nb);
-    G.map = malloc(nmap * sizeof *G.map);
-    int rc = NF_OK;
+    if (!plain) tilted_origin(R, S.w0, S.h0, S.origin);
+    int64_t n = 0;
     nf_network *net = NULL;
-    if (!G.map) {
-        rc = nf_error(NF_ENOMEM, "lattice: out of memory for a map of %zu lattice sites",
-                      nmap);
+    placing P = {NULL, 0, NULL};
+    int rc = for_sites(&S, R, a, count_site, &n);
+    if (rc < 0) return rc;
+    size_t cap = 16;
+    while (cap < 2 * (size_t)n)
+        cap *= 2;
+    S.mask = cap - 1;
+    S.key = malloc(cap * sizeof *S.key);
+    S.node = malloc(cap * sizeof *S.node);
+    P.cell_of = malloc(4 * (size_t)(n ? n : 1) * sizeof *P.cell_of);
+    P.X = malloc(3 * (size_t)(n ? n : 1) * sizeof *P.X);
+    if (!S.key || !S.node || !P.cell_of || !P.X) {
+        rc = nf_error(NF_ENOMEM, "lattice: out of memory for %lld lattice sites",
+                      (long long)n);
         goto done;
     }
-    /* nodes: layers of cells j, then k, then i */
-    int64_t n = 0;
-    for (int64_t j = G.j0; j < G.j0 + G.nj; j++)
-        for (int64_t k = G.k0; k < G.k0 + G.nk; k++)
-            for (int64_t i = G.i0; i < G.i0 + G.ni; i++)
-                for (int b = 0; b < nb; b++) {
-                    double x[3];
-                    position(&G, i, j, k, b, x);
-                    *slot(&G, i, j, k, b) = inside(&G, x) ? n++ : -1;
-                }
-    /* strands: each bond of each node once */
+    for (size_t q = 0; q < cap; q++)
+        S.key[q] = EMPTY;
+    /* strands: each bond of each node once; counted, then made */
+    for_sites(&S, R, a, place_site, &P);
     int64_t m = 0, wrapped = 0;
     for (int pass = 0; pass < 2; pass++) {
         m = 0;
-        for (int64_t j = G.j0; j < G.j0 + G.nj; j++)
-            for (int64_t k = G.k0; k < G.k0 + G.nk; k++)
-                for (int64_t i = G.i0; i < G.i0 + G.ni; i++)
-                    for (int e = 0; e < G.cell.n_bonds; e++) {
-                        int64_t v = *slot(&G, i, j, k, G.cell.bond_from[e]);
-                        double dz;
-                        int64_t u = v < 0 ? -1 : neighbour(&G, i, j, k, e, &dz);
-                        if (u < 0 || u == v) continue; /* a node's own image: no strand */
-                        if (pass == 1) {
-                            net->ends[2 * m] = v;
-                            net->ends[2 * m + 1] = u;
-                            if (net->offset) net->offset[3 * m + 2] = dz;
-                        } else {
-                            wrapped += dz != 0.0;
-                        }
-                        m++;
-                    }
+        for (int64_t v = 0; v < n; v++) {
+            const int64_t *nc = &P.cell_of[4 * v];
+            for (int e = 0; e < S.cell.n_bonds; e++) {
+                if (S.cell.bond_from[e] != nc[3]) continue;
+                double dz;
+                int64_t u = neighbour(&S, P.X, v, nc, e, &dz);
+                if (u < 0 || u == v) continue; /* a node's own image: no strand */
+                if (pass == 1) {
+                    net->ends[2 * m] = v;
+                    net->ends[2 * m + 1] = u;
+                    if (net->offset) net->offset[3 * m + 2] = dz;
+                } else {
+                    wrapped += dz != 0.0;
+                }
+                m++;
+            }
+        }
         if (pass == 0) {
             rc = nf_network_create(3, n, m, &net);
             if (rc >= 0 && wrapped) rc = nf_network_offsets_alloc(net);
             if (rc < 0) goto done;
+            memcpy(net->X, P.X, 3 * (size_t)n * sizeof *P.X);
         }
     }
     net->L0 = L0;
-    net->h0 = G.h0;
-    net->w0 = G.w0;
-    net->t0 = G.t0;
-    net->z_periodic = G.periodic;
-    for (int64_t j = G.j0; j < G.j0 + G.nj; j++)
-        for (int64_t k = G.k0; k < G.k0 + G.nk; k++)
-            for (int64_t i = G.i0; i < G.i0 + G.ni; i++)
-                for (int b = 0; b < nb; b++) {
-                    int64_t v = *slot(&G, i, j, k, b);
-                    if (v >= 0) position(&G, i, j, k, b, &net->X[3 * v]);
-                }
-    /* roles */
-    const double band_y = angle0 ? G.tol : a - G.tol, band_x = a - G.tol;
+    net->h0 = S.h0;
+    net->w0 = S.w0;
+    net->t0 = S.t0;
+    net->z_periodic = S.periodic;
+    /* roles: the grips of a tilt hold the atom planes within one spacing D of
+     * the cubic lattice's (h k l) planes of each face, every kind of plane
+     * once */
+    double band_y = plain ? S.tol : a - S.tol;
+    const double band_x = a - S.tol;
+    if (!nf_lattice_about_z(p)) {
+        static const int y_def[3] = {0, 1, 0};
+        int hkl[3];
+        reduce3(p->plane[0] || p->plane[1] || p->plane[2] ? p->plane : y_def, hkl);
+        band_y = a / sqrt((double)(hkl[0] * hkl[0] + hkl[1] * hkl[1] + hkl[2] * hkl[2])) -
+                 S.tol;
+    }
     for (int64_t v = 0; v < n; v++) {
         double x = net->X[3 * v], y = net->X[3 * v + 1];
         uint8_t role = 0;
         if (y < band_y) role |= NF_NODE_BOTTOM;
-        if (y > G.h0 - band_y) role |= NF_NODE_TOP;
+        if (y > S.h0 - band_y) role |= NF_NODE_TOP;
         if (x < band_x) role |= NF_NODE_LEFT;
-        if (x > G.w0 - band_x) role |= NF_NODE_RIGHT;
+        if (x > S.w0 - band_x) role |= NF_NODE_RIGHT;
         net->role[v] = role;
     }
-    net->y_crack = angle0 ? ((double)(p->layers / 2) + 0.5) * s
-                          : nf_lattice_crack_plane_rotated(net, TOL_PLANE * a);
-    nf_lattice_mark_crack(net, p->notch * G.w0);
+    if (plain) {
+        net->y_crack = ((double)(p->layers / 2) + 0.5) * s;
+    } else if (nf_lattice_about_z(p)) {
+        net->y_crack = nf_lattice_crack_plane_rotated(net, TOL_PLANE * a);
+    } else {
+        double M;
+        nf_lattice3d_tilted_crack(p, &net->y_crack, &M);
+    }
+    nf_lattice_mark_crack(net, p->notch * S.w0);
     rc = nf_network_prune(&net);
     if (rc < 0) goto done;
     *out = net;
     net = NULL;
 done:
     nf_network_destroy(&net);
-    free(G.map);
+    free(S.key);
+    free(S.node);
+    free(P.cell_of);
+    free(P.X);
     return rc;
 }

@@ -7,10 +7,19 @@
 #include "netfrac/lattice.h"
 #include "netfrac/network.h"
 
-/* The conventional cubic cell of a 3D kind, rotated by angle about z. */
-void nf_lattice3d_cell(nf_lattice_kind kind, double L0, double angle,
+/* The rotation R (sample = R crystal) and z period [length] of a 3D
+ * sample's orientation (lattice.h); NF_EINVAL naming network.crack_plane /
+ * crack_front for an impossible one. */
+int nf_lattice3d_frame(const nf_lattice_params *p, double R[3][3], double *period);
+/* The conventional cubic cell of a 3D kind, rotated by R. */
+void nf_lattice3d_cell(nf_lattice_kind kind, double L0, const double R[3][3],
                        nf_lattice_cell *cell);
 
+/* A tilted sample's crack plane and M in closed form: of the atom planes
+ * parallel to (h k l) the crack runs in the widest gap (the cleavage gap:
+ * fewest strands cut), the one nearest h0/2; *M counts the strands across
+ * it per unit area in the infinite lattice. */
+int nf_lattice3d_tilted_crack(const nf_lattice_params *p, double *y_crack, double *M);
 /* nf_lattice_build for a 3D kind. */
 int nf_lattice3d_build(const nf_lattice_params *p, nf_network **out);
 

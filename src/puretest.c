@@ -382,7 +382,9 @@ static int run_once(const nf_case *c, const nf_strand *law, nf_puretest_result *
     r->dofs = N.sys->n_free;
     r->notched_strands = N.net->n_notched;
     r->h0 = h0, r->w0 = N.net->w0, r->t0 = N.net->t0, r->section = area;
-    r->M = nf_lattice_M(c->lattice.kind, info.L0, c->lattice.angle);
+    nf_lattice_params lp = c->lattice;
+    lp.L0 = info.L0;
+    r->M = nf_lattice_M_of(&lp);
     r->M_counted = nf_lattice_M_counted(N.net);
     r->U_strand = info.U_strand;
 
@@ -482,10 +484,10 @@ static int run_once(const nf_case *c, const nf_strand *law, nf_puretest_result *
     r->gamma0 = (U.U - U0) / area;
     r->gamma0_integrated = trapezoid(d.curve, h0, s0);
     double Wc, W1, sc;
-    if (nf_unitcell_energy(c->lattice.kind, c->lattice.angle, law, r->h_c_over_h0, &Wc,
-                           &sc) == NF_OK &&
-        nf_unitcell_energy(c->lattice.kind, c->lattice.angle, law, 1.0, &W1, &sc) ==
-            NF_OK)
+    nf_lattice_cell cell;
+    if (nf_lattice_cell_of(&lp, &cell) == NF_OK &&
+        nf_unitcell_energy_cell(&cell, law, r->h_c_over_h0, &Wc, &sc) == NF_OK &&
+        nf_unitcell_energy_cell(&cell, law, 1.0, &W1, &sc) == NF_OK)
         r->gamma0_cell = h0 * (Wc - W1);
     else
         r->gamma0_cell = NAN;

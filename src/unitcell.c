@@ -207,13 +207,10 @@ int nf_unitcell_energy(nf_lattice_kind kind, double angle, const nf_strand *s,
                        double lambda, double *W, double *s_nominal) {
     if (W) *W = NAN;
     if (s_nominal) *s_nominal = NAN;
-    if (!s) return nf_error(NF_EINVAL, "unitcell: no strand law given");
-    if (!(isfinite(lambda) && lambda > 0))
-        return nf_error(NF_EINVAL, "unitcell: lambda = %g: must be finite and > 0",
-                        lambda);
     if (!isfinite(angle))
         return nf_error(NF_EINVAL, "network.angle = %g: must be a finite angle [degrees]",
                         angle);
+    if (!s) return nf_error(NF_EINVAL, "unitcell: no strand law given");
     nf_strand_info info;
     nf_strand_get_info(s, &info);
     nf_lattice_cell cell;
@@ -223,18 +220,33 @@ int nf_unitcell_energy(nf_lattice_kind kind, double angle, const nf_strand *s,
                         "network.lattice = %d: allowed triangular, square, hexagonal, "
                         "simple_cubic, bcc, diamond",
                         (int)kind);
-    cellstate cs = {&cell, s, lambda, info.L0, cell.dim, (cell.n_basis - 1) * cell.dim};
+    return nf_unitcell_energy_cell(&cell, s, lambda, W, s_nominal);
+}
+
+int nf_unitcell_energy_cell(const nf_lattice_cell *cell, const nf_strand *s, double lambda,
+                            double *W, double *s_nominal) {
+    if (W) *W = NAN;
+    if (s_nominal) *s_nominal = NAN;
+    if (!s) return nf_error(NF_EINVAL, "unitcell: no strand law given");
+    if (!(isfinite(lambda) && lambda > 0))
+        return nf_error(NF_EINVAL, "unitcell: lambda = %g: must be finite and > 0",
+                        lambda);
+    if (!cell || cell->n_basis == 0)
+        return nf_error(NF_EINVAL, "unitcell: an empty lattice cell");
+    nf_strand_info info;
+    nf_strand_get_info(s, &info);
+    cellstate cs = {cell, s, lambda, info.L0, cell->dim, (cell->n_basis - 1) * cell->dim};
     double t[MAX_T] = {0}, E, dE;
-    if (cell.n_basis > 1 && relax(&cs, t) < 0)
+    if (cell->n_basis > 1 && relax(&cs, t) < 0)
         return nf_error(NF_ESOLVER,
-                        "unitcell: internal relaxation of the %s cell did not converge "
-                        "at lambda = %.17g, angle = %g",
-                        nf_lattice_name(kind), lambda, angle);
+                        "unitcell: internal relaxation of the %d-atom cell did not "
+                        "converge at lambda = %.17g",
+                        cell->n_basis, lambda);
     if (eval(&cs, t, &E, NULL, NULL, &dE, NULL) < 0)
         return nf_error(NF_ESOLVER,
-                        "unitcell: a bond of the %s cell collapsed at lambda = %.17g",
-                        nf_lattice_name(kind), lambda);
-    if (W) *W = E / cell.area;
-    if (s_nominal) *s_nominal = dE / cell.area;
+                        "unitcell: a bond of the %d-atom cell collapsed at lambda = %.17g",
+                        cell->n_basis, lambda);
+    if (W) *W = E / cell->area;
+    if (s_nominal) *s_nominal = dE / cell->area;
     return NF_OK;
 }

@@ -319,11 +319,14 @@ static void test_grip(void **st) {
  * free z faces. Artificial springs sit on a wrapped strand, on every other
  * strand joining the same two nodes, and on the first strand with distinct
  * ends. Derivatives by finite differences, and the energy is unchanged by a
- * rigid rotation about z and a translation (the offsets are along z). */
-static void check_derivatives_3d(nf_lattice_kind kind, int z_faces, int64_t thickness) {
+ * rigid rotation about z and a translation (the offsets are along z), also
+ * for tilted lattices (their wrap is a lattice vector along the front). */
+static void check_derivatives_3d(nf_lattice_kind kind, int z_faces, int64_t thickness,
+                                 const int plane[3], const int front[3]) {
     const double L0 = 1.0 / 6.0;
     nf_strand *law = make_law(NF_REF_STRESS_FREE, 100.0);
-    nf_lattice_params lp = {kind, L0, 4, 2.0, 0.0, 0.5, thickness, z_faces};
+    nf_lattice_params lp = {kind,      L0,      4, 2.0, 0.0, 0.5, thickness, z_faces,
+                            {plane[0], plane[1], plane[2]}, {front[0], front[1], front[2]}};
     nf_network *net = NULL;
     assert_int_equal(nf_lattice_build(&lp, &net), NF_OK);
     assert_int_equal(net->dim, 3);
@@ -381,10 +384,14 @@ static void check_derivatives_3d(nf_lattice_kind kind, int z_faces, int64_t thic
 
 static void test_derivatives_3d(void **st) {
     (void)st;
-    check_derivatives_3d(NF_LATTICE_BCC, NF_Z_PERIODIC, 2);
-    check_derivatives_3d(NF_LATTICE_BCC, NF_Z_PERIODIC, 1);
-    check_derivatives_3d(NF_LATTICE_SIMPLE_CUBIC, NF_Z_PERIODIC, 2);
-    check_derivatives_3d(NF_LATTICE_DIAMOND, NF_Z_FREE, 2);
+    const int y[3] = {0, 1, 0}, z[3] = {0, 0, 1}, p111[3] = {1, 1, 1}, f110[3] = {1, -1, 0};
+    check_derivatives_3d(NF_LATTICE_BCC, NF_Z_PERIODIC, 2, y, z);
+    check_derivatives_3d(NF_LATTICE_BCC, NF_Z_PERIODIC, 1, y, z);
+    check_derivatives_3d(NF_LATTICE_SIMPLE_CUBIC, NF_Z_PERIODIC, 2, y, z);
+    check_derivatives_3d(NF_LATTICE_DIAMOND, NF_Z_FREE, 2, y, z);
+    /* tilted: a (1 1 1) crack plane, periodic along the [1 -1 0] front */
+    check_derivatives_3d(NF_LATTICE_DIAMOND, NF_Z_PERIODIC, 1, p111, f110);
+    check_derivatives_3d(NF_LATTICE_BCC, NF_Z_PERIODIC, 1, p111, f110);
 }
 
 int main(void) {

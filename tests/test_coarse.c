@@ -383,6 +383,12 @@ static void test_coarse_3d(void **st) {
         assert_null(net);
         assert_non_null(strstr(nf_error_message(), bad[k].key));
     }
+    nf_lattice_params lp = c.lattice; /* a tilt */
+    lp.plane[0] = 1, lp.plane[1] = 1, lp.plane[2] = 0;
+    nf_network *net = NULL;
+    assert_int_equal(nf_coarse_build(&lp, &c.coarse, &net), NF_EINVAL);
+    assert_null(net);
+    assert_non_null(strstr(nf_error_message(), "network.crack_plane = '1 1 0'"));
 }
 
 int main(void) {

@@ -126,6 +126,11 @@ static const bad_case bad[] = {
     {"solver.threads=-1", "solver.threads", "-1"},
     {"output.curves=yes", "output.curves", "yes"},
     {"output.vtk=1", "output.vtk", "'1'"},
+    {"network.crack_plane=1 1", "network.crack_plane", "'1 1'"},
+    {"network.crack_plane=1 1 1 1", "network.crack_plane", "'1 1 1 1'"},
+    {"network.crack_plane=0 0 0", "network.crack_plane", "'0 0 0'"},
+    {"network.crack_front=1 0.5 0", "network.crack_front", "'1 0.5 0'"},
+    {"network.crack_front=1 2 5000", "network.crack_front", "'1 2 5000'"},
 };
 
 static void test_parse_errors(void **state) {
@@ -198,6 +203,11 @@ static void test_set_overrides(void **state) {
     assert_int_equal(c.write_curves, 0);
     assert_int_equal(nf_case_set(&c, "strand.reference=prestressed"), NF_OK);
     assert_int_equal(c.strand.reference, NF_REF_PRESTRESSED);
+    assert_int_equal(nf_case_set(&c, "network.crack_plane= 1, -1,0 "), NF_OK);
+    assert_int_equal(c.lattice.plane[0], 1);
+    assert_int_equal(c.lattice.plane[1], -1);
+    assert_int_equal(c.lattice.plane[2], 0);
+    assert_int_equal(nf_case_set(&c, "network.crack_plane=0 1 0"), NF_OK); /* 2D again */
     assert_int_equal(nf_case_set(&c, "case.name=run a=b"), NF_OK); /* first '=' splits */
     assert_string_equal(c.name, "run a=b");
     assert_int_equal(nf_case_set(&c, "solver.hc_tol=1e-6"), NF_OK); /* bound included */
@@ -353,6 +363,8 @@ static const char *const every_key[] = {
     "network.notch",
     "network.thickness",
     "network.z_faces",
+    "network.crack_plane",
+    "network.crack_front",
     "network.coarse",
     "network.coarse_fine_radius",
     "network.coarse_level_width",
@@ -402,6 +414,9 @@ static void test_json_echo(void **state) {
     assert_string_equal(json_key(j, "network.lattice")->valuestring, "triangular");
     assert_true(cJSON_IsTrue(json_key(j, "output.curves")));
     assert_true(json_key(j, "network.layers")->valuedouble == 40.0);
+    cJSON *plane = json_key(j, "network.crack_plane"); /* [0, 1, 0] */
+    assert_true(cJSON_IsArray(plane) && cJSON_GetArraySize(plane) == 3);
+    assert_true(cJSON_GetArrayItem(plane, 1)->valuedouble == 1.0);
 
     /* ... and every key the table documents (the first column of `keys`) */
     char *text = NULL;
@@ -575,6 +590,18 @@ static void test_cross_checks(void **state) {
     c.lattice.layers = 2; /* set in code, bypassing the per-key check */
     assert_int_equal(nf_case_validate(&c), NF_EINVAL);
     assert_contains(nf_error_message(), "network.layers");
+    /* a tilt needs a 3D lattice; the front must lie in the crack plane */
+    nf_case_default(&c);
+    assert_int_equal(nf_case_set(&c, "network.crack_plane=1 1 1"), NF_OK);
+    assert_int_equal(nf_case_validate(&c), NF_EINVAL);
+    assert_contains(nf_error_message(), "network.crack_plane = '1 1 1'");
+    assert_contains(nf_error_message(), "2D lattice");
+    assert_int_equal(nf_case_set(&c, "network.lattice=bcc"), NF_OK);
+    assert_int_equal(nf_case_validate(&c), NF_EINVAL);
+    assert_contains(nf_error_message(), "network.crack_front = '0 0 1'");
+    assert_contains(nf_error_message(), "must be 0");
+    assert_int_equal(nf_case_set(&c, "network.crack_front=1 -1 0"), NF_OK);
+    assert_int_equal(nf_case_validate(&c), NF_OK);
 }
 
 /* The examples a user copies: default.ini is the built-in default, and every

@@ -39,7 +39,7 @@ static void test_table(void **state) {
     nf_strand *s = make_law();
     nf_strand_info in;
     nf_strand_get_info(s, &in);
-    nf_lattice_params lp = {NF_LATTICE_TRIANGULAR, in.L0, 4, 2.0, 0.0, 0.5, 0, 0};
+    nf_lattice_params lp = {NF_LATTICE_TRIANGULAR, in.L0, 4, 2.0, 0.0, 0.5, 0, 0, {0, 0, 0}, {0, 0, 0}};
     nf_network *net = NULL;
     assert_int_equal(nf_lattice_build(&lp, &net), NF_OK);
     net->span[0] = 2.0, net->weight[0] = 2.0; /* a coarse strand: its own type */
@@ -102,7 +102,7 @@ static void test_data_and_export(void **state) {
     nf_strand *s = make_law();
     nf_strand_info in;
     nf_strand_get_info(s, &in);
-    nf_lattice_params lp = {NF_LATTICE_SQUARE, in.L0, 6, 2.0, 0.0, 0.5, 0, 0};
+    nf_lattice_params lp = {NF_LATTICE_SQUARE, in.L0, 6, 2.0, 0.0, 0.5, 0, 0, {0, 0, 0}, {0, 0, 0}};
     nf_network *net = NULL;
     assert_int_equal(nf_lattice_build(&lp, &net), NF_OK);
     int64_t intact = 0;

@@ -41,7 +41,7 @@ static const int COORD[3] = {6, 4, 3};
 
 static nf_lattice_params params(nf_lattice_kind kind, int64_t layers, double ratio,
                                 double angle, double notch) {
-    nf_lattice_params p = {kind, 1.0, layers, ratio, angle, notch, 2, NF_Z_PERIODIC};
+    nf_lattice_params p = {kind, 1.0, layers, ratio, angle, notch, 2, NF_Z_PERIODIC, {0, 0, 0}, {0, 0, 0}};
     return p;
 }
 

@@ -36,7 +36,7 @@ static const int BASIS[3] = {1, 2, 8};
 
 static nf_network *build(nf_lattice_kind kind, int64_t layers, double ratio,
                          int64_t thickness, int z_faces, double angle, double notch) {
-    nf_lattice_params p = {kind, 1.0, layers, ratio, angle, notch, thickness, z_faces};
+    nf_lattice_params p = {kind, 1.0, layers, ratio, angle, notch, thickness, z_faces, {0, 0, 0}, {0, 0, 0}};
     nf_network *net = NULL;
     assert_int_equal(nf_lattice_build(&p, &net), NF_OK);
     assert_non_null(net);
@@ -148,6 +148,131 @@ static void test_rotated(void **st) {
     assert_near(nf_lattice_M(NF_LATTICE_BCC, 1.0, 90.0), 3.0, 1e-12);
 }
 
+/* A tilted sample: crack plane (h k l), front [u v w]. */
+static nf_network *build_tilted(nf_lattice_kind kind, int64_t layers, int64_t thickness,
+                                int z_faces, const int plane[3], const int front[3],
+                                double notch) {
+    nf_lattice_params p = {kind, 1.0, layers, 2.0, 0.0, notch, thickness, z_faces,
+                           {plane[0], plane[1], plane[2]}, {front[0], front[1], front[2]}};
+    nf_network *net = NULL;
+    if (nf_lattice_build(&p, &net) != NF_OK) fail_msg("%s", nf_error_message());
+    return net;
+}
+
+static const int TILT_PLANE[3][3] = {{1, 1, 0}, {1, 1, 1}, {1, 1, 0}};
+static const int TILT_FRONT[3][3] = {{0, 0, 1}, {1, -1, 0}, {1, -1, 1}};
+
+/* Tilted lattices, periodic along the front: every strand has length L0 with
+ * its offset, offsets are whole periods t0 = thickness a |[u v w]| along z,
+ * every node is in [0, t0), nodes over L0 from the x-y faces have the full
+ * coordination (the
+ * wrap closes every bond), and the counted M is the closed form of
+ * nf_lattice_M_of but for the strands at the sides: M (w0 - delta) with
+ * |delta| <= 2a at 24 and 48 layers (measured 0.27 - 1.33 L0). */
+static void test_tilted(void **st) {
+    (void)st;
+    for (int k = 0; k < 3; k++)
+        for (int o = 0; o < 3; o++) {
+            const int *pl = TILT_PLANE[o], *fr = TILT_FRONT[o];
+            /* two periods: one would make simple cubic's bond along [0 0 1] a
+             * bond to the node's own image (no strand) */
+            nf_network *net = build_tilted(KINDS[k], 24, 2, NF_Z_PERIODIC, pl, fr, 0.0);
+            const double a = nf_lattice_cube_edge(KINDS[k], 1.0);
+            const double period = a * sqrt((double)(fr[0] * fr[0] + fr[1] * fr[1] + fr[2] * fr[2]));
+            assert_near(net->t0, 2 * period, 1e-12);
+            int *deg = calloc((size_t)net->n_nodes, sizeof *deg);
+            for (int64_t s = 0; s < net->n_strands; s++) {
+                assert_near(nf_network_strand_length0(net, s), 1.0, TOL_POS);
+                deg[net->ends[2 * s]]++, deg[net->ends[2 * s + 1]]++;
+                if (net->offset) {
+                    double oz = net->offset[3 * s + 2];
+                    assert_true(oz == 0.0 || fabs(fabs(oz) - net->t0) < 1e-12);
+                }
+            }
+            for (int64_t v = 0; v < net->n_nodes; v++) {
+                double z = net->X[3 * v + 2];
+                assert_true(z > -TOL_POS && z < net->t0 - TOL_POS);
+                double x = net->X[3 * v], y = net->X[3 * v + 1]; /* L0 = 1 */
+                if (x > 1 && x < net->w0 - 1 && y > 1 && y < net->h0 - 1)
+                    assert_int_equal(deg[v], COORD[k]);
+            }
+            nf_lattice_params p = {KINDS[k], 1.0, 24, 2.0, 0.0, 0.0, 2, NF_Z_PERIODIC,
+                                   {pl[0], pl[1], pl[2]}, {fr[0], fr[1], fr[2]}};
+            double M = nf_lattice_M_of(&p);
+            double r24 = nf_lattice_M_counted(net) / M;
+            nf_network *big = build_tilted(KINDS[k], 48, 2, NF_Z_PERIODIC, pl, fr, 0.0);
+            double r48 = nf_lattice_M_counted(big) / M;
+            /* the missing strands are those at the sides: at most two cube
+             * cells' worth of width, at either size */
+            assert_true(fabs(1 - r24) * net->w0 <= 2 * a);
+            assert_true(fabs(1 - r48) * big->w0 <= 2 * a);
+            nf_network_destroy(&big);
+            free(deg);
+            nf_network_destroy(&net);
+        }
+}
+
+/* M of a tilt in closed form, the count across the widest gap: (1 1 0)
+ * planes of simple cubic sqrt2/a^2 and of bcc 2 sqrt2/a^2 (one gap, equal
+ * to the average sum |d_y| / V); (1 1 1) planes of diamond 4/(sqrt3 a^2):
+ * per atom of a (1 1 1) layer (4/(sqrt3 a^2) per area) one bond crosses the
+ * wide gap (L0 thick), three the narrow one (L0/3), so the average would be
+ * (1 * 3/4 + 3 * 1/4) 4/(sqrt3 a^2) = 2 sqrt3/a^2. */
+static void test_tilted_M(void **st) {
+    (void)st;
+    const int z[3] = {0, 0, 1}, f111[3] = {1, -1, 0};
+    nf_lattice_params p = {NF_LATTICE_SIMPLE_CUBIC, 1.0, 8, 2.0, 0.0, 0.5, 1, 0,
+                           {1, 1, 0}, {z[0], z[1], z[2]}};
+    assert_near(nf_lattice_M_of(&p), sqrt(2.0), 1e-12);
+    p.kind = NF_LATTICE_BCC;
+    double a = 2 / SQRT3;
+    assert_near(nf_lattice_M_of(&p), 2 * sqrt(2.0) / (a * a), 1e-12);
+    p.kind = NF_LATTICE_DIAMOND;
+    p.plane[2] = 1;
+    for (int q = 0; q < 3; q++)
+        p.front[q] = f111[q];
+    a = 4 / SQRT3;
+    assert_near(nf_lattice_M_of(&p), 4 / (SQRT3 * a * a), 1e-12);
+    nf_lattice_cell cell;
+    assert_int_equal(nf_lattice_cell_of(&p, &cell), NF_OK);
+    double avg = 0;
+    for (int b = 0; b < cell.n_bonds; b++)
+        avg += fabs(cell.d[b][1]) / cell.area;
+    assert_near(avg, 2 * SQRT3 / (a * a), 1e-12);
+    /* the default orientation written out, and a multiple of it */
+    p.kind = NF_LATTICE_BCC;
+    int y2[3] = {0, 2, 0}, z3[3] = {0, 0, 3};
+    for (int q = 0; q < 3; q++)
+        p.plane[q] = y2[q], p.front[q] = z3[q];
+    assert_true(nf_lattice_about_z(&p));
+    assert_near(nf_lattice_M_of(&p), 3.0, 1e-15);
+}
+
+/* Cubic symmetry: (1 1 0)[0 0 1] and (0 1 1)[1 0 0] are the same sample
+ * (a cyclic permutation of the cubic axes maps the one onto the other), so
+ * the builder, whatever axis it sweeps, gives the same node set. */
+static void test_tilted_symmetry(void **st) {
+    (void)st;
+    const int p1[3] = {1, 1, 0}, f1[3] = {0, 0, 1}, p2[3] = {0, 1, 1}, f2[3] = {1, 0, 0};
+    for (int k = 0; k < 3; k++) {
+        /* a notch tip off any lattice position, so round-off does not decide */
+        nf_network *a = build_tilted(KINDS[k], 12, 2, NF_Z_FREE, p1, f1, 0.4567);
+        nf_network *b = build_tilted(KINDS[k], 12, 2, NF_Z_FREE, p2, f2, 0.4567);
+        assert_int_equal(a->n_nodes, b->n_nodes);
+        assert_int_equal(a->n_strands, b->n_strands);
+        assert_int_equal(a->n_notched, b->n_notched);
+        double sa[3] = {0, 0, 0}, sb[3] = {0, 0, 0};
+        for (int64_t v = 0; v < a->n_nodes; v++)
+            for (int q = 0; q < 3; q++)
+                sa[q] += a->X[3 * v + q], sb[q] += b->X[3 * v + q];
+        for (int q = 0; q < 3; q++)
+            assert_near(sa[q], sb[q], 1e-9 * (double)a->n_nodes);
+        assert_near(a->y_crack, b->y_crack, 1e-9);
+        nf_network_destroy(&a);
+        nf_network_destroy(&b);
+    }
+}
+
 static void expect_error(nf_lattice_params p, const char *key) {
     nf_network *net = NULL;
     assert_int_equal(nf_lattice_build(&p, &net), NF_EINVAL);
@@ -158,7 +283,7 @@ static void expect_error(nf_lattice_params p, const char *key) {
 
 static void test_bad_parameters(void **st) {
     (void)st;
-    nf_lattice_params good = {NF_LATTICE_BCC, 1.0, 8, 2.0, 0.0, 0.5, 2, NF_Z_PERIODIC};
+    nf_lattice_params good = {NF_LATTICE_BCC, 1.0, 8, 2.0, 0.0, 0.5, 2, NF_Z_PERIODIC, {0, 0, 0}, {0, 0, 0}};
     nf_lattice_params p = good;
     p.thickness = 0;
     expect_error(p, "network.thickness");
@@ -168,6 +293,10 @@ static void test_bad_parameters(void **st) {
     expect_error(p, "network.width_ratio");
     p = good, p.layers = 100000, p.thickness = 100000;
     expect_error(p, "nodes");
+    p = good, p.plane[0] = 1, p.plane[1] = 1, p.plane[2] = 1; /* [0 0 1] not in it */
+    expect_error(p, "network.crack_front = '0 0 1'");
+    p = good, p.kind = NF_LATTICE_SQUARE, p.plane[0] = 1, p.plane[1] = 1;
+    expect_error(p, "2D lattice");
 }
 
 int main(void) {
@@ -176,6 +305,9 @@ int main(void) {
         cmocka_unit_test(test_lengths_coordination),
         cmocka_unit_test(test_M_counted),
         cmocka_unit_test(test_rotated),
+        cmocka_unit_test(test_tilted),
+        cmocka_unit_test(test_tilted_M),
+        cmocka_unit_test(test_tilted_symmetry),
         cmocka_unit_test(test_bad_parameters),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -132,7 +132,7 @@ static void test_unwritable(void **state) {
 }
 
 static void test_network(void **state) {
-    nf_lattice_params lp = {NF_LATTICE_HEXAGONAL, 1.0, 8, 2.0, 0.0, 0.5, 0, 0};
+    nf_lattice_params lp = {NF_LATTICE_HEXAGONAL, 1.0, 8, 2.0, 0.0, 0.5, 0, 0, {0, 0, 0}, {0, 0, 0}};
     nf_network *net = NULL;
     assert_int_equal(nf_lattice_build(&lp, &net), NF_OK);
     double *v = malloc((size_t)net->n_strands * sizeof *v);

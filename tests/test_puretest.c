@@ -308,6 +308,49 @@ static void test_sample_vs_cell_3d(void **st) {
     }
 }
 
+static void set_tilt(nf_case *c, const int pl[3], const int fr[3]) {
+    for (int q = 0; q < 3; q++)
+        c->lattice.plane[q] = pl[q], c->lattice.front[q] = fr[q];
+}
+
+/* Tilted 3D samples: orientations related by a cubic symmetry ((1 1 0)[0 0 1]
+ * and (0 1 1)[1 0 0]) give the same test to round-off; the finite periodic
+ * slab approaches the tilted unit cell (the gap halves from 12 to 24
+ * layers: measured 5.1 % and 2.2 %, boundary layers at the grips); units do
+ * not matter (diamond, (1 1 1)[1 -1 0]). */
+static void test_tilted_3d(void **st) {
+    (void)st;
+    const int p110[3] = {1, 1, 0}, z[3] = {0, 0, 1}, p011[3] = {0, 1, 1}, x[3] = {1, 0, 0};
+    nf_case a, b;
+    nf_puretest_result ra, rb, r24;
+    small_case(&a, NF_LATTICE_BCC, 12, 1.0);
+    b = a;
+    set_tilt(&a, p110, z);
+    set_tilt(&b, p011, x);
+    run_case(&a, &ra);
+    run_case(&b, &rb);
+    assert_true(fabs(rb.alpha / ra.alpha - 1.0) < 1e-9);
+    assert_true(fabs(rb.h_c_over_h0 / ra.h_c_over_h0 - 1.0) < 1e-9);
+    assert_true(fabs(ra.M / ra.M_counted - 1.0) < 0.1);
+    a.lattice.layers = 24;
+    run_case(&a, &r24);
+    double gap12 = fabs(ra.gamma0 / ra.gamma0_cell - 1.0),
+           gap24 = fabs(r24.gamma0 / r24.gamma0_cell - 1.0);
+    if (!(gap24 < 0.6 * gap12 && gap24 < 0.05))
+        fail_msg("sample vs cell: %g at 12 layers, %g at 24", gap12, gap24);
+
+    const int p111[3] = {1, 1, 1}, f110[3] = {1, -1, 0};
+    small_case(&a, NF_LATTICE_DIAMOND, 8, 100.0);
+    set_tilt(&a, p111, f110);
+    b = a;
+    b.strand.L_f *= 1e-6;
+    b.strand.f_f *= 1e-9;
+    run_case(&a, &ra);
+    run_case(&b, &rb);
+    assert_true(fabs(rb.alpha / ra.alpha - 1.0) < UNIT_TOL);
+    assert_true(fabs(rb.h_c_over_h0 / ra.h_c_over_h0 - 1.0) < UNIT_TOL);
+}
+
 /* Periodic z faces stand for an infinitely thick sample: the answer does
  * not depend on the thickness, and a slab with free faces approaches it as
  * it thickens (its free faces are softer: gamma0 below the cell's by a
@@ -368,6 +411,7 @@ int main(void) {
         cmocka_unit_test(test_unit_invariance_3d),
         cmocka_unit_test(test_sample_vs_cell_3d),
         cmocka_unit_test(test_periodic_vs_free),
+        cmocka_unit_test(test_tilted_3d),
         cmocka_unit_test(test_simple_cubic_is_square),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

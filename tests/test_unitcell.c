@@ -223,6 +223,55 @@ static void test_symmetry(void **state) {
     nf_strand_destroy(&s);
 }
 
+/* Tilted 3D cells (nf_lattice_cell_of): stress-free at lambda = 1, s =
+ * dW/dlambda by central differences (diamond relaxes its 21 shifts), and a
+ * tilt that is a rotation about z, (1 1 0)[0 0 1] = 45 degrees, gives the
+ * about-z cell's energy; a cubic symmetry, (1 1 0)[0 0 1] -> (0 1 1)[1 0 0],
+ * leaves it unchanged. */
+static void tilted_energy(nf_lattice_kind kind, const int pl[3], const int fr[3],
+                          const nf_strand *s, double lambda, double *W, double *sn) {
+    nf_lattice_params p = {kind, 1.0, 8, 2.0, 0.0, 0.5, 1, NF_Z_PERIODIC,
+                           {pl[0], pl[1], pl[2]}, {fr[0], fr[1], fr[2]}};
+    nf_lattice_cell cell;
+    assert_int_equal(nf_lattice_cell_of(&p, &cell), NF_OK);
+    if (nf_unitcell_energy_cell(&cell, s, lambda, W, sn) != NF_OK)
+        fail_msg("%s: %s", nf_lattice_name(kind), nf_error_message());
+}
+
+static void test_tilted_3d(void **state) {
+    (void)state;
+    const nf_lattice_kind k3[3] = {NF_LATTICE_SIMPLE_CUBIC, NF_LATTICE_BCC,
+                                   NF_LATTICE_DIAMOND};
+    const int pl[2][3] = {{1, 1, 1}, {1, 1, 0}}, fr[2][3] = {{1, -1, 0}, {1, -1, 1}};
+    nf_strand *s = linear_law(NF_REF_STRESS_FREE);
+    for (int k = 0; k < 3; k++) {
+        for (int o = 0; o < 2; o++) {
+            double W, sn, Wp, Wm;
+            tilted_energy(k3[k], pl[o], fr[o], s, 1.0, &W, &sn);
+            assert_near(W, 0.0, TOL_EXACT);
+            assert_near(sn, 0.0, TOL_EXACT);
+            const double l = 1.3;
+            tilted_energy(k3[k], pl[o], fr[o], s, l, &W, &sn);
+            tilted_energy(k3[k], pl[o], fr[o], s, l + H_FD, &Wp, NULL);
+            tilted_energy(k3[k], pl[o], fr[o], s, l - H_FD, &Wm, NULL);
+            double fd = (Wp - Wm) / (2 * H_FD);
+            if (!(W > 0 && fabs(sn - fd) <= TOL_FD * (1 + fabs(fd))))
+                fail_msg("%s tilt %d: W %g, s = %.12g, dW/dl = %.12g",
+                         nf_lattice_name(k3[k]), o, W, sn, fd);
+        }
+        const int p110[3] = {1, 1, 0}, z[3] = {0, 0, 1}, p011[3] = {0, 1, 1},
+                  x[3] = {1, 0, 0};
+        double Wt, st, Wr, sr, Wc, sc;
+        tilted_energy(k3[k], p110, z, s, 1.6, &Wt, &st);
+        energy(k3[k], 45.0, s, 1.6, &Wr, &sr);
+        tilted_energy(k3[k], p011, x, s, 1.6, &Wc, &sc);
+        assert_near(Wt, Wr, 1e-12 * Wr);
+        assert_near(st, sr, 1e-10 * sr);
+        assert_near(Wc, Wr, 1e-12 * Wr);
+    }
+    nf_strand_destroy(&s);
+}
+
 static void test_bad_input(void **state) {
     (void)state;
     nf_strand *s = linear_law(NF_REF_STRESS_FREE);
@@ -255,6 +304,7 @@ int main(void) {
         cmocka_unit_test(test_stress_vs_central_difference),
         cmocka_unit_test(test_reference_state),
         cmocka_unit_test(test_symmetry),
+        cmocka_unit_test(test_tilted_3d),
         cmocka_unit_test(test_bad_input),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -19,6 +19,12 @@
  * h0 = layers * layer spacing, w0 = width_ratio * h0, t0 = thickness * a
  * (3D). A rotated lattice (angle != 0, degrees, counter-clockwise about z)
  * fills the same box.
+ * 3D orientation (any): the crack plane (h k l) of the cubic axes is the
+ * sample's y plane and the crack front [u v w] (in that plane) its z axis;
+ * x = y cross z; then the lattice is turned by angle about z. Defaults (0 1 0)
+ * and [0 0 1]. The sample repeats along z with the period a |[u v w]| (the
+ * cubic lattice vector a (u, v, w), the indices reduced by their gcd), so
+ * t0 = thickness * a |[u v w]|; h0 keeps the default layer spacing.
  */
 #ifndef NETFRAC_LATTICE_H
 #define NETFRAC_LATTICE_H
@@ -49,9 +55,17 @@ typedef struct nf_lattice_params {
     double width_ratio; /* w0/h0 */
     double angle;       /* lattice rotation [degrees] */
     double notch;       /* crack length / w0, in [0, 1); 0 = un-notched */
-    int64_t thickness;  /* 3D: cube cells along z (>= 1); ignored in 2D */
+    int64_t thickness;  /* 3D: periods along z (>= 1); ignored in 2D */
     int z_faces;        /* 3D: nf_z_faces */
+    int plane[3];       /* 3D: crack plane (h k l); all 0 = (0 1 0) */
+    int front[3];       /* 3D: crack front [u v w]; all 0 = [0 0 1] */
 } nf_lattice_params;
+
+/* 1 if p has the default orientation ((0 1 0), [0 0 1], any angle about z),
+ * the one nf_lattice_cell_get and nf_lattice_M describe. */
+int nf_lattice_about_z(const nf_lattice_params *p);
+/* Period of a 3D sample along z, a |[u v w]| (NAN in 2D) [length]. */
+double nf_lattice_z_period(const nf_lattice_params *p);
 
 /* Name ("triangular", ...), smallest loop size and spatial dimension (2 or
  * 3; 0 for an invalid kind) of a lattice kind. */
@@ -110,6 +124,15 @@ typedef struct nf_lattice_cell {
 /* Fill *cell for kind (an invalid kind gives n_basis = 0). */
 void nf_lattice_cell_get(nf_lattice_kind kind, double L0, double angle,
                          nf_lattice_cell *cell);
+/* The cell of the sample p describes (its kind, L0 and orientation, 3D
+ * tilts included). NF_EINVAL for an impossible orientation (a zero or
+ * non-integer index, a front not in the crack plane, a tilt in 2D). */
+int nf_lattice_cell_of(const nf_lattice_params *p, nf_lattice_cell *cell);
+/* M of the sample p describes: nf_lattice_M for the default orientation
+ * (any angle); for a tilt the exact count of the infinite lattice across
+ * its crack plane, which runs in the widest gap between the atom planes
+ * parallel to (h k l) nearest h0/2 (NAN if the orientation is impossible). */
+double nf_lattice_M_of(const nf_lattice_params *p);
 /* In-row node spacing along x at angle 0 [length]: L0 (triangular, square),
  * sqrt(3) L0 (hexagonal), a (3D). Also the width of the LEFT/RIGHT role
  * bands. */

@@ -14,5 +14,9 @@
  * if the internal relaxation does not converge. */
 int nf_unitcell_energy(nf_lattice_kind kind, double angle, const nf_strand *s,
                        double lambda, double *W, double *s_nominal);
+/* The same for a given cell (nf_lattice_cell_of: any orientation, 3D tilts
+ * included); the cell's L0 must be the strand's. */
+int nf_unitcell_energy_cell(const nf_lattice_cell *cell, const nf_strand *s, double lambda,
+                            double *W, double *s_nominal);
 
 #endif
