@@ -145,7 +145,7 @@ static const key_def keys[] = {
        "lattice rotation, counter-clockwise"),
     KD("network", "notch", lattice.notch, "0.5", "-", OO(0, 1), "crack length / w0"),
     KI("network", "thickness", lattice.thickness, "1", "-", CC(1, 100000),
-       "3D: sample thickness t0 in cube cells (along the crack front z)"),
+       "3D: thickness t0 in periods along the front z (a cube cell for [0 0 1])"),
     KE("network", "z_faces", lattice.z_faces, "periodic", z_faces_names,
        "3D: z faces periodic (an infinitely thick sample) or free"),
     KT("network", "crack_plane", lattice.plane, "0 1 0",
@@ -256,7 +256,7 @@ static void allowed_text(const key_def *k, char *buf, size_t n) {
         return;
     }
     if (k->type == KT_TRIPLE) {
-        snprintf(buf, n, "three integers, not all 0, |each| <= %d", TRIPLE_MAX);
+        snprintf(buf, n, "3 integers in [-%d, %d], not all 0", TRIPLE_MAX, TRIPLE_MAX);
         return;
     }
     fmt_double(k->r.lo, lo, sizeof lo);
@@ -934,8 +934,8 @@ void nf_case_print_keys(FILE *fp) {
             "allowed", "meaning");
     for (int i = 0; i < NKEYS; i++) {
         const key_def *k = &keys[i];
-        static const char *const type_names[] = {"real", "integer", "bool", "choice",
-                                                 "text"};
+        static const char *const type_names[] = {"real",   "integer", "bool",
+                                                 "choice", "text",    "indices"};
         allowed_text(k, a, sizeof a);
         snprintf(full, sizeof full, "%s.%s", k->section, k->key);
         fprintf(fp, "%-25s %-7s %-11s %-7s %-27s %s\n", full,

@@ -834,8 +834,9 @@ static cJSON *make_record(const nf_sweep *sw, int64_t index, const char *case_di
     ok &= add_num(r, "L_f", in.L_f);
     ok &= add_num(r, "L0", in.L0);
     ok &= add_num(r, "U_strand", in.U_strand);
-    ok &= add_num(r, "M",
-                  isfinite(in.L0) ? nf_lattice_M(kind, in.L0, c.lattice.angle) : NAN);
+    nf_lattice_params lp = c.lattice;
+    lp.L0 = in.L0;
+    ok &= add_num(r, "M", isfinite(in.L0) ? nf_lattice_M_of(&lp) : NAN);
     static const char *const from_results[] = {
         "gamma0", "gamma0_over_M", "alpha", "h_c_over_h0", "lake_thomas_ratio",
         "nodes",  "strands"};

@@ -127,7 +127,15 @@ static int load_case(const char *path, const lab_args *a, nf_case *c) {
     if (path) NF_TRY(nf_case_read_file(c, path));
     for (int i = 0; i < a->n_sets; i++)
         NF_TRY(nf_case_set(c, a->sets[i]));
-    return nf_case_validate(c);
+    NF_TRY(nf_case_validate(c));
+    if (!nf_lattice_about_z(&c->lattice)) /* the cell and alpha table are about z */
+        return nf_error(NF_EINVAL,
+                        "network.crack_plane = '%d %d %d', network.crack_front = '%d %d "
+                        "%d': the lab commands take the default orientation (0 1 0), "
+                        "[0 0 1] and network.angle; a tilted lattice: netfrac run",
+                        c->lattice.plane[0], c->lattice.plane[1], c->lattice.plane[2],
+                        c->lattice.front[0], c->lattice.front[1], c->lattice.front[2]);
+    return NF_OK;
 }
 
 static int make_strand(nf_case *c, nf_strand **s) {

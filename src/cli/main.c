@@ -270,6 +270,15 @@ static void print_summary(const nf_case *c, const nf_strand_info *in,
            c->name,
            nf_lattice_name(c->lattice.kind),
            (long long)c->lattice.layers, nf_case_law_name(in->law));
+    if (nf_lattice_dim(c->lattice.kind) == 3) {
+        nf_lattice_params lp = c->lattice;
+        lp.L0 = in->L0;
+        printf("  3D sample          crack plane (%d %d %d), front [%d %d %d], angle %g; "
+               "%lld period(s) of %.6g along z, z faces %s\n",
+               lp.plane[0], lp.plane[1], lp.plane[2], lp.front[0], lp.front[1], lp.front[2],
+               lp.angle, (long long)lp.thickness, nf_lattice_z_period(&lp),
+               lp.z_faces == NF_Z_FREE ? "free" : "periodic");
+    }
     if (r->outcome != NF_OUTCOME_RUPTURE)
         printf("  outcome            %s: %s\n", nf_outcome_name(r->outcome), r->message);
     printf("  gamma0             %.6g  [force/length]\n", r->gamma0);
