@@ -14,21 +14,28 @@
  * simple_cubic: the periodic slab is the square lattice of spacing a in x-y
  *   with the z strands joining a node to its own image (constant length a, no
  *   energy, dropped): the 2D square coarse network (coarse.c), lifted to z = 0.
- * bcc: the square cell tree of coarse.c (edge m a per leaf; 2:1 balance;
- *   cells that cross a side or a grip are refined, a cell whose edge lies on
- *   one keeps its level) filled with bcc cells: the 4 corners and
- *   the body centre of each leaf are nodes, and the centre is joined to each
+ * bcc and diamond: the square cell tree of coarse.c (edge m a per leaf; 2:1
+ *   balance; cells that cross a side or a grip are refined, a cell whose edge
+ *   lies on one keeps its level) filled with the kind's cubic cell scaled by
+ *   m, each atom one node of the slab (the atoms of a cubic cell stand in
+ *   distinct x-y columns) and each bond a strand whose z component is the
+ *   scaled bond's (carried by the offset). Every strand belongs to one leaf,
+ *   so no weights are shared and the patch test is exact by construction.
+ *   bcc: the 4 corners and the body centre; the centre is joined to each
  *   corner by two strands, with z components +-m a/2 (the two corners above
- *   and below, one node in the slab). Every strand belongs to one leaf, so
- *   no weights are shared. Coarse nodes are fine lattice sites: a coarse
- *   centre (m >= 2) is a fine corner, at z = 0; fine centres sit at z = a/2.
- *   A corner of a finer leaf at the midpoint of a coarser leaf's edge is a
- *   hanging node tied to that edge's midpoint. The cells on the crack plane
- *   behind the tip are fine (nf_coarse_square_leaves), so no coarse cell is
- *   cut by the notch: a tie across it would bridge the crack, and a skipped
- *   tie would leave a loose, floppy node.
- * diamond: refused; its coarse atoms at 2a (fcc + (1/4,1/4,1/4)) are not
- *   fine diamond sites, so coarse and fine levels do not share nodes.
+ *   and below, one node in the slab). diamond: the fcc atoms at the corners,
+ *   edge midpoints and face centre of the leaf's x-y square, and the four
+ *   atoms f + (1/4,1/4,1/4) m a inside it (a star centre each, as in the
+ *   coarse honeycomb), each joined to its four fcc neighbours in the leaf
+ *   (z components +-m a/4). Coarse nodes are fine lattice sites in x-y (the
+ *   inner atoms of a coarse leaf, m >= 2, stand on fine fcc columns); bcc
+ *   nodes sit at their site's z, diamond nodes all at z = 0 (site_z). A node of a finer leaf at the midpoint of a coarser
+ *   leaf's boundary segment (bcc: an edge; diamond: half an edge, between
+ *   a corner and the edge midpoint) is a hanging node tied to that segment's
+ *   ends. The cells on the crack plane behind the tip are fine
+ *   (nf_coarse_square_leaves), so no coarse cell is cut by the notch: a tie
+ *   across it would bridge the crack, and a skipped tie would leave a loose,
+ *   floppy node.
  * Roles, crack plane, notch and pruning as in lattice3d.c: LEFT/RIGHT are
  * the nodes within a of a side (where a coarse cell meets the side, its
  * corners on it; the fine lattice also holds its first centres).
@@ -44,13 +51,8 @@
 #define TOL 1e-9 /* position tolerance / a */
 
 static int validate(const nf_lattice_params *p) {
-    if (p->kind == NF_LATTICE_DIAMOND)
-        return nf_error(
-            NF_EINVAL,
-            "network.coarse = auto with network.lattice = diamond: not "
-            "available (the coarse diamond's atoms are not fine lattice sites); "
-            "use network.coarse = off");
-    if (p->kind != NF_LATTICE_SIMPLE_CUBIC && p->kind != NF_LATTICE_BCC)
+    if (p->kind != NF_LATTICE_SIMPLE_CUBIC && p->kind != NF_LATTICE_BCC &&
+        p->kind != NF_LATTICE_DIAMOND)
         return nf_error(NF_EINVAL, "network.lattice = %s: not a 3D lattice",
                         nf_lattice_name(p->kind));
     if (p->z_faces != NF_Z_PERIODIC)
@@ -114,9 +116,75 @@ static int build_simple_cubic(const nf_lattice_params *p, const nf_coarse_params
     return NF_OK;
 }
 
-/* ---- bcc ------------------------------------------------------------------ */
+/* ---- bcc and diamond -------------------------------------------------------- */
 
-/* Sites in half cube edges (P, Q): corners at even, fine centres at odd. */
+/* A leaf's cubic cell, in grid units of a/q (the leaf's edge is q m units):
+ * node offsets (times m) from the leaf's lower-left corner, strands between
+ * them with the z component of the bond (times m, in units of a), and the
+ * boundary segments whose midpoints are tied where a finer leaf meets it. */
+#define CELL_MAX_NODES 13
+#define CELL_MAX_BONDS 16
+#define CELL_MAX_SEGS  8
+typedef struct cell_fill {
+    int q;
+    int n_nodes, n_bonds, n_segs;
+    int node[CELL_MAX_NODES][2];
+    int bond[CELL_MAX_BONDS][2];
+    double bond_dz[CELL_MAX_BONDS];
+    int seg[CELL_MAX_SEGS][2]; /* node indices of a segment's ends */
+} cell_fill;
+
+static void fill_of(nf_lattice_kind kind, cell_fill *F) {
+    memset(F, 0, sizeof *F);
+    if (kind == NF_LATTICE_BCC) { /* corners 0-3 (counter-clockwise), centre 4 */
+        static const int nd[5][2] = {{0, 0}, {2, 0}, {2, 2}, {0, 2}, {1, 1}};
+        F->q = 2, F->n_nodes = 5;
+        memcpy(F->node, nd, sizeof nd);
+        for (int v = 0; v < 4; v++)
+            for (int sgn = 0; sgn < 2; sgn++) {
+                int b = F->n_bonds++;
+                F->bond[b][0] = 4, F->bond[b][1] = v, F->bond_dz[b] = sgn ? 0.5 : -0.5;
+            }
+        F->n_segs = 4;
+        for (int v = 0; v < 4; v++)
+            F->seg[v][0] = v, F->seg[v][1] = (v + 1) % 4;
+        return;
+    }
+    /* diamond: fcc atoms on the 3 x 3 half-grid (node 3 i + j at (2i, 2j)),
+     * inner atoms g = f + (1,1,1)/4 at (1,1), (1,3), (3,1), (3,3) with z
+     * 1/4, 3/4, 3/4, 1/4; bonds g -> g - v/4 */
+    static const int g[4][2] = {{1, 1}, {1, 3}, {3, 1}, {3, 3}};
+    static const int v4[4][3] = {{1, 1, 1}, {1, -1, -1}, {-1, 1, -1}, {-1, -1, 1}};
+    F->q = 4, F->n_nodes = 13;
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++)
+            F->node[3 * i + j][0] = 2 * i, F->node[3 * i + j][1] = 2 * j;
+    for (int k = 0; k < 4; k++) {
+        F->node[9 + k][0] = g[k][0], F->node[9 + k][1] = g[k][1];
+        for (int v = 0; v < 4; v++) {
+            int fx = g[k][0] - v4[v][0], fy = g[k][1] - v4[v][1];
+            int b = F->n_bonds++;
+            F->bond[b][0] = 9 + k, F->bond[b][1] = 3 * (fx / 2) + fy / 2;
+            F->bond_dz[b] = -0.25 * v4[v][2];
+        }
+    }
+    static const int ring[9] = {0, 3, 6, 7, 8, 5, 2, 1, 0}; /* the boundary */
+    F->n_segs = 8;
+    for (int k = 0; k < 8; k++)
+        F->seg[k][0] = ring[k], F->seg[k][1] = ring[k + 1];
+}
+
+/* z of the node at grid point (P, Q) [units of a]: bcc (q = 2) fine centres
+ * (odd) at 1/2, the rest at 0 (a hanging node is a corner, at z = 0 like
+ * the corners it is tied to). Diamond (q = 4): every node at z = 0, the bond
+ * z components all in the offsets: a hanging fcc node at a quarter point of
+ * a coarse edge sits on a fine column whose z differs by a/2 from its
+ * masters', and a tie of positions would shift it. */
+static double site_z(int q, int64_t P) {
+    return q == 2 && (P & 1) ? 0.5 : 0.0;
+}
+
+/* Sites of the grid (P, Q) of spacing a/q. */
 typedef struct sites {
     int64_t P0, Q0, nP, nQ; /* the index box */
     int64_t *node;          /* node of (P, Q) or -1 */
@@ -154,11 +222,16 @@ static int strand_add(strands *T, int64_t a, int64_t b, int level, double dz) {
     return NF_OK;
 }
 
-static int build_bcc(const nf_lattice_params *p, const nf_coarse_params *cp,
-                     nf_network **out) {
+static int build_cells(const nf_lattice_params *p, const nf_coarse_params *cp,
+                       nf_network **out) {
+    cell_fill F;
+    fill_of(p->kind, &F);
+    const int q = F.q;
     const double a = nf_lattice_cube_edge(p->kind, p->L0);
-    const double H = 0.5 * (double)p->layers, W = p->width_ratio * H; /* units of a */
-    const double y_crack = 0.5 * ((double)(p->layers / 2) + 0.5);
+    /* units of a: height, width, crack plane between two atom layers */
+    const double s = nf_lattice_layer_spacing(p->kind, p->L0) / a;
+    const double H = s * (double)p->layers, W = p->width_ratio * H;
+    const double y_crack = s * ((double)(p->layers / 2) + 0.5);
     nf_coarse_params tree = *cp; /* the tree's unit is a; fine_radius is in L0 */
     tree.fine_radius = cp->fine_radius * p->L0 / a;
     nf_coarse_leaf *L = NULL;
@@ -173,33 +246,32 @@ static int build_bcc(const nf_lattice_params *p, const nf_coarse_params *cp,
     /* the site box */
     int64_t Pmin = INT64_MAX, Pmax = INT64_MIN, Qmin = INT64_MAX, Qmax = INT64_MIN;
     for (int64_t k = 0; k < nL; k++) {
-        int64_t m = INT64_C(1) << L[k].level;
-        Pmin = L[k].i * 2 * m < Pmin ? L[k].i * 2 * m : Pmin;
-        Pmax = (L[k].i + 1) * 2 * m > Pmax ? (L[k].i + 1) * 2 * m : Pmax;
-        Qmin = L[k].j * 2 * m < Qmin ? L[k].j * 2 * m : Qmin;
-        Qmax = (L[k].j + 1) * 2 * m > Qmax ? (L[k].j + 1) * 2 * m : Qmax;
+        int64_t e = q * (INT64_C(1) << L[k].level); /* leaf edge in grid units */
+        Pmin = L[k].i * e < Pmin ? L[k].i * e : Pmin;
+        Pmax = (L[k].i + 1) * e > Pmax ? (L[k].i + 1) * e : Pmax;
+        Qmin = L[k].j * e < Qmin ? L[k].j * e : Qmin;
+        Qmax = (L[k].j + 1) * e > Qmax ? (L[k].j + 1) * e : Qmax;
     }
     S.P0 = Pmin, S.Q0 = Qmin, S.nP = Pmax - Pmin + 1, S.nQ = Qmax - Qmin + 1;
     S.node = malloc((size_t)(S.nP * S.nQ) * sizeof *S.node);
     if (!S.node) goto oom;
     for (int64_t k = 0; k < S.nP * S.nQ; k++)
         S.node[k] = -1;
-    /* nodes: corners and centres of the leaves inside the sample */
+    /* nodes: the atoms of the leaves inside the sample */
     int64_t nN = 0;
     for (int pass = 0; pass < 2; pass++) {
         for (int64_t k = 0; k < nL; k++) {
-            int64_t m = INT64_C(1) << L[k].level, P = 2 * m * L[k].i, Q = 2 * m * L[k].j;
-            const int64_t cP[5] = {P, P + 2 * m, P + 2 * m, P, P + m};
-            const int64_t cQ[5] = {Q, Q, Q + 2 * m, Q + 2 * m, Q + m};
-            for (int v = 0; v < 5; v++) {
-                double x = 0.5 * (double)cP[v], y = 0.5 * (double)cQ[v];
+            int64_t m = INT64_C(1) << L[k].level, P = q * m * L[k].i, Q = q * m * L[k].j;
+            for (int v = 0; v < F.n_nodes; v++) {
+                int64_t cP = P + m * F.node[v][0], cQ = Q + m * F.node[v][1];
+                double x = (double)cP / q, y = (double)cQ / q;
                 if (x < -TOL || x > W + TOL || y < -TOL || y > H + TOL) continue;
-                int64_t *s = site(&S, cP[v], cQ[v]);
+                int64_t *n = site(&S, cP, cQ);
                 if (pass == 0) {
-                    if (*s < 0) *s = nN++;
+                    if (*n < 0) *n = nN++;
                 } else {
-                    X[3 * *s] = x * a, X[3 * *s + 1] = y * a;
-                    X[3 * *s + 2] = (cP[v] & 1) ? 0.5 * a : 0.0; /* fine centres */
+                    X[3 * *n] = x * a, X[3 * *n + 1] = y * a;
+                    X[3 * *n + 2] = site_z(q, cP) * a;
                 }
             }
         }
@@ -211,29 +283,27 @@ static int build_bcc(const nf_lattice_params *p, const nf_coarse_params *cp,
                 master[i] = -1;
         }
     }
-    /* strands: centre to each corner, twice (z = -m a/2 and +m a/2) */
+    /* strands of each leaf, and the ties of its boundary segments */
     for (int64_t k = 0; k < nL; k++) {
-        int64_t m = INT64_C(1) << L[k].level, P = 2 * m * L[k].i, Q = 2 * m * L[k].j;
-        int64_t *c = site(&S, P + m, Q + m);
-        if (!c || *c < 0) continue;
-        const int64_t cP[4] = {P, P + 2 * m, P + 2 * m, P},
-                      cQ[4] = {Q, Q, Q + 2 * m, Q + 2 * m};
-        for (int v = 0; v < 4; v++) {
-            int64_t *q = site(&S, cP[v], cQ[v]);
-            if (!q || *q < 0) continue;
-            for (int sgn = -1; sgn <= 1; sgn += 2)
-                if (strand_add(&T, *c, *q, L[k].level, 0.5 * (double)(sgn * m)) < 0)
-                    goto oom;
+        int64_t m = INT64_C(1) << L[k].level, P = q * m * L[k].i, Q = q * m * L[k].j;
+        int64_t *nd[CELL_MAX_NODES];
+        for (int v = 0; v < F.n_nodes; v++) {
+            nd[v] = site(&S, P + m * F.node[v][0], Q + m * F.node[v][1]);
+            if (nd[v] && *nd[v] < 0) nd[v] = NULL;
         }
-        /* hanging nodes: the midpoint of an edge of this leaf that is a node */
+        for (int b = 0; b < F.n_bonds; b++) {
+            int64_t *u = nd[F.bond[b][0]], *w = nd[F.bond[b][1]];
+            if (u && w && strand_add(&T, *u, *w, L[k].level, F.bond_dz[b] * (double)m) < 0)
+                goto oom;
+        }
         if (L[k].level == 0) continue;
-        for (int v = 0; v < 4; v++) {
-            int w = (v + 1) % 4;
-            int64_t *ea = site(&S, cP[v], cQ[v]), *eb = site(&S, cP[w], cQ[w]);
-            int64_t *mid = site(&S, (cP[v] + cP[w]) / 2, (cQ[v] + cQ[w]) / 2);
-            if (!ea || !eb || !mid || *ea < 0 || *eb < 0 || *mid < 0) continue;
-            double ya = 0.5 * (double)cQ[v], yb = 0.5 * (double)cQ[w];
-            double xa = 0.5 * (double)cP[v];
+        for (int g = 0; g < F.n_segs; g++) {
+            const int *A = F.node[F.seg[g][0]], *B = F.node[F.seg[g][1]];
+            int64_t *ea = nd[F.seg[g][0]], *eb = nd[F.seg[g][1]];
+            int64_t *mid = site(&S, P + m * (A[0] + B[0]) / 2, Q + m * (A[1] + B[1]) / 2);
+            if (!ea || !eb || !mid || *mid < 0) continue;
+            double ya = (double)(Q + m * A[1]) / q, yb = (double)(Q + m * B[1]) / q;
+            double xa = (double)(P + m * A[0]) / q;
             if ((ya - y_crack) * (yb - y_crack) < 0 && xa < p->notch * W)
                 continue; /* across the notch: the midpoint is on a crack face */
             master[2 * *mid] = *ea, master[2 * *mid + 1] = *eb;
@@ -244,14 +314,14 @@ static int build_bcc(const nf_lattice_params *p, const nf_coarse_params *cp,
     if (rc < 0) goto fail;
     memcpy(net->X, X, 3 * (size_t)nN * sizeof *X);
     memcpy(net->master, master, 2 * (size_t)nN * sizeof *master);
-    for (int64_t s = 0; s < T.n; s++) {
-        int64_t i = T.ends[2 * s], j = T.ends[2 * s + 1];
-        double m = ldexp(1.0, T.level[s]);
-        net->ends[2 * s] = i, net->ends[2 * s + 1] = j;
-        net->level[s] = T.level[s];
-        net->span[s] = m, net->weight[s] = m;
+    for (int64_t t = 0; t < T.n; t++) {
+        int64_t i = T.ends[2 * t], j = T.ends[2 * t + 1];
+        double m = ldexp(1.0, T.level[t]);
+        net->ends[2 * t] = i, net->ends[2 * t + 1] = j;
+        net->level[t] = T.level[t];
+        net->span[t] = m, net->weight[t] = m;
         /* the strand vector's z is dz a: offset = dz a - (z_j - z_i) */
-        net->offset[3 * s + 2] = T.dz[s] * a - (X[3 * j + 2] - X[3 * i + 2]);
+        net->offset[3 * t + 2] = T.dz[t] * a - (X[3 * j + 2] - X[3 * i + 2]);
     }
     net->L0 = p->L0;
     net->h0 = H * a, net->w0 = W * a, net->t0 = a;
@@ -274,7 +344,8 @@ static int build_bcc(const nf_lattice_params *p, const nf_coarse_params *cp,
     net = NULL;
     goto done;
 oom:
-    rc = nf_error(NF_ENOMEM, "out of memory building the coarse-grained bcc sample");
+    rc = nf_error(NF_ENOMEM, "out of memory building the coarse-grained %s sample",
+                  nf_lattice_name(p->kind));
 fail:
     nf_network_destroy(&net);
 done:
@@ -287,5 +358,5 @@ int nf_coarse3d_build(const nf_lattice_params *p, const nf_coarse_params *cp,
     *out = NULL;
     NF_TRY(validate(p));
     if (p->kind == NF_LATTICE_SIMPLE_CUBIC) return build_simple_cubic(p, cp, out);
-    return build_bcc(p, cp, out);
+    return build_cells(p, cp, out);
 }

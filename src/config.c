@@ -153,7 +153,7 @@ static const key_def keys[] = {
     KT("network", "crack_front", lattice.front, "0 0 1",
        "3D: crack front [u v w] (in the crack plane), the sample's z axis"),
     KE("network", "coarse", coarse_mode, "off", coarse_names,
-       "coarse-grain far from the crack tip (angle 0; 3D: bcc, simple_cubic)"),
+       "coarse-grain far from the crack tip (angle 0; 3D: one periodic cell thick)"),
     KD("network", "coarse_fine_radius", coarse.fine_radius, "24", "L0", GE(1),
        "coarse: half-size of the fully resolved box around the crack tip"),
     KD("network", "coarse_level_width", coarse.level_width, "8", "-", GE(2),

@@ -303,8 +303,8 @@ static void test_bad_layouts(void **st) {
  * full bcc slab (nodes, strands, notch, affine energy); with levels, the
  * patch test holds (affine energy of the full slab, affine state in
  * equilibrium) and h_c and gamma0 follow the full network; simple cubic's
- * is the lifted square network; diamond, free faces and thick slabs are
- * refused with a message naming the key. */
+ * is the lifted square network; free faces and thick slabs are refused with
+ * a message naming the key. */
 static void test_coarse_3d(void **st) {
     (void)st;
     nf_case c;
@@ -371,7 +371,7 @@ static void test_coarse_3d(void **st) {
         int64_t thickness;
         int z_faces;
         const char *key;
-    } bad[] = {{NF_LATTICE_DIAMOND, 1, NF_Z_PERIODIC, "diamond"},
+    } bad[] = {{NF_LATTICE_DIAMOND, 2, NF_Z_PERIODIC, "network.thickness"},
                {NF_LATTICE_BCC, 1, NF_Z_FREE, "network.z_faces"},
                {NF_LATTICE_SIMPLE_CUBIC, 2, NF_Z_PERIODIC, "network.thickness"}};
     for (int k = 0; k < 3; k++) {
@@ -391,11 +391,78 @@ static void test_coarse_3d(void **st) {
     assert_non_null(strstr(nf_error_message(), "network.crack_plane = '1 1 0'"));
 }
 
+/* Diamond (coarse3d.c): the all-fine tree is the full one-cell slab (nodes,
+ * strands, notch, affine energy); with levels the affine energy is the full
+ * slab's (every coarse leaf is a fine cell scaled by m, weight m; the
+ * diamond's affine state is not an equilibrium, its inner atoms relax); and
+ * the pure-shear test follows the full network (24 layers, K2/K1 = 100,
+ * fine box 6 L0, Newton allowed 1000 iterations: measured h_c -4.2e-5,
+ * alpha -3.6e-4, 491 against 613 nodes). */
+static void test_coarse_diamond(void **st) {
+    (void)st;
+    nf_case c;
+    nf_case_default(&c);
+    c.lattice.kind = NF_LATTICE_DIAMOND;
+    c.lattice.thickness = 1;
+    c.lattice.layers = 13; /* not a whole number of cubic cells */
+    nf_strand *law = law_for(&c);
+    nf_network *tree = build(&c, c.lattice.notch, 0), *full = NULL;
+    assert_int_equal(nf_lattice_build(&c.lattice, &full), NF_OK);
+    assert_int_equal(tree->n_nodes, full->n_nodes);
+    assert_int_equal(tree->n_strands, full->n_strands);
+    assert_int_equal(tree->n_notched, full->n_notched);
+    double g1, g2, U1 = affine_energy(tree, law, 1.3, &g1),
+                   U2 = affine_energy(full, law, 1.3, &g2);
+    assert_true(fabs(U1 - U2) <= PATCH_TOL * U2);
+    nf_network_destroy(&tree);
+    nf_network_destroy(&full);
+    c.lattice.layers = 96;
+    c.coarse.fine_radius = 4;
+    c.coarse.level_width = 2;
+    nf_network *coarse = build(&c, 0.0, 12), *fine = build(&c, 0.0, 0);
+    int64_t hanging = 0, maxlevel = 0;
+    for (int64_t i = 0; i < coarse->n_nodes; i++)
+        hanging += coarse->master[2 * i] >= 0;
+    for (int64_t s = 0; s < coarse->n_strands; s++)
+        if (coarse->level[s] > maxlevel) maxlevel = coarse->level[s];
+    assert_true(coarse->n_nodes < fine->n_nodes / 2 && hanging > 0 && maxlevel >= 2);
+    double gc, gf, Uc = affine_energy(coarse, law, 1.7, &gc),
+                   Uf = affine_energy(fine, law, 1.7, &gf);
+    print_message("diamond slab: %lld nodes (full %lld), levels 0..%lld: U %.15g vs %.15g\n",
+                  (long long)coarse->n_nodes, (long long)fine->n_nodes,
+                  (long long)maxlevel, Uc, Uf);
+    assert_true(fabs(Uc - Uf) <= PATCH_TOL * Uf);
+    assert_true(fabs(nf_lattice_M_counted(coarse) / nf_lattice_M_counted(fine) - 1) <
+                1e-12);
+    nf_network_destroy(&coarse);
+    nf_network_destroy(&fine);
+    c.lattice.layers = 24;
+    c.coarse.fine_radius = 6;
+    c.solver.threads = 1;
+    c.solver.max_newton = 1000; /* floppy modes: Newton converges slowly (methods §7) */
+    nf_puretest_result rf, rc;
+    c.coarse_mode = NF_COARSE_OFF;
+    assert_int_equal(nf_puretest_run(&c, law, &rf, NULL, NULL, NULL, NULL, NULL), NF_OK);
+    c.coarse_mode = NF_COARSE_AUTO;
+    assert_int_equal(nf_puretest_run(&c, law, &rc, NULL, NULL, NULL, NULL, NULL), NF_OK);
+    if (rf.outcome != NF_OUTCOME_RUPTURE) fail_msg("full: %s", rf.message);
+    if (rc.outcome != NF_OUTCOME_RUPTURE) fail_msg("coarse: %s", rc.message);
+    print_message("diamond 24 layers: h_c/h0 %.8g (coarse, %lld nodes) vs %.8g (full, "
+                  "%lld); gamma0 %.8g vs %.8g\n",
+                  rc.h_c_over_h0, (long long)rc.nodes, rf.h_c_over_h0,
+                  (long long)rf.nodes, rc.gamma0, rf.gamma0);
+    assert_true(rc.nodes < rf.nodes);
+    assert_true(fabs(rc.h_c / rf.h_c - 1) < HC_TOL);
+    assert_true(fabs(rc.gamma0 / rf.gamma0 - 1) < GAMMA_TOL);
+    nf_strand_destroy(&law);
+}
+
 int main(void) {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_all_fine_is_full), cmocka_unit_test(test_patch),
         cmocka_unit_test(test_patch_hexagonal),  cmocka_unit_test(test_coarse_vs_full),
         cmocka_unit_test(test_bad_layouts),      cmocka_unit_test(test_coarse_3d),
+        cmocka_unit_test(test_coarse_diamond),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
