@@ -8,6 +8,7 @@ Usage:
   python3 bench/coarse_study.py reference
 Common options: --netfrac build/netfrac --out bench/out/coarse --lattices ...
   --nonlinearity 1,100,10000 --threads N (solver.threads; default netfrac's)
+  --set KEY=VALUE (any case key, every run; repeatable)
 The honeycomb: --lattices hexagonal (its full networks are slow: 80 layers take
   about 5 minutes, 160 layers most of an hour on this machine).
 
@@ -217,9 +218,14 @@ def main():
                     help="converge: take the results of runs already in the run directories")
     ap.add_argument("--threads", type=int, default=None,
                     help="solver.threads of every run (default: netfrac's, all cores)")
+    ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                    help="a case key for every run, coarse and full (repeatable), "
+                         "e.g. solver.max_newton=1000 for diamond")
     a = ap.parse_args()
     if a.threads is not None:
         THREADS.extend(["--set", f"solver.threads={a.threads}"])
+    for kv in a.set:
+        THREADS.extend(["--set", kv])
     if a.layers is None:
         a.layers = {"validate": "80,160,320", "converge": "50,100,200,400,800,1600,4000",
                     "reference": ""}[a.mode]

@@ -436,6 +436,15 @@ int nf_coarse_square_leaves(double W, double H, double tipx, double tipy,
     return rc < 0 ? rc : NF_OK;
 }
 
+double nf_coarse_auto_level_width(const nf_strand *law) {
+    nf_strand_info in;
+    nf_strand_get_info(law, &in);
+    double f0, k0, u0, ff, kf, uf;
+    nf_strand_eval(law, in.L0, &f0, &k0, &u0);
+    nf_strand_eval(law, in.L_f, &ff, &kf, &uf);
+    return k0 > 0 && kf > NF_COARSE_AUTO_STIFFENING * k0 ? 16.0 : 8.0;
+}
+
 int nf_coarse_build(const nf_lattice_params *p, const nf_coarse_params *cp,
                     nf_network **out) {
     *out = NULL;

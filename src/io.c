@@ -216,6 +216,7 @@ static cJSON *results_json(const nf_case *c, const nf_strand *s,
     nf_io_json_num(o, "critical_y", r->critical_y, &oom);
     nf_io_json_num(o, "coarse_stretch_max", r->coarse_stretch_max, &oom);
     nf_io_json_num(o, "coarse_fine_radius", r->coarse_fine_radius, &oom);
+    nf_io_json_num(o, "coarse_level_width", r->coarse_level_width, &oom);
     cJSON *sv = cJSON_AddObjectToObject(o, "solver");
     if (!sv) oom = 1;
     add_stats(sv, "notched", a, &oom);

@@ -144,6 +144,8 @@ static int sample_create(const nf_case *c, const nf_strand *law, double notch,
     if (c->coarse_mode == NF_COARSE_AUTO) {
         nf_coarse_params cp = c->coarse;
         cp.tip_fraction = c->lattice.notch; /* the un-notched twin keeps the layout */
+        if (!nf_case_is_given(c, "network.coarse_level_width"))
+            cp.level_width = nf_coarse_auto_level_width(law);
         rc = nf_coarse_build(&lp, &cp, &s->net);
     } else {
         rc = nf_lattice_build(&lp, &s->net);
@@ -525,6 +527,11 @@ int nf_puretest_run(const nf_case *c, const nf_strand *law, nf_puretest_result *
                       ctx);
         r->coarse_fine_radius =
             cc.coarse_mode == NF_COARSE_AUTO ? cc.coarse.fine_radius : NAN;
+        r->coarse_level_width =
+            cc.coarse_mode != NF_COARSE_AUTO ? NAN
+            : nf_case_is_given(&cc, "network.coarse_level_width")
+                ? cc.coarse.level_width
+                : nf_coarse_auto_level_width(law);
         if (rc < 0 || r->outcome != NF_OUTCOME_FINE_REGION_TOO_SMALL ||
             attempt == COARSE_GROWTHS)
             break;

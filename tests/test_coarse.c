@@ -10,6 +10,7 @@
 
 #include <cmocka.h>
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -129,7 +130,7 @@ static void test_patch_hexagonal(void **st) {
     c.lattice.kind = NF_LATTICE_HEXAGONAL;
     c.lattice.layers = 128;
     c.coarse.fine_radius = 8;
-    c.coarse.level_width = 4;
+    assert_int_equal(nf_case_set(&c, "network.coarse_level_width=4"), NF_OK);
     nf_strand *law = law_for(&c);
     nf_network *coarse = build(&c, 0.0, 12), *fine = build(&c, 0.0, 0);
     int64_t hanging = 0, maxlevel = 0;
@@ -254,7 +255,9 @@ static void test_coarse_vs_full(void **st) {
         c.lattice.layers = layers[k];
         c.solver.threads = 1;
         c.coarse.fine_radius = 12;
-        c.coarse.level_width = width[k];
+        char set[64];
+        snprintf(set, sizeof set, "network.coarse_level_width=%g", width[k]);
+        assert_int_equal(nf_case_set(&c, set), NF_OK);
         nf_strand *law = law_for(&c);
         nf_puretest_result full, coarse;
         assert_int_equal(nf_puretest_run(&c, law, &full, NULL, NULL, NULL, NULL, NULL),
@@ -326,7 +329,7 @@ static void test_coarse_3d(void **st) {
     /* patch test at 96 layers */
     c.lattice.layers = 96;
     c.coarse.fine_radius = 4;
-    c.coarse.level_width = 2; /* more levels in a small sample */
+    assert_int_equal(nf_case_set(&c, "network.coarse_level_width=2"), NF_OK); /* more levels */
     nf_network *coarse = build(&c, 0.0, 12), *fine = build(&c, 0.0, 0);
     int64_t hanging = 0, maxlevel = 0;
     for (int64_t i = 0; i < coarse->n_nodes; i++)
@@ -418,7 +421,7 @@ static void test_coarse_diamond(void **st) {
     nf_network_destroy(&full);
     c.lattice.layers = 96;
     c.coarse.fine_radius = 4;
-    c.coarse.level_width = 2;
+    assert_int_equal(nf_case_set(&c, "network.coarse_level_width=2"), NF_OK);
     nf_network *coarse = build(&c, 0.0, 12), *fine = build(&c, 0.0, 0);
     int64_t hanging = 0, maxlevel = 0;
     for (int64_t i = 0; i < coarse->n_nodes; i++)
@@ -457,12 +460,48 @@ static void test_coarse_diamond(void **st) {
     nf_strand_destroy(&law);
 }
 
+/* The level width auto takes: 8 cells, 16 for a strand stiffening more than
+ * 100-fold from L0 to L_f (m-FJC K2/K1 = 1e4, not 100; linear never); a
+ * width the user gives is kept; the results say which was used. */
+static void test_auto_level_width(void **st) {
+    (void)st;
+    const double K[3] = {1.0, 100.0, 1e4}, want[3] = {8, 8, 16};
+    for (int k = 0; k < 3; k++) {
+        nf_case c;
+        nf_case_default(&c);
+        c.strand.nonlinearity = K[k];
+        nf_strand *law = law_for(&c);
+        assert_true(nf_coarse_auto_level_width(law) == want[k]);
+        nf_strand_destroy(&law);
+    }
+    nf_case c;
+    nf_case_default(&c);
+    assert_int_equal(nf_case_set(&c, "strand.law=linear"), NF_OK);
+    nf_strand *law = law_for(&c);
+    assert_true(nf_coarse_auto_level_width(law) == 8);
+    nf_strand_destroy(&law);
+    nf_case_default(&c);
+    c.strand.nonlinearity = 1e4;
+    c.lattice.layers = 24;
+    c.solver.threads = 1;
+    c.coarse_mode = NF_COARSE_AUTO;
+    law = law_for(&c);
+    nf_puretest_result r;
+    assert_int_equal(nf_puretest_run(&c, law, &r, NULL, NULL, NULL, NULL, NULL), NF_OK);
+    assert_true(r.coarse_level_width == 16);
+    assert_int_equal(nf_case_set(&c, "network.coarse_level_width=5"), NF_OK);
+    assert_int_equal(nf_puretest_run(&c, law, &r, NULL, NULL, NULL, NULL, NULL), NF_OK);
+    assert_true(r.coarse_level_width == 5);
+    nf_strand_destroy(&law);
+}
+
 int main(void) {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_all_fine_is_full), cmocka_unit_test(test_patch),
         cmocka_unit_test(test_patch_hexagonal),  cmocka_unit_test(test_coarse_vs_full),
         cmocka_unit_test(test_bad_layouts),      cmocka_unit_test(test_coarse_3d),
         cmocka_unit_test(test_coarse_diamond),
+        cmocka_unit_test(test_auto_level_width),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

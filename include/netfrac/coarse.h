@@ -28,7 +28,7 @@
  * behind the tip are kept fine, like the sides.
  *
  * 3D (nf_coarse3d_build, coarse3d.c): the periodic one-cell slab of bcc or
- * simple cubic, coarse-grained in x and y; diamond is refused.
+ * simple cubic, bcc or diamond, coarse-grained in x and y.
  *
  * Limits: angle 0. */
 #ifndef NETFRAC_COARSE_H
@@ -38,6 +38,7 @@
 
 #include "netfrac/lattice.h"
 #include "netfrac/network.h"
+#include "netfrac/strand.h"
 
 typedef struct nf_coarse_params {
     double fine_radius;  /* half-size of the fully resolved box around the tip [L0] */
@@ -53,6 +54,16 @@ typedef struct nf_coarse_params {
  * unsupported lattice or angle, naming the key. */
 int nf_coarse_build(const nf_lattice_params *p, const nf_coarse_params *c,
                     nf_network **out);
+
+/* The level width `auto` takes when network.coarse_level_width is not given
+ * (methods.md §5): 8 cells, or 16 for a strand that stiffens more than
+ * AUTO_STIFFENING-fold from L0 to L_f (k(L_f)/k(L0); the m-FJC with K2/K1 =
+ * 100 stiffens 33-fold, with 1e4 3,333-fold). Measured: at K2/K1 = 1e4 a
+ * width of 8 leaves gamma0 1.0-1.4 % high or low at 160-640 layers (h_c off
+ * 3-6e-4, amplified ~25-40 fold by the steep s(h) at h_c); 16 brings it
+ * within 0.6 %. */
+#define NF_COARSE_AUTO_STIFFENING 100.0
+double nf_coarse_auto_level_width(const nf_strand *law);
 
 /* The leaves of the square cell tree of a layout: cell (i, j) of level l
  * spans [m i, m (i+1)] x [m j, m (j+1)], m = 2^l, in units of the level-0
