@@ -607,8 +607,9 @@ static void test_cross_checks(void **state) {
 /* The examples a user copies: default.ini is the built-in default, and every
  * example reads and validates. */
 static void test_examples(void **state) {
-    static const char *const examples[] = {"default.ini", "square_k2k1_1e4.ini",
-                                           "hexagonal_prestressed.ini", "table_law.ini"};
+    static const char *const examples[] = {"default.ini",   "square_k2k1_1e4.ini",
+                                           "hexagonal_prestressed.ini", "table_law.ini",
+                                           "bcc_3d.ini",    "diamond_111.ini"};
     char path[NF_PATH_MAX];
     for (size_t i = 0; i < sizeof examples / sizeof examples[0]; i++) {
         nf_case c, d;
