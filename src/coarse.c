@@ -409,9 +409,12 @@ static int grow_tree(const geom *g, leaves *lv, int tri, double s) {
 }
 
 int nf_coarse_square_leaves(double W, double H, double tipx, double tipy,
-                            const nf_coarse_params *cp, nf_coarse_leaf **out,
+                            const nf_coarse_params *cp_in, nf_coarse_leaf **out,
                             int64_t *n) {
     *out = NULL, *n = 0;
+    nf_coarse_params with_width = *cp_in;
+    if (isnan(with_width.level_width)) with_width.level_width = NF_COARSE_BASE_WIDTH;
+    const nf_coarse_params *cp = &with_width;
     geom g;
     memset(&g, 0, sizeof g);
     g.square = 1;
@@ -442,12 +445,16 @@ double nf_coarse_auto_level_width(const nf_strand *law) {
     double f0, k0, u0, ff, kf, uf;
     nf_strand_eval(law, in.L0, &f0, &k0, &u0);
     nf_strand_eval(law, in.L_f, &ff, &kf, &uf);
-    return k0 > 0 && kf > NF_COARSE_AUTO_STIFFENING * k0 ? 16.0 : 8.0;
+    return k0 > 0 && kf > NF_COARSE_AUTO_STIFFENING * k0 ? 2.0 * NF_COARSE_BASE_WIDTH
+                                                         : NF_COARSE_BASE_WIDTH;
 }
 
-int nf_coarse_build(const nf_lattice_params *p, const nf_coarse_params *cp,
+int nf_coarse_build(const nf_lattice_params *p, const nf_coarse_params *cp_in,
                     nf_network **out) {
     *out = NULL;
+    nf_coarse_params with_width = *cp_in; /* a width not chosen: the base one */
+    if (isnan(with_width.level_width)) with_width.level_width = NF_COARSE_BASE_WIDTH;
+    const nf_coarse_params *cp = &with_width;
     if (nf_lattice_dim(p->kind) == 3) return nf_coarse3d_build(p, cp, out);
     NF_TRY(validate(p, cp));
     const int hex = p->kind == NF_LATTICE_HEXAGONAL;

@@ -50,7 +50,9 @@ typedef struct range {
     unsigned char lo_incl, hi_incl;
 } range;
 
-enum { KF_PATH = 1 }; /* string is a path, resolved against the case file dir */
+/* KF_PATH: string is a path, resolved against the case file dir; KF_AUTO: a
+ * real whose absence (NAN) means "chosen by the program" */
+enum { KF_PATH = 1, KF_AUTO = 2 };
 #define TRIPLE_MAX 1000 /* largest |index| of a KT_TRIPLE */
 
 typedef struct key_def {
@@ -93,6 +95,8 @@ _Static_assert(NF_LAW_TABLE == 2 && NF_REF_PRESTRESSED == 1 && NF_LATTICE_DIAMON
 #define OFF(m) offsetof(nf_case, m)
 #define KD(s, k, m, def, unit, rng, what)                                                \
     { s, k, KT_DOUBLE, OFF(m), 0, def, unit, rng, NULL, 0, what }
+#define KDA(s, k, m, unit, rng, what)                                                    \
+    { s, k, KT_DOUBLE, OFF(m), 0, NULL, unit, rng, NULL, KF_AUTO, what }
 #define KI(s, k, m, def, unit, rng, what)                                                \
     { s, k, KT_INT64, OFF(m), 0, def, unit, rng, NULL, 0, what }
 #define KB(s, k, m, def, what)                                                           \
@@ -156,8 +160,9 @@ static const key_def keys[] = {
        "coarse-grain far from the crack tip (angle 0; 3D: one periodic cell thick)"),
     KD("network", "coarse_fine_radius", coarse.fine_radius, "24", "L0", GE(1),
        "coarse: half-size of the fully resolved box around the crack tip"),
-    KD("network", "coarse_level_width", coarse.level_width, "8", "-", GE(2),
-       "coarse: cells of each level between transitions"),
+    KDA("network", "coarse_level_width", coarse.level_width, "-", GE(2),
+        "coarse: cells of each level between transitions (not given: 8, or 16 "
+        "for strands stiffening over 100-fold)"),
     KI("network", "coarse_max_level", coarse.max_level, "12", "-", CC(0, 24),
        "coarse: coarsest level (strand spacing 2^level L0)"),
 
@@ -885,7 +890,7 @@ int nf_case_validate(const nf_case *c) {
         char v[64];
         if (k->type == KT_DOUBLE) {
             double x = *(const double *)cfield(c, k);
-            if (isnan(x) && !strand_member(k))
+            if (isnan(x) && !strand_member(k) && !(k->flags & KF_AUTO))
                 return bad_value(k, value_text(c, i, v, sizeof v), "not given");
             if (!isnan(x) && (!isfinite(x) || !in_range(&k->r, x))) {
                 fmt_double(x, v, sizeof v);
@@ -915,7 +920,9 @@ int nf_case_write_ini(const nf_case *c, FILE *fp) {
         value_text(c, i, v, sizeof v);
         int none = (k->type == KT_DOUBLE && isnan(*(const double *)cfield(c, k))) ||
                    ((k->flags & KF_PATH) && !v[0]);
-        if (none)
+        if (none && (k->flags & KF_AUTO))
+            fprintf(fp, "; %s = (not given: chosen by the program)\n", k->key);
+        else if (none)
             fprintf(fp, "; %s = (not given)\n", k->key);
         else if (!strcmp(k->section, "strand") && !used_by_law(c->strand.law, k->key))
             fprintf(fp, "; %s = %s   (not used by law = %s)\n", k->key, v,

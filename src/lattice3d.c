@@ -10,33 +10,42 @@
  *     g - v, v in {(1,1,1), (1,-1,-1), (-1,1,-1), (-1,-1,1)}/4 (a = 4 L0/sqrt3).
  *   The neighbour cell of a bond is found by matching its end to a basis atom
  *   (an integer cell offset), so no offset table is typed by hand.
- *   Rotation: about z by angle, a3 = a e_z unchanged, so the sample stays
- *   periodic along z with period a at any angle.
- * Placement: atom 0 of cell (0,0,0) at the origin at angle 0 (atom layers at
- *   y = 0, s, 2s, ... with s the layer spacing a, a/2, a/4: whole layers at
- *   y = 0 and y = h0); a rotated lattice is rotated about (w0/2, h0/2) and
- *   clipped, as in 2D. Cells k = 0 .. thickness-1 along z with periodic z
- *   faces (every node has 0 <= z < t0; a bond reaching cell k' outside wraps
- *   to k' mod thickness and its strand carries the offset (k' - k'') / thickness
- *   * t0 e_z); with free z faces the box is [0, t0] closed, both face layers
- *   included, and no strand wraps. A bond from a node to its own periodic
- *   image (simple cubic one cell thick: the bond along z) has the constant
- *   length t0 and no energy to vary: it is not made a strand.
- * Crack plane: angle 0: y_crack = (floor(layers/2) + 1/2) s, midway between two
- *   atom layers (as for the triangular and square lattices); other angles:
- *   h0/2 moved off any node level (lattice.c).
+ *   Orientation (nf_lattice3d_frame): the crack plane (h k l) is the
+ *   sample's y plane, the front [u v w] its z axis, x = y cross z; the
+ *   default (0 1 0), [0 0 1] may be turned about z by angle (a tilt takes
+ *   angle 0). The sample repeats along z with the lattice vector a (u, v, w)
+ *   (gcd-reduced): period a |[u v w]|, t0 = thickness periods.
+ * Placement: atom 0 of cell (0,0,0) at the origin for the default orientation
+ *   at angle 0 (atom layers at y = 0, s, 2s, ... with s the layer spacing a,
+ *   a/2, a/4: whole layers at y = 0 and y = h0); otherwise the lattice is
+ *   turned about (w0/2, h0/2, 0) and clipped, as in 2D. Periodic z faces:
+ *   every node has 0 <= z < t0; a bond reaching beyond wraps by one period
+ *   along [u v w] and its strand carries the offset +-t0 e_z; free z faces:
+ *   the box is [0, t0] closed, both face layers included, and no strand
+ *   wraps. A bond from a node to its own periodic image (simple cubic one
+ *   cell thick: the bond along z) has the constant length t0 and no energy
+ *   to vary: it is not made a strand.
+ * Crack plane: default orientation, angle 0: y_crack = (floor(layers/2) + 1/2)
+ *   s, midway between two atom layers (as for the triangular and square
+ *   lattices); turned about z: h0/2 moved off any node level (lattice.c); a
+ *   tilt: the widest gap between (h k l) atom planes nearest h0/2, with M
+ *   counted across it in closed form (nf_lattice3d_tilted_crack).
  * Roles: BOTTOM y < band_y, TOP y > h0 - band_y, LEFT x < band_x, RIGHT
  *   x > w0 - band_x with band_x = a - tol (at angle 0: the first and last
- *   node of every row along x, all three lattices having row spacing a) and
- *   band_y = tol at angle 0 (the edge layers) or a - tol at other angles (no
- *   family of lattice planes containing z is spaced more than a apart).
- * Method: a dense index map over the cell range that covers the box (the
- *   rotated box's bounding range in cell coordinates), so neighbours are
- *   found by index arithmetic; at most ~2x the node count of map entries.
+ *   node of every row along x, all three lattices having row spacing a);
+ *   band_y = tol for the default orientation at angle 0 (the edge layers),
+ *   a - tol turned about z (no family of lattice planes containing z is
+ *   spaced more than a apart); a tilt grips the outermost atomic layer of
+ *   each face: its atom planes up to the first widest gap (tilt_bands).
+ * Method: the sites of the box's cell range (swept along the two cube axes
+ *   least aligned with z, and along the third only near the slab) hashed by
+ *   (cell, basis atom), so a bond's end is found by lookup; memory in
+ *   proportion to the nodes.
  * Validation: L0 > 0, layers >= 2, width_ratio > 0 with w0 >= 2a, thickness
- *   >= 1, z_faces periodic|free, finite angle, notch in [0, 1), at most
- *   MAX_NODES nodes. NF_EINVAL names network.<key>, the value and what is
- *   allowed; NF_ENOMEM; *out = NULL on failure.
+ *   >= 1, z_faces periodic|free, finite angle (0 for a tilt), the front in
+ *   the crack plane, notch in [0, 1), at most MAX_NODES nodes and MAX_INDEX
+ *   cells along an axis. NF_EINVAL names network.<key>, the value and what
+ *   is allowed; NF_ENOMEM; *out = NULL on failure.
  */
 #include "lattice3d.h"
 
@@ -120,19 +129,34 @@ int nf_lattice3d_frame(const nf_lattice_params *p, double R[3][3], double *perio
     const int *hkl = p->plane, *uvw = p->front;
     if (!hkl[0] && !hkl[1] && !hkl[2]) hkl = y_def;
     if (!uvw[0] && !uvw[1] && !uvw[2]) uvw = z_def;
+    for (int q = 0; q < 3; q++)
+        if (hkl[q] < -1000 || hkl[q] > 1000 || uvw[q] < -1000 || uvw[q] > 1000)
+            return nf_error(NF_EINVAL,
+                            "network.crack_plane = '%d %d %d', network.crack_front = '%d %d "
+                            "%d': indices must be in [-1000, 1000]",
+                            hkl[0], hkl[1], hkl[2], uvw[0], uvw[1], uvw[2]);
     int n[3], t[3];
     reduce3(hkl, n);
     reduce3(uvw, t);
-    const int dot = n[0] * t[0] + n[1] * t[1] + n[2] * t[2];
+    const long long dot = (long long)n[0] * t[0] + (long long)n[1] * t[1] +
+                          (long long)n[2] * t[2];
     if (dot != 0)
         return nf_error(NF_EINVAL,
                         "network.crack_front = '%d %d %d' with network.crack_plane = "
                         "'%d %d %d': the front must lie in the crack plane (h u + k v + "
-                        "l w = %d, must be 0)",
+                        "l w = %lld, must be 0)",
                         uvw[0], uvw[1], uvw[2], hkl[0], hkl[1], hkl[2], dot);
     if (!isfinite(p->angle))
         return nf_error(NF_EINVAL, "network.angle = %g: must be a finite angle [degrees]",
                         p->angle);
+    const int tilted = n[0] || n[2] || n[1] <= 0 || t[0] || t[1] || t[2] <= 0;
+    if (tilted && fmod(p->angle, 360.0) != 0.0)
+        return nf_error(NF_EINVAL,
+                        "network.angle = %g with network.crack_plane = '%d %d %d', "
+                        "network.crack_front = '%d %d %d': a tilted lattice takes angle 0 "
+                        "(the plane and front fix the orientation; angle turns the default "
+                        "one about z)",
+                        p->angle, hkl[0], hkl[1], hkl[2], uvw[0], uvw[1], uvw[2]);
     double y[3], z[3], x[3], ny = 0, nz = 0;
     for (int q = 0; q < 3; q++)
         ny += (double)n[q] * n[q], nz += (double)t[q] * t[q];
@@ -207,40 +231,61 @@ static int cmp_double(const void *x, const void *y) {
     return (a > b) - (a < b);
 }
 
-int nf_lattice3d_tilted_crack(const nf_lattice_params *p, double *y_crack, double *M) {
+/* The atom planes parallel to a tilt's (h k l): heights lev[0..m) in one
+ * spacing D of the cubic lattice's (h k l) planes (they repeat every D),
+ * sorted, and the widest gap between neighbours. */
+typedef struct planes {
+    double D, widest, eps;
+    double lev[NF_LATTICE_MAX_BASIS];
+    int m;
+} planes;
+
+static double gap_above(const planes *L, int i) { /* from lev[i] to the next */
+    return (i + 1 < L->m ? L->lev[i + 1] : L->lev[0] + L->D) - L->lev[i];
+}
+
+static int tilt_planes(const nf_lattice_params *p, nf_lattice_cell *cell, double origin[3],
+                       planes *L) {
     double R[3][3], period;
     NF_TRY(nf_lattice3d_frame(p, R, &period));
     static const int y_def[3] = {0, 1, 0};
     int n[3];
     reduce3(p->plane[0] || p->plane[1] || p->plane[2] ? p->plane : y_def, n);
-    nf_lattice_cell cell;
-    nf_lattice3d_cell(p->kind, p->L0, R, &cell);
+    nf_lattice3d_cell(p->kind, p->L0, R, cell);
     const double a = nf_lattice_cube_edge(p->kind, p->L0);
-    const double D = a / sqrt((double)(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]));
+    L->D = a / sqrt((double)(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]));
+    L->eps = TOL_PLANE * a;
     const double h0 = (double)p->layers * nf_lattice_layer_spacing(p->kind, p->L0);
-    double origin[3];
     tilted_origin(R, p->width_ratio * h0, h0, origin);
-    /* the atom planes in one spacing D of the cubic lattice's (h k l) planes */
     double lev[NF_LATTICE_MAX_BASIS];
     int nl = 0;
-    for (int b = 0; b < cell.n_basis; b++) {
-        double y = origin[1] + cell.basis[b][1];
-        lev[nl++] = y - D * floor(y / D);
+    for (int b = 0; b < cell->n_basis; b++) {
+        double y = origin[1] + cell->basis[b][1];
+        lev[nl++] = y - L->D * floor(y / L->D);
     }
     qsort(lev, (size_t)nl, sizeof *lev, cmp_double);
-    const double eps = TOL_PLANE * a;
-    int m = 0; /* merged */
+    L->m = 0; /* merged */
     for (int i = 0; i < nl; i++)
-        if (m == 0 || lev[i] - lev[m - 1] > eps) lev[m++] = lev[i];
-    if (m > 1 && lev[m - 1] - lev[0] > D - eps) m--; /* the first again, one D up */
-    double best = -1.0, yc = 0.5 * h0, widest = 0.0;
-    for (int i = 0; i < m; i++) /* widest gap first, then nearest to h0/2 */
-        widest = fmax(widest, (i + 1 < m ? lev[i + 1] : lev[0] + D) - lev[i]);
-    for (int i = 0; i < m; i++) {
-        double gap = (i + 1 < m ? lev[i + 1] : lev[0] + D) - lev[i];
-        if (gap < widest - eps) continue;
-        double mid = lev[i] + 0.5 * gap;
-        double y = mid + D * round((0.5 * h0 - mid) / D);
+        if (L->m == 0 || lev[i] - L->lev[L->m - 1] > L->eps) L->lev[L->m++] = lev[i];
+    if (L->m > 1 && L->lev[L->m - 1] - L->lev[0] > L->D - L->eps) L->m--; /* lev[0] + D */
+    L->widest = 0.0;
+    for (int i = 0; i < L->m; i++)
+        L->widest = fmax(L->widest, gap_above(L, i));
+    return NF_OK;
+}
+
+int nf_lattice3d_tilted_crack(const nf_lattice_params *p, double *y_crack, double *M) {
+    nf_lattice_cell cell;
+    double origin[3];
+    planes L;
+    NF_TRY(tilt_planes(p, &cell, origin, &L));
+    const double h0 = (double)p->layers * nf_lattice_layer_spacing(p->kind, p->L0);
+    double best = -1.0, yc = 0.5 * h0;
+    for (int i = 0; i < L.m; i++) { /* a widest gap, the one nearest h0/2 */
+        double gap = gap_above(&L, i);
+        if (gap < L.widest - L.eps) continue;
+        double mid = L.lev[i] + 0.5 * gap;
+        double y = mid + L.D * round((0.5 * h0 - mid) / L.D);
         if (best < 0 || fabs(y - 0.5 * h0) < best) best = fabs(y - 0.5 * h0), yc = y;
     }
     /* strands across y = yc per unit area: bond b from atom planes y_f + k D
@@ -249,11 +294,48 @@ int nf_lattice3d_tilted_crack(const nf_lattice_params *p, double *y_crack, doubl
     for (int b = 0; b < cell.n_bonds; b++) {
         double yf = origin[1] + cell.basis[cell.bond_from[b]][1], dy = cell.d[b][1];
         double lo = yc - fmax(dy, 0.0), hi = yc - fmin(dy, 0.0);
-        count += floor((hi - yf) / D) - floor((lo - yf) / D);
+        count += floor((hi - yf) / L.D) - floor((lo - yf) / L.D);
     }
     *y_crack = yc;
-    *M = count * D / cell.area;
+    *M = count * L.D / cell.area;
     return NF_OK;
+}
+
+/* The grips of a tilt: the outermost atomic layer of each face, its atom
+ * planes up to the first widest gap. Nodes with y < *lo are BOTTOM, with
+ * y > *hi TOP. */
+static void tilt_bands(const nf_lattice_params *p, double h0, double tol, double *lo,
+                       double *hi) {
+    nf_lattice_cell cell;
+    double origin[3];
+    planes L;
+    if (tilt_planes(p, &cell, origin, &L) < 0) return; /* validated before */
+    /* the lowest plane in the box, then up while the gap above is narrower */
+    int i = 0;
+    double y = INFINITY;
+    for (int k = 0; k < L.m; k++) {
+        double yk = L.lev[k] + L.D * ceil((-tol - L.lev[k]) / L.D);
+        if (yk < y) y = yk, i = k;
+    }
+    for (int step = 0; step < L.m && gap_above(&L, i) < L.widest - L.eps; step++) {
+        y += gap_above(&L, i);
+        i = (i + 1) % L.m;
+    }
+    *lo = y + L.eps;
+    /* the highest plane in the box, then down while the gap below is narrower */
+    y = -INFINITY;
+    for (int k = 0; k < L.m; k++) {
+        double yk = L.lev[k] + L.D * floor((h0 + tol - L.lev[k]) / L.D);
+        if (yk > y) y = yk, i = k;
+    }
+    for (int step = 0; step < L.m; step++) {
+        int below = (i + L.m - 1) % L.m;
+        double g = gap_above(&L, below);
+        if (g >= L.widest - L.eps) break;
+        y -= g;
+        i = below;
+    }
+    *hi = y - L.eps;
 }
 
 static int validate(const nf_lattice_params *p, double R[3][3], double *period) {
@@ -279,7 +361,12 @@ static int validate(const nf_lattice_params *p, double R[3][3], double *period) 
     nf_lattice3d_cell(p->kind, p->L0, R, &cell);
     double est = (w0 + 2 * a) * (h0 + 2 * a) * (t0 + a) / cell.area * cell.n_basis;
     double span = (w0 + h0 + t0) / a + 8; /* cells along any axis, at most */
-    if (est > MAX_NODES || span > MAX_INDEX)
+    if (span > (double)MAX_INDEX)
+        return nf_error(NF_EINVAL,
+                        "network.layers = %lld, network.width_ratio = %g: the sample spans "
+                        "about %.3g cube cells, more than the %lld a 3D sample may span",
+                        (long long)p->layers, p->width_ratio, span, (long long)MAX_INDEX);
+    if (est > MAX_NODES)
         return nf_error(NF_EINVAL,
                         "network.layers = %lld, network.width_ratio = %g, "
                         "network.thickness = %lld: about %.3g nodes, more than the %.0e "
@@ -501,23 +588,15 @@ int nf_lattice3d_build(const nf_lattice_params *p, nf_network **out) {
     net->w0 = S.w0;
     net->t0 = S.t0;
     net->z_periodic = S.periodic;
-    /* roles: the grips of a tilt hold the atom planes within one spacing D of
-     * the cubic lattice's (h k l) planes of each face, every kind of plane
-     * once */
-    double band_y = plain ? S.tol : a - S.tol;
-    const double band_x = a - S.tol;
-    if (!nf_lattice_about_z(p)) {
-        static const int y_def[3] = {0, 1, 0};
-        int hkl[3];
-        reduce3(p->plane[0] || p->plane[1] || p->plane[2] ? p->plane : y_def, hkl);
-        band_y = a / sqrt((double)(hkl[0] * hkl[0] + hkl[1] * hkl[1] + hkl[2] * hkl[2])) -
-                 S.tol;
-    }
+    /* roles (a tilt grips the outermost atomic layer of each face) */
+    const double band_y = plain ? S.tol : a - S.tol, band_x = a - S.tol;
+    double grip_lo = band_y, grip_hi = S.h0 - band_y;
+    if (!nf_lattice_about_z(p)) tilt_bands(p, S.h0, S.tol, &grip_lo, &grip_hi);
     for (int64_t v = 0; v < n; v++) {
         double x = net->X[3 * v], y = net->X[3 * v + 1];
         uint8_t role = 0;
-        if (y < band_y) role |= NF_NODE_BOTTOM;
-        if (y > S.h0 - band_y) role |= NF_NODE_TOP;
+        if (y < grip_lo) role |= NF_NODE_BOTTOM;
+        if (y > grip_hi) role |= NF_NODE_TOP;
         if (x < band_x) role |= NF_NODE_LEFT;
         if (x > S.w0 - band_x) role |= NF_NODE_RIGHT;
         net->role[v] = role;

@@ -144,8 +144,7 @@ static int sample_create(const nf_case *c, const nf_strand *law, double notch,
     if (c->coarse_mode == NF_COARSE_AUTO) {
         nf_coarse_params cp = c->coarse;
         cp.tip_fraction = c->lattice.notch; /* the un-notched twin keeps the layout */
-        if (!nf_case_is_given(c, "network.coarse_level_width"))
-            cp.level_width = nf_coarse_auto_level_width(law);
+        if (isnan(cp.level_width)) cp.level_width = nf_coarse_auto_level_width(law);
         rc = nf_coarse_build(&lp, &cp, &s->net);
     } else {
         rc = nf_lattice_build(&lp, &s->net);
@@ -527,11 +526,10 @@ int nf_puretest_run(const nf_case *c, const nf_strand *law, nf_puretest_result *
                       ctx);
         r->coarse_fine_radius =
             cc.coarse_mode == NF_COARSE_AUTO ? cc.coarse.fine_radius : NAN;
-        r->coarse_level_width =
-            cc.coarse_mode != NF_COARSE_AUTO ? NAN
-            : nf_case_is_given(&cc, "network.coarse_level_width")
-                ? cc.coarse.level_width
-                : nf_coarse_auto_level_width(law);
+        r->coarse_level_width = cc.coarse_mode != NF_COARSE_AUTO ? NAN
+                                : isnan(cc.coarse.level_width)
+                                    ? nf_coarse_auto_level_width(law)
+                                    : cc.coarse.level_width;
         if (rc < 0 || r->outcome != NF_OUTCOME_FINE_REGION_TOO_SMALL ||
             attempt == COARSE_GROWTHS)
             break;

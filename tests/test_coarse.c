@@ -461,8 +461,10 @@ static void test_coarse_diamond(void **st) {
 }
 
 /* The level width auto takes: 8 cells, 16 for a strand stiffening more than
- * 100-fold from L0 to L_f (m-FJC K2/K1 = 1e4, not 100; linear never); a
- * width the user gives is kept; the results say which was used. */
+ * 100-fold from L0 to L_f (m-FJC K2/K1 = 1e4, not 100; linear never); the
+ * sample built is the one of the chosen width (same nodes and h_c as the
+ * width given as 16, more than with 8); a width the user gives is kept; the
+ * results say which was used; the INI echo leaves it not given. */
 static void test_auto_level_width(void **st) {
     (void)st;
     const double K[3] = {1.0, 100.0, 1e4}, want[3] = {8, 8, 16};
@@ -485,13 +487,32 @@ static void test_auto_level_width(void **st) {
     c.lattice.layers = 24;
     c.solver.threads = 1;
     c.coarse_mode = NF_COARSE_AUTO;
+    c.lattice.layers = 96;
+    c.coarse.fine_radius = 4;
     law = law_for(&c);
-    nf_puretest_result r;
+    nf_puretest_result r, r16, r8;
+    assert_true(isnan(c.coarse.level_width)); /* not given */
     assert_int_equal(nf_puretest_run(&c, law, &r, NULL, NULL, NULL, NULL, NULL), NF_OK);
     assert_true(r.coarse_level_width == 16);
-    assert_int_equal(nf_case_set(&c, "network.coarse_level_width=5"), NF_OK);
-    assert_int_equal(nf_puretest_run(&c, law, &r, NULL, NULL, NULL, NULL, NULL), NF_OK);
-    assert_true(r.coarse_level_width == 5);
+    nf_case given = c;
+    assert_int_equal(nf_case_set(&given, "network.coarse_level_width=16"), NF_OK);
+    assert_int_equal(nf_puretest_run(&given, law, &r16, NULL, NULL, NULL, NULL, NULL),
+                     NF_OK);
+    assert_int_equal(nf_case_set(&given, "network.coarse_level_width=8"), NF_OK);
+    assert_int_equal(nf_puretest_run(&given, law, &r8, NULL, NULL, NULL, NULL, NULL), NF_OK);
+    assert_true(r8.coarse_level_width == 8);
+    /* the sample built is the width-16 one, not the width-8 one */
+    assert_int_equal(r.nodes, r16.nodes);
+    assert_true(r.h_c == r16.h_c);
+    assert_true(r8.nodes < r16.nodes);
+    /* the echo keeps "not given", so a rerun from case.ini chooses again */
+    char *text = NULL;
+    size_t len = 0;
+    FILE *fp = open_memstream(&text, &len);
+    assert_int_equal(nf_case_write_ini(&c, fp), NF_OK);
+    fclose(fp);
+    assert_non_null(strstr(text, "; coarse_level_width = (not given"));
+    free(text);
     nf_strand_destroy(&law);
 }
 

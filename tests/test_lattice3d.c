@@ -248,9 +248,32 @@ static void test_tilted_M(void **st) {
     assert_near(nf_lattice_M_of(&p), 3.0, 1e-15);
 }
 
+/* The nodes of a sample as (x, y, z, role) rows in lexicographic order of
+ * x, y, z rounded to 1e-6 L0 (malloc'd). */
+static int cmp_row(const void *p, const void *q) {
+    const double *a = p, *b = q;
+    for (int k = 0; k < 3; k++) {
+        double ra = round(a[k] * 1e6), rb = round(b[k] * 1e6);
+        if (ra != rb) return ra < rb ? -1 : 1;
+    }
+    return 0;
+}
+
+static double *sorted_nodes(const nf_network *net) {
+    double *r = malloc(4 * (size_t)net->n_nodes * sizeof *r);
+    for (int64_t v = 0; v < net->n_nodes; v++) {
+        for (int k = 0; k < 3; k++)
+            r[4 * v + k] = net->X[3 * v + k];
+        r[4 * v + 3] = net->role[v];
+    }
+    qsort(r, (size_t)net->n_nodes, 4 * sizeof *r, cmp_row);
+    return r;
+}
+
 /* Cubic symmetry: (1 1 0)[0 0 1] and (0 1 1)[1 0 0] are the same sample
  * (a cyclic permutation of the cubic axes maps the one onto the other), so
- * the builder, whatever axis it sweeps, gives the same node set. */
+ * the builder, whatever axis it sweeps, gives the same node set (positions
+ * and roles). */
 static void test_tilted_symmetry(void **st) {
     (void)st;
     const int p1[3] = {1, 1, 0}, f1[3] = {0, 0, 1}, p2[3] = {0, 1, 1}, f2[3] = {1, 0, 0};
@@ -261,12 +284,10 @@ static void test_tilted_symmetry(void **st) {
         assert_int_equal(a->n_nodes, b->n_nodes);
         assert_int_equal(a->n_strands, b->n_strands);
         assert_int_equal(a->n_notched, b->n_notched);
-        double sa[3] = {0, 0, 0}, sb[3] = {0, 0, 0};
-        for (int64_t v = 0; v < a->n_nodes; v++)
-            for (int q = 0; q < 3; q++)
-                sa[q] += a->X[3 * v + q], sb[q] += b->X[3 * v + q];
-        for (int q = 0; q < 3; q++)
-            assert_near(sa[q], sb[q], 1e-9 * (double)a->n_nodes);
+        double *pa = sorted_nodes(a), *pb = sorted_nodes(b);
+        for (int64_t v = 0; v < 4 * a->n_nodes; v++)
+            assert_near(pa[v], pb[v], 1e-9);
+        free(pa), free(pb);
         assert_near(a->y_crack, b->y_crack, 1e-9);
         nf_network_destroy(&a);
         nf_network_destroy(&b);
@@ -297,6 +318,10 @@ static void test_bad_parameters(void **st) {
     expect_error(p, "network.crack_front = '0 0 1'");
     p = good, p.kind = NF_LATTICE_SQUARE, p.plane[0] = 1, p.plane[1] = 1;
     expect_error(p, "2D lattice");
+    p = good, p.plane[0] = 1, p.plane[1] = 1, p.angle = 10; /* a tilt turned */
+    expect_error(p, "network.angle = 10");
+    p = good, p.plane[0] = 1, p.plane[1] = 1, p.front[0] = 2000, p.front[1] = -2000;
+    expect_error(p, "[-1000, 1000]");
 }
 
 int main(void) {

@@ -339,6 +339,18 @@ static void test_tilted_3d(void **st) {
     if (!(gap24 < 0.6 * gap12 && gap24 < 0.05))
         fail_msg("sample vs cell: %g at 12 layers, %g at 24", gap12, gap24);
 
+    /* (1 0 0)[0 0 1] is the default orientation turned by -90 degrees: the
+     * tilt's crack plane, M and grips (one atomic layer) give its answer */
+    const int p100[3] = {1, 0, 0};
+    small_case(&a, NF_LATTICE_BCC, 12, 1.0);
+    b = a;
+    set_tilt(&b, p100, z);
+    run_case(&a, &ra);
+    run_case(&b, &rb);
+    assert_true(fabs(rb.alpha / ra.alpha - 1.0) < 1e-9);
+    assert_true(fabs(rb.h_c_over_h0 / ra.h_c_over_h0 - 1.0) < 1e-9);
+    assert_true(fabs(rb.M / ra.M - 1.0) < 1e-12);
+
     const int p111[3] = {1, 1, 1}, f110[3] = {1, -1, 0};
     small_case(&a, NF_LATTICE_DIAMOND, 8, 100.0);
     set_tilt(&a, p111, f110);

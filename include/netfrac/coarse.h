@@ -42,7 +42,9 @@
 
 typedef struct nf_coarse_params {
     double fine_radius;  /* half-size of the fully resolved box around the tip [L0] */
-    double level_width;  /* cells of each coarse level between transitions */
+    double level_width;  /* cells of each coarse level between transitions; NAN:
+                            not chosen (the builders take NF_COARSE_BASE_WIDTH, the
+                            pure-shear test nf_coarse_auto_level_width) */
     int64_t max_level;   /* coarsest level (spacing 2^max_level L0); 0 = no coarsening */
     double tip_fraction; /* the layout's crack tip at x = tip_fraction * w0 (the
                             notched sample's notch; the un-notched twin keeps it) */
@@ -63,6 +65,7 @@ int nf_coarse_build(const nf_lattice_params *p, const nf_coarse_params *c,
  * 3-6e-4, amplified ~25-40 fold by the steep s(h) at h_c); 16 brings it
  * within 0.6 %. */
 #define NF_COARSE_AUTO_STIFFENING 100.0
+#define NF_COARSE_BASE_WIDTH      8.0
 double nf_coarse_auto_level_width(const nf_strand *law);
 
 /* The leaves of the square cell tree of a layout: cell (i, j) of level l
