@@ -408,13 +408,20 @@ static int grow_tree(const geom *g, leaves *lv, int tri, double s) {
     return balance(g, lv);
 }
 
+/* A layout with what is not chosen (NAN) set to the base layout. */
+static nf_coarse_params base_filled(const nf_coarse_params *c) {
+    nf_coarse_params b = *c;
+    if (isnan(b.fine_radius)) b.fine_radius = NF_COARSE_BASE_RADIUS;
+    if (isnan(b.level_width)) b.level_width = NF_COARSE_BASE_WIDTH;
+    return b;
+}
+
 int nf_coarse_square_leaves(double W, double H, double tipx, double tipy,
                             const nf_coarse_params *cp_in, nf_coarse_leaf **out,
                             int64_t *n) {
     *out = NULL, *n = 0;
-    nf_coarse_params with_width = *cp_in;
-    if (isnan(with_width.level_width)) with_width.level_width = NF_COARSE_BASE_WIDTH;
-    const nf_coarse_params *cp = &with_width;
+    const nf_coarse_params filled = base_filled(cp_in);
+    const nf_coarse_params *cp = &filled;
     geom g;
     memset(&g, 0, sizeof g);
     g.square = 1;
@@ -439,22 +446,26 @@ int nf_coarse_square_leaves(double W, double H, double tipx, double tipy,
     return rc < 0 ? rc : NF_OK;
 }
 
-double nf_coarse_auto_level_width(const nf_strand *law) {
+double nf_coarse_auto_scale(const nf_strand *law) {
     nf_strand_info in;
     nf_strand_get_info(law, &in);
     double f0, k0, u0, ff, kf, uf;
     nf_strand_eval(law, in.L0, &f0, &k0, &u0);
     nf_strand_eval(law, in.L_f, &ff, &kf, &uf);
-    return k0 > 0 && kf > NF_COARSE_AUTO_STIFFENING * k0 ? 2.0 * NF_COARSE_BASE_WIDTH
-                                                         : NF_COARSE_BASE_WIDTH;
+    return k0 > 0 && kf > NF_COARSE_AUTO_STIFFENING * k0 ? 2.0 : 1.0;
+}
+
+void nf_coarse_auto_layout(const nf_strand *law, nf_coarse_params *c) {
+    const double scale = nf_coarse_auto_scale(law);
+    if (isnan(c->fine_radius)) c->fine_radius = scale * NF_COARSE_BASE_RADIUS;
+    if (isnan(c->level_width)) c->level_width = scale * NF_COARSE_BASE_WIDTH;
 }
 
 int nf_coarse_build(const nf_lattice_params *p, const nf_coarse_params *cp_in,
                     nf_network **out) {
     *out = NULL;
-    nf_coarse_params with_width = *cp_in; /* a width not chosen: the base one */
-    if (isnan(with_width.level_width)) with_width.level_width = NF_COARSE_BASE_WIDTH;
-    const nf_coarse_params *cp = &with_width;
+    const nf_coarse_params filled = base_filled(cp_in);
+    const nf_coarse_params *cp = &filled;
     if (nf_lattice_dim(p->kind) == 3) return nf_coarse3d_build(p, cp, out);
     NF_TRY(validate(p, cp));
     const int hex = p->kind == NF_LATTICE_HEXAGONAL;

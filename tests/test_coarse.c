@@ -460,58 +460,60 @@ static void test_coarse_diamond(void **st) {
     nf_strand_destroy(&law);
 }
 
-/* The level width auto takes: 8 cells, 16 for a strand stiffening more than
- * 100-fold from L0 to L_f (m-FJC K2/K1 = 1e4, not 100; linear never); the
- * sample built is the one of the chosen width (same nodes and h_c as the
- * width given as 16, more than with 8); a width the user gives is kept; the
- * results say which was used; the INI echo leaves it not given. */
-static void test_auto_level_width(void **st) {
+/* The layout auto takes: the base layout (fine radius 24 L0, 8 cells per
+ * level), doubled (48 L0, 16) for a strand stiffening more than 100-fold
+ * from L0 to L_f (m-FJC K2/K1 = 1e4, not 100; linear never). The sample
+ * built is the chosen one (same nodes and h_c as the doubled layout given by
+ * hand, more nodes than the base one); what the user gives is kept; the
+ * results say what was used; the INI echo leaves it not given, so a rerun
+ * from case.ini chooses again. */
+static void test_auto_layout(void **st) {
     (void)st;
-    const double K[3] = {1.0, 100.0, 1e4}, want[3] = {8, 8, 16};
+    const double K[3] = {1.0, 100.0, 1e4}, want[3] = {1, 1, 2};
     for (int k = 0; k < 3; k++) {
         nf_case c;
         nf_case_default(&c);
         c.strand.nonlinearity = K[k];
         nf_strand *law = law_for(&c);
-        assert_true(nf_coarse_auto_level_width(law) == want[k]);
+        assert_true(nf_coarse_auto_scale(law) == want[k]);
         nf_strand_destroy(&law);
     }
     nf_case c;
     nf_case_default(&c);
     assert_int_equal(nf_case_set(&c, "strand.law=linear"), NF_OK);
     nf_strand *law = law_for(&c);
-    assert_true(nf_coarse_auto_level_width(law) == 8);
+    assert_true(nf_coarse_auto_scale(law) == 1);
     nf_strand_destroy(&law);
     nf_case_default(&c);
     c.strand.nonlinearity = 1e4;
-    c.lattice.layers = 24;
+    c.lattice.layers = 100;
     c.solver.threads = 1;
     c.coarse_mode = NF_COARSE_AUTO;
-    c.lattice.layers = 96;
-    c.coarse.fine_radius = 4;
     law = law_for(&c);
-    nf_puretest_result r, r16, r8;
-    assert_true(isnan(c.coarse.level_width)); /* not given */
+    nf_puretest_result r, r2, r1;
+    assert_true(isnan(c.coarse.level_width) && isnan(c.coarse.fine_radius));
     assert_int_equal(nf_puretest_run(&c, law, &r, NULL, NULL, NULL, NULL, NULL), NF_OK);
-    assert_true(r.coarse_level_width == 16);
+    assert_true(r.coarse_level_width == 16 && r.coarse_fine_radius == 48);
     nf_case given = c;
     assert_int_equal(nf_case_set(&given, "network.coarse_level_width=16"), NF_OK);
-    assert_int_equal(nf_puretest_run(&given, law, &r16, NULL, NULL, NULL, NULL, NULL),
+    assert_int_equal(nf_case_set(&given, "network.coarse_fine_radius=48"), NF_OK);
+    assert_int_equal(nf_puretest_run(&given, law, &r2, NULL, NULL, NULL, NULL, NULL),
                      NF_OK);
     assert_int_equal(nf_case_set(&given, "network.coarse_level_width=8"), NF_OK);
-    assert_int_equal(nf_puretest_run(&given, law, &r8, NULL, NULL, NULL, NULL, NULL), NF_OK);
-    assert_true(r8.coarse_level_width == 8);
-    /* the sample built is the width-16 one, not the width-8 one */
-    assert_int_equal(r.nodes, r16.nodes);
-    assert_true(r.h_c == r16.h_c);
-    assert_true(r8.nodes < r16.nodes);
-    /* the echo keeps "not given", so a rerun from case.ini chooses again */
+    assert_int_equal(nf_case_set(&given, "network.coarse_fine_radius=24"), NF_OK);
+    assert_int_equal(nf_puretest_run(&given, law, &r1, NULL, NULL, NULL, NULL, NULL),
+                     NF_OK);
+    assert_true(r1.coarse_level_width == 8 && r1.coarse_fine_radius == 24);
+    assert_int_equal(r.nodes, r2.nodes);
+    assert_true(r.h_c == r2.h_c);
+    assert_true(r1.nodes < r2.nodes);
     char *text = NULL;
     size_t len = 0;
     FILE *fp = open_memstream(&text, &len);
     assert_int_equal(nf_case_write_ini(&c, fp), NF_OK);
     fclose(fp);
     assert_non_null(strstr(text, "; coarse_level_width = (not given"));
+    assert_non_null(strstr(text, "; coarse_fine_radius = (not given"));
     free(text);
     nf_strand_destroy(&law);
 }
@@ -522,7 +524,7 @@ int main(void) {
         cmocka_unit_test(test_patch_hexagonal),  cmocka_unit_test(test_coarse_vs_full),
         cmocka_unit_test(test_bad_layouts),      cmocka_unit_test(test_coarse_3d),
         cmocka_unit_test(test_coarse_diamond),
-        cmocka_unit_test(test_auto_level_width),
+        cmocka_unit_test(test_auto_layout),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

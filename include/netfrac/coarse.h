@@ -42,9 +42,9 @@
 
 typedef struct nf_coarse_params {
     double fine_radius;  /* half-size of the fully resolved box around the tip [L0] */
-    double level_width;  /* cells of each coarse level between transitions; NAN:
-                            not chosen (the builders take NF_COARSE_BASE_WIDTH, the
-                            pure-shear test nf_coarse_auto_level_width) */
+    double level_width;  /* cells of each coarse level between transitions */
+                         /* either NAN: not chosen (the builders take the base
+                            layout, the pure-shear test nf_coarse_auto_layout) */
     int64_t max_level;   /* coarsest level (spacing 2^max_level L0); 0 = no coarsening */
     double tip_fraction; /* the layout's crack tip at x = tip_fraction * w0 (the
                             notched sample's notch; the un-notched twin keeps it) */
@@ -57,16 +57,20 @@ typedef struct nf_coarse_params {
 int nf_coarse_build(const nf_lattice_params *p, const nf_coarse_params *c,
                     nf_network **out);
 
-/* The level width `auto` takes when network.coarse_level_width is not given
- * (methods.md §5): 8 cells, or 16 for a strand that stiffens more than
- * AUTO_STIFFENING-fold from L0 to L_f (k(L_f)/k(L0); the m-FJC with K2/K1 =
- * 100 stiffens 33-fold, with 1e4 3,333-fold). Measured: at K2/K1 = 1e4 a
- * width of 8 leaves gamma0 1.0-1.4 % high or low at 160-640 layers (h_c off
- * 3-6e-4, amplified ~25-40 fold by the steep s(h) at h_c); 16 brings it
- * within 0.6 %. */
+/* The layout `auto` takes where network.coarse_fine_radius or
+ * coarse_level_width is not given (NAN; methods.md §5): the base layout,
+ * fine radius 24 L0 and 8 cells per level, scaled by 2 (48 L0, 16) for a
+ * strand that stiffens more than NF_COARSE_AUTO_STIFFENING-fold from L0 to
+ * L_f (k(L_f)/k(L0); the m-FJC with K2/K1 = 100 stiffens 33-fold, with 1e4
+ * 3,333-fold). Measured at K2/K1 = 1e4 against full networks: the base
+ * layout leaves gamma0 1.0-1.8 % off at 160-640 layers (h_c off 3-7e-4,
+ * amplified 25-40 fold by the steep s(h) at h_c); the doubled one 0.05-0.3 %
+ * (benchmarks §2). nf_coarse_auto_scale gives the factor (1 or 2). */
 #define NF_COARSE_AUTO_STIFFENING 100.0
+#define NF_COARSE_BASE_RADIUS     24.0
 #define NF_COARSE_BASE_WIDTH      8.0
-double nf_coarse_auto_level_width(const nf_strand *law);
+double nf_coarse_auto_scale(const nf_strand *law);
+void nf_coarse_auto_layout(const nf_strand *law, nf_coarse_params *c);
 
 /* The leaves of the square cell tree of a layout: cell (i, j) of level l
  * spans [m i, m (i+1)] x [m j, m (j+1)], m = 2^l, in units of the level-0
