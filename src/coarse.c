@@ -455,9 +455,12 @@ double nf_coarse_auto_scale(const nf_strand *law) {
     return k0 > 0 && kf > NF_COARSE_AUTO_STIFFENING * k0 ? 2.0 : 1.0;
 }
 
-void nf_coarse_auto_layout(const nf_strand *law, nf_coarse_params *c) {
+void nf_coarse_auto_layout(nf_lattice_kind kind, const nf_strand *law,
+                           nf_coarse_params *c) {
     const double scale = nf_coarse_auto_scale(law);
-    if (isnan(c->fine_radius)) c->fine_radius = scale * NF_COARSE_BASE_RADIUS;
+    /* the honeycomb keeps the base fine box (see coarse.h) */
+    const double r_scale = kind == NF_LATTICE_HEXAGONAL ? 1.0 : scale;
+    if (isnan(c->fine_radius)) c->fine_radius = r_scale * NF_COARSE_BASE_RADIUS;
     if (isnan(c->level_width)) c->level_width = scale * NF_COARSE_BASE_WIDTH;
 }
 

@@ -144,7 +144,7 @@ static int sample_create(const nf_case *c, const nf_strand *law, double notch,
     if (c->coarse_mode == NF_COARSE_AUTO) {
         nf_coarse_params cp = c->coarse;
         cp.tip_fraction = c->lattice.notch; /* the un-notched twin keeps the layout */
-        nf_coarse_auto_layout(law, &cp); /* what the user did not choose */
+        nf_coarse_auto_layout(c->lattice.kind, law, &cp); /* what the user did not choose */
         rc = nf_coarse_build(&lp, &cp, &s->net);
     } else {
         rc = nf_lattice_build(&lp, &s->net);
@@ -518,7 +518,7 @@ int nf_puretest_run(const nf_case *c, const nf_strand *law, nf_puretest_result *
                     nf_state *critical, nf_progress_fn progress, void *ctx) {
     double t_start = nf_clock();
     nf_case cc = *c;
-    nf_coarse_auto_layout(law, &cc.coarse); /* the fine radius may grow below */
+    nf_coarse_auto_layout(c->lattice.kind, law, &cc.coarse); /* may grow below */
     int rc = NF_OK;
     for (int attempt = 0;; attempt++) {
         if (notched_curve) notched_curve->n = 0;

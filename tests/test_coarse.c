@@ -464,7 +464,8 @@ static void test_coarse_diamond(void **st) {
  * level), doubled (48 L0, 16) for a strand stiffening more than 100-fold
  * from L0 to L_f (m-FJC K2/K1 = 1e4, not 100; linear never). The sample
  * built is the chosen one (same nodes and h_c as the doubled layout given by
- * hand, more nodes than the base one); what the user gives is kept; the
+ * hand, more nodes than the base one; the honeycomb doubles the width
+ * only); what the user gives is kept; the
  * results say what was used; the INI echo leaves it not given, so a rerun
  * from case.ini chooses again. */
 static void test_auto_layout(void **st) {
@@ -486,6 +487,14 @@ static void test_auto_layout(void **st) {
     nf_strand_destroy(&law);
     nf_case_default(&c);
     c.strand.nonlinearity = 1e4;
+    law = law_for(&c);
+    nf_coarse_params lay = c.coarse; /* not chosen: NAN */
+    nf_coarse_auto_layout(NF_LATTICE_HEXAGONAL, law, &lay); /* width only */
+    assert_true(lay.fine_radius == 24 && lay.level_width == 16);
+    lay = c.coarse;
+    nf_coarse_auto_layout(NF_LATTICE_BCC, law, &lay);
+    assert_true(lay.fine_radius == 48 && lay.level_width == 16);
+    nf_strand_destroy(&law);
     c.lattice.layers = 100;
     c.solver.threads = 1;
     c.coarse_mode = NF_COARSE_AUTO;

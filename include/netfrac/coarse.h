@@ -65,12 +65,18 @@ int nf_coarse_build(const nf_lattice_params *p, const nf_coarse_params *c,
  * 3,333-fold). Measured at K2/K1 = 1e4 against full networks: the base
  * layout leaves gamma0 1.0-1.8 % off at 160-640 layers (h_c off 3-7e-4,
  * amplified 25-40 fold by the steep s(h) at h_c); the doubled one 0.05-0.3 %
- * (benchmarks §2). nf_coarse_auto_scale gives the factor (1 or 2). */
+ * (benchmarks §2). nf_coarse_auto_scale gives the factor (1 or 2). The
+ * honeycomb doubles only the width: with the doubled fine box its floppy
+ * fine region (z = 3, central forces) needs more than the default 100 Newton
+ * iterations per load step (160 layers: no equilibrium at h/h0 = 1.04; with
+ * solver.max_newton = 1000 it gives gamma0 +0.17 %), and the width alone
+ * keeps it within 0.3 % at 80 and 160 layers. */
 #define NF_COARSE_AUTO_STIFFENING 100.0
 #define NF_COARSE_BASE_RADIUS     24.0
 #define NF_COARSE_BASE_WIDTH      8.0
 double nf_coarse_auto_scale(const nf_strand *law);
-void nf_coarse_auto_layout(const nf_strand *law, nf_coarse_params *c);
+void nf_coarse_auto_layout(nf_lattice_kind kind, const nf_strand *law,
+                           nf_coarse_params *c);
 
 /* The leaves of the square cell tree of a layout: cell (i, j) of level l
  * spans [m i, m (i+1)] x [m j, m (j+1)], m = 2^l, in units of the level-0
