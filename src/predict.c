@@ -12,7 +12,11 @@
  * (test_puretest.c checks it). bcc (periodic z): the coarse-grained slab at
  * 2,048 layers, `python3 bench/coarse_study.py converge --lattices bcc`,
  * doc/benchmarks.md §6.3; spread = max - min over 512, 1,024, 2,048 layers
- * (K2/K1 = 1e4 is not converged). Every row:
+ * (K2/K1 = 1e4 is not converged). The K2/K1 = 1e4 rows of the triangular
+ * and square lattices (and so of simple cubic) were remeasured with the
+ * doubled layout `auto` takes for such strands since session 3 (the base
+ * layout was 6 % low and 4 % high at 1,600 / 800 layers); the honeycomb and
+ * bcc 1e4 rows are still the base layout's. Every row:
  * m-FJC, stress-free, L_f/L0 = 6, Lx/L_f = 0.5, angle 0, h_c to 1e-8.
  * Rerun those commands and edit this table (and methods.md §8) together.
  */
@@ -29,6 +33,10 @@
     "doc/benchmarks.md §6.3: coarse-grained periodic bcc slab, 2048 layers; spread "    \
     "over "                                                                              \
     "512-2048"
+#define SRC_K1E4                                                                         \
+    "doc/benchmarks.md §2: coarse-grained with the doubled auto layout (session 3); "  \
+    "triangular 4000 layers, spread over 400-4000; square 800 (the largest finished), " \
+    "spread over 200-800; not size-converged"
 #define SRC_HEX                                                                          \
     "doc/benchmarks.md §4: coarse-grained, 400 layers (1e4: 200); spread over 160-400 " \
     "(1e4: 100-200)"
@@ -36,17 +44,17 @@
 static const nf_alpha_row table[] = {
     {NF_LATTICE_TRIANGULAR, 1, 0.82849, 0.00545, 4000, SRC_COARSE},
     {NF_LATTICE_TRIANGULAR, 100, 0.70957, 0.00491, 4000, SRC_COARSE},
-    {NF_LATTICE_TRIANGULAR, 1e4, 0.73366, 0.05535, 4000, SRC_COARSE},
+    {NF_LATTICE_TRIANGULAR, 1e4, 0.71632, 0.04059, 4000, SRC_K1E4},
     {NF_LATTICE_SQUARE, 1, 1.04811, 0.00321, 4000, SRC_COARSE},
     {NF_LATTICE_SQUARE, 100, 1.30078, 0.00162, 4000, SRC_COARSE},
-    {NF_LATTICE_SQUARE, 1e4, 1.51564, 0.08627, 4000, SRC_COARSE},
+    {NF_LATTICE_SQUARE, 1e4, 1.40381, 0.02100, 800, SRC_K1E4},
     {NF_LATTICE_HEXAGONAL, 1, 1.86924, 0.00660, 400, SRC_HEX},
     {NF_LATTICE_HEXAGONAL, 100, 2.52437, 0.02727, 400, SRC_HEX},
     {NF_LATTICE_HEXAGONAL, 1e4, 2.30154, 0.24736, 200, SRC_HEX},
     /* the periodic simple cubic slab is the square lattice (methods §7) */
     {NF_LATTICE_SIMPLE_CUBIC, 1, 1.04811, 0.00321, 4000, SRC_SC},
     {NF_LATTICE_SIMPLE_CUBIC, 100, 1.30078, 0.00162, 4000, SRC_SC},
-    {NF_LATTICE_SIMPLE_CUBIC, 1e4, 1.51564, 0.08627, 4000, SRC_SC},
+    {NF_LATTICE_SIMPLE_CUBIC, 1e4, 1.40381, 0.02100, 800, SRC_SC},
     {NF_LATTICE_BCC, 1, 1.02207, 0.00506, 2048, SRC_BCC},
     {NF_LATTICE_BCC, 100, 1.25025, 0.01056, 2048, SRC_BCC},
     {NF_LATTICE_BCC, 1e4, 1.38109, 0.13353, 2048, SRC_BCC},
