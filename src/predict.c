@@ -35,8 +35,8 @@
     "512-2048"
 #define SRC_K1E4                                                                         \
     "doc/benchmarks.md §2: coarse-grained with the doubled auto layout (session 3); "  \
-    "triangular 4000 layers, spread over 400-4000; square 800 (the largest finished), " \
-    "spread over 200-800; not size-converged"
+    "triangular 4000 layers, spread over 400-4000; square 1600 (the largest finished), " \
+    "spread over 400-1600; not size-converged"
 #define SRC_HEX                                                                          \
     "doc/benchmarks.md §4: coarse-grained, 400 layers (1e4: 200); spread over 160-400 " \
     "(1e4: 100-200)"
@@ -47,14 +47,14 @@ static const nf_alpha_row table[] = {
     {NF_LATTICE_TRIANGULAR, 1e4, 0.71632, 0.04059, 4000, SRC_K1E4},
     {NF_LATTICE_SQUARE, 1, 1.04811, 0.00321, 4000, SRC_COARSE},
     {NF_LATTICE_SQUARE, 100, 1.30078, 0.00162, 4000, SRC_COARSE},
-    {NF_LATTICE_SQUARE, 1e4, 1.40381, 0.02100, 800, SRC_K1E4},
+    {NF_LATTICE_SQUARE, 1e4, 1.41763, 0.02635, 1600, SRC_K1E4},
     {NF_LATTICE_HEXAGONAL, 1, 1.86924, 0.00660, 400, SRC_HEX},
     {NF_LATTICE_HEXAGONAL, 100, 2.52437, 0.02727, 400, SRC_HEX},
     {NF_LATTICE_HEXAGONAL, 1e4, 2.30154, 0.24736, 200, SRC_HEX},
     /* the periodic simple cubic slab is the square lattice (methods §7) */
     {NF_LATTICE_SIMPLE_CUBIC, 1, 1.04811, 0.00321, 4000, SRC_SC},
     {NF_LATTICE_SIMPLE_CUBIC, 100, 1.30078, 0.00162, 4000, SRC_SC},
-    {NF_LATTICE_SIMPLE_CUBIC, 1e4, 1.40381, 0.02100, 800, SRC_SC},
+    {NF_LATTICE_SIMPLE_CUBIC, 1e4, 1.41763, 0.02635, 1600, SRC_SC},
     {NF_LATTICE_BCC, 1, 1.02207, 0.00506, 2048, SRC_BCC},
     {NF_LATTICE_BCC, 100, 1.25025, 0.01056, 2048, SRC_BCC},
     {NF_LATTICE_BCC, 1e4, 1.38109, 0.13353, 2048, SRC_BCC},
