@@ -464,6 +464,21 @@ void nf_coarse_auto_layout(nf_lattice_kind kind, const nf_strand *law,
     if (isnan(c->level_width)) c->level_width = scale * NF_COARSE_BASE_WIDTH;
 }
 
+/* Append node (x, y) of the given level to the growing arrays; NF_ENOMEM
+ * when out of memory (the arrays stay valid, the count unchanged). */
+static int push_node(double **X, int **level, int64_t *n, double x, double y, int lev) {
+    double *nx = realloc(*X, 2 * ((size_t)*n + 1) * sizeof *nx);
+    if (!nx) return NF_ENOMEM;
+    *X = nx;
+    int *nl = realloc(*level, ((size_t)*n + 1) * sizeof *nl);
+    if (!nl) return NF_ENOMEM;
+    *level = nl;
+    nx[2 * *n] = x, nx[2 * *n + 1] = y;
+    nl[*n] = lev;
+    ++*n;
+    return NF_OK;
+}
+
 int nf_coarse_build(const nf_lattice_params *p, const nf_coarse_params *cp_in,
                     nf_network **out) {
     *out = NULL;
@@ -527,15 +542,7 @@ int nf_coarse_build(const nf_lattice_params *p, const nf_coarse_params *cp_in,
                 continue;
             }
             if ((rc = hmap_put(&sites, key, nN)) < 0) goto oom;
-            double *nx = realloc(X, 2 * ((size_t)nN + 1) * sizeof *X);
-            if (!nx) goto oom;
-            X = nx;
-            int *nl = realloc(node_level, ((size_t)nN + 1) * sizeof *nl);
-            if (!nl) goto oom;
-            node_level = nl;
-            X[2 * nN] = x, X[2 * nN + 1] = y;
-            node_level[nN] = lv.c[k].level;
-            nN++;
+            if (push_node(&X, &node_level, &nN, x, y, lv.c[k].level) < 0) goto oom;
         }
     }
     /* honeycomb: the centre of every star (methods.md §5): a level-0 up cell's
@@ -546,15 +553,7 @@ int nf_coarse_build(const nf_lattice_params *p, const nf_coarse_params *cp_in,
         for (int64_t k = 0; k < lv.n; k++) {
             double x, y;
             if (!lv.alive[k] || !star_centre(&g, &lv.c[k], &x, &y)) continue;
-            double *nx = realloc(X, 2 * ((size_t)nN + 1) * sizeof *X);
-            if (!nx) goto oom;
-            X = nx;
-            int *nl = realloc(node_level, ((size_t)nN + 1) * sizeof *nl);
-            if (!nl) goto oom;
-            node_level = nl;
-            X[2 * nN] = x, X[2 * nN + 1] = y;
-            node_level[nN] = lv.c[k].level;
-            nN++;
+            if (push_node(&X, &node_level, &nN, x, y, lv.c[k].level) < 0) goto oom;
         }
     }
     centre = calloc((size_t)nN + 1, 1);

@@ -124,11 +124,18 @@ static int reduce3(const int in[3], int out[3]) {
     return g != 0;
 }
 
+/* The crack plane and front as given, all 0 meaning the default. */
+static const int *plane_of(const nf_lattice_params *p) {
+    static const int y_def[3] = {0, 1, 0};
+    return p->plane[0] || p->plane[1] || p->plane[2] ? p->plane : y_def;
+}
+static const int *front_of(const nf_lattice_params *p) {
+    static const int z_def[3] = {0, 0, 1};
+    return p->front[0] || p->front[1] || p->front[2] ? p->front : z_def;
+}
+
 int nf_lattice3d_frame(const nf_lattice_params *p, double R[3][3], double *period) {
-    static const int y_def[3] = {0, 1, 0}, z_def[3] = {0, 0, 1};
-    const int *hkl = p->plane, *uvw = p->front;
-    if (!hkl[0] && !hkl[1] && !hkl[2]) hkl = y_def;
-    if (!uvw[0] && !uvw[1] && !uvw[2]) uvw = z_def;
+    const int *hkl = plane_of(p), *uvw = front_of(p);
     for (int q = 0; q < 3; q++)
         if (hkl[q] < -1000 || hkl[q] > 1000 || uvw[q] < -1000 || uvw[q] > 1000)
             return nf_error(NF_EINVAL,
@@ -149,8 +156,7 @@ int nf_lattice3d_frame(const nf_lattice_params *p, double R[3][3], double *perio
     if (!isfinite(p->angle))
         return nf_error(NF_EINVAL, "network.angle = %g: must be a finite angle [degrees]",
                         p->angle);
-    const int tilted = n[0] || n[2] || n[1] <= 0 || t[0] || t[1] || t[2] <= 0;
-    if (tilted && fmod(p->angle, 360.0) != 0.0)
+    if (!nf_lattice_about_z(p) && fmod(p->angle, 360.0) != 0.0)
         return nf_error(NF_EINVAL,
                         "network.angle = %g with network.crack_plane = '%d %d %d', "
                         "network.crack_front = '%d %d %d': a tilted lattice takes angle 0 "
@@ -248,9 +254,8 @@ static int tilt_planes(const nf_lattice_params *p, nf_lattice_cell *cell, double
                        planes *L) {
     double R[3][3], period;
     NF_TRY(nf_lattice3d_frame(p, R, &period));
-    static const int y_def[3] = {0, 1, 0};
     int n[3];
-    reduce3(p->plane[0] || p->plane[1] || p->plane[2] ? p->plane : y_def, n);
+    reduce3(plane_of(p), n);
     nf_lattice3d_cell(p->kind, p->L0, R, cell);
     const double a = nf_lattice_cube_edge(p->kind, p->L0);
     L->D = a / sqrt((double)(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]));
@@ -528,8 +533,7 @@ int nf_lattice3d_build(const nf_lattice_params *p, nf_network **out) {
     S.periodic = p->z_faces == NF_Z_PERIODIC;
     {
         int t[3];
-        static const int z_def[3] = {0, 0, 1};
-        reduce3(p->front[0] || p->front[1] || p->front[2] ? p->front : z_def, t);
+        reduce3(front_of(p), t);
         for (int q = 0; q < 3; q++)
             S.wrap[q] = p->thickness * t[q];
     }
