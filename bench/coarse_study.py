@@ -5,6 +5,7 @@ networks, size convergence, cost growth and the 4000-layer reference case.
 Usage:
   python3 bench/coarse_study.py validate  [--layers 80,160,320] [--full-csv CSV]
   python3 bench/coarse_study.py converge  [--layers 50,100,...,4000] [--reuse]
+  python3 bench/coarse_study.py layout    [--layers 640,1600] [--layouts auto,96:32]
   python3 bench/coarse_study.py reference
 Common options: --netfrac build/netfrac --out bench/out/coarse --lattices ...
   --nonlinearity 1,100,10000 --threads N (solver.threads; default netfrac's)
@@ -19,6 +20,10 @@ converge: alpha against h0 (layers), coarse; <out>_converge.{csv,md} and the
   plot <out>_converge.png/.svg (drawn by build/bench/plot_xy). Rows of other
   lattices already in <out>_converge.csv are kept (and plotted), so the
   lattices can be run one at a time.
+layout: where no full network can be run, the coarse sample with auto's
+  layout against larger layouts (fine radius R [L0] : cells per level W) at the
+  same size; the last layout of --layouts is the reference (the nearest to the
+  full network, which is the limit R -> infinity). <out>_layout.{csv,md}.
 reference: the triangular 4000 x 8000-layer case with the time breakdown.
 Every run's wall time and peak memory (ru_maxrss of that child) are recorded;
 ratios coarse/full come from runs on the same machine.
@@ -182,6 +187,41 @@ def converge(a):
         subprocess.run(args, check=False)
 
 
+def layout(a):
+    rows = []
+    layouts = a.layouts.split(",")
+    for lat in a.lattices.split(","):
+        for nl in a.nonlinearity.split(","):
+            for layers in a.layers.split(","):
+                res = []
+                for lay in layouts:
+                    sets = sets_for(lat, nl, layers, True)
+                    if lay != "auto":
+                        R, W = lay.split(":")
+                        sets += ["--set", f"network.coarse_fine_radius={R}",
+                                 "--set", f"network.coarse_level_width={W}"]
+                    name = lay.replace(":", "_")
+                    res.append(run(a.netfrac, f"{a.out}_runs/l_{lat}_{nl}_{layers}_{name}",
+                                   sets, a.reuse))
+                ref = res[-1]
+                for lay, r in zip(layouts, res):
+                    row = dict(lattice=lat, nonlinearity=nl, layers=layers, layout=lay,
+                               fine_radius=r.get("coarse_fine_radius"),
+                               level_width=r.get("coarse_level_width"),
+                               nodes=r.get("nodes"), h_c_over_h0=r.get("h_c_over_h0"),
+                               alpha=r.get("alpha"), wall_s=r["wall"], rss_mb=r["rss_mb"],
+                               outcome=r.get("outcome"))
+                    if "alpha" in r and "alpha" in ref:
+                        row.update(dh_c_rel=r["h_c_over_h0"] / ref["h_c_over_h0"] - 1,
+                                   dgamma0_rel=r["alpha"] / ref["alpha"] - 1)
+                    rows.append(row)
+                    print(row, flush=True)
+    write_table(a.out + "_layout", rows,
+                ["lattice", "nonlinearity", "layers", "layout", "fine_radius",
+                 "level_width", "nodes", "h_c_over_h0", "alpha", "dh_c_rel", "dgamma0_rel",
+                 "wall_s", "rss_mb", "outcome"])
+
+
 def reference(a):
     r = run(a.netfrac, a.out + "_runs/reference",
             ["--set", "network.lattice=triangular", "--set", "network.layers=4000",
@@ -203,7 +243,7 @@ def reference(a):
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    ap.add_argument("mode", choices=["validate", "converge", "reference"])
+    ap.add_argument("mode", choices=["validate", "converge", "layout", "reference"])
     ap.add_argument("--netfrac", default="build/netfrac")
     ap.add_argument("--out", default="bench/out/coarse")
     ap.add_argument("--lattices", default="triangular,square")
@@ -214,8 +254,11 @@ def main():
                     help="directory of core_table.py runs to take full results from")
     ap.add_argument("--max-full", type=int, default=160,
                     help="largest layers for which a missing full run is run here")
+    ap.add_argument("--layouts", default="auto,96:32",
+                    help="layout: fine radius:level width pairs (or auto), the last the reference")
     ap.add_argument("--reuse", action="store_true",
-                    help="converge: take the results of runs already in the run directories")
+                    help="converge, layout: take the results of runs already in the run "
+                         "directories")
     ap.add_argument("--threads", type=int, default=None,
                     help="solver.threads of every run (default: netfrac's, all cores)")
     ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
@@ -228,9 +271,10 @@ def main():
         THREADS.extend(["--set", kv])
     if a.layers is None:
         a.layers = {"validate": "80,160,320", "converge": "50,100,200,400,800,1600,4000",
-                    "reference": ""}[a.mode]
+                    "layout": "640,1600", "reference": ""}[a.mode]
     os.makedirs(os.path.dirname(a.out) or ".", exist_ok=True)
-    {"validate": validate, "converge": converge, "reference": reference}[a.mode](a)
+    {"validate": validate, "converge": converge, "layout": layout,
+     "reference": reference}[a.mode](a)
 
 
 if __name__ == "__main__":
