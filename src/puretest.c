@@ -540,27 +540,37 @@ int nf_puretest_run(const nf_case *c, const nf_strand *law, nf_puretest_result *
 
 /* The un-notched sample alone, loaded from h0 to h_stop (identify's check of
  * an identified law against the measured curve, methods.md §8). */
-int nf_puretest_unnotched(const nf_case *c, const nf_strand *law, double h_stop_over_h0,
-                          nf_curve *curve, int *outcome, char *msg, size_t msg_len) {
-    sample U;
+/* The un-notched sample of c, in equilibrium at h0 (the start of identify's
+ * loadings). On NF_OK with *outcome < 0 (no equilibrium) msg says why; the
+ * sample is then still to be freed. */
+static int unnotched_at_rest(const nf_case *c, const nf_strand *law, sample *U,
+                             int *outcome, char *msg, size_t msg_len) {
     *outcome = NF_OUTCOME_NONE;
     msg[0] = '\0';
     int rc =
-        sample_create(c, law, 0.0, resolve_threads(c->solver.threads), "un-notched", &U);
+        sample_create(c, law, 0.0, resolve_threads(c->solver.threads), "un-notched", U);
     if (rc < 0) return rc;
-    driver d = {c, curve, NULL, NULL, c->solver.dh_initial * U.net->h0};
-    const double h0 = U.net->h0;
+    const double h0 = U->net->h0;
     int reason;
-    predict(&U, h0);
-    rc = solve_at(&U, h0, &reason);
-    if (rc < 0) goto done;
+    predict(U, h0);
+    rc = solve_at(U, h0, &reason);
+    if (rc < 0) return rc;
     if (reason != NF_NEWTON_CONVERGED) {
         *outcome = NF_OUTCOME_DIVERGED;
         snprintf(msg, msg_len, "un-notched sample: no equilibrium at h0 (Newton: %s)",
                  nf_newton_reason_name(reason));
-        goto done;
     }
-    U.have_prev = 0;
+    U->have_prev = 0;
+    return NF_OK;
+}
+
+int nf_puretest_unnotched(const nf_case *c, const nf_strand *law, double h_stop_over_h0,
+                          nf_curve *curve, int *outcome, char *msg, size_t msg_len) {
+    sample U = {0};
+    int rc = unnotched_at_rest(c, law, &U, outcome, msg, msg_len);
+    if (rc < 0 || *outcome < 0) goto done;
+    driver d = {c, curve, NULL, NULL, c->solver.dh_initial * U.net->h0};
+    const double h0 = U.net->h0;
     if ((rc = record(&d, &U)) < 0) goto done;
     rc = load(&d, &U, h_stop_over_h0 * h0, 0, outcome, msg, msg_len);
     if (rc >= 0 && *outcome == 0) *outcome = 1; /* reached h_stop */
@@ -575,26 +585,12 @@ done:
 int nf_puretest_unnotched_at(const nf_case *c, const nf_strand *law, const double *lambda,
                              int64_t n, double *s, int *outcome, char *msg,
                              size_t msg_len) {
-    sample U;
+    sample U = {0};
     nf_curve own = {0};
-    *outcome = NF_OUTCOME_NONE;
-    msg[0] = '\0';
-    int rc =
-        sample_create(c, law, 0.0, resolve_threads(c->solver.threads), "un-notched", &U);
-    if (rc < 0) return rc;
+    int rc = unnotched_at_rest(c, law, &U, outcome, msg, msg_len);
+    if (rc < 0 || *outcome < 0) goto done;
     driver d = {c, &own, NULL, NULL, c->solver.dh_initial * U.net->h0};
     const double h0 = U.net->h0, w0 = U.net->w0;
-    int reason;
-    predict(&U, h0);
-    rc = solve_at(&U, h0, &reason);
-    if (rc < 0) goto done;
-    if (reason != NF_NEWTON_CONVERGED) {
-        *outcome = NF_OUTCOME_DIVERGED;
-        snprintf(msg, msg_len, "un-notched sample: no equilibrium at h0 (Newton: %s)",
-                 nf_newton_reason_name(reason));
-        goto done;
-    }
-    U.have_prev = 0;
     for (int64_t i = 0; i < n; i++) {
         if (lambda[i] * h0 > U.h) {
             rc = load(&d, &U, lambda[i] * h0, 0, outcome, msg, msg_len);
