@@ -44,6 +44,12 @@ def run(netfrac, outdir, sets, reuse=False):
         r = json.load(open(done))["results"]
         r["wall"] = r["wall_time_s"]
         r["rss_mb"] = float("nan")
+        # a run made by hand under GNU time -v: its report beside the directory
+        report = os.path.realpath(outdir) + ".err"
+        if os.path.exists(report):
+            for line in open(report):
+                if "Maximum resident set size" in line:
+                    r["rss_mb"] = int(line.split(":")[1]) / 1024
         return r
     cmd = [netfrac, "run", "--out", outdir]
     for s in COMMON + THREADS + sets:
