@@ -446,22 +446,28 @@ int nf_coarse_square_leaves(double W, double H, double tipx, double tipy,
     return rc < 0 ? rc : NF_OK;
 }
 
-double nf_coarse_auto_scale(const nf_strand *law) {
+int nf_coarse_stiffening(const nf_strand *law) {
     nf_strand_info in;
     nf_strand_get_info(law, &in);
     double f0, k0, u0, ff, kf, uf;
     nf_strand_eval(law, in.L0, &f0, &k0, &u0);
     nf_strand_eval(law, in.L_f, &ff, &kf, &uf);
-    return k0 > 0 && kf > NF_COARSE_AUTO_STIFFENING * k0 ? 2.0 : 1.0;
+    return k0 > 0 && kf > NF_COARSE_AUTO_STIFFENING * k0;
 }
 
 void nf_coarse_auto_layout(nf_lattice_kind kind, const nf_strand *law,
                            nf_coarse_params *c) {
-    const double scale = nf_coarse_auto_scale(law);
-    /* the honeycomb keeps the base fine box (see coarse.h) */
-    const double r_scale = kind == NF_LATTICE_HEXAGONAL ? 1.0 : scale;
+    double r_scale = 1.0, w_scale = 1.0; /* on the base layout (see coarse.h) */
+    if (nf_coarse_stiffening(law)) {
+        if (kind == NF_LATTICE_HEXAGONAL)
+            w_scale = 2.0;
+        else if (nf_lattice_dim(kind) == 3)
+            r_scale = w_scale = 2.0;
+        else
+            r_scale = w_scale = 4.0;
+    }
     if (isnan(c->fine_radius)) c->fine_radius = r_scale * NF_COARSE_BASE_RADIUS;
-    if (isnan(c->level_width)) c->level_width = scale * NF_COARSE_BASE_WIDTH;
+    if (isnan(c->level_width)) c->level_width = w_scale * NF_COARSE_BASE_WIDTH;
 }
 
 /* Append node (x, y) of the given level to the growing arrays; NF_ENOMEM

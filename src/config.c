@@ -160,10 +160,10 @@ static const key_def keys[] = {
        "coarse-grain far from the crack tip (angle 0; 3D: one periodic cell thick)"),
     KDA("network", "coarse_fine_radius", coarse.fine_radius, "L0", GE(1),
         "coarse: half-size of the fully resolved box around the crack tip (not "
-        "given: 24, or 48 for strands stiffening over 100-fold but the honeycomb)"),
+        "given: 24; strands stiffening over 100-fold: 96, 3D 48, honeycomb 24)"),
     KDA("network", "coarse_level_width", coarse.level_width, "-", GE(2),
-        "coarse: cells of each level between transitions (not given: 8, or 16 "
-        "for strands stiffening over 100-fold)"),
+        "coarse: cells of each level between transitions (not given: 8; strands "
+        "stiffening over 100-fold: 32, 3D and honeycomb 16)"),
     KI("network", "coarse_max_level", coarse.max_level, "12", "-", CC(0, 24),
        "coarse: coarsest level (strand spacing 2^level L0)"),
 

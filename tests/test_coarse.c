@@ -470,20 +470,21 @@ static void test_coarse_diamond(void **st) {
  * from case.ini chooses again. */
 static void test_auto_layout(void **st) {
     (void)st;
-    const double K[3] = {1.0, 100.0, 1e4}, want[3] = {1, 1, 2};
+    const double K[3] = {1.0, 100.0, 1e4};
+    const int want[3] = {0, 0, 1};
     for (int k = 0; k < 3; k++) {
         nf_case c;
         nf_case_default(&c);
         c.strand.nonlinearity = K[k];
         nf_strand *law = law_for(&c);
-        assert_true(nf_coarse_auto_scale(law) == want[k]);
+        assert_int_equal(nf_coarse_stiffening(law), want[k]);
         nf_strand_destroy(&law);
     }
     nf_case c;
     nf_case_default(&c);
     assert_int_equal(nf_case_set(&c, "strand.law=linear"), NF_OK);
     nf_strand *law = law_for(&c);
-    assert_true(nf_coarse_auto_scale(law) == 1);
+    assert_int_equal(nf_coarse_stiffening(law), 0);
     nf_strand_destroy(&law);
     nf_case_default(&c);
     c.strand.nonlinearity = 1e4;
@@ -492,8 +493,15 @@ static void test_auto_layout(void **st) {
     nf_coarse_auto_layout(NF_LATTICE_HEXAGONAL, law, &lay); /* width only */
     assert_true(lay.fine_radius == 24 && lay.level_width == 16);
     lay = c.coarse;
-    nf_coarse_auto_layout(NF_LATTICE_BCC, law, &lay);
+    nf_coarse_auto_layout(NF_LATTICE_BCC, law, &lay); /* 3D: doubled */
     assert_true(lay.fine_radius == 48 && lay.level_width == 16);
+    lay = c.coarse;
+    nf_coarse_auto_layout(NF_LATTICE_SQUARE, law, &lay); /* 2D: quadrupled */
+    assert_true(lay.fine_radius == 96 && lay.level_width == 32);
+    lay = c.coarse;
+    lay.level_width = 12; /* a width the user gave is kept */
+    nf_coarse_auto_layout(NF_LATTICE_SQUARE, law, &lay);
+    assert_true(lay.fine_radius == 96 && lay.level_width == 12);
     nf_strand_destroy(&law);
     c.lattice.layers = 100;
     c.solver.threads = 1;
@@ -502,10 +510,10 @@ static void test_auto_layout(void **st) {
     nf_puretest_result r, r2, r1;
     assert_true(isnan(c.coarse.level_width) && isnan(c.coarse.fine_radius));
     assert_int_equal(nf_puretest_run(&c, law, &r, NULL, NULL, NULL, NULL, NULL), NF_OK);
-    assert_true(r.coarse_level_width == 16 && r.coarse_fine_radius == 48);
+    assert_true(r.coarse_level_width == 32 && r.coarse_fine_radius == 96);
     nf_case given = c;
-    assert_int_equal(nf_case_set(&given, "network.coarse_level_width=16"), NF_OK);
-    assert_int_equal(nf_case_set(&given, "network.coarse_fine_radius=48"), NF_OK);
+    assert_int_equal(nf_case_set(&given, "network.coarse_level_width=32"), NF_OK);
+    assert_int_equal(nf_case_set(&given, "network.coarse_fine_radius=96"), NF_OK);
     assert_int_equal(nf_puretest_run(&given, law, &r2, NULL, NULL, NULL, NULL, NULL),
                      NF_OK);
     assert_int_equal(nf_case_set(&given, "network.coarse_level_width=8"), NF_OK);

@@ -59,22 +59,26 @@ int nf_coarse_build(const nf_lattice_params *p, const nf_coarse_params *c,
 
 /* The layout `auto` takes where network.coarse_fine_radius or
  * coarse_level_width is not given (NAN; methods.md §5): the base layout,
- * fine radius 24 L0 and 8 cells per level, scaled by 2 (48 L0, 16) for a
- * strand that stiffens more than NF_COARSE_AUTO_STIFFENING-fold from L0 to
- * L_f (k(L_f)/k(L0); the m-FJC with K2/K1 = 100 stiffens 33-fold, with 1e4
- * 3,333-fold). Measured at K2/K1 = 1e4 against full networks: the base
- * layout leaves gamma0 1.0-1.8 % off at 160-640 layers (h_c off 3-7e-4,
- * amplified 25-40 fold by the steep s(h) at h_c); the doubled one 0.05-0.3 %
- * (benchmarks §2). nf_coarse_auto_scale gives the factor (1 or 2). The
- * honeycomb doubles only the width: with the doubled fine box its floppy
- * fine region (z = 3, central forces) needs more than the default 100 Newton
- * iterations per load step (160 layers: no equilibrium at h/h0 = 1.04; with
- * solver.max_newton = 1000 it gives gamma0 +0.17 %), and the width alone
- * keeps it within 0.3 % at 80 and 160 layers. */
+ * fine radius 24 L0 and 8 cells per level, or for a strand that stiffens
+ * more than NF_COARSE_AUTO_STIFFENING-fold from L0 to L_f (k(L_f)/k(L0),
+ * nf_coarse_stiffening; the m-FJC with K2/K1 = 100 stiffens 33-fold, with
+ * 1e4 3,333-fold) a larger one, as measured at K2/K1 = 1e4 (benchmarks §2):
+ * - triangular and square: 4x (96 L0, 32). The base layout leaves gamma0
+ *   1-1.8 % off at 160-640 layers, the doubled one 0.15 % (triangular 640)
+ *   and 0.3 % (square 320) but +1 % at square 640 and +0.5-0.7 % at
+ *   triangular 1600-4000 against the 4x layout, whose own error at 640
+ *   layers is 1.7e-4;
+ * - the honeycomb: the width doubled only (24 L0, 16): with a larger fine box
+ *   its floppy fine region (z = 3, central forces) needs more than the
+ *   default 100 Newton iterations per load step (160 layers: no equilibrium
+ *   at h/h0 = 1.04), and the width alone keeps it within 0.3 % at 80 and 160
+ *   layers;
+ * - 3D: 2x (48 L0, 16): a 4x fine box there costs ~1e5 nodes of a slow,
+ *   floppy slab; at 256 bcc layers 2x moved alpha by +0.4 % from the base. */
 #define NF_COARSE_AUTO_STIFFENING 100.0
 #define NF_COARSE_BASE_RADIUS     24.0
 #define NF_COARSE_BASE_WIDTH      8.0
-double nf_coarse_auto_scale(const nf_strand *law);
+int nf_coarse_stiffening(const nf_strand *law);
 void nf_coarse_auto_layout(nf_lattice_kind kind, const nf_strand *law,
                            nf_coarse_params *c);
 
