@@ -14,9 +14,12 @@
  * doc/benchmarks.md §6.3; spread = max - min over 512, 1,024, 2,048 layers
  * (K2/K1 = 1e4 is not converged). The K2/K1 = 1e4 rows of the triangular
  * and square lattices (and so of simple cubic) were remeasured with the
- * doubled layout `auto` takes for such strands since session 3 (the base
- * layout was 6 % low and 4 % high at 1,600 / 800 layers); the honeycomb and
- * bcc 1e4 rows are still the base layout's. Every row:
+ * larger layouts `auto` takes for such strands (the base layout was 6 % low
+ * and 4 % high at 1,600 / 800 layers): triangular with the quadrupled one
+ * of session 4 (96 L0, 32 cells) at 8,000 layers, spread over 640-8,000
+ * (benchmarks.md §2); square still with the doubled one of session 3 at
+ * 1,600 layers, which is 1 % high at 640 layers against the quadrupled one.
+ * The honeycomb and bcc 1e4 rows are still the base layout's. Every row:
  * m-FJC, stress-free, L_f/L0 = 6, Lx/L_f = 0.5, angle 0, h_c to 1e-8.
  * Rerun those commands and edit this table (and methods.md §8) together.
  */
@@ -33,10 +36,13 @@
     "doc/benchmarks.md §6.3: coarse-grained periodic bcc slab, 2048 layers; spread "    \
     "over "                                                                              \
     "512-2048"
+#define SRC_K1E4_TRI                                                                     \
+    "doc/benchmarks.md §2: coarse-grained, quadrupled layout (96 L0, 32 cells), 8000 "  \
+    "layers; spread over 640-8000"
 #define SRC_K1E4                                                                         \
-    "doc/benchmarks.md §2: coarse-grained with the doubled auto layout (session 3); "  \
-    "triangular 4000 layers, spread over 400-4000; square 1600 (the largest finished), " \
-    "spread over 400-1600; not size-converged"
+    "doc/benchmarks.md §2: coarse-grained with the doubled layout (session 3), 1600 "   \
+    "layers (the largest finished), spread over 400-1600; not size-converged, and 1 % " \
+    "high at 640 layers against the quadrupled layout"
 #define SRC_HEX                                                                          \
     "doc/benchmarks.md §4: coarse-grained, 400 layers (1e4: 200); spread over 160-400 " \
     "(1e4: 100-200)"
@@ -44,7 +50,7 @@
 static const nf_alpha_row table[] = {
     {NF_LATTICE_TRIANGULAR, 1, 0.82849, 0.00545, 4000, SRC_COARSE},
     {NF_LATTICE_TRIANGULAR, 100, 0.70957, 0.00491, 4000, SRC_COARSE},
-    {NF_LATTICE_TRIANGULAR, 1e4, 0.71632, 0.04059, 4000, SRC_K1E4},
+    {NF_LATTICE_TRIANGULAR, 1e4, 0.70950, 0.04841, 8000, SRC_K1E4_TRI},
     {NF_LATTICE_SQUARE, 1, 1.04811, 0.00321, 4000, SRC_COARSE},
     {NF_LATTICE_SQUARE, 100, 1.30078, 0.00162, 4000, SRC_COARSE},
     {NF_LATTICE_SQUARE, 1e4, 1.41763, 0.02635, 1600, SRC_K1E4},
