@@ -5,7 +5,7 @@ networks, size convergence, cost growth and the 4000-layer reference case.
 Usage:
   python3 bench/coarse_study.py validate  [--layers 80,160,320] [--full-csv CSV]
   python3 bench/coarse_study.py converge  [--layers 50,100,...,4000] [--reuse]
-  python3 bench/coarse_study.py layout    [--layers 640,1600] [--layouts auto,96:32]
+  python3 bench/coarse_study.py layout    [--layers 640,1600] [--layouts auto,x2]
   python3 bench/coarse_study.py reference
 Common options: --netfrac build/netfrac --out bench/out/coarse --lattices ...
   --nonlinearity 1,100,10000 --threads N (solver.threads; default netfrac's)
@@ -21,9 +21,10 @@ converge: alpha against h0 (layers), coarse; <out>_converge.{csv,md} and the
   lattices already in <out>_converge.csv are kept (and plotted), so the
   lattices can be run one at a time.
 layout: where no full network can be run, the coarse sample with auto's
-  layout against larger layouts (fine radius R [L0] : cells per level W) at the
-  same size; the last layout of --layouts is the reference (the nearest to the
-  full network, which is the limit R -> infinity). <out>_layout.{csv,md}.
+  layout against larger layouts (fine radius R [L0] : cells per level W, or xF:
+  F times the first layout) at the same size; the last layout of --layouts is
+  the reference (the nearest to the full network, which is the limit
+  R -> infinity). <out>_layout.{csv,md}.
 reference: the triangular 4000 x 8000-layer case with the time breakdown.
 Every run's wall time and peak memory (ru_maxrss of that child) are recorded;
 ratios coarse/full come from runs on the same machine.
@@ -202,6 +203,10 @@ def layout(a):
                 res = []
                 for lay in layouts:
                     sets = sets_for(lat, nl, layers, True)
+                    if lay.startswith("x"):  # a multiple of the first run's layout
+                        f = float(lay[1:])
+                        lay = (f"{res[0]['coarse_fine_radius'] * f:g}:"
+                               f"{res[0]['coarse_level_width'] * f:g}")
                     if lay != "auto":
                         R, W = lay.split(":")
                         sets += ["--set", f"network.coarse_fine_radius={R}",
@@ -217,7 +222,7 @@ def layout(a):
                                nodes=r.get("nodes"), h_c_over_h0=r.get("h_c_over_h0"),
                                alpha=r.get("alpha"), wall_s=r["wall"], rss_mb=r["rss_mb"],
                                outcome=r.get("outcome"))
-                    if "alpha" in r and "alpha" in ref:
+                    if r.get("alpha") is not None and ref.get("alpha") is not None:
                         row.update(dh_c_rel=r["h_c_over_h0"] / ref["h_c_over_h0"] - 1,
                                    dgamma0_rel=r["alpha"] / ref["alpha"] - 1)
                     rows.append(row)
@@ -260,8 +265,9 @@ def main():
                     help="directory of core_table.py runs to take full results from")
     ap.add_argument("--max-full", type=int, default=160,
                     help="largest layers for which a missing full run is run here")
-    ap.add_argument("--layouts", default="auto,96:32",
-                    help="layout: fine radius:level width pairs (or auto), the last the reference")
+    ap.add_argument("--layouts", default="auto,x2",
+                    help="layout: fine radius:level width pairs, auto, or xF (F times the "
+                         "first layout's radius and width); the last is the reference")
     ap.add_argument("--reuse", action="store_true",
                     help="converge, layout: take the results of runs already in the run "
                          "directories")

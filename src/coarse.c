@@ -461,9 +461,9 @@ void nf_coarse_auto_layout(nf_lattice_kind kind, const nf_strand *law,
     if (nf_coarse_stiffening(law)) {
         if (kind == NF_LATTICE_HEXAGONAL)
             w_scale = 2.0;
-        else if (nf_lattice_dim(kind) == 3)
-            r_scale = w_scale = 2.0;
-        else
+        else if (nf_lattice_dim(kind) == 3 && kind != NF_LATTICE_SIMPLE_CUBIC)
+            r_scale = w_scale = 2.0; /* bcc, diamond */
+        else /* triangular, square and the simple cubic slab (the square one) */
             r_scale = w_scale = 4.0;
     }
     if (isnan(c->fine_radius)) c->fine_radius = r_scale * NF_COARSE_BASE_RADIUS;

@@ -42,7 +42,14 @@ _Static_assert(sizeof(nf_reference) == sizeof(int), "enum size");
 _Static_assert(sizeof(nf_lattice_kind) == sizeof(int), "enum size");
 
 /* KT_TRIPLE: three integers (Miller indices), stored as int[3]. */
-typedef enum key_type { KT_DOUBLE, KT_INT64, KT_BOOL, KT_ENUM, KT_STRING, KT_TRIPLE } key_type;
+typedef enum key_type {
+    KT_DOUBLE,
+    KT_INT64,
+    KT_BOOL,
+    KT_ENUM,
+    KT_STRING,
+    KT_TRIPLE
+} key_type;
 
 /* Numeric range lo <(=) v <(=) hi; an infinite bound is open. */
 typedef struct range {
@@ -160,10 +167,11 @@ static const key_def keys[] = {
        "coarse-grain far from the crack tip (angle 0; 3D: one periodic cell thick)"),
     KDA("network", "coarse_fine_radius", coarse.fine_radius, "L0", GE(1),
         "coarse: half-size of the fully resolved box around the crack tip (not "
-        "given: 24; strands stiffening over 100-fold: 96, 3D 48, honeycomb 24)"),
+        "given: 24; strands stiffening over 100-fold: 96, bcc/diamond 48, honeycomb "
+        "24)"),
     KDA("network", "coarse_level_width", coarse.level_width, "-", GE(2),
         "coarse: cells of each level between transitions (not given: 8; strands "
-        "stiffening over 100-fold: 32, 3D and honeycomb 16)"),
+        "stiffening over 100-fold: 32, bcc/diamond and honeycomb 16)"),
     KI("network", "coarse_max_level", coarse.max_level, "12", "-", CC(0, 24),
        "coarse: coarsest level (strand spacing 2^level L0)"),
 
@@ -389,8 +397,10 @@ static int parse_value(const key_def *k, const char *text, void *dst,
             char *end;
             errno = 0;
             long x = strtol(q, &end, 10);
-            if (end == q || errno == ERANGE) return bad_value(k, text, "not three integers");
-            if (x < -TRIPLE_MAX || x > TRIPLE_MAX) return bad_value(k, text, "out of range");
+            if (end == q || errno == ERANGE)
+                return bad_value(k, text, "not three integers");
+            if (x < -TRIPLE_MAX || x > TRIPLE_MAX)
+                return bad_value(k, text, "out of range");
             v[j] = (int)x, used |= x != 0;
             q = end;
             while (*q == ' ' || *q == '\t' || (*q == ',' && j < 2))

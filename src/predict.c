@@ -13,10 +13,10 @@
  * 2,048 layers, `python3 bench/coarse_study.py converge --lattices bcc`,
  * doc/benchmarks.md §6.3; spread = max - min over 512, 1,024, 2,048 layers
  * (K2/K1 = 1e4 is not converged). The K2/K1 = 1e4 rows of the triangular
- * and square lattices (and so of simple cubic) were remeasured with the
- * larger layouts `auto` takes for such strands (the base layout was 6 % low
- * and 4 % high at 1,600 / 800 layers): triangular with the quadrupled one
- * of session 4 (96 L0, 32 cells) at 8,000 layers, spread over 640-8,000
+ * and square lattices (and so of simple cubic) were remeasured with larger
+ * layouts than the base one (which was 6 % low and 4 % high at 1,600 / 800
+ * layers): triangular with the quadrupled one `auto` takes
+ * of session 4 (96 L0, 32 cells) at 16,000 layers, spread over 640-16,000
  * (benchmarks.md §2); square still with the doubled one of session 3 at
  * 1,600 layers, which is 1 % high at 640 layers against the quadrupled one.
  * The honeycomb and bcc 1e4 rows are still the base layout's. Every row:
@@ -37,11 +37,11 @@
     "over "                                                                              \
     "512-2048"
 #define SRC_K1E4_TRI                                                                     \
-    "doc/benchmarks.md §2: coarse-grained, quadrupled layout (96 L0, 32 cells), 8000 "  \
-    "layers; spread over 640-8000"
+    "doc/benchmarks.md §2: coarse-grained, quadrupled layout (96 L0, 32 cells), 16000 " \
+    "layers; spread over 640-16000"
 #define SRC_K1E4                                                                         \
     "doc/benchmarks.md §2: coarse-grained with the doubled layout (session 3), 1600 "   \
-    "layers (the largest finished), spread over 400-1600; not size-converged, and 1 % " \
+    "layers (the largest finished), spread over 400-1600; not size-converged, and 1 % "  \
     "high at 640 layers against the quadrupled layout"
 #define SRC_HEX                                                                          \
     "doc/benchmarks.md §4: coarse-grained, 400 layers (1e4: 200); spread over 160-400 " \
@@ -50,7 +50,7 @@
 static const nf_alpha_row table[] = {
     {NF_LATTICE_TRIANGULAR, 1, 0.82849, 0.00545, 4000, SRC_COARSE},
     {NF_LATTICE_TRIANGULAR, 100, 0.70957, 0.00491, 4000, SRC_COARSE},
-    {NF_LATTICE_TRIANGULAR, 1e4, 0.70950, 0.04841, 8000, SRC_K1E4_TRI},
+    {NF_LATTICE_TRIANGULAR, 1e4, 0.71338, 0.04841, 16000, SRC_K1E4_TRI},
     {NF_LATTICE_SQUARE, 1, 1.04811, 0.00321, 4000, SRC_COARSE},
     {NF_LATTICE_SQUARE, 100, 1.30078, 0.00162, 4000, SRC_COARSE},
     {NF_LATTICE_SQUARE, 1e4, 1.41763, 0.02635, 1600, SRC_K1E4},

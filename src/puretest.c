@@ -144,7 +144,8 @@ static int sample_create(const nf_case *c, const nf_strand *law, double notch,
     if (c->coarse_mode == NF_COARSE_AUTO) {
         nf_coarse_params cp = c->coarse;
         cp.tip_fraction = c->lattice.notch; /* the un-notched twin keeps the layout */
-        nf_coarse_auto_layout(c->lattice.kind, law, &cp); /* what the user did not choose */
+        nf_coarse_auto_layout(c->lattice.kind, law,
+                              &cp); /* what the user did not choose */
         rc = nf_coarse_build(&lp, &cp, &s->net);
     } else {
         rc = nf_lattice_build(&lp, &s->net);
@@ -502,7 +503,8 @@ static int run_once(const nf_case *c, const nf_strand *law, nf_puretest_result *
 done:
     if (N.net) r->notched_stats = N.st;
     if (U.net) r->unnotched_stats = U.st;
-    if (critical && r->outcome != NF_OUTCOME_RUPTURE) nf_state_free(critical); /* outcome > 0 only */
+    if (critical && r->outcome != NF_OUTCOME_RUPTURE)
+        nf_state_free(critical); /* outcome > 0 only */
     sample_free(&N);
     sample_free(&U);
     nf_curve_free(&own);

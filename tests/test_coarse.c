@@ -329,7 +329,8 @@ static void test_coarse_3d(void **st) {
     /* patch test at 96 layers */
     c.lattice.layers = 96;
     c.coarse.fine_radius = 4;
-    assert_int_equal(nf_case_set(&c, "network.coarse_level_width=2"), NF_OK); /* more levels */
+    assert_int_equal(nf_case_set(&c, "network.coarse_level_width=2"),
+                     NF_OK); /* more levels */
     nf_network *coarse = build(&c, 0.0, 12), *fine = build(&c, 0.0, 0);
     int64_t hanging = 0, maxlevel = 0;
     for (int64_t i = 0; i < coarse->n_nodes; i++)
@@ -431,9 +432,10 @@ static void test_coarse_diamond(void **st) {
     assert_true(coarse->n_nodes < fine->n_nodes / 2 && hanging > 0 && maxlevel >= 2);
     double gc, gf, Uc = affine_energy(coarse, law, 1.7, &gc),
                    Uf = affine_energy(fine, law, 1.7, &gf);
-    print_message("diamond slab: %lld nodes (full %lld), levels 0..%lld: U %.15g vs %.15g\n",
-                  (long long)coarse->n_nodes, (long long)fine->n_nodes,
-                  (long long)maxlevel, Uc, Uf);
+    print_message(
+        "diamond slab: %lld nodes (full %lld), levels 0..%lld: U %.15g vs %.15g\n",
+        (long long)coarse->n_nodes, (long long)fine->n_nodes, (long long)maxlevel, Uc,
+        Uf);
     assert_true(fabs(Uc - Uf) <= PATCH_TOL * Uf);
     assert_true(fabs(nf_lattice_M_counted(coarse) / nf_lattice_M_counted(fine) - 1) <
                 1e-12);
@@ -489,12 +491,15 @@ static void test_auto_layout(void **st) {
     nf_case_default(&c);
     c.strand.nonlinearity = 1e4;
     law = law_for(&c);
-    nf_coarse_params lay = c.coarse; /* not chosen: NAN */
+    nf_coarse_params lay = c.coarse;                        /* not chosen: NAN */
     nf_coarse_auto_layout(NF_LATTICE_HEXAGONAL, law, &lay); /* width only */
     assert_true(lay.fine_radius == 24 && lay.level_width == 16);
     lay = c.coarse;
-    nf_coarse_auto_layout(NF_LATTICE_BCC, law, &lay); /* 3D: doubled */
+    nf_coarse_auto_layout(NF_LATTICE_BCC, law, &lay); /* bcc, diamond: doubled */
     assert_true(lay.fine_radius == 48 && lay.level_width == 16);
+    lay = c.coarse;
+    nf_coarse_auto_layout(NF_LATTICE_SIMPLE_CUBIC, law, &lay); /* the square slab */
+    assert_true(lay.fine_radius == 96 && lay.level_width == 32);
     lay = c.coarse;
     nf_coarse_auto_layout(NF_LATTICE_SQUARE, law, &lay); /* 2D: quadrupled */
     assert_true(lay.fine_radius == 96 && lay.level_width == 32);
@@ -503,6 +508,8 @@ static void test_auto_layout(void **st) {
     nf_coarse_auto_layout(NF_LATTICE_SQUARE, law, &lay);
     assert_true(lay.fine_radius == 96 && lay.level_width == 12);
     nf_strand_destroy(&law);
+    /* auto's choice reaches the run and equals the same layout given; at 100
+       layers the 96 L0 box holds the whole sample, the 24 L0 one does not */
     c.lattice.layers = 100;
     c.solver.threads = 1;
     c.coarse_mode = NF_COARSE_AUTO;
@@ -540,8 +547,7 @@ int main(void) {
         cmocka_unit_test(test_all_fine_is_full), cmocka_unit_test(test_patch),
         cmocka_unit_test(test_patch_hexagonal),  cmocka_unit_test(test_coarse_vs_full),
         cmocka_unit_test(test_bad_layouts),      cmocka_unit_test(test_coarse_3d),
-        cmocka_unit_test(test_coarse_diamond),
-        cmocka_unit_test(test_auto_layout),
+        cmocka_unit_test(test_coarse_diamond),   cmocka_unit_test(test_auto_layout),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -63,7 +63,8 @@ int nf_coarse_build(const nf_lattice_params *p, const nf_coarse_params *c,
  * more than NF_COARSE_AUTO_STIFFENING-fold from L0 to L_f (k(L_f)/k(L0),
  * nf_coarse_stiffening; the m-FJC with K2/K1 = 100 stiffens 33-fold, with
  * 1e4 3,333-fold) a larger one, as measured at K2/K1 = 1e4 (benchmarks §2):
- * - triangular and square: 4x (96 L0, 32). The base layout leaves gamma0
+ * - triangular, square and simple cubic (whose coarse slab is the square
+ *   one): 4x (96 L0, 32). The base layout leaves gamma0
  *   1-1.8 % off at 160-640 layers, the doubled one 0.15 % (triangular 640)
  *   and 0.3 % (square 320) but +1 % at square 640 and +0.5-0.7 % at
  *   triangular 1600-4000 against the 4x layout, whose own error at 640
@@ -73,8 +74,9 @@ int nf_coarse_build(const nf_lattice_params *p, const nf_coarse_params *c,
  *   default 100 Newton iterations per load step (160 layers: no equilibrium
  *   at h/h0 = 1.04), and the width alone keeps it within 0.3 % at 80 and 160
  *   layers;
- * - 3D: 2x (48 L0, 16): a 4x fine box there costs ~1e5 nodes of a slow,
- *   floppy slab; at 256 bcc layers 2x moved alpha by +0.4 % from the base. */
+ * - bcc and diamond: 2x (48 L0, 16): a 4x fine box there costs ~1e5 nodes
+ *   of a slow, floppy slab; at 256 bcc layers 2x moved alpha by +0.4 % from
+ *   the base. */
 #define NF_COARSE_AUTO_STIFFENING 100.0
 #define NF_COARSE_BASE_RADIUS     24.0
 #define NF_COARSE_BASE_WIDTH      8.0
@@ -94,8 +96,7 @@ typedef struct nf_coarse_leaf {
     int64_t i, j;
 } nf_coarse_leaf;
 int nf_coarse_square_leaves(double W, double H, double tipx, double tipy,
-                            const nf_coarse_params *cp, nf_coarse_leaf **out,
-                            int64_t *n);
+                            const nf_coarse_params *cp, nf_coarse_leaf **out, int64_t *n);
 
 /* nf_coarse_build for the 3D lattices (coarse3d.c): a periodic slab one
  * cube cell thick, coarse-grained in x and y. simple_cubic and bcc; NF_EINVAL
