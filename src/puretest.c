@@ -144,8 +144,9 @@ static int sample_create(const nf_case *c, const nf_strand *law, double notch,
     if (c->coarse_mode == NF_COARSE_AUTO) {
         nf_coarse_params cp = c->coarse;
         cp.tip_fraction = c->lattice.notch; /* the un-notched twin keeps the layout */
-        nf_coarse_auto_layout(c->lattice.kind, law,
-                              &cp); /* what the user did not choose */
+        /* what the user did not choose (nf_puretest_run has resolved it already;
+           identify's un-notched runs come here directly) */
+        nf_coarse_auto_layout(c->lattice.kind, law, &cp);
         rc = nf_coarse_build(&lp, &cp, &s->net);
     } else {
         rc = nf_lattice_build(&lp, &s->net);
@@ -540,8 +541,6 @@ int nf_puretest_run(const nf_case *c, const nf_strand *law, nf_puretest_result *
     return rc;
 }
 
-/* The un-notched sample alone, loaded from h0 to h_stop (identify's check of
- * an identified law against the measured curve, methods.md §8). */
 /* The un-notched sample of c, in equilibrium at h0 (the start of identify's
  * loadings). On NF_OK with *outcome < 0 (no equilibrium) msg says why; the
  * sample is then still to be freed. */
@@ -566,6 +565,8 @@ static int unnotched_at_rest(const nf_case *c, const nf_strand *law, sample *U,
     return NF_OK;
 }
 
+/* The un-notched sample alone, loaded from h0 to h_stop (identify's check of
+ * an identified law against the measured curve, methods.md §8). */
 int nf_puretest_unnotched(const nf_case *c, const nf_strand *law, double h_stop_over_h0,
                           nf_curve *curve, int *outcome, char *msg, size_t msg_len) {
     sample U = {0};
