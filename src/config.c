@@ -60,7 +60,6 @@ typedef struct range {
 /* KF_PATH: string is a path, resolved against the case file dir; KF_AUTO: a
  * real whose absence (NAN) means "chosen by the program" */
 enum { KF_PATH = 1, KF_AUTO = 2 };
-#define TRIPLE_MAX 1000 /* largest |index| of a KT_TRIPLE */
 
 typedef struct key_def {
     const char *section, *key;
@@ -270,7 +269,8 @@ static void allowed_text(const key_def *k, char *buf, size_t n) {
         return;
     }
     if (k->type == KT_TRIPLE) {
-        snprintf(buf, n, "3 integers in [-%d, %d], not all 0", TRIPLE_MAX, TRIPLE_MAX);
+        snprintf(buf, n, "3 integers in [-%d, %d], not all 0", NF_INDEX_MAX,
+                 NF_INDEX_MAX);
         return;
     }
     fmt_double(k->r.lo, lo, sizeof lo);
@@ -399,7 +399,7 @@ static int parse_value(const key_def *k, const char *text, void *dst,
             long x = strtol(q, &end, 10);
             if (end == q || errno == ERANGE)
                 return bad_value(k, text, "not three integers");
-            if (x < -TRIPLE_MAX || x > TRIPLE_MAX)
+            if (x < -NF_INDEX_MAX || x > NF_INDEX_MAX)
                 return bad_value(k, text, "out of range");
             v[j] = (int)x, used |= x != 0;
             q = end;

@@ -137,11 +137,13 @@ static const int *front_of(const nf_lattice_params *p) {
 int nf_lattice3d_frame(const nf_lattice_params *p, double R[3][3], double *period) {
     const int *hkl = plane_of(p), *uvw = front_of(p);
     for (int q = 0; q < 3; q++)
-        if (hkl[q] < -1000 || hkl[q] > 1000 || uvw[q] < -1000 || uvw[q] > 1000)
+        if (hkl[q] < -NF_INDEX_MAX || hkl[q] > NF_INDEX_MAX || uvw[q] < -NF_INDEX_MAX ||
+            uvw[q] > NF_INDEX_MAX)
             return nf_error(NF_EINVAL,
                             "network.crack_plane = '%d %d %d', network.crack_front = '%d %d "
-                            "%d': indices must be in [-1000, 1000]",
-                            hkl[0], hkl[1], hkl[2], uvw[0], uvw[1], uvw[2]);
+                            "%d': indices must be in [-%d, %d]",
+                            hkl[0], hkl[1], hkl[2], uvw[0], uvw[1], uvw[2], NF_INDEX_MAX,
+                            NF_INDEX_MAX);
     int n[3], t[3];
     reduce3(hkl, n);
     reduce3(uvw, t);

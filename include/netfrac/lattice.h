@@ -48,6 +48,10 @@ typedef enum nf_z_faces {
     NF_Z_FREE = 1      /* traction-free faces z = 0, t0 */
 } nf_z_faces;
 
+/* Largest |index| of a 3D crack plane (h k l) or front [u v w]: the
+ * config's limit and the lattice builder's. */
+#define NF_INDEX_MAX 1000
+
 typedef struct nf_lattice_params {
     nf_lattice_kind kind;
     double L0;          /* strand initial length = bond length [length] */
