@@ -91,11 +91,13 @@ typedef struct sample {
     nf_network *net;
     nf_system *sys;
     nf_newton *nw;
-    double *x;      /* current equilibrium, size n_full */
-    double *x_prev; /* the one before (for extrapolation) */
-    double *x_try;  /* trial state */
-    double h, h_prev;
-    int have_prev;
+    double *x;       /* current equilibrium, size n_full */
+    double *x_prev;  /* the one before (for extrapolation) */
+    double *x_prev2; /* and the one before that */
+    double *x_try;   /* trial state */
+    double h, h_prev, h_prev2;
+    int have_prev, have_prev2;
+    int easy, easy_prev; /* the last two solves took at most EASY_ITERATIONS each */
     double U;            /* energy at x */
     double force;        /* grip force at x */
     double stretch;      /* longest fine strand / L_f at x */
@@ -111,7 +113,7 @@ static void sample_free(sample *s) {
     nf_newton_destroy(&s->nw);
     nf_system_destroy(&s->sys);
     nf_network_destroy(&s->net);
-    free(s->x), free(s->x_prev), free(s->x_try);
+    free(s->x), free(s->x_prev), free(s->x_prev2), free(s->x_try);
     memset(s, 0, sizeof *s);
 }
 
@@ -162,8 +164,9 @@ static int sample_create(const nf_case *c, const nf_strand *law, double notch,
     size_t n = (size_t)s->sys->n_full;
     s->x = malloc(n * sizeof *s->x);
     s->x_prev = malloc(n * sizeof *s->x_prev);
+    s->x_prev2 = malloc(n * sizeof *s->x_prev2);
     s->x_try = malloc(n * sizeof *s->x_try);
-    if (!s->x || !s->x_prev || !s->x_try) {
+    if (!s->x || !s->x_prev || !s->x_prev2 || !s->x_try) {
         rc = nf_error(NF_ENOMEM, "out of memory for the %s sample state", phase);
         goto fail;
     }
@@ -190,25 +193,39 @@ static int solve_at(sample *s, double h, int *reason) {
     *reason = rep.reason;
     memcpy(s->detail, rep.detail, sizeof s->detail);
     if (rep.reason != NF_NEWTON_CONVERGED) return NF_OK;
-    double *t = s->x_prev;
-    s->x_prev = s->x, s->x = s->x_try, s->x_try = t;
-    s->have_prev = 1;
-    s->h_prev = s->h, s->h = h;
+    double *t = s->x_prev2;
+    s->x_prev2 = s->x_prev, s->x_prev = s->x, s->x = s->x_try, s->x_try = t;
+    s->have_prev2 = s->have_prev, s->have_prev = 1;
+    s->h_prev2 = s->h_prev, s->h_prev = s->h, s->h = h;
     s->stretch_prev = s->stretch;
     s->U = rep.energy;
     s->force = nf_system_grip_force(s->sys);
     s->stretch = nf_system_stretch_max(s->sys, &s->which, &s->coarse);
     s->st.load_steps++;
+    s->easy_prev = s->easy, s->easy = rep.iterations <= EASY_ITERATIONS;
     return rep.iterations <= EASY_ITERATIONS ? 1 : 2; /* 1 easy, 2 hard */
 }
 
-/* Guess for height h: extrapolate the last two states, or (first step) add
- * the affine increment of the grip to the current one. */
+/* Guess for height h: after two easy solves in a row, the parabola through
+ * the last three states; otherwise the line through the last two (a snap
+ * between them makes the parabola a worse guess: the honeycomb took four
+ * times the iterations with it ungated); at the first step, the affine
+ * increment of the grip added to the current state. */
 static void predict(sample *s, double h) {
     const nf_system *sys = s->sys;
     const double *X = s->net->X;
     memcpy(s->x_try, s->x, (size_t)sys->n_full * sizeof *s->x);
-    if (s->have_prev && s->h != s->h_prev) {
+    if (s->easy && s->easy_prev && s->have_prev2 && s->h != s->h_prev &&
+        s->h_prev != s->h_prev2) {
+        const double h0 = s->h, h1 = s->h_prev, h2 = s->h_prev2;
+        double l0 = (h - h1) * (h - h2) / ((h0 - h1) * (h0 - h2));
+        double l1 = (h - h0) * (h - h2) / ((h1 - h0) * (h1 - h2));
+        double l2 = (h - h0) * (h - h1) / ((h2 - h0) * (h2 - h1));
+        for (int64_t k = 0; k < sys->n_free; k++) {
+            int64_t c = sys->free_coord[k];
+            s->x_try[c] = l0 * s->x[c] + l1 * s->x_prev[c] + l2 * s->x_prev2[c];
+        }
+    } else if (s->have_prev && s->h != s->h_prev) {
         double w = (h - s->h) / (s->h - s->h_prev);
         for (int64_t k = 0; k < sys->n_free; k++) {
             int64_t c = sys->free_coord[k];
@@ -403,7 +420,7 @@ static int run_once(const nf_case *c, const nf_strand *law, nf_puretest_result *
                  nf_newton_reason_name(reason), N.detail[0] ? "; " : "", N.detail);
         goto done;
     }
-    N.have_prev = 0;
+    N.have_prev = N.have_prev2 = 0;
     if ((rc = record(&d, &N)) < 0) goto done;
     if (N.stretch >= 1.0) {
         r->outcome = NF_OUTCOME_BROKEN_AT_H0;
@@ -475,7 +492,7 @@ static int run_once(const nf_case *c, const nf_strand *law, nf_puretest_result *
                  nf_newton_reason_name(reason), U.detail[0] ? "; " : "", U.detail);
         goto done;
     }
-    U.have_prev = 0;
+    U.have_prev = U.have_prev2 = 0;
     double U0 = U.U, s0 = U.force / area;
     if ((rc = record(&d, &U)) < 0) goto done;
     rc = load(&d, &U, r->h_c, 0, &outcome, r->message, sizeof r->message);
@@ -561,7 +578,7 @@ static int unnotched_at_rest(const nf_case *c, const nf_strand *law, sample *U,
         snprintf(msg, msg_len, "un-notched sample: no equilibrium at h0 (Newton: %s)",
                  nf_newton_reason_name(reason));
     }
-    U->have_prev = 0;
+    U->have_prev = U->have_prev2 = 0;
     return NF_OK;
 }
 
