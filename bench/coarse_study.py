@@ -45,6 +45,7 @@ def run(netfrac, outdir, sets, reuse=False):
         r = json.load(open(done))["results"]
         r["wall"] = r["wall_time_s"]
         r["rss_mb"] = float("nan")
+        r["reused"] = True
         # a run made by hand under GNU time -v: its report beside the directory
         report = os.path.realpath(outdir) + ".err"
         if os.path.exists(report):
@@ -101,13 +102,14 @@ def validate(a):
         for nl in a.nonlinearity.split(","):
             for layers in a.layers.split(","):
                 c = run(a.netfrac, f"{a.out}_runs/c_{lat}_{nl}_{layers}",
-                        sets_for(lat, nl, layers, True))
+                        sets_for(lat, nl, layers, True), a.reuse)
                 k = (lat, nl, layers)
                 known_json = os.path.join(a.full_runs, f"{lat}_{nl}_{layers}", "results.json")
                 if k not in full_known and os.path.exists(known_json):
-                    jr = json.load(open(known_json))["results"]
+                    jr = run(a.netfrac, os.path.dirname(known_json), [], reuse=True)
                     full_known[k] = dict(h_c_over_h0=jr["h_c_over_h0"], alpha=jr["alpha"],
-                                         nodes=jr["nodes"], wall_time_s=jr["wall_time_s"])
+                                         nodes=jr["nodes"], wall_time_s=jr["wall_time_s"],
+                                         rss_mb=jr["rss_mb"])
                 if k not in full_known and int(layers) > a.max_full:
                     rows.append(dict(lattice=lat, nonlinearity=nl, layers=layers,
                                      nodes_coarse=c.get("nodes"),
@@ -120,11 +122,11 @@ def validate(a):
                     fr = full_known[k]
                     f = dict(h_c_over_h0=float(fr["h_c_over_h0"]), alpha=float(fr["alpha"]),
                              nodes=int(fr["nodes"]), wall=float(fr["wall_time_s"]),
-                             rss_mb=float("nan"), source="core_table")
+                             rss_mb=float(fr.get("rss_mb", "nan")), source="core_table")
                 else:
                     f = run(a.netfrac, f"{a.out}_runs/f_{lat}_{nl}_{layers}",
-                            sets_for(lat, nl, layers, False))
-                    f["source"] = "this run"
+                            sets_for(lat, nl, layers, False), a.reuse)
+                    f["source"] = "earlier run" if f.get("reused") else "this run"
                 row = dict(lattice=lat, nonlinearity=nl, layers=layers)
                 if "alpha" in c and "alpha" in f:
                     row.update(nodes_coarse=c["nodes"], nodes_full=f["nodes"],
@@ -269,8 +271,8 @@ def main():
                     help="layout: fine radius:level width pairs, auto, or xF (F times the "
                          "first layout's radius and width); the last is the reference")
     ap.add_argument("--reuse", action="store_true",
-                    help="converge, layout: take the results of runs already in the run "
-                         "directories")
+                    help="take the results of runs already in the run directories "
+                         "(validate: the coarse and full runs; converge, layout)")
     ap.add_argument("--threads", type=int, default=None,
                     help="solver.threads of every run (default: netfrac's, all cores)")
     ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
