@@ -192,7 +192,10 @@ static int solve_at(sample *s, double h, int *reason) {
     NF_TRY(nf_newton_solve(s->nw, s->x_try, &s->np, &s->st, &rep));
     *reason = rep.reason;
     memcpy(s->detail, rep.detail, sizeof s->detail);
-    if (rep.reason != NF_NEWTON_CONVERGED) return NF_OK;
+    if (rep.reason != NF_NEWTON_CONVERGED) {
+        s->easy = 0; /* the retry from the same history takes the line */
+        return NF_OK;
+    }
     double *t = s->x_prev2;
     s->x_prev2 = s->x_prev, s->x_prev = s->x, s->x = s->x_try, s->x_try = t;
     s->have_prev2 = s->have_prev, s->have_prev = 1;
@@ -206,17 +209,19 @@ static int solve_at(sample *s, double h, int *reason) {
     return rep.iterations <= EASY_ITERATIONS ? 1 : 2; /* 1 easy, 2 hard */
 }
 
-/* Guess for height h: after two easy solves in a row, the parabola through
- * the last three states; otherwise the line through the last two (a snap
- * between them makes the parabola a worse guess: the honeycomb took four
- * times the iterations with it ungated); at the first step, the affine
- * increment of the grip added to the current state. */
+/* Guess for height h: after two easy solves in a row (and no failure
+ * since), the parabola through the last three states, unless the step is
+ * over twice the last one (a short step that landed on a target height
+ * would amplify the noise of the states); otherwise the line through the
+ * last two (a snap between them makes the parabola a worse guess: the
+ * honeycomb took four times the iterations with it ungated); at the first
+ * step, the affine increment of the grip added to the current state. */
 static void predict(sample *s, double h) {
     const nf_system *sys = s->sys;
     const double *X = s->net->X;
     memcpy(s->x_try, s->x, (size_t)sys->n_full * sizeof *s->x);
     if (s->easy && s->easy_prev && s->have_prev2 && s->h != s->h_prev &&
-        s->h_prev != s->h_prev2) {
+        s->h_prev != s->h_prev2 && h - s->h <= 2.0 * (s->h - s->h_prev)) {
         const double h0 = s->h, h1 = s->h_prev, h2 = s->h_prev2;
         double l0 = (h - h1) * (h - h2) / ((h0 - h1) * (h0 - h2));
         double l1 = (h - h0) * (h - h2) / ((h1 - h0) * (h1 - h2));
