@@ -4,6 +4,7 @@ networks, size convergence, cost growth and the 4000-layer reference case.
 
 Usage:
   python3 bench/coarse_study.py validate  [--layers 80,160,320] [--full-csv CSV]
+                                          [--full-runs DIR] [--max-full N] [--reuse]
   python3 bench/coarse_study.py converge  [--layers 50,100,...,4000] [--reuse]
   python3 bench/coarse_study.py layout    [--layers 640,1600] [--layouts auto,x2]
   python3 bench/coarse_study.py reference
@@ -39,7 +40,8 @@ THREADS = []
 
 def run(netfrac, outdir, sets, reuse=False):
     """One netfrac run; with reuse, the results.json of an earlier run in outdir
-    (its wall time is netfrac's own, its memory unknown)."""
+    (its wall time is netfrac's own; its peak memory from a GNU time -v report
+    beside the directory, <dir>.err or <dir>.stderr, else unknown)."""
     done = os.path.join(outdir, "results.json")
     if reuse and os.path.exists(done):
         r = json.load(open(done))["results"]
@@ -47,11 +49,12 @@ def run(netfrac, outdir, sets, reuse=False):
         r["rss_mb"] = float("nan")
         r["reused"] = True
         # a run made by hand under GNU time -v: its report beside the directory
-        report = os.path.realpath(outdir) + ".err"
-        if os.path.exists(report):
-            for line in open(report):
-                if "Maximum resident set size" in line:
-                    r["rss_mb"] = int(line.split(":")[1]) / 1024
+        for report in (os.path.realpath(outdir) + ".err", os.path.realpath(outdir) + ".stderr"):
+            if os.path.exists(report):
+                for line in open(report):
+                    if "Maximum resident set size" in line:
+                        r["rss_mb"] = int(line.split(":")[1]) / 1024
+                break
         return r
     cmd = [netfrac, "run", "--out", outdir]
     for s in COMMON + THREADS + sets:
@@ -109,7 +112,7 @@ def validate(a):
                     jr = run(a.netfrac, os.path.dirname(known_json), [], reuse=True)
                     full_known[k] = dict(h_c_over_h0=jr["h_c_over_h0"], alpha=jr["alpha"],
                                          nodes=jr["nodes"], wall_time_s=jr["wall_time_s"],
-                                         rss_mb=jr["rss_mb"])
+                                         rss_mb=jr["rss_mb"], source="--full-runs")
                 if k not in full_known and int(layers) > a.max_full:
                     rows.append(dict(lattice=lat, nonlinearity=nl, layers=layers,
                                      nodes_coarse=c.get("nodes"),
@@ -122,7 +125,8 @@ def validate(a):
                     fr = full_known[k]
                     f = dict(h_c_over_h0=float(fr["h_c_over_h0"]), alpha=float(fr["alpha"]),
                              nodes=int(fr["nodes"]), wall=float(fr["wall_time_s"]),
-                             rss_mb=float(fr.get("rss_mb", "nan")), source="core_table")
+                             rss_mb=float(fr.get("rss_mb") or fr.get("peak_mb") or "nan"),
+                             source=fr.get("source", "core_table"))
                 else:
                     f = run(a.netfrac, f"{a.out}_runs/f_{lat}_{nl}_{layers}",
                             sets_for(lat, nl, layers, False), a.reuse)
