@@ -206,7 +206,7 @@ static int solve_at(sample *s, double h, int *reason) {
     s->stretch = nf_system_stretch_max(s->sys, &s->which, &s->coarse);
     s->st.load_steps++;
     s->easy_prev = s->easy, s->easy = rep.iterations <= EASY_ITERATIONS;
-    return rep.iterations <= EASY_ITERATIONS ? 1 : 2; /* 1 easy, 2 hard */
+    return s->easy ? 1 : 2; /* 1 easy, 2 hard */
 }
 
 /* Guess for height h: after two easy solves in a row (and no failure
