@@ -12,6 +12,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 #include <unistd.h>
 
 #include "netfrac/config.h"
@@ -250,17 +251,48 @@ static int make_strand(nf_case *c, nf_strand **s) {
     return NF_OK;
 }
 
+/* The progress line: on a terminal one line rewritten in place; into a log
+ * file (a batch job, a sweep's run) a plain line at most once a minute, so a
+ * long run shows where it is without filling the log. */
+enum { PROGRESS_LOG_INTERVAL_S = 60 };
+
 typedef struct progress_ctx {
-    int tty;   /* stderr is a terminal */
-    int shown; /* a progress line is on screen */
+    int tty;       /* stderr is a terminal */
+    int log;       /* stderr is a file or pipe: timed plain lines */
+    int shown;     /* a progress line is on screen */
+    double t0;     /* monotonic clock at the start [s] */
+    double t_last; /* when the last plain line was written [s] */
 } progress_ctx;
+
+static double monotonic_s(void) {
+    struct timespec t;
+    clock_gettime(CLOCK_MONOTONIC, &t);
+    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
+static progress_ctx progress_start(int quiet) {
+    progress_ctx p = {0};
+    if (quiet) return p;
+    p.tty = isatty(STDERR_FILENO);
+    p.log = !p.tty;
+    p.t0 = p.t_last = monotonic_s();
+    return p;
+}
 
 static void progress(void *ctx, const char *phase, double h_over_h0, double stretch_max) {
     progress_ctx *p = ctx;
-    if (!p->tty) return;
-    fprintf(stderr, "\r %s  h/h0 = %.4f  max L/L_f = %.4f\033[K", phase, h_over_h0,
-            stretch_max);
-    p->shown = 1;
+    if (p->tty) {
+        fprintf(stderr, "\r %s  h/h0 = %.4f  max L/L_f = %.4f\033[K", phase, h_over_h0,
+                stretch_max);
+        p->shown = 1;
+    } else if (p->log) {
+        const double t = monotonic_s();
+        if (t - p->t_last < PROGRESS_LOG_INTERVAL_S) return;
+        p->t_last = t;
+        fprintf(stderr, "netfrac: %.0f s: %s  h/h0 = %.6f  max L/L_f = %.6f\n", t - p->t0,
+                phase, h_over_h0, stretch_max);
+        fflush(stderr);
+    }
 }
 
 static void print_summary(const nf_case *c, const nf_strand_info *in,
@@ -310,7 +342,7 @@ static int run_test(nf_case *c, nf_strand *s, nf_puretest_result *r, nf_curve *n
                     nf_curve *unnotched, nf_state *critical) {
     /* with MPI every rank runs the same test; rank 0 alone speaks */
     const int quiet = nf_petsc_rank() != 0;
-    progress_ctx pc = {isatty(STDERR_FILENO) && !quiet, 0};
+    progress_ctx pc = progress_start(quiet);
     memset(r, 0, sizeof *r);
     int rc = nf_puretest_run(c, s, r, notched, unnotched, critical, progress, &pc);
     if (pc.shown) fprintf(stderr, "\r\033[K");
@@ -398,7 +430,7 @@ static int cmd_decay(int argc, char **argv) {
     nf_decay_result dr;
     nf_decay_curve curve = {0};
     nf_state critical = {0};
-    progress_ctx pc = {isatty(STDERR_FILENO), 0};
+    progress_ctx pc = progress_start(0);
     int code = parse_args("decay", argc, argv, 1, 1, 0, &a);
     if (code || a.help) {
         if (!code) fputs(usage_decay, stdout);
