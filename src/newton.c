@@ -8,7 +8,11 @@
  * gradient so the tiny shift does not move the answer. Along such modes the
  * Newton step is round-off divided by the neutral shift: convergence is
  * therefore a small residual with a small step or a negligible Newton
- * decrement (-g.dx <= tol_residual * tol_step). */
+ * decrement (-g.dx <= tol_residual * tol_step). A stable state with a
+ * small residual from which the full Newton step does not lower the
+ * residual is at Newton's attainable accuracy (round-off, or a mechanism
+ * whose linear step creates force at second order): it is kept as the
+ * answer. */
 #include "netfrac/newton.h"
 
 #include <math.h>
@@ -37,6 +41,7 @@ struct nf_newton {
     nf_linsolve *ls;
     double *gf;      /* gradient over free coordinates, size n_free */
     double *dx;      /* Newton step, size n_free */
+    double *x_kept;  /* a stable state with a small residual, size n_full */
     nf_petsc *petsc; /* solver.backend = petsc: every solve goes there */
 };
 
@@ -69,7 +74,8 @@ int nf_newton_create(nf_system *sys, nf_newton **out) {
     size_t n = (size_t)sys->n_free + 1;
     nw->gf = malloc(n * sizeof *nw->gf);
     nw->dx = malloc(n * sizeof *nw->dx);
-    if (!nw->gf || !nw->dx) {
+    nw->x_kept = malloc(((size_t)sys->n_full + 1) * sizeof *nw->x_kept);
+    if (!nw->gf || !nw->dx || !nw->x_kept) {
         nf_newton_destroy(&nw);
         return nf_error(NF_ENOMEM, "out of memory creating the Newton solver");
     }
@@ -104,6 +110,7 @@ void nf_newton_destroy(nf_newton **p) {
     nf_linsolve_destroy(&nw->ls);
     free(nw->gf);
     free(nw->dx);
+    free(nw->x_kept);
     free(nw);
     *p = NULL;
 }
@@ -162,6 +169,7 @@ int nf_newton_solve(nf_newton *nw, double *x, const nf_newton_params *p,
     double t_start = nf_clock();
     double U = 0.0, sigma = 0.0;
     int64_t escaping = 0; /* iterations so far with an indefinite Hessian */
+    double g_kept = -1.0; /* residual of x_kept, or < 0: none kept */
     for (int64_t it = 0;; it++) {
         double t0 = nf_clock();
         nf_system_eval(sys, x, NF_EVAL_ENERGY | NF_EVAL_GRADIENT | NF_EVAL_HESSIAN, &U);
@@ -177,6 +185,17 @@ int nf_newton_solve(nf_newton *nw, double *x, const nf_newton_params *p,
             rep->reason = NF_NEWTON_NO_DESCENT;
             break;
         }
+        /* the step from the kept state did not lower the residual: that
+           state is as converged as Newton can make it */
+        if (g_kept >= 0.0 && gmax >= g_kept) {
+            memcpy(x, nw->x_kept, (size_t)sys->n_full * sizeof *x);
+            rep->residual = g_kept;
+            rep->step = 0.0;
+            rep->reason = NF_NEWTON_CONVERGED;
+            st->attained++;
+            break;
+        }
+        g_kept = -1.0;
         /* a snap-through (shifted steps along negative curvature) may take
            many iterations while the energy keeps falling: those get a budget
            of their own, 9 x max_iter, before the load step is cut */
@@ -236,6 +255,10 @@ int nf_newton_solve(nf_newton *nw, double *x, const nf_newton_params *p,
             st->saddle_escapes++;
             nf__newton_perturb(sys, x, p->escape_size, rep->escapes);
             continue;
+        }
+        if (gmax <= p->tol_residual && stable) {
+            memcpy(nw->x_kept, x, (size_t)sys->n_full * sizeof *x);
+            g_kept = gmax;
         }
         /* Armijo backtracking on the energy */
         t0 = nf_clock();

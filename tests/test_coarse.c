@@ -444,7 +444,9 @@ static void test_coarse_diamond(void **st) {
     c.lattice.layers = 24;
     c.coarse.fine_radius = 6;
     c.solver.threads = 1;
-    c.solver.max_newton = 1000; /* floppy modes: Newton converges slowly (methods §7) */
+    /* the default 100 Newton iterations per load step: before Newton's
+       attainable-accuracy test (methods §4) the floppy coarse slab stopped at
+       h/h0 = 1.34 with them and needed 1000 */
     nf_puretest_result rf, rc;
     c.coarse_mode = NF_COARSE_OFF;
     assert_int_equal(nf_puretest_run(&c, law, &rf, NULL, NULL, NULL, NULL, NULL), NF_OK);
