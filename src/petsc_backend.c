@@ -124,6 +124,7 @@ struct nf_petsc {
     PetscScalar *val; /* one strand's gradient or Hessian block, size (d*max_terms)^2 */
     double *xw;       /* full coordinates, size n_full */
     Vec X, R, W;      /* solution, residual, work (distributed, n_own here) */
+    Vec X_kept;       /* a stable state with a small residual (newton.c's test) */
     Vec xneed;        /* sequential, size n_need */
     VecScatter to_need;
     Vec xall; /* sequential, size n_free (global order), every rank */
@@ -138,6 +139,9 @@ struct nf_petsc {
     double sigma_floor; /* raise the next shift to this after a failed KSP */
     int stable;         /* the last Jacobian needed no shift */
     int saddle;         /* the last SNES stopped at a stationary non-minimum */
+    double g_kept;      /* max|g| at X_kept, or < 0: none kept */
+    double U_kept;      /* energy at X_kept */
+    int attained;       /* the step from X_kept did not lower max|g|: X is X_kept */
     int64_t its;        /* Newton iterations of this solve (all restarts) */
     int64_t escaping;   /* ... with a shifted Jacobian */
     double U;           /* energy at X */
@@ -462,6 +466,17 @@ static PetscErrorCode line_search(SNESLineSearch ls, void *ctx) {
     slope = -agree((double)slope); /* g . dx with dx = -Y */
     double U = ps->U, Ut = 0.0, t = 1.0;
     int accepted = 0;
+    /* newton.c's attainable-accuracy test: keep a stable state with a small
+       residual (with a direct factorisation, where stable is proven) */
+    ps->g_kept = -1.0;
+    if (ps->direct && ps->stable) {
+        PetscReal g0;
+        PetscCall(VecNorm(F, NORM_INFINITY, &g0));
+        if (g0 <= ps->np->tol_residual) {
+            PetscCall(VecCopy(X, ps->X_kept));
+            ps->g_kept = g0, ps->U_kept = U;
+        }
+    }
     for (int b = 0; b < MAX_BACKTRACK; b++, t *= 0.5) {
         PetscCall(VecWAXPY(W, -t, Y, X));
         PetscCall(energy_at(ps, W, &Ut));
@@ -492,6 +507,17 @@ static PetscErrorCode line_search(SNESLineSearch ls, void *ctx) {
     PetscCall(VecScale(Y, t)); /* the update taken, for the convergence test */
     ps->U = Ut;
     PetscCall(SNESComputeFunction(snes, X, F));
+    if (ps->g_kept >= 0.0) {
+        PetscReal g1;
+        PetscCall(VecNorm(F, NORM_INFINITY, &g1));
+        if (g1 >= ps->g_kept) { /* the step did not lower the residual */
+            PetscCall(VecCopy(ps->X_kept, X));
+            PetscCall(VecSet(Y, 0.0));
+            ps->U = ps->U_kept;
+            ps->attained = 1;
+            PetscCall(SNESComputeFunction(snes, X, F));
+        }
+    }
     PetscCall(VecNorm(X, NORM_2, &xnorm));
     PetscCall(VecNorm(F, NORM_2, &fnorm));
     PetscCall(VecNorm(Y, NORM_2, &ynorm));
@@ -519,6 +545,12 @@ static PetscErrorCode converged(SNES snes, PetscInt it, PetscReal xnorm, PetscRe
     PetscCall(SNESGetSolutionUpdate(snes, &Y));
     PetscCall(VecNorm(F, NORM_INFINITY, &gmax));
     PetscCall(VecNorm(Y, NORM_INFINITY, &dmax));
+    if (ps->attained) { /* X is the kept stable state */
+        ps->attained = 0;
+        ps->st->attained++;
+        *reason = SNES_CONVERGED_FNORM_ABS;
+        PetscFunctionReturn(0);
+    }
     if (gmax <= p->tol_residual && dmax <= p->tol_step) {
         if (ps->stable) {
             *reason = SNES_CONVERGED_FNORM_ABS;
@@ -743,6 +775,7 @@ int nf_petsc_create(nf_system *sys, const nf_solver_params *sp, nf_petsc **out) 
     PCHK(VecCreateMPI(PETSC_COMM_WORLD, ps->n_own, (PetscInt)nF, &ps->X));
     PCHK(VecDuplicate(ps->X, &ps->R));
     PCHK(VecDuplicate(ps->X, &ps->W));
+    PCHK(VecDuplicate(ps->X, &ps->X_kept));
     PCHK(VecSetOption(ps->R, VEC_IGNORE_NEGATIVE_INDICES, PETSC_TRUE)); /* prescribed */
     PCHK(VecCreateSeq(PETSC_COMM_SELF, ps->n_need, &ps->xneed));
     PCHK(ISCreateGeneral(PETSC_COMM_SELF, ps->n_need, need_g, PETSC_OWN_POINTER, &from));
@@ -847,6 +880,7 @@ void nf_petsc_destroy(nf_petsc **p) {
     VecDestroy(&ps->X);
     VecDestroy(&ps->R);
     VecDestroy(&ps->W);
+    VecDestroy(&ps->X_kept);
     free(ps->gidx);
     free(ps->mine);
     free(ps->need_k);
@@ -915,6 +949,7 @@ int nf_petsc_solve(nf_petsc *ps, double *x, const nf_newton_params *p,
     int restarts = 0;
     for (;;) {
         ps->saddle = 0;
+        ps->attained = 0;
         PCHK(energy_at(ps, ps->X, &ps->U));
         /* the KSP solves: what SNESSolve spends outside our callbacks */
         double t_in = st->t_assembly + st->t_factor + st->t_linesearch, t0 = nf_clock();
