@@ -287,7 +287,9 @@ int nf_newton_solve(nf_newton *nw, double *x, const nf_newton_params *p,
         }
         st->t_linesearch += nf_clock() - t0;
         if (!accepted) {
-            rep->reason = NF_NEWTON_NO_DESCENT;
+            /* no lower energy along the step from a kept state: it stands */
+            rep->reason = g_kept >= 0.0 ? NF_NEWTON_CONVERGED : NF_NEWTON_NO_DESCENT;
+            if (g_kept >= 0.0) st->attained++;
             break;
         }
         for (int64_t k = 0; k < n; k++)

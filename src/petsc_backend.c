@@ -499,6 +499,11 @@ static PetscErrorCode line_search(SNESLineSearch ls, void *ctx) {
         Ut = Ubest;
     }
     ps->st->t_linesearch += nf_clock() - t0;
+    if (!accepted && ps->g_kept >= 0.0) { /* no lower energy from a kept state */
+        PetscCall(VecSet(Y, 0.0));
+        ps->attained = 1;
+        accepted = 1, t = 0.0, Ut = U;
+    }
     if (!accepted) {
         PetscCall(SNESLineSearchSetReason(ls, SNES_LINESEARCH_FAILED_REDUCT));
         PetscFunctionReturn(0);
