@@ -30,12 +30,19 @@ reference: the triangular 4000 x 8000-layer case with the time breakdown.
 Every run's wall time and peak memory (ru_maxrss of that child) are recorded;
 ratios coarse/full come from runs on the same machine.
 """
-import argparse, csv, json, os, subprocess, sys, time
+import argparse, csv, json, os, re, subprocess, sys, tempfile, time
 
 COMMON = ["--set", "strand.stretch_f=6", "--set", "strand.Lx_over_Lf=0.5"]
 
 
 THREADS = []
+
+
+def error_text(stderr, n=300):
+    """netfrac's message from its standard error, without the progress lines."""
+    lines = [l for l in stderr.splitlines()
+             if l.strip() and not re.match(r"netfrac: \d+ s: ", l)]
+    return " ".join(lines).strip()[-n:]
 
 
 def run(netfrac, outdir, sets, reuse=False):
@@ -60,12 +67,16 @@ def run(netfrac, outdir, sets, reuse=False):
     for s in COMMON + THREADS + sets:
         cmd.append(s)
     t0 = time.time()
-    p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    _, status, ru = os.wait4(p.pid, 0)
-    out, err = p.communicate()
+    # output to files, not pipes: a long run's progress lines cannot fill a
+    # pipe nobody reads while wait4 waits
+    with tempfile.TemporaryFile("w+") as out, tempfile.TemporaryFile("w+") as err:
+        p = subprocess.Popen(cmd, stdout=out, stderr=err, text=True)
+        _, status, ru = os.wait4(p.pid, 0)
+        err.seek(0)
+        message = error_text(err.read())
     wall = time.time() - t0
     if os.waitstatus_to_exitcode(status) != 0:
-        return dict(outcome="failed: " + err.strip()[:300], wall=wall, rss_mb=ru.ru_maxrss / 1024)
+        return dict(outcome="failed: " + message, wall=wall, rss_mb=ru.ru_maxrss / 1024)
     r = json.load(open(os.path.join(outdir, "results.json")))["results"]
     r["wall"] = wall
     r["rss_mb"] = ru.ru_maxrss / 1024

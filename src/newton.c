@@ -9,10 +9,10 @@
  * Newton step is round-off divided by the neutral shift: convergence is
  * therefore a small residual with a small step or a negligible Newton
  * decrement (-g.dx <= tol_residual * tol_step). A stable state with a
- * small residual from which the full Newton step does not lower the
- * residual is at Newton's attainable accuracy (round-off, or a mechanism
- * whose linear step creates force at second order): it is kept as the
- * answer. */
+ * small residual from which the Newton step lowers neither the residual
+ * nor, beyond round-off, the energy is at Newton's attainable accuracy
+ * (round-off, or a mechanism whose linear step creates force at second
+ * order): it is kept as the answer. */
 #include "netfrac/newton.h"
 
 #include <math.h>
@@ -170,6 +170,7 @@ int nf_newton_solve(nf_newton *nw, double *x, const nf_newton_params *p,
     double U = 0.0, sigma = 0.0;
     int64_t escaping = 0; /* iterations so far with an indefinite Hessian */
     double g_kept = -1.0; /* residual of x_kept, or < 0: none kept */
+    double U_kept = 0.0;  /* energy of x_kept */
     for (int64_t it = 0;; it++) {
         double t0 = nf_clock();
         nf_system_eval(sys, x, NF_EVAL_ENERGY | NF_EVAL_GRADIENT | NF_EVAL_HESSIAN, &U);
@@ -181,13 +182,11 @@ int nf_newton_solve(nf_newton *nw, double *x, const nf_newton_params *p,
         }
         rep->residual = gmax;
         rep->energy = U;
-        if (!isfinite(U) || !isfinite(gmax)) {
-            rep->reason = NF_NEWTON_NO_DESCENT;
-            break;
-        }
-        /* the step from the kept state did not lower the residual: that
-           state is as converged as Newton can make it */
-        if (g_kept >= 0.0 && gmax >= g_kept) {
+        /* the step from the kept state lowered neither the residual nor,
+           beyond round-off, the energy: that state is as converged as Newton
+           can make it */
+        if (g_kept >= 0.0 && !(gmax < g_kept) &&
+            !(U_kept - U > ENERGY_ROUNDOFF * fabs(U_kept))) {
             memcpy(x, nw->x_kept, (size_t)sys->n_full * sizeof *x);
             rep->residual = g_kept;
             rep->step = 0.0;
@@ -196,6 +195,10 @@ int nf_newton_solve(nf_newton *nw, double *x, const nf_newton_params *p,
             break;
         }
         g_kept = -1.0;
+        if (!isfinite(U) || !isfinite(gmax)) {
+            rep->reason = NF_NEWTON_NO_DESCENT;
+            break;
+        }
         /* a snap-through (shifted steps along negative curvature) may take
            many iterations while the energy keeps falling: those get a budget
            of their own, 9 x max_iter, before the load step is cut */
@@ -258,7 +261,7 @@ int nf_newton_solve(nf_newton *nw, double *x, const nf_newton_params *p,
         }
         if (gmax <= p->tol_residual && stable) {
             memcpy(nw->x_kept, x, (size_t)sys->n_full * sizeof *x);
-            g_kept = gmax;
+            g_kept = gmax, U_kept = U;
         }
         /* Armijo backtracking on the energy */
         t0 = nf_clock();
@@ -289,7 +292,7 @@ int nf_newton_solve(nf_newton *nw, double *x, const nf_newton_params *p,
         if (!accepted) {
             /* no lower energy along the step from a kept state: it stands */
             rep->reason = g_kept >= 0.0 ? NF_NEWTON_CONVERGED : NF_NEWTON_NO_DESCENT;
-            if (g_kept >= 0.0) st->attained++;
+            if (g_kept >= 0.0) st->attained++, rep->step = 0.0;
             break;
         }
         for (int64_t k = 0; k < n; k++)

@@ -29,7 +29,10 @@
  * negative curvature. The convergence test is newton.c's too: max|g| and
  * the last max|dx| under their tolerances with an unshifted last Jacobian;
  * a stationary point that needed a shift is a saddle, left by the same
- * perturbation (nf__newton_perturb) and minimised again.
+ * perturbation (nf__newton_perturb) and minimised again. With direct, the
+ * line search makes newton.c's attainable-accuracy test as well (a stable
+ * state below the residual tolerance, kept, and restored when its step
+ * lowers neither max|g| nor, beyond round-off, the energy).
  *
  * Agreement across ranks: max norms and MUMPS's inertia are exact
  * reductions; sums (energy, mean diagonal) are broadcast from rank 0 after
@@ -467,9 +470,10 @@ static PetscErrorCode line_search(SNESLineSearch ls, void *ctx) {
     double U = ps->U, Ut = 0.0, t = 1.0;
     int accepted = 0;
     /* newton.c's attainable-accuracy test: keep a stable state with a small
-       residual (with a direct factorisation, where stable is proven) */
+       residual whose step is not small (with a direct factorisation, where
+       stable is proven); a small step is newton.c's plain convergence */
     ps->g_kept = -1.0;
-    if (ps->direct && ps->stable) {
+    if (ps->direct && ps->stable && ymax > ps->np->tol_step) {
         PetscReal g0;
         PetscCall(VecNorm(F, NORM_INFINITY, &g0));
         if (g0 <= ps->np->tol_residual) {
@@ -512,10 +516,13 @@ static PetscErrorCode line_search(SNESLineSearch ls, void *ctx) {
     PetscCall(VecScale(Y, t)); /* the update taken, for the convergence test */
     ps->U = Ut;
     PetscCall(SNESComputeFunction(snes, X, F));
-    if (ps->g_kept >= 0.0) {
+    if (ps->g_kept >= 0.0 && t > 0.0) {
         PetscReal g1;
         PetscCall(VecNorm(F, NORM_INFINITY, &g1));
-        if (g1 >= ps->g_kept) { /* the step did not lower the residual */
+        /* the step lowered neither the residual nor, beyond round-off, the
+           energy */
+        if (!(g1 < ps->g_kept) &&
+            !(ps->U_kept - Ut > ENERGY_ROUNDOFF * fabs(ps->U_kept))) {
             PetscCall(VecCopy(ps->X_kept, X));
             PetscCall(VecSet(Y, 0.0));
             ps->U = ps->U_kept;

@@ -430,7 +430,7 @@ static int cmd_decay(int argc, char **argv) {
     nf_decay_result dr;
     nf_decay_curve curve = {0};
     nf_state critical = {0};
-    progress_ctx pc = progress_start(0);
+    progress_ctx pc = progress_start(nf_petsc_rank() != 0);
     int code = parse_args("decay", argc, argv, 1, 1, 0, &a);
     if (code || a.help) {
         if (!code) fputs(usage_decay, stdout);
