@@ -461,7 +461,8 @@ static void test_coarse_diamond(void **st) {
     assert_true(rc.nodes < rf.nodes);
     /* the floppy coarse slab finishes through the attainable-accuracy test */
     print_message("attainable-accuracy stops: coarse %lld, full %lld\n",
-                  (long long)rc.notched_stats.attained, (long long)rf.notched_stats.attained);
+                  (long long)rc.notched_stats.attained,
+                  (long long)rf.notched_stats.attained);
     assert_true(rc.notched_stats.attained > 0);
     assert_true(fabs(rc.h_c / rf.h_c - 1) < HC_TOL);
     assert_true(fabs(rc.gamma0 / rf.gamma0 - 1) < GAMMA_TOL);
