@@ -39,9 +39,12 @@ THREADS = []
 
 
 def error_text(stderr, n=300):
-    """netfrac's message from its standard error, without the progress lines."""
+    """netfrac's message from its standard error, without its progress lines
+    (and GNU time's peak_kb= line, core_table.py's), at most its last n
+    characters."""
     lines = [l for l in stderr.splitlines()
-             if l.strip() and not re.match(r"netfrac: \d+ s: ", l)]
+             if l.strip() and not l.startswith("peak_kb=")
+             and not re.match(r"netfrac: \d+ s: ", l)]
     return " ".join(lines).strip()[-n:]
 
 

@@ -12,7 +12,9 @@ resident memory of each run is GNU time's %M (when /usr/bin/time exists). Times 
 machine's; the per-iteration and per-factorisation times come from the same
 run, so their ratio is meaningful even on a noisy machine.
 """
-import argparse, csv, json, os, re, subprocess, sys, time
+import argparse, csv, json, os, subprocess, sys, time
+
+from coarse_study import error_text  # netfrac's message without progress lines
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
@@ -44,13 +46,10 @@ def main():
                 peak_mb = int(peak[-1][8:]) / 1024 if peak else None
                 wall = time.time() - t0
                 if p.returncode != 0:
-                    # netfrac's message, without its progress lines and GNU time's
-                    msg = " ".join(l for l in p.stderr.splitlines()
-                                   if l.strip() and not l.startswith("peak_kb=")
-                                   and not re.match(r"netfrac: \d+ s: ", l)).strip()
+                    msg = error_text(p.stderr, 200)
                     print(f"{lat} K2/K1={nl} layers={layers}: FAILED {msg}", file=sys.stderr)
                     rows.append(dict(lattice=lat, nonlinearity=nl, layers=layers,
-                                     outcome="failed: " + msg[-200:]))
+                                     outcome="failed: " + msg))
                     continue
                 r = json.load(open(os.path.join(d, "results.json")))["results"]
                 sv = r["solver"]

@@ -144,7 +144,7 @@ struct nf_petsc {
     int saddle;         /* the last SNES stopped at a stationary non-minimum */
     double g_kept;      /* max|g| at X_kept, or < 0: none kept */
     double U_kept;      /* energy at X_kept */
-    int attained;       /* the step from X_kept did not lower max|g|: X is X_kept */
+    int attained;       /* the step from X_kept gained nothing: X is X_kept */
     int64_t its;        /* Newton iterations of this solve (all restarts) */
     int64_t escaping;   /* ... with a shifted Jacobian */
     double U;           /* energy at X */

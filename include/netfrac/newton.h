@@ -29,8 +29,9 @@ typedef struct nf_solver_stats {
     int64_t step_cuts;      /* load steps halved after a failure */
     int64_t saddle_escapes; /* converged points rejected as not minima */
     int64_t attained;       /* converged at Newton's attainable accuracy: a stable
-                               state with a small residual that the next full step
-                               did not lower (newton.c) */
+                               state with a small residual from which the step
+                               lowered neither the residual nor, beyond round-off,
+                               the energy (newton.c) */
     double t_assembly, t_factor, t_solve, t_linesearch, t_total;
 } nf_solver_stats;
 

@@ -12,7 +12,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 #include <unistd.h>
 
 #include "netfrac/config.h"
@@ -260,22 +259,16 @@ typedef struct progress_ctx {
     int tty;       /* stderr is a terminal */
     int log;       /* stderr is a file or pipe: timed plain lines */
     int shown;     /* a progress line is on screen */
-    double t0;     /* monotonic clock at the start [s] */
+    double t0;     /* nf_clock() at the start [s] */
     double t_last; /* when the last plain line was written [s] */
 } progress_ctx;
-
-static double monotonic_s(void) {
-    struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
-    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
 
 static progress_ctx progress_start(int quiet) {
     progress_ctx p = {0};
     if (quiet) return p;
     p.tty = isatty(STDERR_FILENO);
     p.log = !p.tty;
-    p.t0 = p.t_last = monotonic_s();
+    p.t0 = p.t_last = nf_clock();
     return p;
 }
 
@@ -286,7 +279,7 @@ static void progress(void *ctx, const char *phase, double h_over_h0, double stre
                 stretch_max);
         p->shown = 1;
     } else if (p->log) {
-        const double t = monotonic_s();
+        const double t = nf_clock();
         if (t - p->t_last < PROGRESS_LOG_INTERVAL_S) return;
         p->t_last = t;
         fprintf(stderr, "netfrac: %.0f s: %s  h/h0 = %.6f  max L/L_f = %.6f\n", t - p->t0,
