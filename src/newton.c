@@ -160,6 +160,10 @@ void nf__newton_perturb(const nf_system *sys, double *x, double size, int64_t se
     }
 }
 
+int nf__newton_kept_stands(double g, double g_kept, double U, double U_kept) {
+    return !(g < g_kept) && !(U_kept - U > ENERGY_ROUNDOFF * fabs(U_kept));
+}
+
 int nf_newton_solve(nf_newton *nw, double *x, const nf_newton_params *p,
                     nf_solver_stats *st, nf_newton_report *rep) {
     if (nw->petsc) return nf_petsc_solve(nw->petsc, x, p, st, rep);
@@ -185,8 +189,7 @@ int nf_newton_solve(nf_newton *nw, double *x, const nf_newton_params *p,
         /* the step from the kept state lowered neither the residual nor,
            beyond round-off, the energy: that state is as converged as Newton
            can make it */
-        if (g_kept >= 0.0 && !(gmax < g_kept) &&
-            !(U_kept - U > ENERGY_ROUNDOFF * fabs(U_kept))) {
+        if (g_kept >= 0.0 && nf__newton_kept_stands(gmax, g_kept, U, U_kept)) {
             memcpy(x, nw->x_kept, (size_t)sys->n_full * sizeof *x);
             rep->residual = g_kept;
             rep->step = 0.0;

@@ -519,10 +519,7 @@ static PetscErrorCode line_search(SNESLineSearch ls, void *ctx) {
     if (ps->g_kept >= 0.0 && t > 0.0) {
         PetscReal g1;
         PetscCall(VecNorm(F, NORM_INFINITY, &g1));
-        /* the step lowered neither the residual nor, beyond round-off, the
-           energy */
-        if (!(g1 < ps->g_kept) &&
-            !(ps->U_kept - Ut > ENERGY_ROUNDOFF * fabs(ps->U_kept))) {
+        if (nf__newton_kept_stands(g1, ps->g_kept, Ut, ps->U_kept)) {
             PetscCall(VecCopy(ps->X_kept, X));
             PetscCall(VecSet(Y, 0.0));
             ps->U = ps->U_kept;

@@ -87,6 +87,12 @@ int nf_newton_solve(nf_newton *nw, double *x, const nf_newton_params *p,
  * backends so they leave a saddle the same way. */
 void nf__newton_perturb(const nf_system *sys, double *x, double size, int64_t seed);
 
+/* The attainable-accuracy test, shared by the backends: the step from a kept
+ * stable state (residual g_kept, energy U_kept) reached residual g and energy
+ * U, and lowered neither the residual nor, beyond round-off, the energy, so
+ * the kept state is the answer. */
+int nf__newton_kept_stands(double g, double g_kept, double U, double U_kept);
+
 /* Seconds on a monotonic clock. */
 double nf_clock(void);
 
