@@ -59,6 +59,7 @@ add_library(netfrac_core STATIC
   src/lammps.c
   src/figures.c
   src/decay.c
+  src/petsc_options.c
   src/petsc_backend.c
 )
 target_include_directories(netfrac_core PUBLIC include PRIVATE src ${CHOLMOD_INCLUDE_DIR})

@@ -33,6 +33,7 @@
 #include <string.h>
 #include <strings.h>
 
+#include "netfrac/petsc_options.h"
 #include "netfrac/status.h"
 #include "netfrac/version.h"
 
@@ -58,8 +59,9 @@ typedef struct range {
 } range;
 
 /* KF_PATH: string is a path, resolved against the case file dir; KF_AUTO: a
- * real whose absence (NAN) means "chosen by the program" */
-enum { KF_PATH = 1, KF_AUTO = 2 };
+ * real whose absence (NAN) means "chosen by the program"; KF_PETSC: options
+ * for PETSc, only the reviewed set of petsc_options.h */
+enum { KF_PATH = 1, KF_AUTO = 2, KF_PETSC = 4 };
 
 typedef struct key_def {
     const char *section, *key;
@@ -195,8 +197,8 @@ static const key_def keys[] = {
        "equilibrium solver: CHOLMOD here, or PETSc over the MPI ranks"),
     KE("solver", "petsc_solver", solver.petsc_solver, "direct", petsc_solver_names,
        "petsc: MUMPS Cholesky with inertia, or CG + GAMG"),
-    KS("solver", "petsc_options", solver.petsc_options, "", 0,
-       "petsc: extra options, e.g. -ksp_rtol 1e-12 -pc_type hypre"),
+    KS("solver", "petsc_options", solver.petsc_options, "", KF_PETSC,
+       "petsc: solver options from a reviewed set, e.g. -ksp_rtol 1e-12 -pc_type hypre"),
 
     KB("output", "curves", write_curves, "true", "write notched.csv, unnotched.csv"),
     KB("output", "vtk", write_vtk, "false",
@@ -265,7 +267,10 @@ static void allowed_text(const key_def *k, char *buf, size_t n) {
         return;
     }
     if (k->type == KT_STRING) {
-        snprintf(buf, n, (k->flags & KF_PATH) ? "a file path or empty" : "text");
+        snprintf(buf, n, "%s",
+                 (k->flags & KF_PATH)    ? "a file path or empty"
+                 : (k->flags & KF_PETSC) ? "PETSc solver options of a reviewed set"
+                                         : "text");
         return;
     }
     if (k->type == KT_TRIPLE) {
@@ -321,6 +326,14 @@ static int bad_value(const key_def *k, const char *text, const char *why) {
     expected_text(k, exp, sizeof exp);
     return nf_error(NF_EINVAL, "%s.%s = '%s': %s (expected %s)", k->section, k->key, text,
                     why, exp);
+}
+
+/* solver.petsc_options: only the reviewed set (petsc_options.h). */
+static int check_petsc_options(const key_def *k, const char *text) {
+    char why[2560];
+    if (nf_petsc_options_check(text, why, sizeof why) < 0)
+        return nf_error(NF_EINVAL, "%s.%s = '%s': %s", k->section, k->key, text, why);
+    return NF_OK;
 }
 
 /* Strict real: the whole text, finite, no hex. */
@@ -423,6 +436,7 @@ static int parse_value(const key_def *k, const char *text, void *dst,
             snprintf(why, sizeof why, "too long (at most %zu characters)", k->size - 1);
             return bad_value(k, text, why);
         }
+        if (k->flags & KF_PETSC) NF_TRY(check_petsc_options(k, text));
         if ((k->flags & KF_PATH) && base_dir && text[0] && text[0] != '/')
             snprintf(s, k->size, "%s/%s", base_dir, text);
         else
@@ -911,6 +925,8 @@ int nf_case_validate(const nf_case *c) {
             int64_t x = *(const int64_t *)cfield(c, k);
             if (!in_range(&k->r, (double)x))
                 return bad_value(k, value_text(c, i, v, sizeof v), "out of range");
+        } else if (k->type == KT_STRING && (k->flags & KF_PETSC)) {
+            NF_TRY(check_petsc_options(k, (const char *)cfield(c, k)));
         }
     }
     return NF_OK;

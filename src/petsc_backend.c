@@ -46,6 +46,7 @@
 #include <string.h>
 
 #include "netfrac/newton.h"
+#include "netfrac/petsc_options.h"
 #include "netfrac/status.h"
 
 static char cli_options[4096]; /* PETSc options taken from the command line */
@@ -238,6 +239,10 @@ static int initialise(const nf_solver_params *sp) {
     PetscBool init = PETSC_FALSE;
     PetscInitialized(&init);
     if (init) return NF_OK;
+    char why[2560]; /* the case's options were checked at parsing: again, in case */
+    if (nf_petsc_options_check(sp->petsc_options, why, sizeof why) < 0)
+        return nf_error(NF_EINVAL, "solver.petsc_options = '%s': %s", sp->petsc_options,
+                        why);
     static char words[sizeof cli_options + sizeof sp->petsc_options + 2];
     static char *args[512];
     int n = 0;

@@ -150,6 +150,70 @@ static void test_parse_errors(void **state) {
     }
 }
 
+/* solver.petsc_options is data: options that start programs, read files or
+ * write outside --out are refused by name, from a file and from --set, and
+ * the case is left unchanged (issue 18, item 1). */
+static void test_petsc_options(void **state) {
+    static const char *const refused[][2] = {
+        {"-start_in_debugger /tmp/evil.sh", "-start_in_debugger"},
+        {"-on_error_attach_debugger", "-on_error_attach_debugger"},
+        {"-ksp_rtol 1e-12 -log_view :/tmp/anywhere.txt", "-log_view"},
+        {"-options_file /etc/passwd", "-options_file"},
+        {"-ksp_view", "-ksp_view"},
+        {"-ksp_monitor", "-ksp_monitor"},
+        {"-ksp_type cg:/tmp/x", "cg:/tmp/x"},
+        {"-pc_type ../hypre", "../hypre"},
+        {"hypre", "hypre"},
+        {"-ksp_rtol 1e-12 1e-11", "1e-11"},
+        {"-mat_mumps_icntl_x 1", "-mat_mumps_icntl_x"},
+        {"-mat_mumps_icntl_", "-mat_mumps_icntl_"},
+    };
+    static const char *const accepted[] = {
+        "",
+        "-ksp_rtol 1e-12 -pc_type hypre",
+        "  -ksp_type\tcg   -pc_gamg_threshold -1 ",
+        "-mat_mumps_icntl_14 50 -mat_mumps_cntl_1 0.01",
+        "-pc_type gamg -pc_gamg_agg_nsmooths 1 -ksp_initial_guess_nonzero",
+    };
+    nf_case c, ref;
+    nf_case_default(&c);
+    nf_case_default(&ref);
+    for (size_t i = 0; i < sizeof refused / sizeof refused[0]; i++) {
+        char a[256];
+        snprintf(a, sizeof a, "solver.petsc_options=%s", refused[i][0]);
+        nf_error_clear();
+        int rc = nf_case_set(&c, a);
+        if (rc != NF_EINVAL) print_error("'%s' gave %d\n", a, rc);
+        assert_int_equal(rc, NF_EINVAL);
+        assert_contains(nf_error_message(), "solver.petsc_options");
+        assert_contains(nf_error_message(), refused[i][1]);
+        assert_memory_equal(&c, &ref, sizeof c);
+    }
+    for (size_t i = 0; i < sizeof accepted / sizeof accepted[0]; i++) {
+        char a[256];
+        snprintf(a, sizeof a, "solver.petsc_options=%s", accepted[i]);
+        if (nf_case_set(&c, a) != NF_OK) print_error("'%s': %s\n", a, nf_error_message());
+        assert_int_equal(nf_case_set(&c, a), NF_OK);
+        assert_int_equal(nf_case_validate(&c), NF_OK);
+    }
+    /* a value written into the struct directly is checked by validation too */
+    snprintf(c.solver.petsc_options, sizeof c.solver.petsc_options,
+             "-start_in_debugger noxterm");
+    assert_int_equal(nf_case_validate(&c), NF_EINVAL);
+    assert_contains(nf_error_message(), "-start_in_debugger");
+    /* and in a case file */
+    char path[] = "/tmp/nf_petsc_optsXXXXXX";
+    int fd = mkstemp(path);
+    assert_true(fd >= 0);
+    const char text[] = "[solver]\npetsc_options = -log_view :/tmp/nf_written\n";
+    assert_int_equal(write(fd, text, sizeof text - 1), (ssize_t)(sizeof text - 1));
+    close(fd);
+    nf_case_default(&c);
+    assert_int_equal(nf_case_read_file(&c, path), NF_EINVAL);
+    assert_contains(nf_error_message(), "-log_view");
+    unlink(path);
+}
+
 static void test_message_style(void **state) {
     nf_case c;
     nf_case_default(&c);
@@ -607,9 +671,9 @@ static void test_cross_checks(void **state) {
 /* The examples a user copies: default.ini is the built-in default, and every
  * example reads and validates. */
 static void test_examples(void **state) {
-    static const char *const examples[] = {"default.ini",   "square_k2k1_1e4.ini",
-                                           "hexagonal_prestressed.ini", "table_law.ini",
-                                           "bcc_3d.ini",    "diamond_111.ini"};
+    static const char *const examples[] = {
+        "default.ini",   "square_k2k1_1e4.ini", "hexagonal_prestressed.ini",
+        "table_law.ini", "bcc_3d.ini",          "diamond_111.ini"};
     char path[NF_PATH_MAX];
     for (size_t i = 0; i < sizeof examples / sizeof examples[0]; i++) {
         nf_case c, d;
@@ -653,6 +717,7 @@ int main(void) {
         cmocka_unit_test(test_defaults),
         cmocka_unit_test(test_long_line),
         cmocka_unit_test(test_parse_errors),
+        cmocka_unit_test(test_petsc_options),
         cmocka_unit_test(test_message_style),
         cmocka_unit_test(test_unknown_names),
         cmocka_unit_test(test_set_overrides),

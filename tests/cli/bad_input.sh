@@ -55,6 +55,23 @@ expect nonmonotone_table  strand.table      nonmonotone.csv -- --set strand.law=
 expect missing_case_file  "case file"       nowhere.ini    -- "$tmp/nowhere.ini"
 expect L0_and_stretch_f   strand.L0         strand.stretch_f -- --set strand.L0=0.1 \
                                                               --set strand.stretch_f=8
+# a case key must not run a program or write outside --out (PETSc's option
+# database can do both); refused at parsing, whatever the backend
+printf '#!/bin/sh\ntouch "%s/ran"\n' "$tmp" >"$tmp/evil.sh"
+chmod +x "$tmp/evil.sh"
+expect petsc_debugger     solver.petsc_options -start_in_debugger -- --set solver.backend=petsc \
+                                                              --set "solver.petsc_options=-start_in_debugger $tmp/evil.sh"
+expect petsc_log_view     solver.petsc_options -log_view   -- \
+                                                              --set "solver.petsc_options=-log_view :$tmp/log.txt"
+printf '[solver]\nbackend = petsc\npetsc_options = -ksp_rtol 1e-9 -options_file %s/evil.sh\n' \
+    "$tmp" >"$tmp/evil.ini"
+expect petsc_options_file solver.petsc_options -options_file -- "$tmp/evil.ini"
+for f in ran log.txt; do
+    if [ -e "$tmp/$f" ]; then
+        failed=$((failed + 1))
+        echo "FAIL  petsc options: $tmp/$f was written"
+    fi
+done
 
 echo "$pass passed, $failed failed"
 [ "$failed" -eq 0 ]
