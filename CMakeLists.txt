@@ -65,7 +65,7 @@ add_library(netfrac_core STATIC
 target_include_directories(netfrac_core PUBLIC include PRIVATE src ${CHOLMOD_INCLUDE_DIR})
 target_link_libraries(netfrac_core PUBLIC PkgConfig::INIH PkgConfig::CJSON PkgConfig::PLPLOT
   PkgConfig::GSL PkgConfig::LAPACK
-  ${CHOLMOD_LIBRARY} ${SUITESPARSECONFIG_LIBRARY} m)
+  ${CHOLMOD_LIBRARY} ${SUITESPARSECONFIG_LIBRARY} ${CMAKE_DL_LIBS} m)
 if(OpenMP_C_FOUND)
   target_link_libraries(netfrac_core PUBLIC OpenMP::OpenMP_C)
 endif()

@@ -1,6 +1,10 @@
 /* bench_factor.c - time one assembly, one numeric factorisation and one
- * solve of the notched-sample Hessian, against each other in the same run.
- * Usage: bench_factor [lattice] [layers] [repeats] */
+ * solve of the notched-sample Hessian, against each other in the same run;
+ * and the factorisation with CHOLMOD's own OpenMP teams (the baseline)
+ * against the inline regions netfrac uses (linsolve.c), interleaved rep by
+ * rep, with the largest difference between the two solutions (0: the same
+ * arithmetic). Usage: bench_factor [lattice] [layers] [repeats] */
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -43,12 +47,21 @@ int main(int argc, char **argv) {
     const double lambda = 1.5;
     for (int64_t k = 0; k < sys->n_full; k++)
         x[k] = net->X[k] * (k % 2 ? lambda : 1.0);
-    double U, t_as = 0, t_f = 0, t_s = 0;
+    double *b_teams = malloc(sizeof(double) * sys->n_free);
+    double U, t_as = 0, t_f = 0, t_s = 0, t_f_teams = 0, diff = 0;
     int posdef = 0;
     for (int r = 0; r < reps; r++) {
         t0 = nf_clock();
         nf_system_eval(sys, x, NF_EVAL_ENERGY | NF_EVAL_GRADIENT | NF_EVAL_HESSIAN, &U);
         t_as += nf_clock() - t0;
+        nf__linsolve_inline_openmp(0); /* the baseline: CHOLMOD's teams */
+        t0 = nf_clock();
+        nf_linsolve_factor(ls, 0.0, &posdef);
+        t_f_teams += nf_clock() - t0;
+        for (int64_t k = 0; k < sys->n_free; k++)
+            b_teams[k] = sys->g[sys->free_coord[k]];
+        nf_linsolve_solve(ls, b_teams, b_teams);
+        nf__linsolve_inline_openmp(1);
         t0 = nf_clock();
         nf_linsolve_factor(ls, 0.0, &posdef);
         t_f += nf_clock() - t0;
@@ -57,6 +70,8 @@ int main(int argc, char **argv) {
         t0 = nf_clock();
         nf_linsolve_solve(ls, b, b);
         t_s += nf_clock() - t0;
+        for (int64_t k = 0; k < sys->n_free; k++)
+            diff = fmax(diff, fabs(b[k] - b_teams[k]));
     }
     printf("%s layers=%lld nodes=%lld dofs=%lld nnz(H)=%lld nnz(L)=%lld ordering=%s "
            "posdef=%d\n",
@@ -67,10 +82,13 @@ int main(int argc, char **argv) {
         "analysis %.4f s; per call: assembly %.5f s, factorisation %.5f s, solve %.5f s; "
         "factorisation/assembly = %.2f\n",
         t_an, t_as / reps, t_f / reps, t_s / reps, t_f / t_as);
+    printf("factorisation with CHOLMOD's OpenMP teams %.5f s, inline %.5f s: ratio %.2f; "
+           "max |x_teams - x_inline| = %.3g\n",
+           t_f_teams / reps, t_f / reps, t_f_teams / t_f, diff);
     nf_linsolve_destroy(&ls);
     nf_system_destroy(&sys);
     nf_network_destroy(&net);
     nf_strand_destroy(&law);
-    free(x), free(b);
+    free(x), free(b), free(b_teams);
     return 0;
 }

@@ -7,15 +7,30 @@
  * symbolic analysis (fill-reducing ordering, elimination tree, supernodes)
  * is done once; each factor call is numeric only.
  *
- * Threads. CHOLMOD's supernodal kernels open OpenMP teams of a fixed size
- * (4, whatever OMP_NUM_THREADS says); on a 2-core machine the team's futex
- * traffic made a factorisation 1.5x slower (bench_factor, triangular, 160
- * layers: 0.33 s vs 0.22 s), so teams are made dynamic. A threaded BLAS did
- * not pay at these supernode sizes (0.22 s with 1 or 2 OpenBLAS threads) and
- * oversubscribes the cores beside the OpenMP team, so OpenBLAS is set to one
+ * Threads. Debian's CHOLMOD 3.0 wraps small per-supernode loops (zeroing a
+ * supernode, scattering its relative map, assembling updates) in OpenMP
+ * parallel regions of a fixed team size (CHOLMOD_OMP_NUM_THREADS = 4, fixed at
+ * its compile time). Each region does microseconds of work, but libgomp's
+ * team start and end cost a futex call each, even for a team of one thread:
+ * on this project's machine the regions took three quarters of a
+ * factorisation, and no run-time setting removes them (OMP_NUM_THREADS,
+ * OMP_THREAD_LIMIT, OMP_DYNAMIC, OMP_WAIT_POLICY and max-active-levels were
+ * measured: doc/benchmarks.md §7). CHOLMOD 3.0 has no control of its own.
+ * So this file defines GOMP_parallel, the one libgomp entry point CHOLMOD
+ * calls: while the calling thread is inside a CHOLMOD call of this file the
+ * region runs inline, as one thread (what OpenMP does for an inactive
+ * region: omp_get_thread_num() = 0, omp_get_num_threads() = 1, so the same
+ * arithmetic in the same order); everywhere else (netfrac's own assembly
+ * loops) it forwards to libgomp's. The definition in the executable takes
+ * precedence over libgomp's for every shared library (ELF interposition).
+ * nf__linsolve_inline_openmp(0) restores CHOLMOD's teams, for benchmarks.
+ * A threaded BLAS did not pay at these supernode sizes and would
+ * oversubscribe the cores beside the assembly, so OpenBLAS is set to one
  * thread unless OPENBLAS_NUM_THREADS says otherwise. */
+#define _GNU_SOURCE /* dlvsym, RTLD_NEXT */
 #include "netfrac/linsolve.h"
 
+#include <dlfcn.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -31,10 +46,42 @@ extern void openblas_set_num_threads(int) __attribute__((weak));
 
 static void set_thread_policy(void) {
 #ifdef _OPENMP
-    omp_set_dynamic(1);
+    omp_set_dynamic(1); /* when CHOLMOD's teams are restored: fewer when loaded */
 #endif
     if (openblas_set_num_threads && !getenv("OPENBLAS_NUM_THREADS"))
         openblas_set_num_threads(1);
+}
+
+/* ---- CHOLMOD's OpenMP regions run inline (see the top of the file) ---- */
+
+typedef void (*gomp_parallel_fn)(void (*)(void *), void *, unsigned, unsigned);
+
+static _Thread_local int in_cholmod; /* this thread is inside a CHOLMOD call */
+static int inline_openmp = 1;        /* nf__linsolve_inline_openmp */
+
+void nf__linsolve_inline_openmp(int on) {
+    inline_openmp = on;
+}
+
+/* libgomp's entry point for "#pragma omp parallel": fn(data) on a team of
+ * num_threads (0: the default), flags the proc_bind policy. */
+void GOMP_parallel(void (*fn)(void *), void *data, unsigned num_threads, unsigned flags) {
+    static gomp_parallel_fn next;
+    if (in_cholmod && inline_openmp) {
+        fn(data);
+        return;
+    }
+    gomp_parallel_fn f = __atomic_load_n(&next, __ATOMIC_ACQUIRE);
+    if (!f) {
+        f = (gomp_parallel_fn)dlvsym(RTLD_NEXT, "GOMP_parallel", "GOMP_4.0");
+        if (!f) f = (gomp_parallel_fn)dlsym(RTLD_NEXT, "GOMP_parallel");
+        if (!f) { /* no OpenMP runtime behind us: one thread is still correct */
+            fn(data);
+            return;
+        }
+        __atomic_store_n(&next, f, __ATOMIC_RELEASE);
+    }
+    f(fn, data, num_threads, flags);
 }
 
 struct nf_linsolve {
@@ -73,7 +120,9 @@ int nf_linsolve_create(int64_t n, const int64_t *Ap, const int64_t *Ai, double *
     A->dtype = CHOLMOD_DOUBLE;
     A->sorted = 1;
     A->packed = 1;
+    in_cholmod = 1;
     ls->L = cholmod_l_analyze(A, &ls->c);
+    in_cholmod = 0;
     if (!ls->L) {
         int st = ls->c.status;
         nf_linsolve_destroy(&ls);
@@ -103,7 +152,9 @@ void nf_linsolve_destroy(nf_linsolve **p) {
 int nf_linsolve_factor(nf_linsolve *ls, double shift, int *posdef) {
     double beta[2] = {shift, 0.0};
     *posdef = 0;
+    in_cholmod = 1;
     int ok = cholmod_l_factorize_p(&ls->A, beta, NULL, 0, ls->L, &ls->c);
+    in_cholmod = 0;
     if (ls->c.status == CHOLMOD_NOT_POSDEF || (ok && ls->L->minor < ls->L->n))
         return NF_OK;
     if (!ok || ls->c.status < 0)
@@ -124,8 +175,11 @@ int nf_linsolve_solve(nf_linsolve *ls, const double *b, double *x) {
     B.x = (void *)b;
     B.xtype = CHOLMOD_REAL;
     B.dtype = CHOLMOD_DOUBLE;
-    if (!cholmod_l_solve2(CHOLMOD_A, ls->L, &B, NULL, &ls->X, NULL, &ls->Y, &ls->E,
-                          &ls->c))
+    in_cholmod = 1;
+    int ok = cholmod_l_solve2(CHOLMOD_A, ls->L, &B, NULL, &ls->X, NULL, &ls->Y, &ls->E,
+                              &ls->c);
+    in_cholmod = 0;
+    if (!ok)
         return nf_error(NF_ESOLVER, "CHOLMOD solve failed (status %d)", ls->c.status);
     memmove(x, ls->X->x, (size_t)ls->n * sizeof *x);
     return NF_OK;

@@ -29,6 +29,9 @@ int nf_linsolve_factor(nf_linsolve *ls, double shift, int *posdef);
  * may alias). */
 int nf_linsolve_solve(nf_linsolve *ls, const double *b, double *x);
 
+/* 1 (the default): CHOLMOD's per-supernode OpenMP regions run inline on the
+ * calling thread; 0: as CHOLMOD opens them (linsolve.c; for benchmarks). */
+void nf__linsolve_inline_openmp(int on);
 /* Nonzeros in the factor (fill), and the ordering method CHOLMOD chose. */
 int64_t nf_linsolve_factor_nnz(const nf_linsolve *ls);
 const char *nf_linsolve_ordering(const nf_linsolve *ls);
