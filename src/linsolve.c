@@ -56,11 +56,16 @@ static void set_thread_policy(void) {
 
 typedef void (*gomp_parallel_fn)(void (*)(void *), void *, unsigned, unsigned);
 
-static _Thread_local int in_cholmod; /* this thread is inside a CHOLMOD call */
-static int inline_openmp = 1;        /* nf__linsolve_inline_openmp */
+static _Thread_local int in_cholmod;  /* this thread is inside a CHOLMOD call */
+static _Thread_local int64_t inlined; /* regions this thread ran inline */
+static int inline_openmp = 1;         /* nf__linsolve_inline_openmp */
 
 void nf__linsolve_inline_openmp(int on) {
     inline_openmp = on;
+}
+
+int64_t nf__linsolve_inlined_regions(void) {
+    return inlined;
 }
 
 /* libgomp's entry point for "#pragma omp parallel": fn(data) on a team of
@@ -68,6 +73,7 @@ void nf__linsolve_inline_openmp(int on) {
 void GOMP_parallel(void (*fn)(void *), void *data, unsigned num_threads, unsigned flags) {
     static gomp_parallel_fn next;
     if (in_cholmod && inline_openmp) {
+        inlined++;
         fn(data);
         return;
     }

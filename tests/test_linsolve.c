@@ -10,6 +10,9 @@
 #include <cmocka.h>
 #include <math.h>
 #include <stdlib.h>
+#ifdef _OPENMP
+#include <omp.h>
+#endif
 
 #include "netfrac/linsolve.h"
 #include "netfrac/status.h"
@@ -133,12 +136,53 @@ static void test_indefinite_large(void **st) {
     check_indefinite(150);
 }
 
+/* CHOLMOD's OpenMP regions run inline (linsolve.c): the same factor and
+ * solution as with CHOLMOD's own teams, bit for bit, on a supernodal factor
+ * (the 150 x 150 grid); and OpenMP regions outside CHOLMOD still get their
+ * threads (the interposed GOMP_parallel forwards to libgomp). */
+static void test_inline_openmp(void **st) {
+    (void)st;
+    csc A = laplacian(150, 0.01, 4.01);
+    double *b = malloc(sizeof(double) * A.n), *x[2];
+    for (int64_t k = 0; k < A.n; k++)
+        b[k] = cos(0.11 * k);
+    for (int mode = 0; mode < 2; mode++) {
+        nf__linsolve_inline_openmp(mode);
+        nf_linsolve *ls = NULL;
+        int posdef = 0;
+        x[mode] = malloc(sizeof(double) * A.n);
+        assert_int_equal(nf_linsolve_create(A.n, A.Ap, A.Ai, A.Ax, &ls), NF_OK);
+        int64_t before = nf__linsolve_inlined_regions();
+        assert_int_equal(nf_linsolve_factor(ls, 0.0, &posdef), NF_OK);
+        assert_int_equal(posdef, 1);
+        assert_int_equal(nf_linsolve_solve(ls, b, x[mode]), NF_OK);
+        /* the factor is supernodal: CHOLMOD opened regions, inline iff mode */
+        if (mode)
+            assert_true(nf__linsolve_inlined_regions() > before);
+        else
+            assert_true(nf__linsolve_inlined_regions() == before);
+        nf_linsolve_destroy(&ls);
+    }
+    nf__linsolve_inline_openmp(1);
+    assert_memory_equal(x[0], x[1], sizeof(double) * A.n);
+#ifdef _OPENMP
+    int team = 0;
+#pragma omp parallel num_threads(2)
+    {
+#pragma omp master
+        team = omp_get_num_threads();
+    }
+    assert_int_equal(team, 2);
+#endif
+    free(b), free(x[0]), free(x[1]);
+    csc_free(&A);
+}
+
 int main(void) {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_solve_small),
-        cmocka_unit_test(test_solve_large),
-        cmocka_unit_test(test_indefinite_small),
-        cmocka_unit_test(test_indefinite_large),
+        cmocka_unit_test(test_solve_small),      cmocka_unit_test(test_solve_large),
+        cmocka_unit_test(test_indefinite_small), cmocka_unit_test(test_indefinite_large),
+        cmocka_unit_test(test_inline_openmp),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

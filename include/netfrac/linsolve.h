@@ -32,6 +32,8 @@ int nf_linsolve_solve(nf_linsolve *ls, const double *b, double *x);
 /* 1 (the default): CHOLMOD's per-supernode OpenMP regions run inline on the
  * calling thread; 0: as CHOLMOD opens them (linsolve.c; for benchmarks). */
 void nf__linsolve_inline_openmp(int on);
+/* OpenMP regions of CHOLMOD this thread has run inline so far. */
+int64_t nf__linsolve_inlined_regions(void);
 /* Nonzeros in the factor (fill), and the ordering method CHOLMOD chose. */
 int64_t nf_linsolve_factor_nnz(const nf_linsolve *ls);
 const char *nf_linsolve_ordering(const nf_linsolve *ls);
