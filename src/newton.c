@@ -16,6 +16,7 @@
 #include "netfrac/newton.h"
 
 #include <math.h>
+#include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
@@ -205,8 +206,10 @@ int nf_newton_solve(nf_newton *nw, double *x, const nf_newton_params *p,
         /* a snap-through (shifted steps along negative curvature) may take
            many iterations while the energy keeps falling: those get a budget
            of their own, 9 x max_iter, before the load step is cut */
-        if (it >=
-            p->max_iter + (escaping < 9 * p->max_iter ? escaping : 9 * p->max_iter)) {
+        const int64_t extra =
+            p->max_iter > INT64_MAX / 10 ? INT64_MAX / 10 : 9 * p->max_iter;
+        if (it >= (p->max_iter > INT64_MAX / 10 ? INT64_MAX / 10 : p->max_iter) +
+                      (escaping < extra ? escaping : extra)) {
             rep->reason = NF_NEWTON_MAX_ITER;
             break;
         }

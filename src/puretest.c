@@ -276,6 +276,13 @@ static int load(driver *d, sample *s, double h_stop, int stop_at_rupture, int *o
                 dh = fmin(dh, OVERSHOOT * (1.0 - s->stretch) / slope + 1e-9 * h0);
         }
         if (s->h + dh > h_stop) dh = h_stop - s->h;
+        if (!(s->h + dh > s->h)) /* below the resolution of h: it would never move */
+            return nf_error(
+                NF_EINVAL,
+                "%s sample: the load step %.3g h0 does not change h/h0 = "
+                "%.17g in double precision (solver.dh_initial, dh_min, dh_max "
+                "must be at least about 1e-15 of h/h0)",
+                s->phase, dh / h0, s->h / h0);
         predict(s, s->h + dh);
         int reason;
         int rc = solve_at(s, s->h + dh, &reason);

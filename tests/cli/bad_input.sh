@@ -48,6 +48,10 @@ expect nonlinearity_neg   strand.nonlinearity "'-2'"       -- --set strand.nonli
 expect malformed_number   strand.f_f        "'1.0x'"       -- --set strand.f_f=1.0x
 expect malformed_in_file  strand.f_f        "1.0x"         -- "$DATA/case_bad_number.ini"
 expect layers_too_few     network.layers    "'3'"          -- --set network.layers=3
+expect dh_below_resolution solver.dh_initial 1e-300        -- --set network.layers=4 \
+                                                              --set solver.dh_min=1e-300 \
+                                                              --set solver.dh_initial=1e-300 \
+                                                              --set solver.dh_max=1e-300
 expect missing_table      strand.table      missing.csv    -- --set strand.law=table \
                                                               --set "strand.table=$tmp/missing.csv"
 expect nonmonotone_table  strand.table      nonmonotone.csv -- --set strand.law=table \
