@@ -12,7 +12,28 @@
  * small residual from which the Newton step lowers neither the residual
  * nor, beyond round-off, the energy is at Newton's attainable accuracy
  * (round-off, or a mechanism whose linear step creates force at second
- * order): it is kept as the answer. */
+ * order): it is kept as the answer.
+ *
+ * Two safeguards for networks with mechanisms (honeycomb, diamond, the
+ * floppy flanks of a notched square lattice; methods.md §4, "Floppy
+ * networks"):
+ *  - a trust region in strand geometry: a step is shortened so that no
+ *    strand's end-to-end vector changes by more than STRAND_STEP_MAX of its
+ *    rest length (nf_system_strand_step_max). Near-singular Hessians make
+ *    Newton steps of several L0 along soft modes; the quadratic model of a
+ *    strand is not trustworthy that far, and such steps land in indefinite
+ *    regions that take tens of shifted iterations to leave. The measure is
+ *    relative to each strand's own length, so coarse strands of a coarse-
+ *    grained sample, and the smooth large displacements of a big load step,
+ *    are not held back.
+ *  - the shift ladder remembers the shift that ended the last climb from the
+ *    neutral shift and, when the neutral shift fails again, starts one rung
+ *    below it instead of at FIRST_SHIFT (the same rung is found in 2
+ *    factorisations instead of about 6);
+ *  - a stable step that lies in floppy modes (Rayleigh quotient below
+ *    FLOPPY_STEP of the mean diagonal) is extrapolated to 3 or 2 times its
+ *    length when that lowers the energy: along a mechanism of strands at rest
+ *    length the energy is quartic, and a Newton step goes a third of the way. */
 #include "netfrac/newton.h"
 
 #include <math.h>
@@ -36,14 +57,24 @@
  * stress-free honeycomb next to a coarse region, ~1e-4 of the diagonal) and
  * changes the energy by ~residual^2/stiffness, nothing. */
 #define ROUNDOFF_RESIDUAL 1e-5
+/* Trust region: the largest change of a strand's end-to-end vector in one
+ * step, relative to its rest length (chosen by measurement, methods.md §4). */
+#define STRAND_STEP_MAX 0.5
+/* A step whose Rayleigh quotient dx'H dx / |dx|^2 is below this fraction of
+   the mean diagonal lies in floppy modes (measured: the steps of triangular,
+   square and honeycomb samples stay above 2e-5, diamond's slack-strand tail
+   lies at 1e-9 - 1e-5; methods.md §4). */
+#define FLOPPY_STEP 1e-5
 
 struct nf_newton {
     nf_system *sys;
     nf_linsolve *ls;
-    double *gf;      /* gradient over free coordinates, size n_free */
-    double *dx;      /* Newton step, size n_free */
-    double *x_kept;  /* a stable state with a small residual, size n_full */
-    nf_petsc *petsc; /* solver.backend = petsc: every solve goes there */
+    double *gf;         /* gradient over free coordinates, size n_free */
+    double *dx;         /* Newton step, size n_free */
+    double *x_kept;     /* a stable state with a small residual, size n_full */
+    nf_petsc *petsc;    /* solver.backend = petsc: every solve goes there */
+    double climb_shift; /* sigma / mean diagonal that ended the last climb from
+                           the neutral shift, 0 if none yet */
 };
 
 double nf_clock(void) {
@@ -129,19 +160,27 @@ static double mean_diagonal(const nf_system *sys) {
 
 /* Factorise H + sigma I with the first sigma of the ladder that works:
  * start (the neutral shift, or a guess from the previous iteration), then
- * FIRST_SHIFT*d or 10x start, and 10x from there. *sigma is the one used. */
+ * FIRST_SHIFT*d or 10x start, and 10x from there; after a failed neutral
+ * shift, one rung below the shift that ended the last such climb (if that is
+ * above FIRST_SHIFT). *sigma is the one used. */
 static int factor_shifted(nf_newton *nw, double dscale, double start, double *sigma,
                           nf_solver_stats *st) {
     double t0 = nf_clock();
     double s = fmax(start, NEUTRAL_SHIFT * dscale);
     int posdef = 0;
+    const int from_neutral = s <= NEUTRAL_SHIFT * dscale;
     for (int tries = 0; tries <= MAX_SHIFT_TRIES; tries++) {
         int rc = nf_linsolve_factor(nw->ls, s, &posdef);
         st->factorizations++;
         if (rc < 0) return rc;
         if (posdef) break;
-        s = fmax(FIRST_SHIFT * dscale, 10.0 * s);
+        if (tries == 0 && from_neutral)
+            s = fmax(FIRST_SHIFT, 0.1 * nw->climb_shift) * dscale;
+        else
+            s = fmax(FIRST_SHIFT * dscale, 10.0 * s);
     }
+    if (posdef && from_neutral && s > NEUTRAL_SHIFT * dscale)
+        nw->climb_shift = s / dscale;
     st->t_factor += nf_clock() - t0;
     if (!posdef)
         return nf_error(NF_ESOLVER, "Hessian not positive definite even with shift %g",
@@ -187,6 +226,7 @@ int nf_newton_solve(nf_newton *nw, double *x, const nf_newton_params *p,
         }
         rep->residual = gmax;
         rep->energy = U;
+        if (gmax > NEAR_CONVERGED * p->tol_residual) rep->iterations_near = it + 1;
         /* the step from the kept state lowered neither the residual nor,
            beyond round-off, the energy: that state is as converged as Newton
            can make it */
@@ -230,10 +270,11 @@ int nf_newton_solve(nf_newton *nw, double *x, const nf_newton_params *p,
             nw->dx[k] = -nw->gf[k];
         NF_TRY(nf_linsolve_solve(nw->ls, nw->dx, nw->dx)); /* dx = -(H+sI)\g */
         st->t_solve += nf_clock() - t0;
-        double dmax = 0.0, slope = 0.0;
+        double dmax = 0.0, slope = 0.0, dd = 0.0;
         for (int64_t k = 0; k < n; k++) {
             dmax = fmax(dmax, fabs(nw->dx[k]));
             slope += nw->gf[k] * nw->dx[k];
+            dd += nw->dx[k] * nw->dx[k];
         }
         st->newton_iterations++;
         rep->iterations++;
@@ -269,9 +310,11 @@ int nf_newton_solve(nf_newton *nw, double *x, const nf_newton_params *p,
             memcpy(nw->x_kept, x, (size_t)sys->n_full * sizeof *x);
             g_kept = gmax, U_kept = U;
         }
-        /* Armijo backtracking on the energy */
+        /* Armijo backtracking on the energy, from the longest step the trust
+           region allows */
         t0 = nf_clock();
-        double t = 1.0;
+        const double strand_step = nf_system_strand_step_max(sys, nw->dx);
+        double t = strand_step > STRAND_STEP_MAX ? STRAND_STEP_MAX / strand_step : 1.0;
         int accepted = 0;
         for (int b = 0; b < MAX_BACKTRACK; b++, t *= 0.5) {
             double Ut = nf_system_energy_along(sys, x, nw->dx, t);
@@ -292,6 +335,21 @@ int nf_newton_solve(nf_newton *nw, double *x, const nf_newton_params *p,
                 double Ut = nf_system_energy_along(sys, x, nw->dx, tt);
                 if (!(Ut < Ubest)) break;
                 Ubest = Ut, t = tt;
+            }
+        }
+        /* A stable step that lies in modes far softer than the mean stiffness
+           (dx'H dx < FLOPPY_STEP d |dx|^2) moves along a mechanism whose energy
+           is quartic (strands at rest length rotating: the length changes at
+           second order), where the Newton step is a third of the way to the
+           minimum: try 3 and 2 times the step. */
+        if (accepted && t == 1.0 && stable &&
+            -slope - sigma * dd < FLOPPY_STEP * dscale * dd) {
+            double Ubest = nf_system_energy_along(sys, x, nw->dx, 1.0);
+            for (double tt = 3.0; tt >= 2.0; tt -= 1.0) {
+                if (tt * strand_step > STRAND_STEP_MAX || tt * dmax > p->max_expand)
+                    continue;
+                double Ut = nf_system_energy_along(sys, x, nw->dx, tt);
+                if (Ut < Ubest) Ubest = Ut, t = tt;
             }
         }
         st->t_linesearch += nf_clock() - t0;

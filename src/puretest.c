@@ -205,7 +205,9 @@ static int solve_at(sample *s, double h, int *reason) {
     s->force = nf_system_grip_force(s->sys);
     s->stretch = nf_system_stretch_max(s->sys, &s->which, &s->coarse);
     s->st.load_steps++;
-    s->easy_prev = s->easy, s->easy = rep.iterations <= EASY_ITERATIONS;
+    /* easy: few iterations to near convergence; the slow tail along floppy
+       modes that may follow does not grow with the load step */
+    s->easy_prev = s->easy, s->easy = rep.iterations_near <= EASY_ITERATIONS;
     return s->easy ? 1 : 2; /* 1 easy, 2 hard */
 }
 

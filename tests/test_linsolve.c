@@ -167,6 +167,7 @@ static void test_inline_openmp(void **st) {
     assert_memory_equal(x[0], x[1], sizeof(double) * A.n);
 #ifdef _OPENMP
     int team = 0;
+    omp_set_dynamic(0); /* a loaded machine must not shrink the team */
 #pragma omp parallel num_threads(2)
     {
 #pragma omp master

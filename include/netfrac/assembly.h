@@ -113,6 +113,11 @@ void nf_system_strand_block(int d, const double *n, double L, double f, double k
 double nf_system_energy_along(const nf_system *sys, const double *x, const double *dx,
                               double t);
 
+/* The largest change of an intact strand's end-to-end vector under the step
+ * dx (over the free coordinates, size n_free), relative to its rest length:
+ * max_s |dv_s| / (m_s L0). */
+double nf_system_strand_step_max(const nf_system *sys, const double *dx);
+
 /* Put n artificial springs (replacing any before): spring q on strand
  * strand[q] (which must join two distinct nodes; it may be broken), with
  * stiffness k[q] > 0 and rest length rest[q] > 0. Storage grows only when n
