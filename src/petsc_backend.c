@@ -147,6 +147,7 @@ struct nf_petsc {
     double U_kept;      /* energy at X_kept */
     int attained;       /* the step from X_kept gained nothing: X is X_kept */
     int64_t its;        /* Newton iterations of this solve (all restarts) */
+    int64_t its_near;   /* ... until max|g| first fell to NEAR_CONVERGED x tol */
     int64_t escaping;   /* ... with a shifted Jacobian */
     double U;           /* energy at X */
 };
@@ -427,6 +428,7 @@ static PetscErrorCode form_jacobian(SNES snes, Vec X, Mat J, Mat P, void *ctx) {
     if (!(isfinite(dscale) && dscale > 0)) dscale = 1.0;
     PetscCall(SNESGetFunction(snes, &F, NULL, NULL));
     PetscCall(VecNorm(F, NORM_INFINITY, &gmax));
+    if (gmax > NEAR_CONVERGED * ps->np->tol_residual) ps->its_near = ps->its + 1;
     const double neutral = NEUTRAL_SHIFT * dscale;
     double s = (ps->sigma > neutral && gmax > NEAR_CONVERGED * ps->np->tol_residual)
                    ? 0.1 * ps->sigma
@@ -957,7 +959,7 @@ int nf_petsc_solve(nf_petsc *ps, double *x, const nf_newton_params *p,
     memset(rep, 0, sizeof *rep);
     ps->np = p, ps->st = st;
     ps->sigma = 0.0, ps->sigma_floor = 0.0, ps->stable = 0;
-    ps->its = 0, ps->escaping = 0;
+    ps->its = 0, ps->its_near = 0, ps->escaping = 0;
     memcpy(ps->xw, x, (size_t)sys->n_full * sizeof *x); /* prescribed coordinates */
     PCHK(load_x(ps, x));
     int restarts = 0;
@@ -1014,6 +1016,7 @@ int nf_petsc_solve(nf_petsc *ps, double *x, const nf_newton_params *p,
     }
     PCHK(store_x(ps, x));
     rep->iterations = ps->its;
+    rep->iterations_near = ps->its_near;
     {
         Vec F;
         PetscReal gmax, dmax;
