@@ -437,9 +437,17 @@ int nf_sweep_read(const char *path, nf_sweep **out) {
         rc = nf_error(NF_EIO, "cannot read sweep file '%s': %s", path, strerror(errno));
         goto done;
     }
-    if (n > SWEEP_FILE_MAX || strlen(buf) != (buf[n] = '\0', n)) {
-        rc = nf_error(NF_EINVAL, "sweep file '%s': not a text file of at most %d bytes",
-                      path, SWEEP_FILE_MAX);
+    if (n > SWEEP_FILE_MAX) {
+        rc = nf_error(NF_EINVAL, "sweep file '%s': larger than %d bytes", path,
+                      SWEEP_FILE_MAX);
+        goto done;
+    }
+    buf[n] = '\0'; /* terminate first, then look for an embedded NUL */
+    size_t len = strlen(buf);
+    if (len != n) {
+        rc = nf_error(NF_EINVAL,
+                      "sweep file '%s': NUL byte at offset %zu (not a text file)", path,
+                      len);
         goto done;
     }
     if ((rc = nf_ini_check_lines(buf, path,

@@ -175,6 +175,49 @@ static void test_read(void **state) {
     rmdir(dir);
 }
 
+/* The file is terminated before it is checked for an embedded NUL (the check
+ * once read the unterminated buffer: with clang every sweep file was refused
+ * once the heap held old data, and ASan saw a heap over-read). */
+static void test_read_text(void **state) {
+    (void)state;
+    char dir[] = "/tmp/nf_test_sweep_XXXXXX", path[128];
+    assert_non_null(mkdtemp(dir));
+    snprintf(path, sizeof path, "%s/s.ini", dir);
+    nf_sweep *sw = NULL;
+    /* reading the same good file again and again reuses dirty heap memory */
+    write_file(path, "[network]\nlayers = 6\n[sweep]\nstrand.f_f = 1e-3, 1e-2\n");
+    for (int k = 0; k < 4; k++) {
+        void *dirt = malloc((1 << 20) + 1);
+        assert_non_null(dirt);
+        memset(dirt, 'x', (1 << 20) + 1);
+        free(dirt);
+        int rc = nf_sweep_read(path, &sw);
+        if (rc != NF_OK) fprintf(stderr, "read %d: %s\n", k, nf_error_message());
+        assert_int_equal(rc, NF_OK);
+        assert_int_equal(sw->n_cases, 2);
+        nf_sweep_destroy(&sw);
+    }
+    /* an embedded NUL byte: refused, with its offset */
+    FILE *fp = fopen(path, "wb");
+    assert_non_null(fp);
+    fwrite("[sweep]\nstrand.f_f = 1\0, 2\n", 1, 28, fp);
+    fclose(fp);
+    assert_int_equal(nf_sweep_read(path, &sw), NF_EINVAL);
+    assert_null(sw);
+    assert_non_null(strstr(nf_error_message(), "NUL byte at offset 22"));
+    /* one byte over the limit: refused as too large */
+    fp = fopen(path, "wb");
+    assert_non_null(fp);
+    fputs("[sweep]\nstrand.f_f = 1, 2\n", fp);
+    for (long i = (long)strlen("[sweep]\nstrand.f_f = 1, 2\n"); i < (1 << 20) + 1; i++)
+        fputc(i % 64 ? ' ' : '\n', fp);
+    fclose(fp);
+    assert_int_equal(nf_sweep_read(path, &sw), NF_EINVAL);
+    assert_non_null(strstr(nf_error_message(), "larger than 1048576 bytes"));
+    unlink(path);
+    rmdir(dir);
+}
+
 static void test_ids(void **state) {
     nf_case a, b;
     char ia[NF_SWEEP_ID_LEN + 1], ib[NF_SWEEP_ID_LEN + 1];
@@ -202,9 +245,8 @@ static void test_ids(void **state) {
 
 int main(void) {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_values),
-        cmocka_unit_test(test_bad_values),
-        cmocka_unit_test(test_read),
+        cmocka_unit_test(test_values), cmocka_unit_test(test_bad_values),
+        cmocka_unit_test(test_read),   cmocka_unit_test(test_read_text),
         cmocka_unit_test(test_ids),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
