@@ -7,6 +7,7 @@
  *   written). Errors print one line "netfrac: error: <message>" to stderr.
  */
 #include <cjson/cJSON.h>
+#include <errno.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
@@ -34,6 +35,13 @@ enum { EXIT_RESULT = 0, EXIT_ERROR = 1, EXIT_USAGE = 2, EXIT_NO_ANSWER = 3 };
 
 #define DEFAULT_OUT    "out"
 #define DEFAULT_POINTS 201
+/* strand --points: at most a million rows (a ~50 MB CSV) */
+#define MAX_POINTS 1000000LL
+/* export-lammps --table-points */
+#define MIN_TABLE_POINTS 10LL
+#define MAX_TABLE_POINTS 10000000LL
+/* sweep --jobs */
+#define MAX_JOBS 1024LL
 
 static const char usage_main[] =
     "usage: netfrac COMMAND [ARGS]\n"
@@ -100,7 +108,7 @@ static const char usage_strand[] =
     "L0 (stress-free) or just above 0 (prestressed) to the rupture length L_f.\n"
     "\n"
     "  --set section.key=value   override one key (repeatable)\n"
-    "  --points N                number of rows, N >= 2\n"
+    "  --points N                number of rows, 2 <= N <= 1000000\n"
     "  -h, --help                this help\n";
 
 static const char usage_decay[] =
@@ -149,6 +157,20 @@ __attribute__((format(printf, 2, 3))) static int usage_error(const char *cmd,
     va_end(ap);
     fprintf(stderr, "\nTry 'netfrac %s%s--help'.\n", cmd ? cmd : "", cmd ? " " : "");
     return EXIT_USAGE;
+}
+
+/* An integer option in [lo, hi] (decimal, nothing after it, no overflow):
+ * 0 and *v set, or a usage error naming the option, the value and the range. */
+static int int_opt(const char *cmd, const char *name, const char *text, long long lo,
+                   long long hi, long long *v) {
+    char *end;
+    errno = 0;
+    long long n = strtoll(text, &end, 10);
+    if (!text[0] || *end || errno == ERANGE || n < lo || n > hi)
+        return usage_error(cmd, "%s '%s': expected an integer in [%lld, %lld]", name,
+                           text, lo, hi);
+    *v = n;
+    return 0;
 }
 
 /* Option value: "--opt=value" or "--opt value". NULL if not this option. */
@@ -204,11 +226,9 @@ static int parse_args(const char *cmd, int argc, char **argv, int allow_case,
             } else if (allow_points &&
                        ((v = option_value("--points", argc, argv, &i, &missing)) ||
                         missing)) {
-                char *end;
                 if (missing) return usage_error(cmd, "option '%s' needs a number", arg);
-                a->points = strtoll(v, &end, 10);
-                if (!v[0] || *end || a->points < 2)
-                    return usage_error(cmd, "--points '%s': expected an integer >= 2", v);
+                int bad = int_opt(cmd, "--points", v, 2, MAX_POINTS, &a->points);
+                if (bad) return bad;
             } else {
                 fprintf(stderr, "netfrac: unknown option '%s' for 'netfrac %s'\n", arg,
                         cmd);
@@ -292,16 +312,15 @@ static void print_summary(const nf_case *c, const nf_strand_info *in,
                           const nf_puretest_result *r, const char *out) {
     const nf_solver_stats *a = &r->notched_stats, *b = &r->unnotched_stats;
     printf("netfrac %s: case '%s' (%s lattice, %lld layers, %s strand)\n", NF_VERSION,
-           c->name,
-           nf_lattice_name(c->lattice.kind),
-           (long long)c->lattice.layers, nf_case_law_name(in->law));
+           c->name, nf_lattice_name(c->lattice.kind), (long long)c->lattice.layers,
+           nf_case_law_name(in->law));
     if (nf_lattice_dim(c->lattice.kind) == 3) {
         nf_lattice_params lp = c->lattice;
         lp.L0 = in->L0;
         printf("  3D sample          crack plane (%d %d %d), front [%d %d %d], angle %g; "
                "%lld period(s) of %.6g along z, z faces %s\n",
-               lp.plane[0], lp.plane[1], lp.plane[2], lp.front[0], lp.front[1], lp.front[2],
-               lp.angle, (long long)lp.thickness, nf_lattice_z_period(&lp),
+               lp.plane[0], lp.plane[1], lp.plane[2], lp.front[0], lp.front[1],
+               lp.front[2], lp.angle, (long long)lp.thickness, nf_lattice_z_period(&lp),
                lp.z_faces == NF_Z_FREE ? "free" : "periodic");
     }
     if (r->outcome != NF_OUTCOME_RUPTURE)
@@ -615,7 +634,8 @@ static const char usage_export_lammps[] =
     "  --out DIR                 output directory (default: lammps; created)\n"
     "  --affine                  start LAMMPS from the affine stretch of the\n"
     "                            reference to h_c instead of netfrac's equilibrium\n"
-    "  --table-points N          rows of each bond table (default 5000, N >= 10)\n"
+    "  --table-points N          rows of each bond table (default 5000,\n"
+    "                            10 <= N <= 10000000)\n"
     "  -h, --help                this help\n";
 
 static void fmt_duration(double s, char *buf, size_t n) {
@@ -678,12 +698,11 @@ static int cmd_sweep(int argc, char **argv) {
             if (missing || !v[0]) return usage_error("sweep", "--out needs a directory");
             out = v;
         } else if ((v = option_value("--jobs", argc, argv, &i, &missing)) || missing) {
-            char *end;
             if (missing) return usage_error("sweep", "--jobs needs a number");
-            jobs = strtol(v, &end, 10);
-            if (!v[0] || *end || jobs < 1 || jobs > 1024)
-                return usage_error("sweep",
-                                   "--jobs '%s': expected an integer in [1, 1024]", v);
+            long long n;
+            int bad = int_opt("sweep", "--jobs", v, 1, MAX_JOBS, &n);
+            if (bad) return bad;
+            jobs = (long)n;
         } else if (argv[i][0] == '-' && argv[i][1]) {
             return usage_error("sweep", "unknown option '%s'", argv[i]);
         } else if (path) {
@@ -1004,12 +1023,14 @@ static int cmd_export_lammps(int argc, char **argv) {
             o.affine_start = 1;
         } else if ((v = option_value("--table-points", argc, argv, &i, &missing)) ||
                    missing) {
-            char *end;
-            long long n = missing ? 0 : strtoll(v, &end, 10);
-            if (missing || !v[0] || *end || n < 10 || n > 10000000) {
+            long long n = 0;
+            int bad = missing
+                          ? usage_error("export-lammps", "--table-points needs a number")
+                          : int_opt("export-lammps", "--table-points", v,
+                                    MIN_TABLE_POINTS, MAX_TABLE_POINTS, &n);
+            if (bad) {
                 free(rest);
-                return usage_error("export-lammps",
-                                   "--table-points: expected an integer in [10, 1e7]");
+                return bad;
             }
             o.table_points = n;
         } else {

@@ -13,8 +13,9 @@ failed=0
 expect() {
     local name=$1 code=$2 text=$3 stream=$4
     shift 5
-    "$NF" "$@" >"$tmp/stdout" 2>"$tmp/stderr"
-    local rc=$? why=""
+    # stdout capped: a wrongly accepted huge --points must not fill the disk
+    "$NF" "$@" 2>"$tmp/stderr" | head -c 1000000 >"$tmp/stdout"
+    local rc=${PIPESTATUS[0]} why=""
     [ "$rc" -eq "$code" ] || why="exit $rc, expected $code"
     grep -qF -- "$text" "$tmp/$stream" || why="${why:+$why; }$stream lacks '$text'"
     if [ -z "$why" ]; then
@@ -42,6 +43,29 @@ expect no_command      2 "usage: netfrac"        stderr --
 expect two_cases       2 "unexpected argument"   stderr -- run a.ini b.ini
 expect set_no_value    2 "needs a value"         stderr -- run --set
 expect bad_points      2 "--points"              stderr -- strand --points 1
+# integer options: overflow and out-of-range values are refused, naming the
+# option, the value and the allowed range
+expect points_overflow 2 "--points '99999999999999999999': expected an integer in [2, 1000000]" \
+    stderr -- strand --points 99999999999999999999
+expect points_too_many 2 "--points '1000001': expected an integer in [2, 1000000]" \
+    stderr -- strand --points 1000001
+expect jobs_overflow   2 "--jobs '99999999999999999999': expected an integer in [1, 1024]" \
+    stderr -- sweep none.ini --jobs 99999999999999999999
+expect table_points_overflow 2 \
+    "--table-points '99999999999999999999': expected an integer in [10, 10000000]" \
+    stderr -- export-lammps --table-points 99999999999999999999
+expect table_points_few 2 "--table-points '9': expected an integer in [10, 10000000]" \
+    stderr -- export-lammps --table-points 9
+
+# the largest --points is accepted: a header and 1000000 rows
+rows=$("$NF" strand --points=1000000 2>/dev/null | wc -l)
+if [ "$rows" -eq 1000001 ]; then
+    pass=$((pass + 1))
+    echo "ok    points_max"
+else
+    failed=$((failed + 1))
+    echo "FAIL  points_max: $rows lines, expected 1000001"
+fi
 
 # version looks like a version
 if "$NF" --version | grep -qE '^netfrac [0-9]+\.[0-9]+\.[0-9]+'; then
