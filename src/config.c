@@ -33,6 +33,7 @@
 #include <string.h>
 #include <strings.h>
 
+#include "netfrac/measured.h"
 #include "netfrac/petsc_options.h"
 #include "netfrac/status.h"
 #include "netfrac/version.h"
@@ -142,7 +143,7 @@ static const key_def keys[] = {
     KD("strand", "L0", strand.L0, NULL, "length", GT(0),
        "initial strand length = lattice spacing; replaces stretch_f"),
     KS("strand", "table", table_path, NULL, KF_PATH,
-       "law = table: CSV of length,force (relative to the case file)"),
+       "law = table: CSV of length,force (relative to the case file; <= 64 MiB)"),
     KD("strand", "table_length_unit", strand.table_length_unit, "1", "-", GT(0),
        "factor: table length -> case length unit"),
     KD("strand", "table_force_unit", strand.table_force_unit, "1", "-", GT(0),
@@ -880,11 +881,8 @@ int nf_case_validate(const nf_case *c) {
         if (!p.table)
             return nf_error(NF_EINVAL, "strand.table: required when strand.law = table "
                                        "(a CSV file of length,force rows)");
-        FILE *fp = fopen(p.table, "r");
-        if (!fp)
-            return nf_error(NF_EIO, "strand.table = '%s': cannot open (%s)", p.table,
-                            strerror(errno));
-        fclose(fp);
+        /* a regular file within the reader's size limit, checked before reading */
+        NF_TRY(nf_measured_check_file(p.table, "strand.table"));
     }
     const nf_solver_params *s = &c->solver;
     if (!(s->dh_min <= s->dh_initial && s->dh_initial <= s->dh_max)) {

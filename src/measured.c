@@ -8,10 +8,13 @@
 #include "netfrac/measured.h"
 
 #include <errno.h>
+#include <fcntl.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include "netfrac/status.h"
 
@@ -53,12 +56,54 @@ void nf_measured_free(nf_measured *m) {
     m->n = 0;
 }
 
+/* Open path for reading (*fd) if it is a regular file of at most
+ * NF_MEASURED_MAX_BYTES; NF_OK or the error recorded. Opened non-blocking so a
+ * FIFO is refused instead of waiting for a writer. */
+static int open_checked(const char *path, const char *key, int *fd) {
+    *fd = open(path, O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+    if (*fd < 0)
+        return nf_error(NF_EIO, "%s = %s: cannot open (%s)", key, path, strerror(errno));
+    struct stat st;
+    int rc = NF_OK;
+    if (fstat(*fd, &st) != 0)
+        rc = nf_error(NF_EIO, "%s = %s: cannot stat (%s)", key, path, strerror(errno));
+    else if (!S_ISREG(st.st_mode))
+        rc = nf_error(NF_EINVAL, "%s = %s: not a regular file (a CSV file is needed)",
+                      key, path);
+    else if ((long long)st.st_size > NF_MEASURED_MAX_BYTES)
+        rc = nf_error(
+            NF_EINVAL,
+            "%s = %s: %lld bytes, larger than the limit of %lld bytes (%lld MiB)", key,
+            path, (long long)st.st_size, NF_MEASURED_MAX_BYTES,
+            NF_MEASURED_MAX_BYTES >> 20);
+    if (rc < 0) {
+        close(*fd);
+        *fd = -1;
+        return rc;
+    }
+    int flags = fcntl(*fd, F_GETFL);
+    if (flags >= 0) fcntl(*fd, F_SETFL, flags & ~O_NONBLOCK);
+    return NF_OK;
+}
+
+int nf_measured_check_file(const char *path, const char *key) {
+    int fd;
+    NF_TRY(open_checked(path, key, &fd));
+    close(fd);
+    return NF_OK;
+}
+
 int nf_measured_read(const char *path, const char *key, const char *cols, double x_unit,
                      double y_unit, int64_t n_min, nf_measured *m) {
     memset(m, 0, sizeof *m);
-    FILE *fp = fopen(path, "r");
-    if (!fp)
-        return nf_error(NF_EIO, "%s = %s: cannot open (%s)", key, path, strerror(errno));
+    int fd;
+    NF_TRY(open_checked(path, key, &fd));
+    FILE *fp = fdopen(fd, "r");
+    if (!fp) {
+        int e = errno;
+        close(fd);
+        return nf_error(NF_ENOMEM, "%s = %s: cannot open (%s)", key, path, strerror(e));
+    }
     char xname[64] = "x", yname[64] = "y";
     const char *comma = strchr(cols, ',');
     if (comma && (size_t)(comma - cols) < sizeof xname) {
@@ -69,9 +114,23 @@ int nf_measured_read(const char *path, const char *key, const char *cols, double
     char *buf = NULL;
     size_t cap = 0;
     int64_t line = 0, nmax = 0;
+    long long bytes = 0;
     int seen = 0;
-    while (getline(&buf, &cap, fp) >= 0) {
+    ssize_t len;
+    while ((len = getline(&buf, &cap, fp)) >= 0) {
         line++;
+        bytes += len;
+        if (bytes > NF_MEASURED_MAX_BYTES) { /* grew while being read */
+            rc = nf_error(NF_EINVAL,
+                          "%s = %s: larger than the limit of %lld bytes (%lld MiB)", key,
+                          path, NF_MEASURED_MAX_BYTES, NF_MEASURED_MAX_BYTES >> 20);
+            goto done;
+        }
+        if (strlen(buf) != (size_t)len) {
+            rc = nf_error(NF_EINVAL, "%s = %s: line %lld: NUL byte (not a text file)",
+                          key, path, (long long)line);
+            goto done;
+        }
         char *text = trim(buf);
         if (*text == '\0') continue;
         double a, b;

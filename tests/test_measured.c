@@ -9,6 +9,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include "netfrac/measured.h"
@@ -68,10 +69,68 @@ static void test_rejects(void **state) {
         strstr(nf_error_message(), "curve = /nonexistent/x.csv: cannot open"));
 }
 
+/* Refused before anything is read: a device, a pipe, a directory and a file
+ * over NF_MEASURED_MAX_BYTES; a NUL byte is refused with its line. */
+static void test_limits(void **state) {
+    (void)state;
+    nf_measured m;
+    assert_int_equal(
+        nf_measured_read("/dev/zero", "strand.table", "length,force", 1, 1, 4, &m),
+        NF_EINVAL);
+    assert_non_null(
+        strstr(nf_error_message(), "strand.table = /dev/zero: not a regular file"));
+    assert_int_equal(nf_measured_check_file("/dev/zero", "strand.table"), NF_EINVAL);
+    assert_int_equal(nf_measured_read("/tmp", "curve", "h,force", 1, 1, 4, &m),
+                     NF_EINVAL);
+    assert_non_null(strstr(nf_error_message(), "curve = /tmp: not a regular file"));
+
+    char fifo[] = "/tmp/nf_test_measured_fifo_XXXXXX";
+    assert_non_null(mkdtemp(fifo));
+    char fifo_path[96];
+    snprintf(fifo_path, sizeof fifo_path, "%s/f.csv", fifo);
+    assert_int_equal(mkfifo(fifo_path, 0600), 0);
+    assert_int_equal(
+        nf_measured_read(fifo_path, "strand.table", "length,force", 1, 1, 4, &m),
+        NF_EINVAL); /* and does not wait for a writer */
+    assert_non_null(strstr(nf_error_message(), "not a regular file"));
+    unlink(fifo_path);
+    rmdir(fifo);
+
+    /* one byte over the limit (sparse: nothing is written) */
+    const char *p = temp_file("L,f\n1,0\n2,1\n3,2\n4,3\n");
+    assert_int_equal(truncate(p, NF_MEASURED_MAX_BYTES + 1), 0);
+    assert_int_equal(nf_measured_read(p, "strand.table", "length,force", 1, 1, 4, &m),
+                     NF_EINVAL);
+    assert_int_equal(m.n, 0);
+    if (!strstr(nf_error_message(),
+                "67108865 bytes, larger than the limit of 67108864 bytes (64 MiB)"))
+        fail_msg("message \"%s\"", nf_error_message());
+    assert_int_equal(nf_measured_check_file(p, "strand.table"), NF_EINVAL);
+    /* exactly at the limit the file is read (here: refused later for its content) */
+    assert_int_equal(truncate(p, NF_MEASURED_MAX_BYTES), 0);
+    assert_int_equal(nf_measured_check_file(p, "strand.table"), NF_OK);
+    unlink(p);
+
+    /* a NUL byte cuts no line silently: "2,1\0junk" is refused at line 3 */
+    char path[64];
+    snprintf(path, sizeof path, "/tmp/nf_test_measured_XXXXXX");
+    int fd = mkstemp(path);
+    assert_true(fd >= 0);
+    static const char nul[] = "L,f\n1,0\n2,1\0junk\n3,2\n4,3\n";
+    assert_int_equal(write(fd, nul, sizeof nul - 1), (ssize_t)(sizeof nul - 1));
+    close(fd);
+    assert_int_equal(nf_measured_read(path, "strand.table", "length,force", 1, 1, 4, &m),
+                     NF_EINVAL);
+    assert_int_equal(m.n, 0);
+    assert_non_null(strstr(nf_error_message(), "line 3: NUL byte"));
+    unlink(path);
+}
+
 int main(void) {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_reads),
         cmocka_unit_test(test_rejects),
+        cmocka_unit_test(test_limits),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

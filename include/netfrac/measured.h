@@ -5,6 +5,9 @@
  * File format: one "x,y" pair of finite numbers per line; blank lines and
  * '#' comments ignored; the first non-comment line may be a header. Both
  * columns must increase strictly (a monotonic law or loading curve).
+ * The file must be a regular file of at most NF_MEASURED_MAX_BYTES (64 MiB,
+ * millions of rows; a device, pipe or directory is refused before anything is
+ * read) and text: a NUL byte is refused with its line.
  * Failure: NF_EIO (cannot open/read) or NF_EINVAL with a message
  * "<key> = <path>: line <n>: <value> ...: <what is allowed>".
  */
@@ -12,6 +15,8 @@
 #define NETFRAC_MEASURED_H
 
 #include <stdint.h>
+
+#define NF_MEASURED_MAX_BYTES (64LL << 20)
 
 typedef struct nf_measured {
     int64_t n;     /* data rows */
@@ -27,5 +32,8 @@ typedef struct nf_measured {
 int nf_measured_read(const char *path, const char *key, const char *cols, double x_unit,
                      double y_unit, int64_t n_min, nf_measured *m);
 void nf_measured_free(nf_measured *m);
+/* Check without reading it that path can be opened and is a regular file of at
+ * most NF_MEASURED_MAX_BYTES (what nf_measured_read checks first). */
+int nf_measured_check_file(const char *path, const char *key);
 
 #endif

@@ -52,6 +52,16 @@ expect missing_table      strand.table      missing.csv    -- --set strand.law=t
                                                               --set "strand.table=$tmp/missing.csv"
 expect nonmonotone_table  strand.table      nonmonotone.csv -- --set strand.law=table \
                                                               --set "strand.table=$tmp/nonmonotone.csv"
+# the table reader: only a regular file within 64 MiB, read as text
+expect table_device       strand.table      "/dev/zero: not a regular file" -- \
+                                                              --set strand.law=table --set strand.table=/dev/zero
+printf 'length,force\n1,0\n2,1\n3,2\n4,3\n' >"$tmp/big.csv"
+truncate -s 67108865 "$tmp/big.csv"
+expect table_too_large    strand.table      "big.csv: 67108865 bytes, larger than the limit" -- \
+                                                              --set strand.law=table --set "strand.table=$tmp/big.csv"
+printf 'length,force\n1,0\n2,1\0,9\n3,2\n4,3\n' >"$tmp/nul.csv"
+expect table_nul_byte     strand.table      "nul.csv: line 3: NUL byte" -- \
+                                                              --set strand.law=table --set "strand.table=$tmp/nul.csv"
 expect missing_case_file  "case file"       nowhere.ini    -- "$tmp/nowhere.ini"
 expect L0_and_stretch_f   strand.L0         strand.stretch_f -- --set strand.L0=0.1 \
                                                               --set strand.stretch_f=8
