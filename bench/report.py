@@ -39,10 +39,13 @@ FIGURE_LAYERS = 40  # the per-run figures: one case per lattice at this size
 LATTICES = ["triangular", "square", "hexagonal"]
 
 
-def run(cmd, **kw):
-    """Run a command niced, echoing it; raise on failure."""
+def run(cmd, ok_codes=(0,), **kw):
+    """Run a command niced, echoing it; raise on an exit code not in ok_codes."""
     print("+ " + " ".join(str(c) for c in cmd), file=sys.stderr, flush=True)
-    return subprocess.run(["nice", "-n", "10"] + [str(c) for c in cmd], check=True, **kw)
+    p = subprocess.run(["nice", "-n", "10"] + [str(c) for c in cmd], **kw)
+    if p.returncode not in ok_codes:
+        raise subprocess.CalledProcessError(p.returncode, cmd, p.stdout, p.stderr)
+    return p
 
 
 def sweep(ini, out, jobs, fresh):
@@ -52,7 +55,9 @@ def sweep(ini, out, jobs, fresh):
     if fresh and out.exists():
         shutil.rmtree(out)
     t0 = time.monotonic()
-    p = run([NF, "sweep", ini, "--out", out, "--jobs", jobs], stdout=subprocess.PIPE, text=True)
+    # exit 4: the sweep completed with failed cases (counted in the report)
+    p = run([NF, "sweep", ini, "--out", out, "--jobs", jobs], ok_codes=(0, 4),
+            stdout=subprocess.PIPE, text=True)
     wall = time.monotonic() - t0
     line = next((l for l in p.stdout.splitlines() if "recorded earlier" in l), "")
     m = re.search(r"(\d+) run now", line)

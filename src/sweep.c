@@ -1186,6 +1186,17 @@ int nf_sweep_run(const nf_sweep *sw, const nf_sweep_options *opt, nf_sweep_summa
     memset(sum, 0, sizeof *sum);
     if (opt->jobs < 1)
         return nf_error(NF_EINVAL, "sweep: jobs = %d (expected >= 1)", opt->jobs);
+    /* a relative DIR beginning with '-' would reach the workers as an option
+     * (of netfrac or of PETSc): every path below starts "./-..." instead */
+    char safe_out[NF_PATH_MAX];
+    nf_sweep_options safe_opt = *opt;
+    if (opt->out_dir[0] == '-') {
+        if (snprintf(safe_out, sizeof safe_out, "./%s", opt->out_dir) >=
+            (int)sizeof safe_out)
+            return nf_error(NF_EIO, "output path '%s' too long", opt->out_dir);
+        safe_opt.out_dir = safe_out;
+        opt = &safe_opt;
+    }
     if (snprintf(cases, sizeof cases, "%s/cases", opt->out_dir) >= (int)sizeof cases)
         return nf_error(NF_EIO, "output path '%s' too long", opt->out_dir);
     if (!join(jsonl, sizeof jsonl, opt->out_dir, "/results.jsonl") ||

@@ -128,7 +128,8 @@ typedef struct nf_sweep_summary {
 
 /* Run every case not yet recorded in opt->out_dir, opt->jobs at a time, each
  * as `program run DIR/cases/ID/input.ini --out DIR/cases/ID` with its output
- * in DIR/cases/ID/log.txt, and record each as it ends. SIGINT and SIGTERM
+ * in DIR/cases/ID/log.txt (a relative DIR beginning with '-' is passed as
+ * "./DIR", never as an option), and record each as it ends. SIGINT and SIGTERM
  * stop the sweep: the workers are terminated, nothing half-done is recorded,
  * sum->interrupted = 1, NF_OK. Only one sweep at a time may use DIR (a lock
  * file; NF_EIO if held). NF_EIO when DIR or the results cannot be written.

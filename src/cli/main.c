@@ -4,7 +4,9 @@
  *   0 a result (files written), 1 an error that is not the input's fault
  *   (I/O, memory, solver, bug), 2 invalid input or usage, 3 the test ran but
  *   gave no answer (no rupture, divergence, no stable minimum; nothing
- *   written). Errors print one line "netfrac: error: <message>" to stderr.
+ *   written), 4 a sweep completed but some of its cases failed (recorded
+ *   with their reasons). Errors print one line "netfrac: error: <message>"
+ *   to stderr.
  */
 #include <cjson/cJSON.h>
 #include <errno.h>
@@ -31,7 +33,13 @@
 
 #include "lab.h"
 
-enum { EXIT_RESULT = 0, EXIT_ERROR = 1, EXIT_USAGE = 2, EXIT_NO_ANSWER = 3 };
+enum {
+    EXIT_RESULT = 0,
+    EXIT_ERROR = 1,
+    EXIT_USAGE = 2,
+    EXIT_NO_ANSWER = 3,
+    EXIT_CASES_FAILED = 4 /* sweep: completed, but some cases failed */
+};
 
 #define DEFAULT_OUT    "out"
 #define DEFAULT_POINTS 201
@@ -78,7 +86,8 @@ static const char usage_main[] =
     "  --version         print the version\n"
     "\n"
     "Without CASE.ini the built-in default case is used (see examples/default.ini).\n"
-    "Exit codes: 0 result, 1 error, 2 invalid input or usage, 3 no answer.\n";
+    "Exit codes: 0 result, 1 error, 2 invalid input or usage, 3 no answer,\n"
+    "4 a sweep completed but some of its cases failed.\n";
 
 static const char usage_run[] =
     "usage: netfrac run [CASE.ini] [--set section.key=value ...] [--out DIR]\n"
@@ -584,8 +593,9 @@ static const char usage_sweep[] =
     "  --list        print the cases (id and values) and exit\n"
     "  -h, --help    this help\n"
     "\n"
-    "Exit codes: 0 the sweep completed (failed cases included, see the summary),\n"
-    "1 error or interrupted (rerun to resume), 2 invalid sweep file or usage.\n";
+    "Exit codes: 0 the sweep completed and every case is ok, 1 error or\n"
+    "interrupted (rerun to resume), 2 invalid sweep file or usage, 4 the sweep\n"
+    "completed but some cases failed (see the summary and the results).\n";
 
 static const char usage_fit[] =
     "usage: netfrac fit RESULTS [--json] [--plots DIR]\n"
@@ -777,6 +787,10 @@ static int cmd_sweep(int argc, char **argv) {
                 "command to resume\n",
                 (long long)(sum.skipped + sum.run), (long long)sum.total);
         code = EXIT_ERROR;
+    } else if (sum.failed) {
+        fprintf(stderr, "netfrac: sweep: %lld of %lld cases failed (exit code %d)\n",
+                (long long)sum.failed, (long long)sum.total, EXIT_CASES_FAILED);
+        code = EXIT_CASES_FAILED;
     }
 done:
     nf_sweep_destroy(&sw);

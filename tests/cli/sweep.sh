@@ -1,13 +1,15 @@
 #!/usr/bin/env bash
 # sweep.sh - `netfrac sweep` and `netfrac fit` end to end: bad sweep files
 # are rejected before anything runs (exit 2, the message names the key and
-# the value, no output directory); a sweep with a failing case records it
-# with its reason and completes (exit 0, "1 failed"); --list prints the
+# the value, no output directory); a sweep with failing cases records them
+# with their reasons and completes (exit 4, "2 failed"); an --out directory
+# whose name begins with '-' reaches the workers as a path; --list prints the
 # cases; `fit` prints per-lattice alpha, --json is keyed by lattice with
 # alpha, r2, n, max_rel_dev, and --plots draws PNG and SVG figures.
 # usage: bash sweep.sh PATH/TO/netfrac TESTS/DATA/DIR
 set -u
 NF=${1:?usage: sweep.sh NETFRAC DATA_DIR}
+case $NF in /*) ;; *) NF=$PWD/$NF ;; esac # the --out -dash case runs elsewhere
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 pass=0
@@ -50,10 +52,12 @@ strand.L_f = 1, 1e-6
 INI
 [ "$("$NF" sweep "$tmp/s.ini" --list | wc -l)" -eq 5 ] && ok "--list: header + 4 cases" \
     || bad "--list"
-if "$NF" sweep "$tmp/s.ini" --out "$tmp/o" --jobs 2 >"$tmp/out" 2>"$tmp/err"; then
-    ok "sweep with failing cases exits 0"
+"$NF" sweep "$tmp/s.ini" --out "$tmp/o" --jobs 2 >"$tmp/out" 2>"$tmp/err"
+code=$?
+if [ "$code" -eq 4 ] && grep -qF "2 of 4 cases failed (exit code 4)" "$tmp/err"; then
+    ok "sweep with failing cases completes with exit 4"
 else
-    bad "sweep exits $?"; sed 's/^/      /' "$tmp/err"
+    bad "sweep with failing cases exits $code"; sed 's/^/      /' "$tmp/err"
 fi
 grep -q "(2 ok, 2 failed)" "$tmp/out" && ok "summary counts the failed cases" \
     || { bad "summary"; cat "$tmp/out"; }
@@ -82,6 +86,45 @@ PY
 else
     bad "results contents"
 fi
+
+# --out -dir (relative, beginning with '-'): the workers get a path, not an
+# option; every case runs, exit 0
+cat >"$tmp/dash.ini" <<'INI'
+[network]
+layers = 6
+lattice = square
+[sweep]
+strand.L_f = 1, 2
+INI
+(cd "$tmp" && "$NF" sweep dash.ini --out -dash --jobs 2 >"$tmp/out" 2>"$tmp/err")
+code=$?
+if [ "$code" -eq 0 ] && grep -q "(2 ok, 0 failed)" "$tmp/out" &&
+    [ "$(grep -c '"status":"ok"' "$tmp/-dash/results.jsonl")" -eq 2 ] &&
+    [ -s "$tmp/-dash/cases/$(sed -n 2p "$tmp/-dash/results.csv" | cut -d, -f1)/results.json" ]; then
+    ok "--out -dash: both cases ok, exit 0"
+else
+    bad "--out -dash: exit $code"; sed 's/^/      /' "$tmp/out" "$tmp/err"
+    cat "$tmp"/-dash/cases/*/log.txt 2>/dev/null | sed 's/^/      log: /'
+fi
+# every case failing: exit 4
+cat >"$tmp/allbad.ini" <<'INI'
+[network]
+layers = 6
+lattice = square
+[solver]
+h_max_over_h0 = 1.05
+[sweep]
+strand.L_f = 1, 2
+INI
+"$NF" sweep "$tmp/allbad.ini" --out "$tmp/allbad" --jobs 2 >"$tmp/out" 2>"$tmp/err"
+code=$?
+if [ "$code" -eq 4 ] && grep -q "(0 ok, 2 failed)" "$tmp/out"; then
+    ok "every case failed: exit 4"
+else
+    bad "every case failed: exit $code"; sed 's/^/      /' "$tmp/out" "$tmp/err"
+fi
+"$NF" sweep --help | grep -q "4 the sweep" && ok "sweep --help documents exit 4" \
+    || bad "sweep --help: exit 4"
 
 # fit
 if "$NF" fit "$tmp/o/results.jsonl" >"$tmp/fit.txt" 2>"$tmp/err"; then
