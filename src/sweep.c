@@ -971,75 +971,124 @@ static int is_recorded(const recorded *r, const char *id) {
     return r->n > 0 && bsearch(id, r->ids, (size_t)r->n, sizeof *r->ids, cmp_id) != NULL;
 }
 
-/* Read DIR/results.jsonl (cutting a torn last line), collect its ids and
- * rebuild DIR/results.csv from it. */
+static int record_add(recorded *r, const char *id) {
+    if (r->n == r->cap) {
+        int64_t cap = r->cap ? 2 * r->cap : 256;
+        void *p = realloc(r->ids, (size_t)cap * sizeof *r->ids);
+        if (!p) return 0;
+        r->ids = p, r->cap = cap;
+    }
+    snprintf(r->ids[r->n++], NF_SWEEP_ID_LEN + 1, "%s", id);
+    return 1;
+}
+
+/* Replace path by text (a temporary file in the same directory, renamed over
+ * it: never half-written, and a symbolic link is replaced, not followed). */
+static int write_atomic(const char *path, const char *text, size_t len) {
+    char tmp[NF_PATH_MAX];
+    int fd = join(tmp, sizeof tmp, path, ".XXXXXX") ? mkstemp(tmp)
+                                                    : (errno = ENAMETOOLONG, -1);
+    if (fd < 0) return nf_error(NF_EIO, "cannot write '%s': %s", path, strerror(errno));
+    fchmod(fd, 0644);
+    int rc = len ? append_line(fd, tmp, text, len) : NF_OK;
+    if (close(fd) != 0 && rc >= 0) rc = nf_error(NF_EIO, "cannot write '%s'", path);
+    if (rc >= 0 && rename(tmp, path) != 0)
+        rc = nf_error(NF_EIO, "cannot rename '%s' to '%s': %s", tmp, path,
+                      strerror(errno));
+    if (rc < 0) unlink(tmp);
+    return rc;
+}
+
+/* The id of a record line and whether its status is "ok" (0: no id). */
+static int record_id(const cJSON *r, const char **id, int *ok) {
+    const cJSON *i = cJSON_GetObjectItemCaseSensitive(r, "id");
+    const cJSON *st = cJSON_GetObjectItemCaseSensitive(r, "status");
+    if (!cJSON_IsString(i) || strlen(i->valuestring) != NF_SWEEP_ID_LEN) return 0;
+    *id = i->valuestring;
+    *ok = cJSON_IsString(st) && !strcmp(st->valuestring, "ok");
+    return 1;
+}
+
+/* Read DIR/results.jsonl, collect the ids recorded ok (rec: skipped on
+ * resume) and rebuild DIR/results.csv from it. A case of this sweep recorded
+ * as failed (and not also ok) is run again: its line is removed (*retried
+ * counts them), so every case keeps one final line. A torn last line is cut.
+ * results.jsonl is rewritten (atomically) only when a line goes. */
 static int load_records(const nf_sweep *sw, const char *jsonl, const char *csv,
-                        recorded *rec, int64_t *ignored) {
+                        recorded *rec, int64_t *ignored, int64_t *retried) {
     size_t size = 0;
-    sbuf out = {0};
-    int rc = NF_OK;
-    *ignored = 0;
+    sbuf out = {0}, kept = {0};
+    recorded mine = {0};
+    int rc = NF_OK, changed = 0;
+    *ignored = *retried = 0;
     char *text = slurp(jsonl, &size);
     if (!text && errno != ENOENT)
         return nf_error(NF_EIO, "cannot read '%s': %s", jsonl, strerror(errno));
-    if (text && size > 0 && text[size - 1] != '\n') {
+    if (text && size > 0 && text[size - 1] != '\n') { /* torn by a kill */
         char *nl = strrchr(text, '\n');
-        size_t keep = nl ? (size_t)(nl - text + 1) : 0;
-        if (truncate(jsonl, (off_t)keep) != 0) {
-            free(text);
-            return nf_error(NF_EIO, "cannot cut the torn last line of '%s': %s", jsonl,
-                            strerror(errno));
-        }
-        text[keep] = '\0';
+        text[nl ? (size_t)(nl - text + 1) : 0] = '\0';
+        changed = 1;
     }
+    /* this sweep's ids, sorted */
+    for (int64_t i = 0; i < sw->n_cases; i++)
+        if (!record_add(&mine, sw->ids[i])) goto oom;
+    if (mine.n > 0) qsort(mine.ids, (size_t)mine.n, sizeof *mine.ids, cmp_id);
+    /* pass 1: the ids recorded ok */
+    for (char *line = text; line && *line;) {
+        char *nl = strchr(line, '\n');
+        if (nl) *nl = '\0';
+        cJSON *r = line[0] ? cJSON_Parse(line) : NULL;
+        const char *id;
+        int ok;
+        if (record_id(r, &id, &ok) && ok && !record_add(rec, id)) {
+            cJSON_Delete(r);
+            goto oom;
+        }
+        cJSON_Delete(r);
+        if (nl) *nl = '\n';
+        line = nl ? nl + 1 : NULL;
+    }
+    if (rec->n > 0) qsort(rec->ids, (size_t)rec->n, sizeof *rec->ids, cmp_id);
+    /* pass 2: the lines kept, and results.csv from them */
     csv_header(sw, &out);
     for (char *line = text; line && *line;) {
         char *nl = strchr(line, '\n');
         if (nl) *nl = '\0';
         cJSON *r = line[0] ? cJSON_Parse(line) : NULL;
-        const cJSON *id = cJSON_GetObjectItemCaseSensitive(r, "id");
-        if (cJSON_IsString(id) && strlen(id->valuestring) == NF_SWEEP_ID_LEN) {
-            if (rec->n == rec->cap) {
-                int64_t cap = rec->cap ? 2 * rec->cap : 256;
-                void *p = realloc(rec->ids, (size_t)cap * sizeof *rec->ids);
-                if (!p) {
-                    cJSON_Delete(r);
-                    rc = nf_error(NF_ENOMEM, "reading '%s': out of memory", jsonl);
-                    goto done;
-                }
-                rec->ids = p, rec->cap = cap;
+        const char *id;
+        int ok, keep = 1;
+        if (record_id(r, &id, &ok)) {
+            if (!ok && (is_recorded(&mine, id) || is_recorded(rec, id))) {
+                keep = 0; /* failed: run again (or superseded by an ok line) */
+                if (!is_recorded(rec, id)) (*retried)++;
+            } else {
+                csv_row(sw, r, &out);
             }
-            snprintf(rec->ids[rec->n++], NF_SWEEP_ID_LEN + 1, "%s", id->valuestring);
-            csv_row(sw, r, &out);
         } else if (line[0]) {
-            (*ignored)++;
+            (*ignored)++; /* left as it is, not used */
         }
         cJSON_Delete(r);
+        if (keep) {
+            sb_put(&kept, line, strlen(line));
+            sb_put(&kept, "\n", 1);
+        } else {
+            changed = 1;
+        }
         line = nl ? nl + 1 : NULL;
     }
-    if (rec->n > 0) qsort(rec->ids, (size_t)rec->n, sizeof *rec->ids, cmp_id);
-    if (out.oom) {
-        rc = nf_error(NF_ENOMEM, "rebuilding '%s': out of memory", csv);
+    if (out.oom || kept.oom) goto oom;
+    /* results.jsonl first: results.csv is always rebuilt from it */
+    if (changed && (rc = write_atomic(jsonl, kept.s ? kept.s : "", kept.n)) < 0)
         goto done;
-    }
-    /* results.csv = a rebuild of results.jsonl, atomically */
-    char tmp[NF_PATH_MAX];
-    int fd =
-        join(tmp, sizeof tmp, csv, ".XXXXXX") ? mkstemp(tmp) : (errno = ENAMETOOLONG, -1);
-    if (fd < 0) {
-        rc = nf_error(NF_EIO, "cannot write '%s': %s", csv, strerror(errno));
-        goto done;
-    }
-    fchmod(fd, 0644);
-    rc = append_line(fd, tmp, out.s, out.n);
-    if (close(fd) != 0 && rc >= 0) rc = nf_error(NF_EIO, "cannot write '%s'", csv);
-    if (rc >= 0 && rename(tmp, csv) != 0)
-        rc =
-            nf_error(NF_EIO, "cannot rename '%s' to '%s': %s", tmp, csv, strerror(errno));
-    if (rc < 0) unlink(tmp);
+    rc = write_atomic(csv, out.s, out.n);
+    goto done;
+oom:
+    rc = nf_error(NF_ENOMEM, "reading '%s': out of memory", jsonl);
 done:
     free(text);
     free(out.s);
+    free(kept.s);
+    free(mine.ids);
     return rc;
 }
 
@@ -1212,7 +1261,7 @@ int nf_sweep_run(const nf_sweep *sw, const nf_sweep_options *opt, nf_sweep_summa
         return nf_error(NF_EIO, "another sweep is running in '%s' (lock '%s' is held)",
                         opt->out_dir, lock);
     }
-    rc = load_records(sw, jsonl, csv, &rec, &sum->ignored_lines);
+    rc = load_records(sw, jsonl, csv, &rec, &sum->ignored_lines, &sum->retried);
     if (rc < 0) goto done;
     fd_jsonl = open(jsonl, O_WRONLY | O_APPEND | O_CREAT | O_CLOEXEC, 0644);
     fd_csv = open(csv, O_WRONLY | O_APPEND | O_CREAT | O_CLOEXEC, 0644);

@@ -118,7 +118,8 @@ typedef struct nf_sweep_options {
 typedef struct nf_sweep_summary {
     int64_t total;         /* distinct cases */
     int64_t duplicates;    /* cases of the product with an id seen before */
-    int64_t skipped;       /* already recorded before this run */
+    int64_t skipped;       /* already recorded ok before this run */
+    int64_t retried;       /* recorded as failed before this run: run again */
     int64_t run;           /* finished in this run */
     int64_t ok, failed;    /* ... by status */
     int64_t ignored_lines; /* unreadable lines in results.jsonl (left, not used) */
@@ -126,7 +127,8 @@ typedef struct nf_sweep_summary {
     int interrupted; /* 1: stopped by SIGINT/SIGTERM (rerun to resume) */
 } nf_sweep_summary;
 
-/* Run every case not yet recorded in opt->out_dir, opt->jobs at a time, each
+/* Run every case not yet recorded ok in opt->out_dir (a case recorded as
+ * failed is run again and its old line removed), opt->jobs at a time, each
  * as `program run DIR/cases/ID/input.ini --out DIR/cases/ID` with its output
  * in DIR/cases/ID/log.txt (a relative DIR beginning with '-' is passed as
  * "./DIR", never as an option), and record each as it ends. SIGINT and SIGTERM

@@ -584,9 +584,10 @@ static const char usage_sweep[] =
     "DIR/results.jsonl (its varying keys, gamma0, M, gamma0/M, alpha, h_c/h0,\n"
     "U_strand, the Lake-Thomas ratio, f_f, L_f, the lattice, n_loop, the wall\n"
     "time and the outcome or the reason it failed); each case's own outputs are\n"
-    "in DIR/cases/ID. Rerunning the same command resumes: cases already in\n"
-    "DIR/results.jsonl are skipped (a case is known by a hash of all its keys).\n"
-    "A failed case is recorded and the sweep goes on.\n"
+    "in DIR/cases/ID. A failed case is recorded and the sweep goes on.\n"
+    "Rerunning the same command resumes: cases recorded ok in DIR/results.jsonl\n"
+    "are skipped (a case is known by a hash of all its keys); cases recorded as\n"
+    "failed are run again, their old lines replaced (one line per case).\n"
     "\n"
     "  --out DIR     results directory (default: sweep_out; created)\n"
     "  --jobs N      worker processes (default: the number of cores)\n"
@@ -773,6 +774,9 @@ static int cmd_sweep(int argc, char **argv) {
         "failed) in %s (%.1f s)\n",
         (long long)sum.total, (long long)sum.skipped, (long long)sum.run,
         (long long)sum.ok, (long long)sum.failed, wall, sum.wall_time_s);
+    if (sum.retried)
+        printf("netfrac sweep: %lld cases recorded as failed earlier were run again\n",
+               (long long)sum.retried);
     if (sum.ignored_lines)
         printf("netfrac sweep: %lld unreadable lines in %s/results.jsonl were ignored\n",
                (long long)sum.ignored_lines, out);

@@ -4,6 +4,8 @@
 # case appears exactly once in results.jsonl and results.csv, none lost.
 # The kill is SIGKILL of the sweep (no chance to clean up); its workers die
 # with it (PR_SET_PDEATHSIG) and leave no orphans.
+# A case recorded as failed (here: its results.json could not be written) is
+# run again on resume, and its old line replaced: one final line per case.
 # usage: bash sweep_resume.sh PATH/TO/netfrac TESTS/DATA/DIR
 set -u
 NF=${1:?usage: sweep_resume.sh NETFRAC DATA_DIR}
@@ -81,6 +83,51 @@ fi
 grep -q "6 recorded earlier, 0 run now" "$tmp/run3.out" && ok "third run: nothing to do" \
     || { bad "third run"; sed 's/^/      /' "$tmp/run3.out"; }
 [ "$(wc -l <"$out/results.jsonl")" -eq 6 ] && ok "still 6 lines" || bad "lines added"
+
+# 5. failed cases are run again on resume, ok ones are not. The failure is
+# one of the environment, as a full disk would be: the case's results.json
+# cannot be written (a directory is in the way); then it is removed.
+cat >"$tmp/two.ini" <<'INI'
+[network]
+layers = 6
+lattice = square
+[sweep]
+strand.L_f = 1, 2
+INI
+tout="$tmp/two_out"
+id2=$("$NF" sweep "$tmp/two.ini" --list | sed -n 3p | cut -d' ' -f1)
+mkdir -p "$tout/cases/$id2/results.json"
+"$NF" sweep "$tmp/two.ini" --out "$tout" --jobs 2 >"$tmp/t1.out" 2>"$tmp/t1.err"
+code=$?
+[ "$code" -eq 4 ] && grep -q "(1 ok, 1 failed)" "$tmp/t1.out" &&
+    grep -q "\"$id2\",\"status\":\"failed\"" "$tout/results.jsonl" \
+    && ok "results.json blocked: 1 ok, 1 failed, exit 4" \
+    || { bad "first run: exit $code"; sed 's/^/      /' "$tmp/t1.out" "$tmp/t1.err"; }
+rmdir "$tout/cases/$id2/results.json" # the failure's cause is gone
+"$NF" sweep "$tmp/two.ini" --out "$tout" --jobs 2 >"$tmp/t2.out" 2>"$tmp/t2.err"
+code=$?
+[ "$code" -eq 0 ] && grep -q "1 recorded earlier, 1 run now (1 ok, 0 failed)" "$tmp/t2.out" &&
+    grep -q "1 cases recorded as failed earlier were run again" "$tmp/t2.out" \
+    && ok "resume runs the failed case again, not the ok one; exit 0" \
+    || { bad "second run: exit $code"; sed 's/^/      /' "$tmp/t2.out" "$tmp/t2.err"; }
+if python3 - "$tout" "$id2" <<'PY'; then
+import csv, json, sys
+out, id2 = sys.argv[1:3]
+recs = [json.loads(l) for l in open(out + "/results.jsonl")]
+assert len(recs) == 2 and len({r["id"] for r in recs}) == 2, recs  # one line per case
+assert id2 in {r["id"] for r in recs}, recs
+assert all(r["status"] == "ok" and r["alpha"] > 0 for r in recs), recs
+rows = list(csv.DictReader(open(out + "/results.csv")))
+assert sorted(r["id"] for r in rows) == sorted(r["id"] for r in recs), rows
+assert all(r["status"] == "ok" for r in rows), rows
+PY
+    ok "one final line per case in results.jsonl and results.csv, both ok"
+else
+    bad "results after retrying the failed case"
+fi
+"$NF" sweep "$tmp/two.ini" --out "$tout" --jobs 2 >"$tmp/t3.out" 2>&1
+grep -q "2 recorded earlier, 0 run now" "$tmp/t3.out" && ok "then nothing to do" \
+    || { bad "third run"; sed 's/^/      /' "$tmp/t3.out"; }
 
 echo "$pass passed, $failed failed"
 [ "$failed" -eq 0 ]
