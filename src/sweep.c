@@ -685,9 +685,18 @@ static int join(char *out, size_t size, const char *a, const char *b) {
 /* ---- records ------------------------------------------------------------------ */
 
 /* Read a whole file into a NUL-terminated buffer; NULL if unreadable. */
+/* The whole file (NUL-terminated), or NULL with errno set. A symbolic link is
+ * not followed (ELOOP). */
 static char *slurp(const char *path, size_t *size) {
-    FILE *fp = fopen(path, "rb");
-    if (!fp) return NULL;
+    int fd = open(path, O_RDONLY | O_NOFOLLOW | O_CLOEXEC);
+    if (fd < 0) return NULL;
+    FILE *fp = fdopen(fd, "rb");
+    if (!fp) {
+        int e = errno;
+        close(fd);
+        errno = e;
+        return NULL;
+    }
     char *buf = NULL;
     size_t n = 0, cap = 0;
     for (;;) {
@@ -1139,13 +1148,18 @@ static int launch(const nf_sweep *sw, const nf_sweep_options *opt, int64_t index
     if (!join(ini, sizeof ini, dir, "/input.ini") ||
         !join(log, sizeof log, dir, "/log.txt"))
         return nf_error(NF_EIO, "output path '%s' too long", dir);
-    FILE *fp = fopen(ini, "w");
-    if (!fp) return nf_error(NF_EIO, "cannot write '%s': %s", ini, strerror(errno));
+    int inifd = open(ini, O_WRONLY | O_CREAT | O_TRUNC | O_NOFOLLOW | O_CLOEXEC, 0644);
+    FILE *fp = inifd >= 0 ? fdopen(inifd, "w") : NULL;
+    if (!fp) {
+        int e = errno;
+        if (inifd >= 0) close(inifd);
+        return nf_error(NF_EIO, "cannot write '%s': %s", ini, strerror(e));
+    }
     int rc = nf_sweep_case_ini(sw, index, fp);
     if (fclose(fp) != 0 && rc >= 0)
         rc = nf_error(NF_EIO, "cannot write '%s': %s", ini, strerror(errno));
     if (rc < 0) return rc;
-    int logfd = open(log, O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+    int logfd = open(log, O_WRONLY | O_CREAT | O_TRUNC | O_NOFOLLOW | O_CLOEXEC, 0644);
     if (logfd < 0) return nf_error(NF_EIO, "cannot write '%s': %s", log, strerror(errno));
     int pass_threads = opt->threads_per_case > 0 && !sw->sets_threads;
     snprintf(threads, sizeof threads, "solver.threads=%d", opt->threads_per_case);
@@ -1222,6 +1236,27 @@ static int finish(const nf_sweep *sw, const nf_sweep_options *opt, const worker 
     return rc;
 }
 
+/* NF_OK if path does not exist or is a regular file; a symbolic link (or a
+ * directory, device, ...) is refused, not followed or replaced. */
+static int regular_or_absent(const char *path) {
+    struct stat st;
+    if (lstat(path, &st) != 0)
+        return errno == ENOENT
+                   ? NF_OK
+                   : nf_error(NF_EIO, "cannot stat '%s': %s", path, strerror(errno));
+    if (S_ISLNK(st.st_mode))
+        return nf_error(NF_EIO,
+                        "'%s' is a symbolic link: a sweep writes its results only to "
+                        "regular files and does not follow links; remove the link or "
+                        "choose another --out",
+                        path);
+    if (!S_ISREG(st.st_mode))
+        return nf_error(NF_EIO,
+                        "'%s' is not a regular file; remove it or choose another --out",
+                        path);
+    return NF_OK;
+}
+
 int nf_sweep_run(const nf_sweep *sw, const nf_sweep_options *opt, nf_sweep_summary *sum) {
     char jsonl[NF_PATH_MAX], csv[NF_PATH_MAX], lock[NF_PATH_MAX], cases[NF_PATH_MAX];
     char outcome[64];
@@ -1253,7 +1288,8 @@ int nf_sweep_run(const nf_sweep *sw, const nf_sweep_options *opt, nf_sweep_summa
         !join(lock, sizeof lock, opt->out_dir, "/.sweep.lock"))
         return nf_error(NF_EIO, "output path '%s' too long", opt->out_dir);
     NF_TRY(nf_io_mkdir_p(cases));
-    fd_lock = open(lock, O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    if ((rc = regular_or_absent(lock)) < 0) return rc;
+    fd_lock = open(lock, O_RDWR | O_CREAT | O_NOFOLLOW | O_CLOEXEC, 0644);
     if (fd_lock < 0)
         return nf_error(NF_EIO, "cannot create '%s': %s", lock, strerror(errno));
     if (flock(fd_lock, LOCK_EX | LOCK_NB) != 0) {
@@ -1261,10 +1297,13 @@ int nf_sweep_run(const nf_sweep *sw, const nf_sweep_options *opt, nf_sweep_summa
         return nf_error(NF_EIO, "another sweep is running in '%s' (lock '%s' is held)",
                         opt->out_dir, lock);
     }
+    /* the results are written only to regular files, never through a link */
+    if ((rc = regular_or_absent(jsonl)) < 0 || (rc = regular_or_absent(csv)) < 0)
+        goto done;
     rc = load_records(sw, jsonl, csv, &rec, &sum->ignored_lines, &sum->retried);
     if (rc < 0) goto done;
-    fd_jsonl = open(jsonl, O_WRONLY | O_APPEND | O_CREAT | O_CLOEXEC, 0644);
-    fd_csv = open(csv, O_WRONLY | O_APPEND | O_CREAT | O_CLOEXEC, 0644);
+    fd_jsonl = open(jsonl, O_WRONLY | O_APPEND | O_CREAT | O_NOFOLLOW | O_CLOEXEC, 0644);
+    fd_csv = open(csv, O_WRONLY | O_APPEND | O_CREAT | O_NOFOLLOW | O_CLOEXEC, 0644);
     if (fd_jsonl < 0 || fd_csv < 0) {
         rc = nf_error(NF_EIO, "cannot open '%s' for appending: %s",
                       fd_jsonl < 0 ? jsonl : csv, strerror(errno));

@@ -6,6 +6,7 @@
 # with it (PR_SET_PDEATHSIG) and leave no orphans.
 # A case recorded as failed (here: its results.json could not be written) is
 # run again on resume, and its old line replaced: one final line per case.
+# A symbolic link in place of results.jsonl or results.csv is refused.
 # usage: bash sweep_resume.sh PATH/TO/netfrac TESTS/DATA/DIR
 set -u
 NF=${1:?usage: sweep_resume.sh NETFRAC DATA_DIR}
@@ -128,6 +129,32 @@ fi
 "$NF" sweep "$tmp/two.ini" --out "$tout" --jobs 2 >"$tmp/t3.out" 2>&1
 grep -q "2 recorded earlier, 0 run now" "$tmp/t3.out" && ok "then nothing to do" \
     || { bad "third run"; sed 's/^/      /' "$tmp/t3.out"; }
+
+# 6. a symbolic link in place of results.jsonl or results.csv is refused, not
+# followed (no append, truncation or rewrite through it) nor replaced
+for f in results.jsonl results.csv; do
+    lout="$tmp/link_out_$f"
+    mkdir -p "$lout"
+    printf 'precious\n' >"$tmp/victim_$f"
+    ln -s "$tmp/victim_$f" "$lout/$f"
+    "$NF" sweep "$tmp/two.ini" --out "$lout" --jobs 2 >"$tmp/l.out" 2>"$tmp/l.err"
+    code=$?
+    if [ "$code" -eq 1 ] && grep -qF "$lout/$f' is a symbolic link" "$tmp/l.err" &&
+        [ "$(cat "$tmp/victim_$f")" = "precious" ] && [ -L "$lout/$f" ] &&
+        [ ! -e "$lout/cases/$id2/results.json" ]; then
+        ok "$f a symbolic link: refused (exit 1), its target untouched, nothing run"
+    else
+        bad "$f a symbolic link: exit $code, target: $(head -c 200 "$tmp/victim_$f")"
+        sed 's/^/      /' "$tmp/l.err"
+    fi
+done
+# a torn last line in a linked file: not truncated through the link either
+printf 'precious' >"$tmp/victim_torn"
+mkdir -p "$tmp/link_torn"
+ln -s "$tmp/victim_torn" "$tmp/link_torn/results.jsonl"
+"$NF" sweep "$tmp/two.ini" --out "$tmp/link_torn" >/dev/null 2>&1
+[ $? -eq 1 ] && [ "$(cat "$tmp/victim_torn")" = "precious" ] && [ -L "$tmp/link_torn/results.jsonl" ] \
+    && ok "torn linked results.jsonl: refused, untouched" || bad "torn linked results.jsonl"
 
 echo "$pass passed, $failed failed"
 [ "$failed" -eq 0 ]
