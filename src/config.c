@@ -32,6 +32,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <strings.h>
+#include <unistd.h>
 
 #include "netfrac/measured.h"
 #include "netfrac/petsc_options.h"
@@ -932,7 +933,23 @@ int nf_case_validate(const nf_case *c) {
 
 /* ---- echo ---------------------------------------------------------------------- */
 
-int nf_case_write_ini(const nf_case *c, FILE *fp) {
+/* A path key as echoed: the canonical absolute path of the file (realpath),
+ * so the echo reads back to the same file from any directory (a path given
+ * by --set is relative to the working directory, one read from a file
+ * relative to that file's directory); if the file cannot be resolved (gone),
+ * the path made absolute against the working directory; if even that does not
+ * fit the key, the path as stored. */
+static void echo_path(const key_def *k, const char *stored, char *buf, size_t n) {
+    char real[PATH_MAX], cwd[PATH_MAX];
+    int w = -1;
+    if (stored[0] && realpath(stored, real))
+        w = snprintf(buf, n, "%s", real);
+    else if (stored[0] && stored[0] != '/' && getcwd(cwd, sizeof cwd))
+        w = snprintf(buf, n, "%s/%s", cwd, stored);
+    if (w < 0 || (size_t)w >= n || (size_t)w >= k->size) snprintf(buf, n, "%s", stored);
+}
+
+static int write_ini(const nf_case *c, FILE *fp, int canonical_paths) {
     char v[NF_PATH_MAX];
     const char *section = "";
     fprintf(fp, "; netfrac %s case: every key with its current value\n", NF_VERSION);
@@ -943,6 +960,8 @@ int nf_case_write_ini(const nf_case *c, FILE *fp) {
             fprintf(fp, "%s[%s]\n", i ? "\n" : "", section);
         }
         value_text(c, i, v, sizeof v);
+        if (canonical_paths && (k->flags & KF_PATH))
+            echo_path(k, (const char *)cfield(c, k), v, sizeof v);
         int none = (k->type == KT_DOUBLE && isnan(*(const double *)cfield(c, k))) ||
                    ((k->flags & KF_PATH) && !v[0]);
         if (none && (k->flags & KF_AUTO))
@@ -958,6 +977,14 @@ int nf_case_write_ini(const nf_case *c, FILE *fp) {
     if (ferror(fp))
         return nf_error(NF_EIO, "writing the case as INI: %s", strerror(errno));
     return NF_OK;
+}
+
+int nf_case_write_ini(const nf_case *c, FILE *fp) {
+    return write_ini(c, fp, 1);
+}
+
+int nf__case_write_ini_stored(const nf_case *c, FILE *fp) {
+    return write_ini(c, fp, 0);
 }
 
 void nf_case_print_keys(FILE *fp) {
@@ -1011,11 +1038,15 @@ void *nf_case_to_json(const nf_case *c) {
                 cJSON_AddStringToObject(sec, k->key, value_text(c, i, name, sizeof name));
             break;
         }
-        case KT_STRING:
+        case KT_STRING: {
+            char path[NF_PATH_MAX];
+            if (k->flags & KF_PATH) echo_path(k, (const char *)v, path, sizeof path);
             item = ((k->flags & KF_PATH) && !((const char *)v)[0])
                        ? cJSON_AddNullToObject(sec, k->key)
-                       : cJSON_AddStringToObject(sec, k->key, (const char *)v);
+                       : cJSON_AddStringToObject(
+                             sec, k->key, (k->flags & KF_PATH) ? path : (const char *)v);
             break;
+        }
         case KT_TRIPLE:
             item = cJSON_CreateIntArray((const int *)v, 3);
             if (item && !cJSON_AddItemToObject(sec, k->key, item)) {

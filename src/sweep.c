@@ -589,7 +589,7 @@ int nf_sweep_case_id(const nf_case *c, char id[NF_SWEEP_ID_LEN + 1]) {
     size_t size = 0;
     FILE *fp = open_memstream(&text, &size);
     if (!fp) return nf_error(NF_ENOMEM, "case id: out of memory");
-    int rc = nf_case_write_ini(c, fp);
+    int rc = nf__case_write_ini_stored(c, fp);
     if (fclose(fp) != 0 && rc >= 0) rc = nf_error(NF_ENOMEM, "case id: out of memory");
     if (rc < 0) {
         free(text);

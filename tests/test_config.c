@@ -7,6 +7,8 @@
 #include <stdint.h>
 
 #include <cmocka.h>
+#include <limits.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cjson/cJSON.h>
@@ -538,6 +540,78 @@ static void test_ini_round_trip(void **state) {
     }
 }
 
+/* The echo names the table by its absolute canonical path, so the echoed
+ * case.ini reads back to the same file from any directory: a --set path is
+ * relative to the working directory, a path read from a file relative to
+ * that file's directory (which may itself be given relative). */
+static void test_echo_table_path(void **state) {
+    char dir[] = "/tmp/nf_test_config_echo_XXXXXX", cwd[NF_PATH_MAX], real[NF_PATH_MAX];
+    char path[NF_PATH_MAX + 32];
+    assert_non_null(mkdtemp(dir));
+    assert_non_null(getcwd(cwd, sizeof cwd));
+    assert_int_equal(chdir(dir), 0);
+    assert_int_equal(mkdir("sub", 0700), 0);
+    assert_int_equal(mkdir("elsewhere", 0700), 0);
+    FILE *fp = fopen("t.csv", "w");
+    assert_non_null(fp);
+    fputs("length,force\n1,0\n2,1\n3,2\n4,3\n", fp);
+    fclose(fp);
+    assert_non_null(realpath("t.csv", real));
+
+    /* 1. --set strand.table=t.csv (relative to the working directory) */
+    nf_case a, b;
+    nf_case_default(&a);
+    assert_int_equal(nf_case_set(&a, "strand.law=table"), NF_OK);
+    assert_int_equal(nf_case_set(&a, "strand.table=t.csv"), NF_OK);
+    assert_int_equal(nf_case_validate(&a), NF_OK);
+    fp = fopen("sub/case.ini", "w");
+    assert_non_null(fp);
+    assert_int_equal(nf_case_write_ini(&a, fp), NF_OK);
+    fclose(fp);
+    cJSON *j = nf_case_to_json(&a);
+    assert_string_equal(json_key(j, "strand.table")->valuestring, real);
+    cJSON_Delete(j);
+    /* read back from another directory, by a relative path */
+    assert_int_equal(chdir("elsewhere"), 0);
+    nf_case_default(&b);
+    assert_int_equal(nf_case_read_file(&b, "../sub/case.ini"), NF_OK);
+    assert_int_equal(nf_case_validate(&b), NF_OK);
+    assert_string_equal(b.table_path, real);
+
+    /* 2. a case file in ../sub naming ../t.csv, echoed, read back from / */
+    fp = fopen("../sub/rel.ini", "w");
+    assert_non_null(fp);
+    fputs("[strand]\nlaw = table\ntable = ../t.csv\n", fp);
+    fclose(fp);
+    nf_case_default(&a);
+    assert_int_equal(nf_case_read_file(&a, "../sub/rel.ini"), NF_OK);
+    assert_int_equal(nf_case_validate(&a), NF_OK);
+    snprintf(path, sizeof path, "%s/sub/echo.ini", dir);
+    fp = fopen(path, "w");
+    assert_non_null(fp);
+    assert_int_equal(nf_case_write_ini(&a, fp), NF_OK);
+    fclose(fp);
+    assert_int_equal(chdir("/"), 0);
+    nf_case_default(&b);
+    assert_int_equal(nf_case_read_file(&b, path), NF_OK);
+    assert_int_equal(nf_case_validate(&b), NF_OK);
+    assert_string_equal(b.table_path, real);
+
+    assert_int_equal(chdir(cwd), 0);
+    snprintf(path, sizeof path, "%s/sub/case.ini", dir);
+    remove(path);
+    snprintf(path, sizeof path, "%s/sub/rel.ini", dir);
+    remove(path);
+    snprintf(path, sizeof path, "%s/sub/echo.ini", dir);
+    remove(path);
+    snprintf(path, sizeof path, "%s/sub", dir);
+    rmdir(path);
+    snprintf(path, sizeof path, "%s/elsewhere", dir);
+    rmdir(path);
+    remove(real);
+    rmdir(dir);
+}
+
 /* ---- default resolution
  * ------------------------------------------------------------------- */
 
@@ -727,6 +801,7 @@ int main(void) {
         cmocka_unit_test(test_table_path),
         cmocka_unit_test(test_json_echo),
         cmocka_unit_test(test_ini_round_trip),
+        cmocka_unit_test(test_echo_table_path),
         cmocka_unit_test(test_resolution_direct_mfjc),
         cmocka_unit_test(test_resolution_L0),
         cmocka_unit_test(test_resolution_table),

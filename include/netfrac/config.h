@@ -67,8 +67,13 @@ int nf_case_set(nf_case *c, const char *assignment);
  * given). Per-key range checks happen as values are read. */
 int nf_case_validate(const nf_case *c);
 
-/* Write every key with its current value as INI text (the echo). */
+/* Write every key with its current value as INI text (the echo). A path
+ * (strand.table) is written as the absolute canonical path of its file, so
+ * the echo reruns from any directory. */
 int nf_case_write_ini(const nf_case *c, FILE *fp);
+/* The same with paths as stored (the sweep's case ids hash this text: ids
+ * stay as they were, whatever the links on the way to a table). */
+int nf__case_write_ini_stored(const nf_case *c, FILE *fp);
 
 /* Print the key table: section, key, default, unit, allowed, meaning. */
 void nf_case_print_keys(FILE *fp);

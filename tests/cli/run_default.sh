@@ -52,5 +52,28 @@ else
     sed 's/^/      stderr: /' "$tmp/stderr"
 fi
 
+# --set strand.table=RELATIVE (to the working directory): the echoed case.ini
+# names the table by its absolute path and reruns from another directory to
+# the same result
+DATA=${2:?usage: run_default.sh NETFRAC DATA_DIR}
+case $NF in /*) ;; *) NF=$PWD/$NF ;; esac
+mkdir -p "$tmp/w/elsewhere"
+cp "$DATA/strand_mfjc_table.csv" "$tmp/w/t.csv"
+if (cd "$tmp/w" && "$NF" run --set strand.law=table --set strand.table=t.csv \
+    --set network.layers=6 --out o >/dev/null 2>"$tmp/stderr") &&
+    grep -qx "table = $(realpath "$tmp/w/t.csv")" "$tmp/w/o/case.ini" &&
+    (cd "$tmp/w/elsewhere" && "$NF" run ../o/case.ini --out o2 >/dev/null 2>>"$tmp/stderr") &&
+    python3 - "$tmp/w/o/results.json" "$tmp/w/elsewhere/o2/results.json" <<'PY'; then
+import json, sys
+a, b = (json.load(open(p))["results"] for p in sys.argv[1:3])
+assert a["gamma0"] > 0 and a["gamma0"] == b["gamma0"], (a["gamma0"], b["gamma0"])
+PY
+    ok "echoed case.ini with --set strand.table=t.csv reruns elsewhere, same gamma0"
+else
+    bad "echoed case.ini with a relative strand.table"
+    sed 's/^/      stderr: /' "$tmp/stderr"
+    grep "table" "$tmp/w/o/case.ini" | sed 's/^/      case.ini: /'
+fi
+
 echo "$pass passed, $failed failed"
 [ "$failed" -eq 0 ]
