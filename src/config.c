@@ -121,6 +121,18 @@ _Static_assert(NF_LAW_TABLE == 2 && NF_REF_PRESTRESSED == 1 && NF_LATTICE_DIAMON
             what                                                                         \
     }
 
+/* Bounds of the strand's lengths: the results are invariant under a change of
+ * units, so a length is limited only by the floating-point range. Any
+ * consistent unit set (a strand of nm in m, of m in nm, ...) lies far inside
+ * [1e-30, 1e30]; at those extremes a run still gives the same alpha, while
+ * beyond them products of a few lengths and forces leave the double range
+ * (1e+-308) and the lattice coordinates overflow. */
+#define LENGTH_RANGE CC(1e-30, 1e30)
+/* stretch_f = L_f / L0 > 1: at most 1e6 (a rupture stretch of a million is no
+ * strand; the sample would have to be stretched as far, far beyond
+ * solver.h_max_over_h0, and L0 = L_f / stretch_f leaves the range) */
+#define STRETCH_RANGE OC(1, 1e6)
+
 static const key_def keys[] = {
     KS("case", "name", name, "default", 0, "label of the run in the outputs"),
 
@@ -130,7 +142,8 @@ static const key_def keys[] = {
        "force at L0: none (law in L - L0) or the raw law at L0"),
     KD("strand", "f_f", strand.f_f, "1", "force", GT(0),
        "rupture force (table: default the last tabulated force)"),
-    KD("strand", "L_f", strand.L_f, "1", "length", GT(0), "strand length at rupture"),
+    KD("strand", "L_f", strand.L_f, "1", "length", LENGTH_RANGE,
+       "strand length at rupture"),
     KD("strand", "nonlinearity", strand.nonlinearity, "100", "-", GT(0),
        "m-FJC K2/K1: 1 nearly linear, 1e4 extreme strain stiffening"),
     KD("strand", "Lx_over_Lf", strand.Lx_over_Lf, "0.5", "-", GT(0),
@@ -138,10 +151,10 @@ static const key_def keys[] = {
     KD("strand", "K1", strand.K1, NULL, "force", GT(0),
        "m-FJC entropic force; K1, K2, Lx replace nonlinearity, Lx_over_Lf, L_f"),
     KD("strand", "K2", strand.K2, NULL, "force", GT(0), "m-FJC stretching force"),
-    KD("strand", "Lx", strand.Lx, NULL, "length", GT(0), "m-FJC crossover length"),
-    KD("strand", "stretch_f", strand.stretch_f, "6", "-", GT(1),
+    KD("strand", "Lx", strand.Lx, NULL, "length", LENGTH_RANGE, "m-FJC crossover length"),
+    KD("strand", "stretch_f", strand.stretch_f, "6", "-", STRETCH_RANGE,
        "L_f / L0; give this or L0"),
-    KD("strand", "L0", strand.L0, NULL, "length", GT(0),
+    KD("strand", "L0", strand.L0, NULL, "length", LENGTH_RANGE,
        "initial strand length = lattice spacing; replaces stretch_f"),
     KS("strand", "table", table_path, NULL, KF_PATH,
        "law = table: CSV of length,force (relative to the case file; <= 64 MiB)"),

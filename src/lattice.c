@@ -339,6 +339,17 @@ int nf_lattice_check_sample(const nf_lattice_params *p) {
                         p->angle);
     if (!(p->notch >= 0 && p->notch < 1))
         return nf_error(NF_EINVAL, "network.notch = %g: must be in [0, 1)", p->notch);
+    /* the sample (up to 2 L0 per layer, w0 = width_ratio h0) and the cell area
+     * ~ L0^2 within the floating-point range: lattice coordinates stay finite
+     * and their integer row and column indices representable */
+    double h = 2.0 * (double)p->layers * p->L0, w = p->width_ratio * h;
+    if (!(p->L0 * p->L0 >= 1e-300 && w * h <= 1e300))
+        return nf_error(
+            NF_EINVAL,
+            "network.L0 = %g (the strand's L0) with network.layers = %lld and "
+            "network.width_ratio = %g: the sample (about %g x %g) is outside the "
+            "floating-point range (check strand.L_f, strand.stretch_f, strand.L0)",
+            p->L0, (long long)p->layers, p->width_ratio, w, h);
     return NF_OK;
 }
 

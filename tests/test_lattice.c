@@ -41,7 +41,8 @@ static const int COORD[3] = {6, 4, 3};
 
 static nf_lattice_params params(nf_lattice_kind kind, int64_t layers, double ratio,
                                 double angle, double notch) {
-    nf_lattice_params p = {kind, 1.0, layers, ratio, angle, notch, 2, NF_Z_PERIODIC, {0, 0, 0}, {0, 0, 0}};
+    nf_lattice_params p = {kind,  1.0, layers,        ratio,     angle,
+                           notch, 2,   NF_Z_PERIODIC, {0, 0, 0}, {0, 0, 0}};
     return p;
 }
 
@@ -500,6 +501,16 @@ static void test_bad_params(void **state) {
     q = p, q.notch = -0.1, expect_einval(q, "network.notch");
     q = p, q.notch = NAN, expect_einval(q, "network.notch");
     q = p, q.layers = 10000000, expect_einval(q, "network.layers");
+    /* a sample outside the floating-point range (strand.L_f = 1e308 or
+     * strand.stretch_f = 1e308 once gave these L0): refused, no overflow */
+    q = p, q.L0 = 1e307, expect_einval(q, "outside the floating-point range");
+    q = p, q.L0 = 1e-170, expect_einval(q, "outside the floating-point range");
+    q = p, q.L0 = 1e-30, q.layers = 4; /* the smallest strand.L0 allowed */
+    nf_network *net = NULL;
+    assert_int_equal(nf_lattice_build(&q, &net), NF_OK);
+    nf_network_destroy(&net);
+    q = p, q.kind = NF_LATTICE_BCC, q.L0 = 1e307, q.thickness = 1;
+    expect_einval(q, "outside the floating-point range");
 }
 
 /* Lengths scale: the same sample in other units has scaled positions. */

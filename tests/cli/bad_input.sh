@@ -45,6 +45,12 @@ expect stretch_f_one      strand.stretch_f  "'1'"          -- --set strand.stret
 expect stretch_f_half     strand.stretch_f  "'0.5'"        -- --set strand.stretch_f=0.5
 expect nonlinearity_zero  strand.nonlinearity "'0'"        -- --set strand.nonlinearity=0
 expect nonlinearity_neg   strand.nonlinearity "'-2'"       -- --set strand.nonlinearity=-2
+# extreme values that once passed (UB in the lattice): refused with the range
+expect L_f_huge           strand.L_f        "'1e308': out of range (expected a real in [1e-30, 1e+30]" \
+                                                              -- --set strand.L_f=1e308
+expect stretch_f_huge     strand.stretch_f  "'1e308': out of range (expected a real in (1, 1000000]" \
+                                                              -- --set strand.stretch_f=1e308
+expect L0_tiny            strand.L0         "'1e-31'"      -- --set strand.L0=1e-31
 expect malformed_number   strand.f_f        "'1.0x'"       -- --set strand.f_f=1.0x
 expect malformed_in_file  strand.f_f        "1.0x"         -- "$DATA/case_bad_number.ini"
 expect layers_too_few     network.layers    "'3'"          -- --set network.layers=3
