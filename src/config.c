@@ -132,6 +132,14 @@ _Static_assert(NF_LAW_TABLE == 2 && NF_REF_PRESTRESSED == 1 && NF_LATTICE_DIAMON
  * strand; the sample would have to be stretched as far, far beyond
  * solver.h_max_over_h0, and L0 = L_f / stretch_f leaves the range) */
 #define STRETCH_RANGE OC(1, 1e6)
+/* Forces (f_f, K1, K2) likewise: any unit set lies inside [1e-30, 1e30]
+ * (f_f = 1e308 overflowed the solver, 1e-320 is subnormal; both ended in
+ * "diverged"). */
+#define FORCE_RANGE CC(1e-30, 1e30)
+/* K2/K1 of real strands is 1 to 1e5 (1 nearly linear, 1e4 extreme strain
+ * stiffening); [1e-6, 1e12] runs to the same alpha at its ends, beyond it K1
+ * or K2 leave the floating-point range (1e308 diverged; 1e-300 gave K1 = 0). */
+#define NONLINEARITY_RANGE CC(1e-6, 1e12)
 
 static const key_def keys[] = {
     KS("case", "name", name, "default", 0, "label of the run in the outputs"),
@@ -140,17 +148,17 @@ static const key_def keys[] = {
        "force-length law: m-FJC, Hookean, or a tabulated curve"),
     KE("strand", "reference", strand.reference, "stress-free", reference_names,
        "force at L0: none (law in L - L0) or the raw law at L0"),
-    KD("strand", "f_f", strand.f_f, "1", "force", GT(0),
+    KD("strand", "f_f", strand.f_f, "1", "force", FORCE_RANGE,
        "rupture force (table: default the last tabulated force)"),
     KD("strand", "L_f", strand.L_f, "1", "length", LENGTH_RANGE,
        "strand length at rupture"),
-    KD("strand", "nonlinearity", strand.nonlinearity, "100", "-", GT(0),
+    KD("strand", "nonlinearity", strand.nonlinearity, "100", "-", NONLINEARITY_RANGE,
        "m-FJC K2/K1: 1 nearly linear, 1e4 extreme strain stiffening"),
     KD("strand", "Lx_over_Lf", strand.Lx_over_Lf, "0.5", "-", GT(0),
        "m-FJC crossover length Lx / L_f"),
-    KD("strand", "K1", strand.K1, NULL, "force", GT(0),
+    KD("strand", "K1", strand.K1, NULL, "force", FORCE_RANGE,
        "m-FJC entropic force; K1, K2, Lx replace nonlinearity, Lx_over_Lf, L_f"),
-    KD("strand", "K2", strand.K2, NULL, "force", GT(0), "m-FJC stretching force"),
+    KD("strand", "K2", strand.K2, NULL, "force", FORCE_RANGE, "m-FJC stretching force"),
     KD("strand", "Lx", strand.Lx, NULL, "length", LENGTH_RANGE, "m-FJC crossover length"),
     KD("strand", "stretch_f", strand.stretch_f, "6", "-", STRETCH_RANGE,
        "L_f / L0; give this or L0"),
@@ -172,9 +180,10 @@ static const key_def keys[] = {
        "lattice rotation, counter-clockwise"),
     KD("network", "notch", lattice.notch, "0.5", "-", OO(0, 1), "crack length / w0"),
     KI("network", "thickness", lattice.thickness, "1", "-", CC(1, 100000),
-       "3D: thickness t0 in periods along the front z (a cube cell for [0 0 1])"),
+       "3D: thickness t0 in periods along the front z (a cube cell for [0 0 1]); 2D: "
+       "only 1"),
     KE("network", "z_faces", lattice.z_faces, "periodic", z_faces_names,
-       "3D: z faces periodic (an infinitely thick sample) or free"),
+       "3D: z faces periodic (an infinitely thick sample) or free; 2D: only periodic"),
     KT("network", "crack_plane", lattice.plane, "0 1 0",
        "3D: crack plane (h k l) of the cubic axes, the sample's y plane"),
     KT("network", "crack_front", lattice.front, "0 0 1",
@@ -843,6 +852,26 @@ int nf_case_validate(const nf_case *c) {
     nf_case_strand_params(c, &p);
     if (p.law < NF_LAW_MFJC || p.law > NF_LAW_TABLE)
         return nf_error(NF_EINVAL, "strand.law = %d: unknown law", (int)p.law);
+    /* the 3D keys of a 2D lattice: only their defaults (which a 2D sample is:
+     * unit thickness, no z faces), as old echoes and examples/default.ini give */
+    if (nf_lattice_dim(c->lattice.kind) == 2) {
+        const char *lat = nf_lattice_name(c->lattice.kind);
+        if (is_given(c, find_key("network", "thickness")) && c->lattice.thickness != 1)
+            return nf_error(
+                NF_EINVAL,
+                "network.thickness = '%lld': only a 3D lattice (simple_cubic, "
+                "bcc, diamond) has a thickness; network.lattice = %s is 2D "
+                "(remove the key, or leave it at 1)",
+                (long long)c->lattice.thickness, lat);
+        if (is_given(c, find_key("network", "z_faces")) &&
+            c->lattice.z_faces != NF_Z_PERIODIC)
+            return nf_error(
+                NF_EINVAL,
+                "network.z_faces = '%s': only a 3D lattice (simple_cubic, bcc, "
+                "diamond) has z faces; network.lattice = %s is 2D (remove the "
+                "key, or leave it periodic)",
+                z_faces_names[c->lattice.z_faces], lat);
+    }
     char unused[768];
     size_t used = 0;
     unused[0] = '\0';

@@ -525,12 +525,16 @@ static int create_mfjc(const nf_strand_params *p, nf_strand *s) {
         double x = nf__mfjc_x(q_f / s->Lx, 1.0 / p->nonlinearity, &it); /* f_f/K1 */
         s->K1 = s->f_f / x;
         s->K2 = p->nonlinearity * s->K1;
-        if (!(s->Lx > 0.0 && isfinite(s->Lx) && s->K1 > 0.0 && isfinite(s->K1) &&
-              s->K2 > 0.0 && isfinite(s->K2)))
+        if (!(s->Lx > 0.0 && isfinite(s->Lx)))
             return bad("Lx_over_Lf", p->Lx_over_Lf,
-                       "gives Lx = %.15g, K1 = %.15g, K2 = %.15g: outside the "
+                       "gives Lx = %.15g (with L_f = %.15g): outside the floating-point "
+                       "range",
+                       s->Lx, s->L_f);
+        if (!(s->K1 > 0.0 && isfinite(s->K1) && s->K2 > 0.0 && isfinite(s->K2)))
+            return bad("nonlinearity", p->nonlinearity,
+                       "gives K1 = %.15g, K2 = %.15g (with f_f = %.15g): outside the "
                        "floating-point range",
-                       s->Lx, s->K1, s->K2);
+                       s->K1, s->K2, s->f_f);
     }
     if (!(s->L0 > 0.0 && isfinite(s->L0) && s->L_f > s->L0 && isfinite(s->L_f)))
         return bad("L0", s->L0, "gives L_f = %.15g: outside the floating-point range",

@@ -221,8 +221,8 @@ static void test_message_style(void **state) {
     nf_case_default(&c);
     assert_int_equal(nf_case_set(&c, "strand.f_f=1.0x"), NF_EINVAL);
     assert_string_equal(nf_error_message(),
-                        "strand.f_f = '1.0x': not a number (expected a positive real, "
-                        "unit: force)");
+                        "strand.f_f = '1.0x': not a number (expected a real in [1e-30, "
+                        "1e+30], unit: force)");
     assert_int_equal(nf_case_set(&c, "network.notch=2"), NF_EINVAL);
     assert_contains(nf_error_message(), "out of range");
     assert_contains(nf_error_message(), "(0, 1)");
@@ -739,6 +739,39 @@ static void test_cross_checks(void **state) {
     assert_contains(nf_error_message(), "network.crack_front = '0 0 1'");
     assert_contains(nf_error_message(), "must be 0");
     assert_int_equal(nf_case_set(&c, "network.crack_front=1 -1 0"), NF_OK);
+    assert_int_equal(nf_case_validate(&c), NF_OK);
+    /* thickness and z faces are 3D keys: a 2D lattice takes only their
+     * defaults (as examples/default.ini and older echoes give them) */
+    nf_case_default(&c);
+    assert_int_equal(nf_case_set(&c, "network.thickness=4"), NF_OK);
+    assert_int_equal(nf_case_validate(&c), NF_EINVAL);
+    assert_contains(nf_error_message(), "network.thickness = '4'");
+    assert_contains(nf_error_message(), "network.lattice = triangular is 2D");
+    assert_int_equal(nf_case_set(&c, "network.lattice=diamond"), NF_OK);
+    assert_int_equal(nf_case_validate(&c), NF_OK);
+    nf_case_default(&c);
+    assert_int_equal(nf_case_set(&c, "network.z_faces=free"), NF_OK);
+    assert_int_equal(nf_case_set(&c, "network.lattice=hexagonal"), NF_OK);
+    assert_int_equal(nf_case_validate(&c), NF_EINVAL);
+    assert_contains(nf_error_message(), "network.z_faces = 'free'");
+    assert_int_equal(nf_case_set(&c, "network.lattice=simple_cubic"), NF_OK);
+    assert_int_equal(nf_case_validate(&c), NF_OK);
+    nf_case_default(&c);
+    assert_int_equal(nf_case_set(&c, "network.thickness=1"), NF_OK);
+    assert_int_equal(nf_case_set(&c, "network.z_faces=periodic"), NF_OK);
+    assert_int_equal(nf_case_validate(&c), NF_OK);
+    /* extreme forces and K2/K1: refused at parsing, naming key, value, range */
+    nf_case_default(&c);
+    assert_int_equal(nf_case_set(&c, "strand.f_f=1e308"), NF_EINVAL);
+    assert_contains(nf_error_message(), "strand.f_f = '1e308': out of range");
+    assert_contains(nf_error_message(), "[1e-30, 1e+30]");
+    assert_int_equal(nf_case_set(&c, "strand.f_f=1e-320"), NF_EINVAL);
+    assert_int_equal(nf_case_set(&c, "strand.nonlinearity=1e-300"), NF_EINVAL);
+    assert_contains(nf_error_message(), "strand.nonlinearity = '1e-300'");
+    assert_int_equal(nf_case_set(&c, "strand.nonlinearity=1e308"), NF_EINVAL);
+    assert_int_equal(nf_case_set(&c, "strand.nonlinearity=1e12"), NF_OK);
+    assert_int_equal(nf_case_set(&c, "strand.nonlinearity=1e-6"), NF_OK);
+    assert_int_equal(nf_case_set(&c, "strand.f_f=1e30"), NF_OK);
     assert_int_equal(nf_case_validate(&c), NF_OK);
 }
 

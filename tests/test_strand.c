@@ -679,6 +679,7 @@ EDIT(e_st1, base_point, p->stretch_f = 1.0)
 EDIT(e_st05, base_point, p->stretch_f = 0.5)
 EDIT(e_nl0, base_point, p->nonlinearity = 0.0)
 EDIT(e_lx0, base_point, p->Lx_over_Lf = 0.0)
+EDIT(e_nl_tiny, base_point, p->nonlinearity = 1e-300) /* K1 = K2 = 0 */
 EDIT(e_both, base_point, p->L0 = 1.0)
 EDIT(e_mixed, base_point, p->K1 = 1.0)
 EDIT(e_no_nl, base_point, p->nonlinearity = NAN)
@@ -721,6 +722,7 @@ static void test_bad_params(void **state) {
         {"stretch_f", e_st05},
         {"nonlinearity", e_nl0},
         {"Lx_over_Lf", e_lx0},
+        {"nonlinearity", e_nl_tiny},
         {"stretch_f", e_both},
         {"nonlinearity", e_mixed},
         {"nonlinearity", e_no_nl},

@@ -51,6 +51,19 @@ expect L_f_huge           strand.L_f        "'1e308': out of range (expected a r
 expect stretch_f_huge     strand.stretch_f  "'1e308': out of range (expected a real in (1, 1000000]" \
                                                               -- --set strand.stretch_f=1e308
 expect L0_tiny            strand.L0         "'1e-31'"      -- --set strand.L0=1e-31
+expect f_f_huge           strand.f_f        "'1e308': out of range (expected a real in [1e-30, 1e+30]" \
+                                                              -- --set strand.f_f=1e308
+expect f_f_subnormal      strand.f_f        "'1e-320': out of range" -- --set strand.f_f=1e-320
+expect nonlinearity_huge  strand.nonlinearity "'1e308': out of range (expected a real in [1e-06," \
+                                                              -- --set strand.nonlinearity=1e308
+expect nonlinearity_tiny  strand.nonlinearity "'1e-300': out of range" \
+                                                              -- --set strand.nonlinearity=1e-300
+expect K2_huge            strand.K2         "'1e308'"      -- --set strand.K1=0.01 --set strand.K2=1e308 \
+                                                              --set strand.Lx=1 --set strand.L0=0.2
+# the 3D keys with a 2D lattice (only their defaults are accepted)
+expect thickness_2d       network.thickness "'3': only a 3D lattice" -- --set network.thickness=3
+expect z_faces_2d         network.z_faces   "'free': only a 3D lattice" -- --set network.lattice=square \
+                                                              --set network.z_faces=free
 expect malformed_number   strand.f_f        "'1.0x'"       -- --set strand.f_f=1.0x
 expect malformed_in_file  strand.f_f        "1.0x"         -- "$DATA/case_bad_number.ini"
 expect layers_too_few     network.layers    "'3'"          -- --set network.layers=3
