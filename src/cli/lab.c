@@ -461,7 +461,7 @@ static const char usage_identify[] =
     "rupture force strand.f_f (both required: f_f does not show in the curve but\n"
     "predict and run need it), and the reference state.\n"
     "CURVE.csv: rows h,force of the un-notched sample (header and '#' comments\n"
-    "allowed; both increasing).\n"
+    "allowed; both increasing; a regular file of at most 64 MiB).\n"
     "\n"
     "  --h0 H0             sample height at rest (default: the first h of the curve)\n"
     "  --w0 W0             sample width (default 1: the force column is already\n"
@@ -920,7 +920,8 @@ int nf_cli_predict(int argc, char **argv) {
     printf("  f_f, L_f, L0       %.6g [force], %.6g, %.6g [length]\n", pr.f_f, pr.L_f,
            pr.L0);
     printf("  M                  %.6g  [1/length%s] (%s)\n", pr.M,
-           nf_lattice_dim(c.lattice.kind) == 3 ? "^2" : "", pr.M_given ? "given by --M" : "the lattice's closed form at L0");
+           nf_lattice_dim(c.lattice.kind) == 3 ? "^2" : "",
+           pr.M_given ? "given by --M" : "the lattice's closed form at L0");
     printf("  U_strand           %.6g  [force*length]\n", pr.U_strand);
     if (isnan(pr.K2_over_K1))
         printf("  alpha              %.4g +- %.2g  (no K2/K1 for law = %s: the middle of "
