@@ -32,7 +32,9 @@
 #include <stdlib.h>
 #include <string.h>
 #include <strings.h>
+#include <unistd.h>
 
+#include "netfrac/measured.h"
 #include "netfrac/petsc_options.h"
 #include "netfrac/status.h"
 #include "netfrac/version.h"
@@ -119,6 +121,26 @@ _Static_assert(NF_LAW_TABLE == 2 && NF_REF_PRESTRESSED == 1 && NF_LATTICE_DIAMON
             what                                                                         \
     }
 
+/* Bounds of the strand's lengths: the results are invariant under a change of
+ * units, so a length is limited only by the floating-point range. Any
+ * consistent unit set (a strand of nm in m, of m in nm, ...) lies far inside
+ * [1e-30, 1e30]; at those extremes a run still gives the same alpha, while
+ * beyond them products of a few lengths and forces leave the double range
+ * (1e+-308) and the lattice coordinates overflow. */
+#define LENGTH_RANGE CC(1e-30, 1e30)
+/* stretch_f = L_f / L0 > 1: at most 1e6 (a rupture stretch of a million is no
+ * strand; the sample would have to be stretched as far, far beyond
+ * solver.h_max_over_h0, and L0 = L_f / stretch_f leaves the range) */
+#define STRETCH_RANGE OC(1, 1e6)
+/* Forces (f_f, K1, K2) likewise: any unit set lies inside [1e-30, 1e30]
+ * (f_f = 1e308 overflowed the solver, 1e-320 is subnormal; both ended in
+ * "diverged"). */
+#define FORCE_RANGE CC(1e-30, 1e30)
+/* K2/K1 of real strands is 1 to 1e5 (1 nearly linear, 1e4 extreme strain
+ * stiffening); [1e-6, 1e12] runs to the same alpha at its ends, beyond it K1
+ * or K2 leave the floating-point range (1e308 diverged; 1e-300 gave K1 = 0). */
+#define NONLINEARITY_RANGE CC(1e-6, 1e12)
+
 static const key_def keys[] = {
     KS("case", "name", name, "default", 0, "label of the run in the outputs"),
 
@@ -126,23 +148,24 @@ static const key_def keys[] = {
        "force-length law: m-FJC, Hookean, or a tabulated curve"),
     KE("strand", "reference", strand.reference, "stress-free", reference_names,
        "force at L0: none (law in L - L0) or the raw law at L0"),
-    KD("strand", "f_f", strand.f_f, "1", "force", GT(0),
+    KD("strand", "f_f", strand.f_f, "1", "force", FORCE_RANGE,
        "rupture force (table: default the last tabulated force)"),
-    KD("strand", "L_f", strand.L_f, "1", "length", GT(0), "strand length at rupture"),
-    KD("strand", "nonlinearity", strand.nonlinearity, "100", "-", GT(0),
+    KD("strand", "L_f", strand.L_f, "1", "length", LENGTH_RANGE,
+       "strand length at rupture"),
+    KD("strand", "nonlinearity", strand.nonlinearity, "100", "-", NONLINEARITY_RANGE,
        "m-FJC K2/K1: 1 nearly linear, 1e4 extreme strain stiffening"),
     KD("strand", "Lx_over_Lf", strand.Lx_over_Lf, "0.5", "-", GT(0),
        "m-FJC crossover length Lx / L_f"),
-    KD("strand", "K1", strand.K1, NULL, "force", GT(0),
+    KD("strand", "K1", strand.K1, NULL, "force", FORCE_RANGE,
        "m-FJC entropic force; K1, K2, Lx replace nonlinearity, Lx_over_Lf, L_f"),
-    KD("strand", "K2", strand.K2, NULL, "force", GT(0), "m-FJC stretching force"),
-    KD("strand", "Lx", strand.Lx, NULL, "length", GT(0), "m-FJC crossover length"),
-    KD("strand", "stretch_f", strand.stretch_f, "6", "-", GT(1),
+    KD("strand", "K2", strand.K2, NULL, "force", FORCE_RANGE, "m-FJC stretching force"),
+    KD("strand", "Lx", strand.Lx, NULL, "length", LENGTH_RANGE, "m-FJC crossover length"),
+    KD("strand", "stretch_f", strand.stretch_f, "6", "-", STRETCH_RANGE,
        "L_f / L0; give this or L0"),
-    KD("strand", "L0", strand.L0, NULL, "length", GT(0),
+    KD("strand", "L0", strand.L0, NULL, "length", LENGTH_RANGE,
        "initial strand length = lattice spacing; replaces stretch_f"),
     KS("strand", "table", table_path, NULL, KF_PATH,
-       "law = table: CSV of length,force (relative to the case file)"),
+       "law = table: CSV of length,force (relative to the case file; <= 64 MiB)"),
     KD("strand", "table_length_unit", strand.table_length_unit, "1", "-", GT(0),
        "factor: table length -> case length unit"),
     KD("strand", "table_force_unit", strand.table_force_unit, "1", "-", GT(0),
@@ -157,9 +180,10 @@ static const key_def keys[] = {
        "lattice rotation, counter-clockwise"),
     KD("network", "notch", lattice.notch, "0.5", "-", OO(0, 1), "crack length / w0"),
     KI("network", "thickness", lattice.thickness, "1", "-", CC(1, 100000),
-       "3D: thickness t0 in periods along the front z (a cube cell for [0 0 1])"),
+       "3D: thickness t0 in periods along the front z (a cube cell for [0 0 1]); 2D: "
+       "only 1"),
     KE("network", "z_faces", lattice.z_faces, "periodic", z_faces_names,
-       "3D: z faces periodic (an infinitely thick sample) or free"),
+       "3D: z faces periodic (an infinitely thick sample) or free; 2D: only periodic"),
     KT("network", "crack_plane", lattice.plane, "0 1 0",
        "3D: crack plane (h k l) of the cubic axes, the sample's y plane"),
     KT("network", "crack_front", lattice.front, "0 0 1",
@@ -828,6 +852,26 @@ int nf_case_validate(const nf_case *c) {
     nf_case_strand_params(c, &p);
     if (p.law < NF_LAW_MFJC || p.law > NF_LAW_TABLE)
         return nf_error(NF_EINVAL, "strand.law = %d: unknown law", (int)p.law);
+    /* the 3D keys of a 2D lattice: only their defaults (which a 2D sample is:
+     * unit thickness, no z faces), as old echoes and examples/default.ini give */
+    if (nf_lattice_dim(c->lattice.kind) == 2) {
+        const char *lat = nf_lattice_name(c->lattice.kind);
+        if (is_given(c, find_key("network", "thickness")) && c->lattice.thickness != 1)
+            return nf_error(
+                NF_EINVAL,
+                "network.thickness = '%lld': only a 3D lattice (simple_cubic, "
+                "bcc, diamond) has a thickness; network.lattice = %s is 2D "
+                "(remove the key, or leave it at 1)",
+                (long long)c->lattice.thickness, lat);
+        if (is_given(c, find_key("network", "z_faces")) &&
+            c->lattice.z_faces != NF_Z_PERIODIC)
+            return nf_error(
+                NF_EINVAL,
+                "network.z_faces = '%s': only a 3D lattice (simple_cubic, bcc, "
+                "diamond) has z faces; network.lattice = %s is 2D (remove the "
+                "key, or leave it periodic)",
+                z_faces_names[c->lattice.z_faces], lat);
+    }
     char unused[768];
     size_t used = 0;
     unused[0] = '\0';
@@ -880,11 +924,8 @@ int nf_case_validate(const nf_case *c) {
         if (!p.table)
             return nf_error(NF_EINVAL, "strand.table: required when strand.law = table "
                                        "(a CSV file of length,force rows)");
-        FILE *fp = fopen(p.table, "r");
-        if (!fp)
-            return nf_error(NF_EIO, "strand.table = '%s': cannot open (%s)", p.table,
-                            strerror(errno));
-        fclose(fp);
+        /* a regular file within the reader's size limit, checked before reading */
+        NF_TRY(nf_measured_check_file(p.table, "strand.table"));
     }
     const nf_solver_params *s = &c->solver;
     if (!(s->dh_min <= s->dh_initial && s->dh_initial <= s->dh_max)) {
@@ -934,7 +975,23 @@ int nf_case_validate(const nf_case *c) {
 
 /* ---- echo ---------------------------------------------------------------------- */
 
-int nf_case_write_ini(const nf_case *c, FILE *fp) {
+/* A path key as echoed: the canonical absolute path of the file (realpath),
+ * so the echo reads back to the same file from any directory (a path given
+ * by --set is relative to the working directory, one read from a file
+ * relative to that file's directory); if the file cannot be resolved (gone),
+ * the path made absolute against the working directory; if even that does not
+ * fit the key, the path as stored. */
+static void echo_path(const key_def *k, const char *stored, char *buf, size_t n) {
+    char real[PATH_MAX], cwd[PATH_MAX];
+    int w = -1;
+    if (stored[0] && realpath(stored, real))
+        w = snprintf(buf, n, "%s", real);
+    else if (stored[0] && stored[0] != '/' && getcwd(cwd, sizeof cwd))
+        w = snprintf(buf, n, "%s/%s", cwd, stored);
+    if (w < 0 || (size_t)w >= n || (size_t)w >= k->size) snprintf(buf, n, "%s", stored);
+}
+
+static int write_ini(const nf_case *c, FILE *fp, int canonical_paths) {
     char v[NF_PATH_MAX];
     const char *section = "";
     fprintf(fp, "; netfrac %s case: every key with its current value\n", NF_VERSION);
@@ -945,6 +1002,8 @@ int nf_case_write_ini(const nf_case *c, FILE *fp) {
             fprintf(fp, "%s[%s]\n", i ? "\n" : "", section);
         }
         value_text(c, i, v, sizeof v);
+        if (canonical_paths && (k->flags & KF_PATH))
+            echo_path(k, (const char *)cfield(c, k), v, sizeof v);
         int none = (k->type == KT_DOUBLE && isnan(*(const double *)cfield(c, k))) ||
                    ((k->flags & KF_PATH) && !v[0]);
         if (none && (k->flags & KF_AUTO))
@@ -960,6 +1019,14 @@ int nf_case_write_ini(const nf_case *c, FILE *fp) {
     if (ferror(fp))
         return nf_error(NF_EIO, "writing the case as INI: %s", strerror(errno));
     return NF_OK;
+}
+
+int nf_case_write_ini(const nf_case *c, FILE *fp) {
+    return write_ini(c, fp, 1);
+}
+
+int nf__case_write_ini_stored(const nf_case *c, FILE *fp) {
+    return write_ini(c, fp, 0);
 }
 
 void nf_case_print_keys(FILE *fp) {
@@ -1013,11 +1080,15 @@ void *nf_case_to_json(const nf_case *c) {
                 cJSON_AddStringToObject(sec, k->key, value_text(c, i, name, sizeof name));
             break;
         }
-        case KT_STRING:
+        case KT_STRING: {
+            char path[NF_PATH_MAX];
+            if (k->flags & KF_PATH) echo_path(k, (const char *)v, path, sizeof path);
             item = ((k->flags & KF_PATH) && !((const char *)v)[0])
                        ? cJSON_AddNullToObject(sec, k->key)
-                       : cJSON_AddStringToObject(sec, k->key, (const char *)v);
+                       : cJSON_AddStringToObject(
+                             sec, k->key, (k->flags & KF_PATH) ? path : (const char *)v);
             break;
+        }
         case KT_TRIPLE:
             item = cJSON_CreateIntArray((const int *)v, 3);
             if (item && !cJSON_AddItemToObject(sec, k->key, item)) {

@@ -7,6 +7,8 @@
 #include <stdint.h>
 
 #include <cmocka.h>
+#include <limits.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cjson/cJSON.h>
@@ -219,8 +221,8 @@ static void test_message_style(void **state) {
     nf_case_default(&c);
     assert_int_equal(nf_case_set(&c, "strand.f_f=1.0x"), NF_EINVAL);
     assert_string_equal(nf_error_message(),
-                        "strand.f_f = '1.0x': not a number (expected a positive real, "
-                        "unit: force)");
+                        "strand.f_f = '1.0x': not a number (expected a real in [1e-30, "
+                        "1e+30], unit: force)");
     assert_int_equal(nf_case_set(&c, "network.notch=2"), NF_EINVAL);
     assert_contains(nf_error_message(), "out of range");
     assert_contains(nf_error_message(), "(0, 1)");
@@ -538,6 +540,78 @@ static void test_ini_round_trip(void **state) {
     }
 }
 
+/* The echo names the table by its absolute canonical path, so the echoed
+ * case.ini reads back to the same file from any directory: a --set path is
+ * relative to the working directory, a path read from a file relative to
+ * that file's directory (which may itself be given relative). */
+static void test_echo_table_path(void **state) {
+    char dir[] = "/tmp/nf_test_config_echo_XXXXXX", cwd[NF_PATH_MAX], real[NF_PATH_MAX];
+    char path[NF_PATH_MAX + 32];
+    assert_non_null(mkdtemp(dir));
+    assert_non_null(getcwd(cwd, sizeof cwd));
+    assert_int_equal(chdir(dir), 0);
+    assert_int_equal(mkdir("sub", 0700), 0);
+    assert_int_equal(mkdir("elsewhere", 0700), 0);
+    FILE *fp = fopen("t.csv", "w");
+    assert_non_null(fp);
+    fputs("length,force\n1,0\n2,1\n3,2\n4,3\n", fp);
+    fclose(fp);
+    assert_non_null(realpath("t.csv", real));
+
+    /* 1. --set strand.table=t.csv (relative to the working directory) */
+    nf_case a, b;
+    nf_case_default(&a);
+    assert_int_equal(nf_case_set(&a, "strand.law=table"), NF_OK);
+    assert_int_equal(nf_case_set(&a, "strand.table=t.csv"), NF_OK);
+    assert_int_equal(nf_case_validate(&a), NF_OK);
+    fp = fopen("sub/case.ini", "w");
+    assert_non_null(fp);
+    assert_int_equal(nf_case_write_ini(&a, fp), NF_OK);
+    fclose(fp);
+    cJSON *j = nf_case_to_json(&a);
+    assert_string_equal(json_key(j, "strand.table")->valuestring, real);
+    cJSON_Delete(j);
+    /* read back from another directory, by a relative path */
+    assert_int_equal(chdir("elsewhere"), 0);
+    nf_case_default(&b);
+    assert_int_equal(nf_case_read_file(&b, "../sub/case.ini"), NF_OK);
+    assert_int_equal(nf_case_validate(&b), NF_OK);
+    assert_string_equal(b.table_path, real);
+
+    /* 2. a case file in ../sub naming ../t.csv, echoed, read back from / */
+    fp = fopen("../sub/rel.ini", "w");
+    assert_non_null(fp);
+    fputs("[strand]\nlaw = table\ntable = ../t.csv\n", fp);
+    fclose(fp);
+    nf_case_default(&a);
+    assert_int_equal(nf_case_read_file(&a, "../sub/rel.ini"), NF_OK);
+    assert_int_equal(nf_case_validate(&a), NF_OK);
+    snprintf(path, sizeof path, "%s/sub/echo.ini", dir);
+    fp = fopen(path, "w");
+    assert_non_null(fp);
+    assert_int_equal(nf_case_write_ini(&a, fp), NF_OK);
+    fclose(fp);
+    assert_int_equal(chdir("/"), 0);
+    nf_case_default(&b);
+    assert_int_equal(nf_case_read_file(&b, path), NF_OK);
+    assert_int_equal(nf_case_validate(&b), NF_OK);
+    assert_string_equal(b.table_path, real);
+
+    assert_int_equal(chdir(cwd), 0);
+    snprintf(path, sizeof path, "%s/sub/case.ini", dir);
+    remove(path);
+    snprintf(path, sizeof path, "%s/sub/rel.ini", dir);
+    remove(path);
+    snprintf(path, sizeof path, "%s/sub/echo.ini", dir);
+    remove(path);
+    snprintf(path, sizeof path, "%s/sub", dir);
+    rmdir(path);
+    snprintf(path, sizeof path, "%s/elsewhere", dir);
+    rmdir(path);
+    remove(real);
+    rmdir(dir);
+}
+
 /* ---- default resolution
  * ------------------------------------------------------------------- */
 
@@ -666,6 +740,39 @@ static void test_cross_checks(void **state) {
     assert_contains(nf_error_message(), "must be 0");
     assert_int_equal(nf_case_set(&c, "network.crack_front=1 -1 0"), NF_OK);
     assert_int_equal(nf_case_validate(&c), NF_OK);
+    /* thickness and z faces are 3D keys: a 2D lattice takes only their
+     * defaults (as examples/default.ini and older echoes give them) */
+    nf_case_default(&c);
+    assert_int_equal(nf_case_set(&c, "network.thickness=4"), NF_OK);
+    assert_int_equal(nf_case_validate(&c), NF_EINVAL);
+    assert_contains(nf_error_message(), "network.thickness = '4'");
+    assert_contains(nf_error_message(), "network.lattice = triangular is 2D");
+    assert_int_equal(nf_case_set(&c, "network.lattice=diamond"), NF_OK);
+    assert_int_equal(nf_case_validate(&c), NF_OK);
+    nf_case_default(&c);
+    assert_int_equal(nf_case_set(&c, "network.z_faces=free"), NF_OK);
+    assert_int_equal(nf_case_set(&c, "network.lattice=hexagonal"), NF_OK);
+    assert_int_equal(nf_case_validate(&c), NF_EINVAL);
+    assert_contains(nf_error_message(), "network.z_faces = 'free'");
+    assert_int_equal(nf_case_set(&c, "network.lattice=simple_cubic"), NF_OK);
+    assert_int_equal(nf_case_validate(&c), NF_OK);
+    nf_case_default(&c);
+    assert_int_equal(nf_case_set(&c, "network.thickness=1"), NF_OK);
+    assert_int_equal(nf_case_set(&c, "network.z_faces=periodic"), NF_OK);
+    assert_int_equal(nf_case_validate(&c), NF_OK);
+    /* extreme forces and K2/K1: refused at parsing, naming key, value, range */
+    nf_case_default(&c);
+    assert_int_equal(nf_case_set(&c, "strand.f_f=1e308"), NF_EINVAL);
+    assert_contains(nf_error_message(), "strand.f_f = '1e308': out of range");
+    assert_contains(nf_error_message(), "[1e-30, 1e+30]");
+    assert_int_equal(nf_case_set(&c, "strand.f_f=1e-320"), NF_EINVAL);
+    assert_int_equal(nf_case_set(&c, "strand.nonlinearity=1e-300"), NF_EINVAL);
+    assert_contains(nf_error_message(), "strand.nonlinearity = '1e-300'");
+    assert_int_equal(nf_case_set(&c, "strand.nonlinearity=1e308"), NF_EINVAL);
+    assert_int_equal(nf_case_set(&c, "strand.nonlinearity=1e12"), NF_OK);
+    assert_int_equal(nf_case_set(&c, "strand.nonlinearity=1e-6"), NF_OK);
+    assert_int_equal(nf_case_set(&c, "strand.f_f=1e30"), NF_OK);
+    assert_int_equal(nf_case_validate(&c), NF_OK);
 }
 
 /* The examples a user copies: default.ini is the built-in default, and every
@@ -727,6 +834,7 @@ int main(void) {
         cmocka_unit_test(test_table_path),
         cmocka_unit_test(test_json_echo),
         cmocka_unit_test(test_ini_round_trip),
+        cmocka_unit_test(test_echo_table_path),
         cmocka_unit_test(test_resolution_direct_mfjc),
         cmocka_unit_test(test_resolution_L0),
         cmocka_unit_test(test_resolution_table),

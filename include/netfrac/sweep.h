@@ -15,7 +15,8 @@
  *
  * The cases are the cartesian product of the axes (the first axis varies
  * slowest). Each case has a stable id: 16 hex digits of the FNV-1a hash of
- * its full key set as nf_case_write_ini() echoes it, without the keys that
+ * its full key set as nf__case_write_ini_stored() writes it (paths as
+ * stored, not canonicalised as in the echo), without the keys that
  * cannot change a result (case.name, solver.threads, output.*), so an id
  * names the physics, not how the file spelled it.
  *
@@ -118,7 +119,8 @@ typedef struct nf_sweep_options {
 typedef struct nf_sweep_summary {
     int64_t total;         /* distinct cases */
     int64_t duplicates;    /* cases of the product with an id seen before */
-    int64_t skipped;       /* already recorded before this run */
+    int64_t skipped;       /* already recorded ok before this run */
+    int64_t retried;       /* recorded as failed before this run: run again */
     int64_t run;           /* finished in this run */
     int64_t ok, failed;    /* ... by status */
     int64_t ignored_lines; /* unreadable lines in results.jsonl (left, not used) */
@@ -126,9 +128,11 @@ typedef struct nf_sweep_summary {
     int interrupted; /* 1: stopped by SIGINT/SIGTERM (rerun to resume) */
 } nf_sweep_summary;
 
-/* Run every case not yet recorded in opt->out_dir, opt->jobs at a time, each
+/* Run every case not yet recorded ok in opt->out_dir (a case recorded as
+ * failed is run again and its old line removed), opt->jobs at a time, each
  * as `program run DIR/cases/ID/input.ini --out DIR/cases/ID` with its output
- * in DIR/cases/ID/log.txt, and record each as it ends. SIGINT and SIGTERM
+ * in DIR/cases/ID/log.txt (a relative DIR beginning with '-' is passed as
+ * "./DIR", never as an option), and record each as it ends. SIGINT and SIGTERM
  * stop the sweep: the workers are terminated, nothing half-done is recorded,
  * sum->interrupted = 1, NF_OK. Only one sweep at a time may use DIR (a lock
  * file; NF_EIO if held). NF_EIO when DIR or the results cannot be written.

@@ -45,6 +45,25 @@ expect stretch_f_one      strand.stretch_f  "'1'"          -- --set strand.stret
 expect stretch_f_half     strand.stretch_f  "'0.5'"        -- --set strand.stretch_f=0.5
 expect nonlinearity_zero  strand.nonlinearity "'0'"        -- --set strand.nonlinearity=0
 expect nonlinearity_neg   strand.nonlinearity "'-2'"       -- --set strand.nonlinearity=-2
+# extreme values that once passed (UB in the lattice): refused with the range
+expect L_f_huge           strand.L_f        "'1e308': out of range (expected a real in [1e-30, 1e+30]" \
+                                                              -- --set strand.L_f=1e308
+expect stretch_f_huge     strand.stretch_f  "'1e308': out of range (expected a real in (1, 1000000]" \
+                                                              -- --set strand.stretch_f=1e308
+expect L0_tiny            strand.L0         "'1e-31'"      -- --set strand.L0=1e-31
+expect f_f_huge           strand.f_f        "'1e308': out of range (expected a real in [1e-30, 1e+30]" \
+                                                              -- --set strand.f_f=1e308
+expect f_f_subnormal      strand.f_f        "'1e-320': out of range" -- --set strand.f_f=1e-320
+expect nonlinearity_huge  strand.nonlinearity "'1e308': out of range (expected a real in [1e-06," \
+                                                              -- --set strand.nonlinearity=1e308
+expect nonlinearity_tiny  strand.nonlinearity "'1e-300': out of range" \
+                                                              -- --set strand.nonlinearity=1e-300
+expect K2_huge            strand.K2         "'1e308'"      -- --set strand.K1=0.01 --set strand.K2=1e308 \
+                                                              --set strand.Lx=1 --set strand.L0=0.2
+# the 3D keys with a 2D lattice (only their defaults are accepted)
+expect thickness_2d       network.thickness "'3': only a 3D lattice" -- --set network.thickness=3
+expect z_faces_2d         network.z_faces   "'free': only a 3D lattice" -- --set network.lattice=square \
+                                                              --set network.z_faces=free
 expect malformed_number   strand.f_f        "'1.0x'"       -- --set strand.f_f=1.0x
 expect malformed_in_file  strand.f_f        "1.0x"         -- "$DATA/case_bad_number.ini"
 expect layers_too_few     network.layers    "'3'"          -- --set network.layers=3
@@ -56,6 +75,16 @@ expect missing_table      strand.table      missing.csv    -- --set strand.law=t
                                                               --set "strand.table=$tmp/missing.csv"
 expect nonmonotone_table  strand.table      nonmonotone.csv -- --set strand.law=table \
                                                               --set "strand.table=$tmp/nonmonotone.csv"
+# the table reader: only a regular file within 64 MiB, read as text
+expect table_device       strand.table      "/dev/zero: not a regular file" -- \
+                                                              --set strand.law=table --set strand.table=/dev/zero
+printf 'length,force\n1,0\n2,1\n3,2\n4,3\n' >"$tmp/big.csv"
+truncate -s 67108865 "$tmp/big.csv"
+expect table_too_large    strand.table      "big.csv: 67108865 bytes, larger than the limit" -- \
+                                                              --set strand.law=table --set "strand.table=$tmp/big.csv"
+printf 'length,force\n1,0\n2,1\0,9\n3,2\n4,3\n' >"$tmp/nul.csv"
+expect table_nul_byte     strand.table      "nul.csv: line 3: NUL byte" -- \
+                                                              --set strand.law=table --set "strand.table=$tmp/nul.csv"
 expect missing_case_file  "case file"       nowhere.ini    -- "$tmp/nowhere.ini"
 expect L0_and_stretch_f   strand.L0         strand.stretch_f -- --set strand.L0=0.1 \
                                                               --set strand.stretch_f=8
