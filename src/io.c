@@ -194,8 +194,8 @@ static cJSON *results_json(const nf_case *c, const nf_strand *s,
     nf_io_json_int(o, "factorizations", a->factorizations + b->factorizations, &oom);
     nf_io_json_num(o, "wall_time_s", r->wall_time_s, &oom);
     /* solver.backend = petsc: the ranks the run was spread over */
-    nf_io_json_int(o, "mpi_ranks", c->solver.backend == NF_BACKEND_PETSC ? nf_petsc_size() : 1,
-                   &oom);
+    nf_io_json_int(o, "mpi_ranks",
+                   c->solver.backend == NF_BACKEND_PETSC ? nf_petsc_size() : 1, &oom);
     nf_io_json_str(o, "outcome", nf_outcome_name(r->outcome), &oom);
     nf_io_json_int(o, "outcome_code", r->outcome, &oom);
     nf_io_json_str(o, "message", r->message, &oom);
@@ -374,7 +374,15 @@ int nf_io_write_run(const char *dir, const nf_case *c, const nf_strand *s,
         if (rc < 0) goto done;
     }
     for (int i = 0; i < F_COUNT; i++) { /* results.json is last */
-        if (!f[i].tmp[0]) continue;
+        if (!f[i].tmp[0]) {
+            /* a file of an earlier run in this folder that this run does not
+               write (critical.vtu, the curves) goes, so the folder holds one
+               run's files; results.json is renamed after this */
+            char old[NF_PATH_MAX];
+            if (snprintf(old, sizeof old, "%s/%s", dir, names[i]) < (int)sizeof old)
+                unlink(old);
+            continue;
+        }
         rc = rename_temp(&f[i]);
         if (rc < 0) goto done;
     }

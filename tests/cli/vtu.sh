@@ -39,5 +39,22 @@ PY
 else
     bad "critical.vtu content"
 fi
+# the same folder again without the VTU and the curves: the earlier run's
+# critical.vtu, notched.csv and unnotched.csv must not stay beside the new results
+if "$NF" run --set network.layers=6 --set output.curves=false --out "$tmp/out" \
+    >"$tmp/stdout" 2>"$tmp/stderr"; then
+    stale=""
+    for f in critical.vtu notched.csv unnotched.csv; do
+        [ ! -e "$tmp/out/$f" ] || stale="$stale $f"
+    done
+    left=$(ls -A "$tmp/out" | grep -v -x -e results.json -e case.ini)
+    if [ -z "$stale" ] && [ -z "$left" ] && grep -Eq '"layers":[[:space:]]*6,' "$tmp/out/results.json"; then
+        ok "a rerun into the same folder leaves one run's files"
+    else
+        bad "rerun into the same folder: stale$stale; other files: $left"
+    fi
+else
+    bad "rerun exits $?"
+fi
 echo "$pass passed, $failed failed"
 [ "$failed" -eq 0 ]
