@@ -97,3 +97,18 @@ foreach(src ${NF_BENCHES})
   target_link_libraries(${name} PRIVATE netfrac_core)
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
 endforeach()
+
+# Fuzz targets (libFuzzer; clang only): fuzz/fuzz_*.c, one parser each. `make fuzz`
+# configures build-fuzz with clang, -DNETFRAC_FUZZ=ON and the sanitizers.
+option(NETFRAC_FUZZ "build the libFuzzer targets of fuzz/ (needs clang)" OFF)
+if(NETFRAC_FUZZ)
+  file(GLOB NF_FUZZERS CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/fuzz/fuzz_*.c)
+  foreach(src ${NF_FUZZERS})
+    get_filename_component(name ${src} NAME_WE)
+    add_executable(${name} ${src})
+    target_link_libraries(${name} PRIVATE netfrac_core)
+    target_compile_options(${name} PRIVATE -fsanitize=fuzzer)
+    target_link_options(${name} PRIVATE -fsanitize=fuzzer)
+    set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/fuzz)
+  endforeach()
+endif()

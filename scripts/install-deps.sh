@@ -8,6 +8,8 @@ pkgs=(cmake make gcc pkg-config libsuitesparse-dev libinih-dev libcjson-dev
       libcmocka-dev liblapack-dev libopenblas0-pthread libplplot-dev plplot-driver-cairo
       libgsl-dev python3)
 [ "${1:-}" = "--petsc" ] && pkgs+=(petsc-dev mpi-default-bin)
+# --fuzz: clang with libFuzzer and the sanitizer runtimes (make fuzz)
+[ "${1:-}" = "--fuzz" ] && pkgs+=(clang libclang-rt-14-dev)
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -247,11 +247,14 @@ static void test_write_run(void **state) {
     assert_int_equal(back.strand.law, NF_LAW_LINEAR);
     assert_int_equal(nf_case_validate(&back), NF_OK);
 
-    /* a second run replaces the files, still no temporaries */
+    /* a second run without curves replaces the set: the first run's curves
+       go (one run's files in a folder), still no temporaries */
     f->r.gamma0 = 2.5;
     assert_int_equal(nf_io_write_run(f->dir, &f->c, f->s, &f->r, NULL, NULL, NULL), NF_OK);
-    assert_int_equal(count_entries(f->dir, &hidden), 4);
+    assert_int_equal(count_entries(f->dir, &hidden), 2);
     assert_int_equal(hidden, 0);
+    snprintf(path, sizeof path, "%s/notched.csv", f->dir);
+    assert_true(access(path, F_OK) != 0);
 }
 
 static void test_without_curves(void **state) {
