@@ -50,6 +50,7 @@ add_library(netfrac_core STATIC
   src/assembly.c
   src/linsolve.c
   src/newton.c
+  src/backend_cholmod.c
   src/puretest.c
   src/config.c
   src/io.c

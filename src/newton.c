@@ -42,6 +42,7 @@
 #include <string.h>
 #include <time.h>
 
+#include "netfrac/backend.h"
 #include "netfrac/petsc_backend.h"
 #include "netfrac/status.h"
 
@@ -68,13 +69,13 @@
 
 struct nf_newton {
     nf_system *sys;
-    nf_linsolve *ls;
+    nf_backend be;      /* evaluation, factorisation and solves (backend.h) */
     double *gf;         /* gradient over free coordinates, size n_free */
     double *dx;         /* Newton step, size n_free */
     double *x_kept;     /* a stable state with a small residual, size n_full */
-    nf_petsc *petsc;    /* solver.backend = petsc: every solve goes there */
     double climb_shift; /* sigma / mean diagonal that ended the last climb from
                            the neutral shift, 0 if none yet */
+    nf_petsc *petsc;    /* solver.backend = petsc: every solve goes there */
 };
 
 double nf_clock(void) {
@@ -98,11 +99,17 @@ const char *nf_newton_reason_name(int reason) {
     }
 }
 
-int nf_newton_create(nf_system *sys, nf_newton **out) {
+/* A workspace over the backend be (taken over: destroyed with nw, or here
+ * on failure). */
+static int newton_over(nf_system *sys, nf_backend be, nf_newton **out) {
     *out = NULL;
     nf_newton *nw = calloc(1, sizeof *nw);
-    if (!nw) return nf_error(NF_ENOMEM, "out of memory creating the Newton solver");
+    if (!nw) {
+        be.ops->destroy(be.ctx);
+        return nf_error(NF_ENOMEM, "out of memory creating the Newton solver");
+    }
     nw->sys = sys;
+    nw->be = be;
     size_t n = (size_t)sys->n_free + 1;
     nw->gf = malloc(n * sizeof *nw->gf);
     nw->dx = malloc(n * sizeof *nw->dx);
@@ -111,13 +118,15 @@ int nf_newton_create(nf_system *sys, nf_newton **out) {
         nf_newton_destroy(&nw);
         return nf_error(NF_ENOMEM, "out of memory creating the Newton solver");
     }
-    int rc = nf_linsolve_create(sys->n_free, sys->Ap, sys->Ai, sys->Ax, &nw->ls);
-    if (rc < 0) {
-        nf_newton_destroy(&nw);
-        return rc;
-    }
     *out = nw;
     return NF_OK;
+}
+
+int nf_newton_create(nf_system *sys, nf_newton **out) {
+    nf_backend be;
+    *out = NULL;
+    NF_TRY(nf_backend_cholmod(sys, &be));
+    return newton_over(sys, be, out);
 }
 
 int nf_newton_create_with(nf_system *sys, const nf_solver_params *sp, nf_newton **out) {
@@ -138,8 +147,8 @@ int nf_newton_create_with(nf_system *sys, const nf_solver_params *sp, nf_newton 
 void nf_newton_destroy(nf_newton **p) {
     if (!p || !*p) return;
     nf_newton *nw = *p;
+    if (nw->be.ops) nw->be.ops->destroy(nw->be.ctx);
     nf_petsc_destroy(&nw->petsc);
-    nf_linsolve_destroy(&nw->ls);
     free(nw->gf);
     free(nw->dx);
     free(nw->x_kept);
@@ -147,46 +156,56 @@ void nf_newton_destroy(nf_newton **p) {
     *p = NULL;
 }
 
-/* Mean of the diagonal of the assembled Hessian (the diagonal is the last
- * entry of each sorted upper-triangular column). */
-static double mean_diagonal(const nf_system *sys) {
-    double sum = 0.0;
-    for (int64_t c = 0; c < sys->n_free; c++)
-        sum += fabs(sys->Ax[sys->Ap[c + 1] - 1]);
-    double mean = sys->n_free > 0 ? sum / (double)sys->n_free : 1.0;
-    return isfinite(mean) && mean > 0 ? mean
-                                      : 1.0; /* all-zero (unloaded floppy) Hessian */
-}
-
-/* Factorise H + sigma I with the first sigma of the ladder that works:
- * start (the neutral shift, or a guess from the previous iteration), then
- * FIRST_SHIFT*d or 10x start, and 10x from there; after a failed neutral
- * shift, one rung below the shift that ended the last such climb (if that is
- * above FIRST_SHIFT). *sigma is the one used. */
-static int factor_shifted(nf_newton *nw, double dscale, double start, double *sigma,
-                          nf_solver_stats *st) {
-    double t0 = nf_clock();
+/* The Newton step dx = -(H + sigma I)^{-1} g with the first sigma of the
+ * ladder whose factorisation and solve work: start (the neutral shift, or a
+ * guess from the previous iteration), then FIRST_SHIFT*d or 10x start, and
+ * 10x from there; after a failed neutral shift, one rung below the shift
+ * that ended the last such climb (if that is above FIRST_SHIFT). *sigma is
+ * the one used. *solved = 0 (an outcome, not an error) if the backend's
+ * solve failed at every rung; a factorisation never positive definite is an
+ * error. */
+static int shifted_step(nf_newton *nw, double dscale, double start, double *sigma,
+                        nf_solver_stats *st, int *solved) {
+    const nf_backend_ops *ops = nw->be.ops;
+    const int64_t n = nw->sys->n_free;
     double s = fmax(start, NEUTRAL_SHIFT * dscale);
-    int posdef = 0;
+    int ok = 0, solve_failed = 0;
     const int from_neutral = s <= NEUTRAL_SHIFT * dscale;
+    *solved = 0;
     for (int tries = 0; tries <= MAX_SHIFT_TRIES; tries++) {
-        int rc = nf_linsolve_factor(nw->ls, s, &posdef);
+        int posdef = 0;
+        double t0 = nf_clock();
+        int rc = ops->factor(nw->be.ctx, s, &posdef);
         st->factorizations++;
+        st->t_factor += nf_clock() - t0;
         if (rc < 0) return rc;
-        if (posdef) break;
+        solve_failed = 0;
+        if (posdef) {
+            t0 = nf_clock();
+            for (int64_t k = 0; k < n; k++)
+                nw->dx[k] = -nw->gf[k];
+            rc = ops->solve(nw->be.ctx, nw->dx, nw->dx, &solve_failed); /* -(H+sI)\g */
+            st->t_solve += nf_clock() - t0;
+            if (rc < 0) return rc;
+            if (!solve_failed) {
+                ok = 1;
+                break;
+            }
+        }
         if (tries == 0 && from_neutral)
             s = fmax(FIRST_SHIFT, 0.1 * nw->climb_shift) * dscale;
         else
             s = fmax(FIRST_SHIFT * dscale, 10.0 * s);
     }
-    if (posdef && from_neutral && s > NEUTRAL_SHIFT * dscale)
-        nw->climb_shift = s / dscale;
-    st->t_factor += nf_clock() - t0;
-    if (!posdef)
+    if (ok && from_neutral && s > NEUTRAL_SHIFT * dscale) nw->climb_shift = s / dscale;
+    if (!ok) {
+        if (solve_failed) return NF_OK; /* the backend's solver gave up */
         return nf_error(NF_ESOLVER, "Hessian not positive definite even with shift %g",
                         s);
+    }
     if (s > NEUTRAL_SHIFT * dscale) st->shifted++;
     *sigma = s;
+    *solved = 1;
     return NF_OK;
 }
 
@@ -208,6 +227,8 @@ int nf_newton_solve(nf_newton *nw, double *x, const nf_newton_params *p,
                     nf_solver_stats *st, nf_newton_report *rep) {
     if (nw->petsc) return nf_petsc_solve(nw->petsc, x, p, st, rep);
     nf_system *sys = nw->sys;
+    const nf_backend_ops *ops = nw->be.ops;
+    void *be = nw->be.ctx;
     const int64_t n = sys->n_free;
     memset(rep, 0, sizeof *rep);
     double t_start = nf_clock();
@@ -217,13 +238,11 @@ int nf_newton_solve(nf_newton *nw, double *x, const nf_newton_params *p,
     double U_kept = 0.0;  /* energy of x_kept */
     for (int64_t it = 0;; it++) {
         double t0 = nf_clock();
-        nf_system_eval(sys, x, NF_EVAL_ENERGY | NF_EVAL_GRADIENT | NF_EVAL_HESSIAN, &U);
+        NF_TRY(ops->eval(be, x, 1, &U, nw->gf));
         st->t_assembly += nf_clock() - t0;
         double gmax = 0.0;
-        for (int64_t k = 0; k < n; k++) {
-            nw->gf[k] = sys->g[sys->free_coord[k]];
+        for (int64_t k = 0; k < n; k++)
             gmax = fmax(gmax, fabs(nw->gf[k]));
-        }
         rep->residual = gmax;
         rep->energy = U;
         if (gmax > NEAR_CONVERGED * p->tol_residual) rep->iterations_near = it + 1;
@@ -256,20 +275,20 @@ int nf_newton_solve(nf_newton *nw, double *x, const nf_newton_params *p,
         /* far from convergence after a shifted step, start the ladder near
            the last shift; close to it, always try the neutral shift first,
            since only that proves a stable minimum */
-        double dscale = mean_diagonal(sys);
+        double dscale = ops->diagonal_mean(be);
+        if (!(isfinite(dscale) && dscale > 0)) dscale = 1.0; /* unloaded floppy */
         double start =
             (sigma > NEUTRAL_SHIFT * dscale && gmax > NEAR_CONVERGED * p->tol_residual)
                 ? 0.1 * sigma
                 : 0.0;
-        int rc = factor_shifted(nw, dscale, start, &sigma, st);
-        if (rc < 0) return rc;
+        int solved = 0;
+        NF_TRY(shifted_step(nw, dscale, start, &sigma, st, &solved));
+        if (!solved) { /* the backend's linear solver failed at every shift */
+            rep->reason = NF_NEWTON_NO_DESCENT;
+            break;
+        }
         int stable = sigma <= NEUTRAL_SHIFT * dscale;
         if (!stable) escaping++;
-        t0 = nf_clock();
-        for (int64_t k = 0; k < n; k++)
-            nw->dx[k] = -nw->gf[k];
-        NF_TRY(nf_linsolve_solve(nw->ls, nw->dx, nw->dx)); /* dx = -(H+sI)\g */
-        st->t_solve += nf_clock() - t0;
         double dmax = 0.0, slope = 0.0, dd = 0.0;
         for (int64_t k = 0; k < n; k++) {
             dmax = fmax(dmax, fabs(nw->dx[k]));
@@ -313,11 +332,11 @@ int nf_newton_solve(nf_newton *nw, double *x, const nf_newton_params *p,
         /* Armijo backtracking on the energy, from the longest step the trust
            region allows */
         t0 = nf_clock();
-        const double strand_step = nf_system_strand_step_max(sys, nw->dx);
+        const double strand_step = ops->strand_step_max(be, nw->dx);
         double t = strand_step > STRAND_STEP_MAX ? STRAND_STEP_MAX / strand_step : 1.0;
         int accepted = 0;
         for (int b = 0; b < MAX_BACKTRACK; b++, t *= 0.5) {
-            double Ut = nf_system_energy_along(sys, x, nw->dx, t);
+            double Ut = ops->energy_along(be, x, nw->dx, t);
             if (!isfinite(Ut)) continue;
             if (Ut <= U + ARMIJO * t * slope ||
                 fabs(Ut - U) <= ENERGY_ROUNDOFF * fabs(U) + 1e-300) {
@@ -330,9 +349,9 @@ int nf_newton_solve(nf_newton *nw, double *x, const nf_newton_params *p,
            leaves the saddle in a few iterations instead of creeping away
            geometrically. */
         if (accepted && t == 1.0 && !stable) {
-            double Ubest = nf_system_energy_along(sys, x, nw->dx, 1.0);
+            double Ubest = ops->energy_along(be, x, nw->dx, 1.0);
             for (double tt = 2.0; tt * dmax <= p->max_expand; tt *= 2.0) {
-                double Ut = nf_system_energy_along(sys, x, nw->dx, tt);
+                double Ut = ops->energy_along(be, x, nw->dx, tt);
                 if (!(Ut < Ubest)) break;
                 Ubest = Ut, t = tt;
             }
@@ -344,11 +363,11 @@ int nf_newton_solve(nf_newton *nw, double *x, const nf_newton_params *p,
            minimum: try 3 and 2 times the step. */
         if (accepted && t == 1.0 && stable &&
             -slope - sigma * dd < FLOPPY_STEP * dscale * dd) {
-            double Ubest = nf_system_energy_along(sys, x, nw->dx, 1.0);
+            double Ubest = ops->energy_along(be, x, nw->dx, 1.0);
             for (double tt = 3.0; tt >= 2.0; tt -= 1.0) {
                 if (tt * strand_step > STRAND_STEP_MAX || tt * dmax > p->max_expand)
                     continue;
-                double Ut = nf_system_energy_along(sys, x, nw->dx, tt);
+                double Ut = ops->energy_along(be, x, nw->dx, tt);
                 if (Ut < Ubest) Ubest = Ut, t = tt;
             }
         }
@@ -363,7 +382,9 @@ int nf_newton_solve(nf_newton *nw, double *x, const nf_newton_params *p,
             x[sys->free_coord[k]] += t * nw->dx[k];
         rep->step = t * dmax;
     }
-    /* hanging nodes at their masters' midpoints; g, f, L consistent with x */
+    if (rep->reason < 0 && ops->detail) ops->detail(be, rep->detail, sizeof rep->detail);
+    /* hanging nodes at their masters' midpoints; g, f, L consistent with x
+       (on every rank: the protocol reads them) */
     nf_system_place_hanging(sys, x);
     if (rep->reason == NF_NEWTON_CONVERGED) {
         double t0 = nf_clock();
