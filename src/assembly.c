@@ -575,21 +575,25 @@ double nf_system_energy_along(const nf_system *sys, const double *x, const doubl
     return energy;
 }
 
+double nf_system_strand_step(const nf_system *sys, int64_t s, const double *dx) {
+    const int d = sys->dim;
+    double v[3] = {0.0, 0.0, 0.0}, v2 = 0.0;
+    for (int64_t k = sys->term_ptr[s]; k < sys->term_ptr[s + 1]; k++) {
+        const int64_t *dk = sys->dof + d * sys->term_node[k];
+        for (int p = 0; p < d; p++)
+            if (dk[p] >= 0) v[p] += sys->term_coef[k] * dx[dk[p]];
+    }
+    for (int p = 0; p < d; p++)
+        v2 += v[p] * v[p];
+    return sqrt(v2) / sys->net->span[s];
+}
+
 double nf_system_strand_step_max(const nf_system *sys, const double *dx) {
     const nf_network *net = sys->net;
-    const int d = sys->dim;
     double worst = 0.0;
     for (int64_t s = 0; s < net->n_strands; s++) {
         if (net->broken[s]) continue;
-        double v[3] = {0.0, 0.0, 0.0}, v2 = 0.0;
-        for (int64_t k = sys->term_ptr[s]; k < sys->term_ptr[s + 1]; k++) {
-            const int64_t *dk = sys->dof + d * sys->term_node[k];
-            for (int p = 0; p < d; p++)
-                if (dk[p] >= 0) v[p] += sys->term_coef[k] * dx[dk[p]];
-        }
-        for (int p = 0; p < d; p++)
-            v2 += v[p] * v[p];
-        worst = fmax(worst, sqrt(v2) / net->span[s]);
+        worst = fmax(worst, nf_system_strand_step(sys, s, dx));
     }
     return worst / net->L0; /* max |dv| / (m L0) */
 }

@@ -33,7 +33,15 @@
  *  - a stable step that lies in floppy modes (Rayleigh quotient below
  *    FLOPPY_STEP of the mean diagonal) is extrapolated to 3 or 2 times its
  *    length when that lowers the energy: along a mechanism of strands at rest
- *    length the energy is quartic, and a Newton step goes a third of the way. */
+ *    length the energy is quartic, and a Newton step goes a third of the way.
+ *
+ * This is the only implementation of the method: the energy, gradient and
+ * Hessian, the factorisations and solves and the step measures are a
+ * backend's operations (backend.h: CHOLMOD in this process,
+ * backend_cholmod.c; PETSc over MPI ranks, petsc_backend.c), on replicated
+ * arrays whose values are the same on every rank, so every rank takes the
+ * same decisions here. A backend solve that fails (CG meeting negative
+ * curvature) raises the shift as a failed factorisation does. */
 #include "netfrac/newton.h"
 
 #include <math.h>
@@ -75,7 +83,6 @@ struct nf_newton {
     double *x_kept;     /* a stable state with a small residual, size n_full */
     double climb_shift; /* sigma / mean diagonal that ended the last climb from
                            the neutral shift, 0 if none yet */
-    nf_petsc *petsc;    /* solver.backend = petsc: every solve goes there */
 };
 
 double nf_clock(void) {
@@ -131,24 +138,16 @@ int nf_newton_create(nf_system *sys, nf_newton **out) {
 
 int nf_newton_create_with(nf_system *sys, const nf_solver_params *sp, nf_newton **out) {
     if (!sp || sp->backend == NF_BACKEND_CHOLMOD) return nf_newton_create(sys, out);
+    nf_backend be;
     *out = NULL;
-    nf_newton *nw = calloc(1, sizeof *nw);
-    if (!nw) return nf_error(NF_ENOMEM, "out of memory creating the Newton solver");
-    nw->sys = sys;
-    int rc = nf_petsc_create(sys, sp, &nw->petsc);
-    if (rc < 0) {
-        free(nw);
-        return rc;
-    }
-    *out = nw;
-    return NF_OK;
+    NF_TRY(nf_petsc_backend(sys, sp, &be));
+    return newton_over(sys, be, out);
 }
 
 void nf_newton_destroy(nf_newton **p) {
     if (!p || !*p) return;
     nf_newton *nw = *p;
     if (nw->be.ops) nw->be.ops->destroy(nw->be.ctx);
-    nf_petsc_destroy(&nw->petsc);
     free(nw->gf);
     free(nw->dx);
     free(nw->x_kept);
@@ -210,7 +209,7 @@ static int shifted_step(nf_newton *nw, double dscale, double start, double *sigm
 }
 
 /* Deterministic pseudo-random perturbation of the free coordinates. */
-void nf__newton_perturb(const nf_system *sys, double *x, double size, int64_t seed) {
+static void perturb(const nf_system *sys, double *x, double size, int64_t seed) {
     uint64_t r = 0x9E3779B97F4A7C15ull ^ (uint64_t)seed;
     for (int64_t k = 0; k < sys->n_free; k++) {
         r = r * 6364136223846793005ull + 1442695040888963407ull;
@@ -219,13 +218,15 @@ void nf__newton_perturb(const nf_system *sys, double *x, double size, int64_t se
     }
 }
 
-int nf__newton_kept_stands(double g, double g_kept, double U, double U_kept) {
+/* The step from a kept stable state (residual g_kept, energy U_kept) reached
+ * residual g and energy U and lowered neither the residual nor, beyond
+ * round-off, the energy: the kept state is the answer. */
+static int kept_stands(double g, double g_kept, double U, double U_kept) {
     return !(g < g_kept) && !(U_kept - U > ENERGY_ROUNDOFF * fabs(U_kept));
 }
 
 int nf_newton_solve(nf_newton *nw, double *x, const nf_newton_params *p,
                     nf_solver_stats *st, nf_newton_report *rep) {
-    if (nw->petsc) return nf_petsc_solve(nw->petsc, x, p, st, rep);
     nf_system *sys = nw->sys;
     const nf_backend_ops *ops = nw->be.ops;
     void *be = nw->be.ctx;
@@ -249,7 +250,7 @@ int nf_newton_solve(nf_newton *nw, double *x, const nf_newton_params *p,
         /* the step from the kept state lowered neither the residual nor,
            beyond round-off, the energy: that state is as converged as Newton
            can make it */
-        if (g_kept >= 0.0 && nf__newton_kept_stands(gmax, g_kept, U, U_kept)) {
+        if (g_kept >= 0.0 && kept_stands(gmax, g_kept, U, U_kept)) {
             memcpy(x, nw->x_kept, (size_t)sys->n_full * sizeof *x);
             rep->residual = g_kept;
             rep->step = 0.0;
@@ -322,7 +323,7 @@ int nf_newton_solve(nf_newton *nw, double *x, const nf_newton_params *p,
             }
             rep->escapes++;
             st->saddle_escapes++;
-            nf__newton_perturb(sys, x, p->escape_size, rep->escapes);
+            perturb(sys, x, p->escape_size, rep->escapes);
             continue;
         }
         if (gmax <= p->tol_residual && stable) {

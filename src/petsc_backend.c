@@ -1,42 +1,37 @@
-/* petsc_backend.c - SNES over MPI for one equilibrium (petsc_backend.h;
- * doc/cluster.md).
+/* petsc_backend.c - Newton's backend over MPI (backend.h; petsc_backend.h;
+ * doc/cluster.md). The nonlinear method is newton.c's; this file holds
+ * PETSc's data layout, the partition, the options, the Mat/KSP/PC set-up
+ * and MUMPS's inertia.
  *
  * Layout. Every rank holds the network, the nf_system (dof map, strand
- * terms) and a full coordinate array xw (size n_full) whose prescribed
- * coordinates come from the caller. The node graph is partitioned
- * (MatPartitioning: PTScotch when PETSc has it, else the current contiguous
- * split, a geometric slab split since lattices number their nodes row by
- * row), nodes are renumbered rank by rank, and a node's free coordinates
- * belong to its rank; a strand belongs to the rank of its first term node.
- * A rank gathers the free coordinates its strands touch (a VecScatter into a
- * sequential vector) into xw, evaluates its strands with
- * nf_system_strand_eval and adds their gradient and Hessian entries into the
- * distributed Vec and MPIAIJ Mat (off-rank entries travel in PETSc's stash).
- * The Hessian keeps the pattern of every strand (broken ones add zeros).
+ * terms) and, from newton.c, the whole coordinate array x. The node graph
+ * is partitioned (MatPartitioning: PTScotch when PETSc has it, else the
+ * current contiguous split, a geometric slab split since lattices number
+ * their nodes row by row), nodes are renumbered rank by rank, and a node's
+ * free coordinates belong to its rank; a strand belongs to the rank of its
+ * first term node. A rank evaluates its strands with nf_system_strand_eval
+ * on x and adds their gradient and Hessian entries into the distributed Vec
+ * and MPIAIJ Mat (off-rank entries travel in PETSc's stash). The Hessian
+ * keeps the pattern of every strand (broken ones add zeros).
  *
- * Newton. SNESNEWTONLS; the Jacobian callback assembles H and factors
- * H + sigma I with the shift ladder of newton.c. Direct (PCCHOLESKY with
- * MUMPS): the callback sets the KSP up itself and reads the factor's
- * inertia (MUMPS ICNTL(13) = 1 so ScaLAPACK does not hide it); negative
- * eigenvalues or a failed factor raise sigma and refactor; SNES's own
- * KSPSetUp then finds the matrix unchanged and reuses that factor. Iterative
- * (CG + GAMG, or whatever -ksp_type/-pc_type say): the shift starts at the
- * one of the last iteration and is raised when the KSP fails (CG reports
- * negative curvature as KSP_DIVERGED_INDEFINITE_MAT); SNES then stops with
- * SNES_DIVERGED_LINEAR_SOLVE and is restarted from its last iterate.
- * The line search is newton.c's (a shell): Armijo backtracking on the total
- * energy with a round-off floor, and expansion of shifted steps along
- * negative curvature. The convergence test is newton.c's too: max|g| and
- * the last max|dx| under their tolerances with an unshifted last Jacobian;
- * a stationary point that needed a shift is a saddle, left by the same
- * perturbation (nf__newton_perturb) and minimised again. With direct, the
- * line search makes newton.c's attainable-accuracy test as well (a stable
- * state below the residual tolerance, kept, and restored when its step
- * lowers neither max|g| nor, beyond round-off, the energy).
+ * Operations (backend.h). eval: the energy (a sum over the ranks), the
+ * gradient (assembled, then gathered to every rank), the Hessian into J.
+ * factor: J = H + sigma I; direct (PCCHOLESKY with MUMPS): the KSP is set
+ * up (factorised) and the factor's inertia read (MUMPS ICNTL(13) = 1 so
+ * ScaLAPACK does not hide it): a negative eigenvalue or a failed factor is
+ * "not positive definite"; iterative (CG + GAMG, or whatever -ksp_type /
+ * -pc_type say): the preconditioner is set up and definiteness is left to
+ * the solve. solve: the right-hand side into the distributed Vec, KSPSolve,
+ * the step gathered to every rank; a KSP that did not converge (CG's
+ * KSP_DIVERGED_INDEFINITE_MAT on negative curvature, or any other
+ * divergence) is a failed solve, and newton.c raises the shift; its
+ * converged reason is the report's detail. energy_along and
+ * strand_step_max: this rank's strands, reduced over the ranks.
  *
  * Agreement across ranks: max norms and MUMPS's inertia are exact
  * reductions; sums (energy, mean diagonal) are broadcast from rank 0 after
- * the reduction, so every branch is taken alike on every rank.
+ * the reduction; vectors are gathered from their owners to every rank; so
+ * every value newton.c decides on is bit-identical on every rank.
  */
 #include "netfrac/petsc_backend.h"
 
@@ -45,7 +40,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "netfrac/newton.h"
+#include "netfrac/backend.h"
 #include "netfrac/petsc_options.h"
 #include "netfrac/status.h"
 
@@ -78,44 +73,23 @@ int nf_petsc_size(void) {
     return env_int(size_env, 1);
 }
 void nf_petsc_finalize(void) {}
-int nf_petsc_create(nf_system *sys, const nf_solver_params *sp, nf_petsc **out) {
-    *out = NULL;
+int nf_petsc_backend(nf_system *sys, const nf_solver_params *sp, nf_backend *out) {
+    out->ops = NULL, out->ctx = NULL;
     return nf_error(NF_EINVAL,
                     "solver.backend = 'petsc': this netfrac was built without "
                     "PETSc (install petsc-dev and rebuild; see doc/cluster.md)");
 }
-void nf_petsc_destroy(nf_petsc **ps) {
-    if (ps) *ps = NULL;
-}
-int nf_petsc_solve(nf_petsc *ps, double *x, const struct nf_newton_params *p,
-                   struct nf_solver_stats *st, struct nf_newton_report *rep) {
-    return nf_error(NF_EINTERNAL, "PETSc backend called without PETSc");
-}
-const char *nf_petsc_describe(const nf_petsc *ps) {
-    return "none";
-}
 
 #else /* NF_HAVE_PETSC */
 
-#include <petscsnes.h>
-
-/* newton.c's constants (the same ladder, so both backends agree) */
-#define NEUTRAL_SHIFT   1e-10
-#define FIRST_SHIFT     1e-6
-#define MAX_SHIFT_TRIES 24
-#define ARMIJO          1e-4
-#define MAX_BACKTRACK   40
-#define ENERGY_ROUNDOFF 1e-13
-#define NEAR_CONVERGED  1e3
-#define MAX_RESTARTS    24 /* SNES restarts after a failed linear solve (shift x10) */
+#include <petscksp.h>
 
 static int we_initialised; /* this process called PetscInitialize */
 
-struct nf_petsc {
+typedef struct nf_petsc {
     nf_system *sys;
     int rank, size;
     int direct;      /* the PC is a MUMPS factorisation: inertia is known */
-    char what[160];  /* nf_petsc_describe */
     PetscInt n_own;  /* free coordinates owned here */
     PetscInt rstart; /* first global index owned here */
     PetscInt *gidx;  /* global index of each serial free index, size n_free */
@@ -126,31 +100,18 @@ struct nf_petsc {
     int64_t max_terms;
     PetscInt *idx;    /* row indices of one strand's entries, size d*max_terms */
     PetscScalar *val; /* one strand's gradient or Hessian block, size (d*max_terms)^2 */
-    double *xw;       /* full coordinates, size n_full */
-    Vec X, R, W;      /* solution, residual, work (distributed, n_own here) */
-    Vec X_kept;       /* a stable state with a small residual (newton.c's test) */
-    Vec xneed;        /* sequential, size n_need */
-    VecScatter to_need;
-    Vec xall; /* sequential, size n_free (global order), every rank */
+    double *xw;       /* x + t dx for energy_along, size n_full */
+    Vec R, Y;         /* gradient or right-hand side, solution (n_own here) */
+    Vec xall;         /* sequential, size n_free (global order), every rank */
     VecScatter to_all;
-    Mat J;
-    SNES snes;
+    Mat J; /* H + shift I */
     KSP ksp;
-    /* state of one solve */
-    const nf_newton_params *np;
-    nf_solver_stats *st;
-    double sigma;       /* shift of the last Jacobian */
-    double sigma_floor; /* raise the next shift to this after a failed KSP */
-    int stable;         /* the last Jacobian needed no shift */
-    int saddle;         /* the last SNES stopped at a stationary non-minimum */
-    double g_kept;      /* max|g| at X_kept, or < 0: none kept */
-    double U_kept;      /* energy at X_kept */
-    int attained;       /* the step from X_kept gained nothing: X is X_kept */
-    int64_t its;        /* Newton iterations of this solve (all restarts) */
-    int64_t its_near;   /* ... until max|g| first fell to NEAR_CONVERGED x tol */
-    int64_t escaping;   /* ... with a shifted Jacobian */
-    double U;           /* energy at X */
-};
+    double shift;            /* sigma on J's diagonal now */
+    double dmean;            /* mean |H_ii| of the last Hessian (agreed) */
+    KSPConvergedReason last; /* of the last KSPSolve */
+} nf_petsc;
+
+static void petsc_destroy(nf_petsc **ps);
 
 /* A PETSc error inside a callback chain becomes one netfrac error. */
 #define PCHK(call)                                                                       \
@@ -168,9 +129,9 @@ int nf_petsc_available(void) {
 
 /* PETSc option families a user may pass on the command line. */
 static int is_petsc_option(const char *a) {
-    static const char *const prefix[] = {"-snes_",    "-ksp_",   "-pc_",     "-mat_",
-                                         "-mg_",      "-sub_",   "-log_",    "-info",
-                                         "-options_", "-malloc", "-memory_", NULL};
+    static const char *const prefix[] = {"-ksp_",   "-pc_",     "-mat_", "-mg_",
+                                         "-sub_",   "-log_",    "-info", "-options_",
+                                         "-malloc", "-memory_", NULL};
     if (a[0] != '-' || a[1] == '-') return 0;
     for (int i = 0; prefix[i]; i++)
         if (!strncmp(a, prefix[i], strlen(prefix[i]))) return 1;
@@ -272,37 +233,17 @@ static double global_sum(double v) {
     return agree(s);
 }
 
-/* Scatter the free coordinates of X that this rank's strands touch into xw. */
-static PetscErrorCode gather_needed(nf_petsc *ps, Vec X) {
-    const PetscScalar *a;
-    PetscFunctionBeginUser;
-    PetscCall(VecScatterBegin(ps->to_need, X, ps->xneed, INSERT_VALUES, SCATTER_FORWARD));
-    PetscCall(VecScatterEnd(ps->to_need, X, ps->xneed, INSERT_VALUES, SCATTER_FORWARD));
-    PetscCall(VecGetArrayRead(ps->xneed, &a));
-    for (PetscInt j = 0; j < ps->n_need; j++)
-        ps->xw[ps->sys->free_coord[ps->need_k[j]]] = a[j];
-    PetscCall(VecRestoreArrayRead(ps->xneed, &a));
-    PetscFunctionReturn(0);
-}
-
-/* Energy of this rank's strands at xw, summed over the ranks. */
-static double energy_here(nf_petsc *ps) {
+/* Energy of this rank's strands at x, summed over the ranks. */
+static double energy_here(const nf_petsc *ps, const double *x) {
     const nf_system *sys = ps->sys;
     double e = 0.0, n[3], u;
     for (int64_t m = 0; m < ps->n_mine; m++) {
         int64_t s = ps->mine[m];
         if (sys->net->broken[s]) continue;
-        nf_system_strand_eval(sys, ps->xw, s, n, NULL, NULL, &u);
+        nf_system_strand_eval(sys, x, s, n, NULL, NULL, &u);
         e += u;
     }
     return global_sum(e);
-}
-
-static PetscErrorCode energy_at(nf_petsc *ps, Vec X, double *U) {
-    PetscFunctionBeginUser;
-    PetscCall(gather_needed(ps, X));
-    *U = energy_here(ps);
-    PetscFunctionReturn(0);
 }
 
 /* Global row indices of strand s's terms (d per term; -1 = prescribed, which
@@ -319,35 +260,44 @@ static PetscInt strand_rows(const nf_petsc *ps, int64_t s) {
     return m;
 }
 
-/* F = dU/dx over the free coordinates. */
-static PetscErrorCode form_function(SNES snes, Vec X, Vec F, void *ctx) {
-    nf_petsc *ps = ctx;
+/* R = dU/dx over the free coordinates at x. */
+static PetscErrorCode assemble_gradient(nf_petsc *ps, const double *x) {
     const nf_system *sys = ps->sys;
     const int d = sys->dim;
-    double t0 = nf_clock();
     PetscFunctionBeginUser;
-    PetscCall(gather_needed(ps, X));
-    PetscCall(VecZeroEntries(F));
+    PetscCall(VecZeroEntries(ps->R));
     for (int64_t m = 0; m < ps->n_mine; m++) {
         int64_t s = ps->mine[m];
         if (sys->net->broken[s]) continue;
         double n[3], f;
-        nf_system_strand_eval(sys, ps->xw, s, n, &f, NULL, NULL);
+        nf_system_strand_eval(sys, x, s, n, &f, NULL, NULL);
         PetscInt nr = strand_rows(ps, s), r = 0;
         for (int64_t t = sys->term_ptr[s]; t < sys->term_ptr[s + 1]; t++)
             for (int p = 0; p < d; p++)
                 ps->val[r++] = sys->term_coef[t] * f * n[p]; /* a_k f n */
-        PetscCall(VecSetValues(F, nr, ps->idx, ps->val, ADD_VALUES));
+        PetscCall(VecSetValues(ps->R, nr, ps->idx, ps->val, ADD_VALUES));
     }
-    PetscCall(VecAssemblyBegin(F));
-    PetscCall(VecAssemblyEnd(F));
-    if (ps->st) ps->st->t_assembly += nf_clock() - t0;
+    PetscCall(VecAssemblyBegin(ps->R));
+    PetscCall(VecAssemblyEnd(ps->R));
+    PetscFunctionReturn(0);
+}
+
+/* V (distributed) -> out (serial free order, size n_free) on every rank. */
+static PetscErrorCode gather_all(nf_petsc *ps, Vec V, double *out) {
+    const PetscScalar *a;
+    PetscFunctionBeginUser;
+    PetscCall(VecScatterBegin(ps->to_all, V, ps->xall, INSERT_VALUES, SCATTER_FORWARD));
+    PetscCall(VecScatterEnd(ps->to_all, V, ps->xall, INSERT_VALUES, SCATTER_FORWARD));
+    PetscCall(VecGetArrayRead(ps->xall, &a));
+    for (int64_t k = 0; k < ps->sys->n_free; k++)
+        out[k] = a[ps->gidx[k]];
+    PetscCall(VecRestoreArrayRead(ps->xall, &a));
     PetscFunctionReturn(0);
 }
 
 /* H over the free coordinates into J (pattern of every strand, zeros for
  * broken ones; the diagonal always present for MatShift). */
-static PetscErrorCode assemble_hessian(nf_petsc *ps, Mat J) {
+static PetscErrorCode assemble_hessian(nf_petsc *ps, const double *x, Mat J) {
     const nf_system *sys = ps->sys;
     const int d = sys->dim;
     PetscFunctionBeginUser;
@@ -362,7 +312,7 @@ static PetscErrorCode assemble_hessian(nf_petsc *ps, Mat J) {
             memset(ps->val, 0, (size_t)(nr * nr) * sizeof *ps->val);
         } else {
             double n[3], f, k, B[3][3];
-            double L = nf_system_strand_eval(sys, ps->xw, s, n, &f, &k, NULL);
+            double L = nf_system_strand_eval(sys, x, s, n, &f, &k, NULL);
             nf_system_strand_block(d, n, L, f, k, B);
             for (int64_t a = 0; a < T; a++)
                 for (int64_t b = 0; b < T; b++) {
@@ -406,181 +356,132 @@ static PetscErrorCode factor_check(nf_petsc *ps, Mat J, int *posdef) {
     PetscFunctionReturn(0);
 }
 
-static PetscErrorCode form_jacobian(SNES snes, Vec X, Mat J, Mat P, void *ctx) {
-    nf_petsc *ps = ctx;
-    nf_solver_stats *st = ps->st;
-    Vec F, diag;
-    PetscReal gmax, dsum;
-    double t0 = nf_clock();
+/* A PETSc error in an operation becomes one netfrac error. */
+static int petsc_failed(PetscErrorCode e, const char *what) {
+    return e ? nf_error(NF_ESOLVER, "PETSc error %d in %s", (int)e, what) : NF_OK;
+}
+
+/* ---- the operations (backend.h) ------------------------------------------ */
+
+static PetscErrorCode eval_(nf_petsc *ps, const double *x, int hessian, double *U,
+                            double *gf) {
     PetscFunctionBeginUser;
-    PetscCall(gather_needed(ps, X));
-    PetscCall(assemble_hessian(ps, J));
-    st->t_assembly += nf_clock() - t0;
-    t0 = nf_clock();
-    /* mean |diagonal| scales the shifts, as in newton.c */
-    PetscCall(MatCreateVecs(J, &diag, NULL));
-    PetscCall(MatGetDiagonal(J, diag));
-    PetscCall(VecNorm(diag, NORM_1, &dsum));
-    PetscCall(VecDestroy(&diag));
-    PetscInt N;
-    PetscCall(MatGetSize(J, &N, NULL));
-    double dscale = agree(N > 0 ? (double)dsum / (double)N : 1.0);
-    if (!(isfinite(dscale) && dscale > 0)) dscale = 1.0;
-    PetscCall(SNESGetFunction(snes, &F, NULL, NULL));
-    PetscCall(VecNorm(F, NORM_INFINITY, &gmax));
-    if (gmax > NEAR_CONVERGED * ps->np->tol_residual) ps->its_near = ps->its + 1;
-    const double neutral = NEUTRAL_SHIFT * dscale;
-    double s = (ps->sigma > neutral && gmax > NEAR_CONVERGED * ps->np->tol_residual)
-                   ? 0.1 * ps->sigma
-                   : 0.0;
-    s = fmax(fmax(s, neutral), ps->sigma_floor);
-    ps->sigma_floor = 0.0;
-    PetscCall(MatShift(J, s)); /* J = H + s I */
+    *U = energy_here(ps, x);
+    PetscCall(assemble_gradient(ps, x));
+    PetscCall(gather_all(ps, ps->R, gf));
+    if (hessian) {
+        Vec diag;
+        PetscReal dsum;
+        PetscInt N;
+        PetscCall(assemble_hessian(ps, x, ps->J));
+        ps->shift = 0.0;
+        PetscCall(MatCreateVecs(ps->J, &diag, NULL));
+        PetscCall(MatGetDiagonal(ps->J, diag));
+        PetscCall(VecNorm(diag, NORM_1, &dsum));
+        PetscCall(VecDestroy(&diag));
+        PetscCall(MatGetSize(ps->J, &N, NULL));
+        ps->dmean = agree(N > 0 ? (double)dsum / (double)N : 1.0);
+    }
+    PetscFunctionReturn(0);
+}
+
+static int pb_eval(void *ctx, const double *x, int hessian, double *U, double *gf) {
+    return petsc_failed(eval_(ctx, x, hessian, U, gf), "the evaluation");
+}
+
+static double pb_diagonal_mean(void *ctx) {
+    return ((nf_petsc *)ctx)->dmean;
+}
+
+static PetscErrorCode factor_(nf_petsc *ps, double sigma, int *posdef) {
+    PetscFunctionBeginUser;
+    PetscCall(MatShift(ps->J, sigma - ps->shift)); /* J = H + sigma I */
+    ps->shift = sigma;
     if (ps->direct) {
-        int posdef = 0;
-        for (int tries = 0; tries <= MAX_SHIFT_TRIES; tries++) {
-            PetscCall(factor_check(ps, J, &posdef));
-            st->factorizations++;
-            if (posdef) break;
-            double s_new = fmax(FIRST_SHIFT * dscale, 10.0 * s);
-            PetscCall(MatShift(J, s_new - s));
-            s = s_new;
-        }
-        /* not posdef even at the top of the ladder: let SNES take the step
-           anyway; the point cannot be accepted (stable = 0) */
-    } else {
-        st->factorizations++; /* a preconditioner set-up, in SNES's KSPSolve */
+        PetscCall(factor_check(ps, ps->J, posdef));
+    } else { /* the preconditioner; CG tells definiteness in the solve */
+        PetscCall(KSPSetOperators(ps->ksp, ps->J, ps->J));
+        PetscCall(KSPSetUp(ps->ksp));
+        *posdef = 1;
     }
-    st->t_factor += nf_clock() - t0;
-    if (s > neutral) st->shifted++;
-    ps->sigma = s;
-    ps->stable = s <= neutral;
-    if (!ps->stable) ps->escaping++;
-    ps->its++;
-    st->newton_iterations++;
     PetscFunctionReturn(0);
 }
 
-/* newton.c's line search: X <- X - t Y (SNES's Y is the negated step). */
-static PetscErrorCode line_search(SNESLineSearch ls, void *ctx) {
-    nf_petsc *ps = ctx;
-    Vec X, F, Y, W, G;
-    SNES snes;
-    PetscReal ymax, slope, xnorm, fnorm, ynorm;
-    double t0 = nf_clock();
+static int pb_factor(void *ctx, double sigma, int *posdef) {
+    *posdef = 0;
+    return petsc_failed(factor_(ctx, sigma, posdef), "the factorisation");
+}
+
+static PetscErrorCode solve_(nf_petsc *ps, const double *rhs, double *out, int *failed) {
+    const nf_system *sys = ps->sys;
+    PetscScalar *a;
     PetscFunctionBeginUser;
-    PetscCall(SNESLineSearchGetSNES(ls, &snes));
-    PetscCall(SNESLineSearchGetVecs(ls, &X, &F, &Y, &W, &G));
-    PetscCall(VecNorm(Y, NORM_INFINITY, &ymax));
-    PetscCall(VecDot(F, Y, &slope));
-    slope = -agree((double)slope); /* g . dx with dx = -Y */
-    double U = ps->U, Ut = 0.0, t = 1.0;
-    int accepted = 0;
-    /* newton.c's attainable-accuracy test: keep a stable state with a small
-       residual whose step is not small (with a direct factorisation, where
-       stable is proven); a small step is newton.c's plain convergence */
-    ps->g_kept = -1.0;
-    if (ps->direct && ps->stable && ymax > ps->np->tol_step) {
-        PetscReal g0;
-        PetscCall(VecNorm(F, NORM_INFINITY, &g0));
-        if (g0 <= ps->np->tol_residual) {
-            PetscCall(VecCopy(X, ps->X_kept));
-            ps->g_kept = g0, ps->U_kept = U;
-        }
+    PetscCall(VecGetArray(ps->R, &a));
+    for (int64_t k = 0; k < sys->n_free; k++) {
+        PetscInt gk = ps->gidx[k];
+        if (gk >= ps->rstart && gk < ps->rstart + ps->n_own) a[gk - ps->rstart] = rhs[k];
     }
-    for (int b = 0; b < MAX_BACKTRACK; b++, t *= 0.5) {
-        PetscCall(VecWAXPY(W, -t, Y, X));
-        PetscCall(energy_at(ps, W, &Ut));
-        if (!isfinite(Ut)) continue;
-        if (Ut <= U + ARMIJO * t * slope ||
-            fabs(Ut - U) <= ENERGY_ROUNDOFF * fabs(U) + 1e-300) {
-            accepted = 1;
-            break;
-        }
-    }
-    if (accepted && t == 1.0 && !ps->stable) {
-        double Ubest = Ut;
-        for (double tt = 2.0; tt * ymax <= ps->np->max_expand; tt *= 2.0) {
-            double Uw;
-            PetscCall(VecWAXPY(W, -tt, Y, X));
-            PetscCall(energy_at(ps, W, &Uw));
-            if (!(Uw < Ubest)) break;
-            Ubest = Uw, t = tt;
-        }
-        Ut = Ubest;
-    }
-    ps->st->t_linesearch += nf_clock() - t0;
-    if (!accepted && ps->g_kept >= 0.0) { /* no lower energy from a kept state */
-        PetscCall(VecSet(Y, 0.0));
-        ps->attained = 1;
-        accepted = 1, t = 0.0, Ut = U;
-    }
-    if (!accepted) {
-        PetscCall(SNESLineSearchSetReason(ls, SNES_LINESEARCH_FAILED_REDUCT));
-        PetscFunctionReturn(0);
-    }
-    PetscCall(VecAXPY(X, -t, Y));
-    PetscCall(VecScale(Y, t)); /* the update taken, for the convergence test */
-    ps->U = Ut;
-    PetscCall(SNESComputeFunction(snes, X, F));
-    if (ps->g_kept >= 0.0 && t > 0.0) {
-        PetscReal g1;
-        PetscCall(VecNorm(F, NORM_INFINITY, &g1));
-        if (nf__newton_kept_stands(g1, ps->g_kept, Ut, ps->U_kept)) {
-            PetscCall(VecCopy(ps->X_kept, X));
-            PetscCall(VecSet(Y, 0.0));
-            ps->U = ps->U_kept;
-            ps->attained = 1;
-            PetscCall(SNESComputeFunction(snes, X, F));
-        }
-    }
-    PetscCall(VecNorm(X, NORM_2, &xnorm));
-    PetscCall(VecNorm(F, NORM_2, &fnorm));
-    PetscCall(VecNorm(Y, NORM_2, &ynorm));
-    PetscCall(SNESLineSearchSetNorms(ls, xnorm, fnorm, ynorm));
-    PetscCall(SNESLineSearchSetLambda(ls, t));
-    PetscCall(SNESLineSearchSetReason(ls, SNES_LINESEARCH_SUCCEEDED));
+    PetscCall(VecRestoreArray(ps->R, &a));
+    PetscCall(KSPSolve(ps->ksp, ps->R, ps->Y));
+    PetscCall(KSPGetConvergedReason(ps->ksp, &ps->last));
+    *failed = ps->last < 0;
+    if (!*failed) PetscCall(gather_all(ps, ps->Y, out));
     PetscFunctionReturn(0);
 }
 
-/* newton.c's test: max|g|, max|dx| and an unshifted last Jacobian. */
-static PetscErrorCode converged(SNES snes, PetscInt it, PetscReal xnorm, PetscReal snorm,
-                                PetscReal fnorm, SNESConvergedReason *reason, void *ctx) {
-    nf_petsc *ps = ctx;
-    const nf_newton_params *p = ps->np;
-    Vec F, Y;
-    PetscReal gmax, dmax;
-    PetscFunctionBeginUser;
-    *reason = SNES_CONVERGED_ITERATING;
-    if (!isfinite((double)fnorm)) {
-        *reason = SNES_DIVERGED_FNORM_NAN;
-        PetscFunctionReturn(0);
-    }
-    if (it == 0) PetscFunctionReturn(0);
-    PetscCall(SNESGetFunction(snes, &F, NULL, NULL));
-    PetscCall(SNESGetSolutionUpdate(snes, &Y));
-    PetscCall(VecNorm(F, NORM_INFINITY, &gmax));
-    PetscCall(VecNorm(Y, NORM_INFINITY, &dmax));
-    if (ps->attained) { /* X is the kept stable state */
-        ps->attained = 0;
-        ps->st->attained++;
-        *reason = SNES_CONVERGED_FNORM_ABS;
-        PetscFunctionReturn(0);
-    }
-    if (gmax <= p->tol_residual && dmax <= p->tol_step) {
-        if (ps->stable) {
-            *reason = SNES_CONVERGED_FNORM_ABS;
-        } else {
-            ps->saddle = 1;
-            *reason = SNES_DIVERGED_LOCAL_MIN;
-        }
-        PetscFunctionReturn(0);
-    }
-    int64_t budget =
-        p->max_iter + (ps->escaping < 9 * p->max_iter ? ps->escaping : 9 * p->max_iter);
-    if (ps->its >= budget) *reason = SNES_DIVERGED_MAX_IT;
-    PetscFunctionReturn(0);
+static int pb_solve(void *ctx, const double *rhs, double *out, int *failed) {
+    *failed = 0;
+    return petsc_failed(solve_(ctx, rhs, out, failed), "the solve");
 }
+
+static double pb_energy_along(void *ctx, const double *x, const double *dx, double t) {
+    nf_petsc *ps = ctx;
+    const nf_system *sys = ps->sys;
+    memcpy(ps->xw, x, (size_t)sys->n_full * sizeof *x);
+    for (PetscInt j = 0; j < ps->n_need; j++) {
+        int64_t k = ps->need_k[j], c = sys->free_coord[k];
+        ps->xw[c] = x[c] + t * dx[k];
+    }
+    return energy_here(ps, ps->xw);
+}
+
+static double pb_strand_step_max(void *ctx, const double *dx) {
+    const nf_petsc *ps = ctx;
+    const nf_system *sys = ps->sys;
+    double worst = 0.0, all = 0.0;
+    for (int64_t m = 0; m < ps->n_mine; m++) {
+        int64_t s = ps->mine[m];
+        if (sys->net->broken[s]) continue;
+        worst = fmax(worst, nf_system_strand_step(sys, s, dx));
+    }
+    MPI_Allreduce(&worst, &all, 1, MPI_DOUBLE, MPI_MAX, PETSC_COMM_WORLD); /* exact */
+    return all / sys->net->L0;
+}
+
+static void pb_detail(void *ctx, char *buf, size_t n) {
+    const nf_petsc *ps = ctx;
+    if (ps->last < 0)
+        snprintf(buf, n, "PETSc KSP %s", KSPConvergedReasons[ps->last]);
+    else
+        buf[0] = '\0';
+}
+
+static void pb_destroy(void *ctx) {
+    nf_petsc *ps = ctx;
+    petsc_destroy(&ps);
+}
+
+static const nf_backend_ops petsc_ops = {
+    .name = "petsc",
+    .eval = pb_eval,
+    .diagonal_mean = pb_diagonal_mean,
+    .factor = pb_factor,
+    .solve = pb_solve,
+    .energy_along = pb_energy_along,
+    .strand_step_max = pb_strand_step_max,
+    .detail = pb_detail,
+    .destroy = pb_destroy,
+};
 
 /* ---- set-up -------------------------------------------------------------- */
 
@@ -700,8 +601,8 @@ static void default_options(void) {
     }
 }
 
-int nf_petsc_create(nf_system *sys, const nf_solver_params *sp, nf_petsc **out) {
-    *out = NULL;
+int nf_petsc_backend(nf_system *sys, const nf_solver_params *sp, nf_backend *out) {
+    out->ops = NULL, out->ctx = NULL;
     int rc = initialise(sp);
     if (rc < 0) return rc;
     if (sys->n_springs > 0)
@@ -710,7 +611,6 @@ int nf_petsc_create(nf_system *sys, const nf_solver_params *sp, nf_petsc **out) 
     nf_petsc *ps = calloc(1, sizeof *ps);
     int *owner = NULL;
     PetscInt *nnz_d = NULL, *nnz_o = NULL;
-    IS from = NULL;
     if (!ps) return nf_error(NF_ENOMEM, "out of memory creating the PETSc backend");
     ps->sys = sys;
     MPI_Comm_rank(PETSC_COMM_WORLD, &ps->rank);
@@ -771,32 +671,23 @@ int nf_petsc_create(nf_system *sys, const nf_solver_params *sp, nf_petsc **out) 
     for (int64_t k = 0; k < nF; k++)
         ps->n_need += need[k];
     ps->need_k = malloc(((size_t)ps->n_need + 1) * sizeof *ps->need_k);
-    PetscInt *need_g = malloc(((size_t)ps->n_need + 1) * sizeof *need_g);
-    if (!ps->need_k || !need_g) {
-        free(need), free(need_g);
+    if (!ps->need_k) {
+        free(need);
         goto oom;
     }
     for (int64_t k = 0, j = 0; k < nF; k++)
-        if (need[k]) ps->need_k[j] = (PetscInt)k, need_g[j++] = ps->gidx[k];
+        if (need[k]) ps->need_k[j++] = (PetscInt)k;
     free(need);
     size_t bw = (size_t)(d * ps->max_terms);
     ps->idx = malloc((bw + 1) * sizeof *ps->idx);
     ps->val = malloc((bw * bw + 1) * sizeof *ps->val);
-    if (!ps->idx || !ps->val) {
-        free(need_g);
-        goto oom;
-    }
+    if (!ps->idx || !ps->val) goto oom;
 
-    /* vectors and scatters */
-    PCHK(VecCreateMPI(PETSC_COMM_WORLD, ps->n_own, (PetscInt)nF, &ps->X));
-    PCHK(VecDuplicate(ps->X, &ps->R));
-    PCHK(VecDuplicate(ps->X, &ps->W));
-    PCHK(VecDuplicate(ps->X, &ps->X_kept));
+    /* vectors and the gather to every rank */
+    PCHK(VecCreateMPI(PETSC_COMM_WORLD, ps->n_own, (PetscInt)nF, &ps->R));
+    PCHK(VecDuplicate(ps->R, &ps->Y));
     PCHK(VecSetOption(ps->R, VEC_IGNORE_NEGATIVE_INDICES, PETSC_TRUE)); /* prescribed */
-    PCHK(VecCreateSeq(PETSC_COMM_SELF, ps->n_need, &ps->xneed));
-    PCHK(ISCreateGeneral(PETSC_COMM_SELF, ps->n_need, need_g, PETSC_OWN_POINTER, &from));
-    PCHK(VecScatterCreate(ps->X, from, ps->xneed, NULL, &ps->to_need));
-    PCHK(VecScatterCreateToAll(ps->X, &ps->to_all, &ps->xall));
+    PCHK(VecScatterCreateToAll(ps->R, &ps->to_all, &ps->xall));
 
     /* the Hessian: preallocated from the serial pattern (upper CSC) */
     nnz_d = calloc((size_t)ps->n_own + 1, sizeof *nnz_d);
@@ -826,17 +717,10 @@ int nf_petsc_create(nf_system *sys, const nf_solver_params *sp, nf_petsc **out) 
     PCHK(MatSetOption(ps->J, MAT_SYMMETRY_ETERNAL, PETSC_TRUE));
     PCHK(MatSetOption(ps->J, MAT_NEW_NONZERO_ALLOCATION_ERR, PETSC_TRUE));
 
-    /* SNES, KSP, PC: the preset, then the options */
+    /* KSP, PC: the preset, then the options */
     PC pc;
-    SNESLineSearch ls;
-    PCHK(SNESCreate(PETSC_COMM_WORLD, &ps->snes));
-    PCHK(SNESSetType(ps->snes, SNESNEWTONLS));
-    PCHK(SNESSetFunction(ps->snes, ps->R, form_function, ps));
-    PCHK(SNESSetJacobian(ps->snes, ps->J, ps->J, form_jacobian, ps));
-    PCHK(SNESSetConvergenceTest(ps->snes, converged, ps, NULL));
-    PCHK(
-        SNESSetTolerances(ps->snes, 0.0, 0.0, 0.0, PETSC_MAX_INT / 2, PETSC_MAX_INT / 2));
-    PCHK(SNESGetKSP(ps->snes, &ps->ksp));
+    PCHK(KSPCreate(PETSC_COMM_WORLD, &ps->ksp));
+    PCHK(KSPSetOperators(ps->ksp, ps->J, ps->J));
     PCHK(KSPGetPC(ps->ksp, &pc));
     if (sp->petsc_solver == NF_PETSC_DIRECT) {
         PCHK(KSPSetType(ps->ksp, KSPPREONLY));
@@ -854,49 +738,34 @@ int nf_petsc_create(nf_system *sys, const nf_solver_params *sp, nf_petsc **out) 
         PCHK(PCGAMGSetReuseInterpolation(pc, PETSC_TRUE));
         PCHK(KSPSetTolerances(ps->ksp, 1e-10, 1e-50, PETSC_DEFAULT, 10000));
     }
-    PCHK(SNESSetFromOptions(ps->snes));
-    /* the line search is newton.c's whatever -snes_linesearch_type says */
-    PCHK(SNESGetLineSearch(ps->snes, &ls));
-    PCHK(SNESLineSearchSetType(ls, SNESLINESEARCHSHELL));
-    PCHK(SNESLineSearchShellSetUserFunc(ls, line_search, ps));
-    KSPType kt;
-    PCType pt;
+    PCHK(KSPSetFromOptions(ps->ksp));
     MatSolverType mst = NULL;
-    PCHK(KSPGetType(ps->ksp, &kt));
-    PCHK(PCGetType(pc, &pt));
     PetscBool isfactor = PETSC_FALSE;
     PCHK(PetscObjectTypeCompareAny((PetscObject)pc, &isfactor, PCCHOLESKY, PCLU, ""));
     if (isfactor) PCHK(PCFactorGetMatSolverType(pc, &mst));
     ps->direct = isfactor && mst && !strcmp(mst, MATSOLVERMUMPS);
-    snprintf(ps->what, sizeof ps->what, "%d ranks, partition %s, %s %s%s%s", ps->size,
-             method, kt, pt, mst ? " " : "", mst ? mst : "");
-    *out = ps;
+    out->ops = &petsc_ops, out->ctx = ps;
     ps = NULL;
     goto done;
 oom:
     rc = nf_error(NF_ENOMEM, "out of memory creating the PETSc backend");
 done:
-    ISDestroy(&from);
     free(owner);
     free(nnz_d);
     free(nnz_o);
-    nf_petsc_destroy(&ps);
+    petsc_destroy(&ps);
     return rc;
 }
 
-void nf_petsc_destroy(nf_petsc **p) {
+static void petsc_destroy(nf_petsc **p) {
     if (!p || !*p) return;
     nf_petsc *ps = *p;
-    SNESDestroy(&ps->snes);
+    KSPDestroy(&ps->ksp);
     MatDestroy(&ps->J);
-    VecScatterDestroy(&ps->to_need);
     VecScatterDestroy(&ps->to_all);
     VecDestroy(&ps->xall);
-    VecDestroy(&ps->xneed);
-    VecDestroy(&ps->X);
     VecDestroy(&ps->R);
-    VecDestroy(&ps->W);
-    VecDestroy(&ps->X_kept);
+    VecDestroy(&ps->Y);
     free(ps->gidx);
     free(ps->mine);
     free(ps->need_k);
@@ -905,141 +774,6 @@ void nf_petsc_destroy(nf_petsc **p) {
     free(ps->xw);
     free(ps);
     *p = NULL;
-}
-
-const char *nf_petsc_describe(const nf_petsc *ps) {
-    return ps ? ps->what : "none";
-}
-
-/* x's free coordinates -> X (this rank's part). */
-static PetscErrorCode load_x(nf_petsc *ps, const double *x) {
-    const nf_system *sys = ps->sys;
-    PetscScalar *a;
-    PetscFunctionBeginUser;
-    PetscCall(VecGetArray(ps->X, &a));
-    for (int64_t k = 0; k < sys->n_free; k++) {
-        PetscInt gk = ps->gidx[k];
-        if (gk >= ps->rstart && gk < ps->rstart + ps->n_own)
-            a[gk - ps->rstart] = x[sys->free_coord[k]];
-    }
-    PetscCall(VecRestoreArray(ps->X, &a));
-    PetscFunctionReturn(0);
-}
-
-/* X -> every rank's x (free coordinates). */
-static PetscErrorCode store_x(nf_petsc *ps, double *x) {
-    const nf_system *sys = ps->sys;
-    const PetscScalar *a;
-    PetscFunctionBeginUser;
-    PetscCall(
-        VecScatterBegin(ps->to_all, ps->X, ps->xall, INSERT_VALUES, SCATTER_FORWARD));
-    PetscCall(VecScatterEnd(ps->to_all, ps->X, ps->xall, INSERT_VALUES, SCATTER_FORWARD));
-    PetscCall(VecGetArrayRead(ps->xall, &a));
-    for (int64_t k = 0; k < sys->n_free; k++)
-        x[sys->free_coord[k]] = a[ps->gidx[k]];
-    PetscCall(VecRestoreArrayRead(ps->xall, &a));
-    PetscFunctionReturn(0);
-}
-
-static void describe_failure(nf_petsc *ps, SNESConvergedReason sr, char *buf, size_t n) {
-    KSPConvergedReason kr = KSP_CONVERGED_ITERATING;
-    KSPGetConvergedReason(ps->ksp, &kr);
-    if (sr == SNES_DIVERGED_LINEAR_SOLVE)
-        snprintf(buf, n, "PETSc SNES %s, KSP %s", SNESConvergedReasons[sr],
-                 KSPConvergedReasons[kr]);
-    else
-        snprintf(buf, n, "PETSc SNES %s", SNESConvergedReasons[sr]);
-}
-
-int nf_petsc_solve(nf_petsc *ps, double *x, const nf_newton_params *p,
-                   nf_solver_stats *st, nf_newton_report *rep) {
-    nf_system *sys = ps->sys;
-    int rc = NF_OK;
-    double t_start = nf_clock();
-    memset(rep, 0, sizeof *rep);
-    ps->np = p, ps->st = st;
-    ps->sigma = 0.0, ps->sigma_floor = 0.0, ps->stable = 0;
-    ps->its = 0, ps->its_near = 0, ps->escaping = 0;
-    memcpy(ps->xw, x, (size_t)sys->n_full * sizeof *x); /* prescribed coordinates */
-    PCHK(load_x(ps, x));
-    int restarts = 0;
-    for (;;) {
-        ps->saddle = 0;
-        ps->attained = 0;
-        PCHK(energy_at(ps, ps->X, &ps->U));
-        /* the KSP solves: what SNESSolve spends outside our callbacks */
-        double t_in = st->t_assembly + st->t_factor + st->t_linesearch, t0 = nf_clock();
-        PCHK(SNESSolve(ps->snes, NULL, ps->X));
-        st->t_solve +=
-            fmax(0.0, nf_clock() - t0 -
-                          (st->t_assembly + st->t_factor + st->t_linesearch - t_in));
-        SNESConvergedReason sr;
-        PCHK(SNESGetConvergedReason(ps->snes, &sr));
-        if (sr > 0) {
-            rep->reason = NF_NEWTON_CONVERGED;
-            break;
-        }
-        if (ps->saddle) {
-            if (rep->escapes >= p->max_escapes) {
-                rep->reason = NF_NEWTON_UNSTABLE;
-                break;
-            }
-            rep->escapes++;
-            st->saddle_escapes++;
-            PCHK(store_x(ps, x));
-            nf__newton_perturb(sys, x, p->escape_size, rep->escapes);
-            PCHK(load_x(ps, x));
-            continue;
-        }
-        if (sr == SNES_DIVERGED_LINEAR_SOLVE && restarts < MAX_RESTARTS &&
-            ps->its < p->max_iter + 9 * p->max_iter) {
-            /* the KSP failed on H + sigma I (CG met negative curvature, or a
-               factor failed): restart from the last iterate with a larger
-               shift, as newton.c's ladder does */
-            Vec diag;
-            PetscReal dsum;
-            PetscInt N;
-            PCHK(MatCreateVecs(ps->J, &diag, NULL));
-            PCHK(MatGetDiagonal(ps->J, diag));
-            PCHK(VecNorm(diag, NORM_1, &dsum));
-            PCHK(VecDestroy(&diag));
-            PCHK(MatGetSize(ps->J, &N, NULL));
-            double dscale = agree(N > 0 ? (double)dsum / (double)N : 1.0);
-            ps->sigma_floor = fmax(FIRST_SHIFT * dscale, 10.0 * ps->sigma);
-            restarts++;
-            continue;
-        }
-        rep->reason =
-            sr == SNES_DIVERGED_MAX_IT ? NF_NEWTON_MAX_ITER : NF_NEWTON_NO_DESCENT;
-        describe_failure(ps, sr, rep->detail, sizeof rep->detail);
-        break;
-    }
-    PCHK(store_x(ps, x));
-    rep->iterations = ps->its;
-    rep->iterations_near = ps->its_near;
-    {
-        Vec F;
-        PetscReal gmax, dmax;
-        PCHK(SNESGetFunction(ps->snes, &F, NULL, NULL));
-        PCHK(VecNorm(F, NORM_INFINITY, &gmax));
-        Vec Y;
-        PCHK(SNESGetSolutionUpdate(ps->snes, &Y));
-        PCHK(VecNorm(Y, NORM_INFINITY, &dmax));
-        rep->residual = gmax, rep->step = dmax;
-    }
-    rep->energy = ps->U;
-    /* hanging nodes at their masters' midpoints; g, f, L consistent with x on
-       every rank (the protocol reads them) */
-    nf_system_place_hanging(sys, x);
-    if (rep->reason == NF_NEWTON_CONVERGED) {
-        double t0 = nf_clock();
-        nf_system_eval(sys, x, NF_EVAL_ENERGY | NF_EVAL_GRADIENT, &rep->energy);
-        st->t_assembly += nf_clock() - t0;
-    }
-done:
-    st->t_total += nf_clock() - t_start;
-    ps->np = NULL, ps->st = NULL;
-    return rc;
 }
 
 #endif /* NF_HAVE_PETSC */

@@ -117,6 +117,9 @@ double nf_system_energy_along(const nf_system *sys, const double *x, const doubl
  * dx (over the free coordinates, size n_free), relative to its rest length:
  * max_s |dv_s| / (m_s L0). */
 double nf_system_strand_step_max(const nf_system *sys, const double *dx);
+/* One strand's share of it, before the division by L0: |dv_s| / m_s (for
+ * backends that measure their own share of the strands). */
+double nf_system_strand_step(const nf_system *sys, int64_t s, const double *dx);
 
 /* Put n artificial springs (replacing any before): spring q on strand
  * strand[q] (which must join two distinct nodes; it may be broken), with

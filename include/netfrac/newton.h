@@ -62,12 +62,13 @@ typedef struct nf_newton_report {
     int64_t escapes;
     int64_t iterations_near; /* iterations until max|g| first fell to 1e3 x tol_residual
                                 (the rest: the slow tail along floppy modes) */
-    char detail[160];        /* backend's own words on a failure (PETSc's SNES/KSP
+    char detail[160];        /* backend's own words on a failure (PETSc's KSP
                                 converged reasons), "" if none */
 } nf_newton_report;
 
 typedef struct nf_newton nf_newton; /* workspace, allocated once */
 
+/* With the CHOLMOD backend (backend.h). */
 int nf_newton_create(nf_system *sys, nf_newton **out);
 
 /* The same with the backend of sp (sp->backend, and for NF_BACKEND_PETSC
@@ -83,17 +84,6 @@ void nf_newton_destroy(nf_newton **nw);
  * rep->reason) or a negative status on an error. */
 int nf_newton_solve(nf_newton *nw, double *x, const nf_newton_params *p,
                     nf_solver_stats *stats, nf_newton_report *rep);
-
-/* The deterministic saddle-escape perturbation of the free coordinates of x
- * (size n_full), amplitude size, seeded by escape number: shared by the
- * backends so they leave a saddle the same way. */
-void nf__newton_perturb(const nf_system *sys, double *x, double size, int64_t seed);
-
-/* The attainable-accuracy test, shared by the backends: the step from a kept
- * stable state (residual g_kept, energy U_kept) reached residual g and energy
- * U, and lowered neither the residual nor, beyond round-off, the energy, so
- * the kept state is the answer. */
-int nf__newton_kept_stands(double g, double g_kept, double U, double U_kept);
 
 /* Seconds on a monotonic clock. */
 double nf_clock(void);

@@ -104,7 +104,7 @@ static const char usage_run[] =
     "  -h, --help                this help\n"
     "\n"
     "With --set solver.backend=petsc under mpirun/srun the equilibria are solved\n"
-    "by PETSc over the ranks; PETSc's options (-snes_*, -ksp_*, -pc_*, -mat_*,\n"
+    "by PETSc over the ranks; PETSc's options (-ksp_*, -pc_*, -mat_*, -mg_*,\n"
     "-log_view, ...) after the case file go to PETSc (doc/cluster.md).\n"
     "\n"
     "Exit codes: 0 result, 1 error, 2 invalid input, 3 the test gave no answer.\n";
@@ -1100,7 +1100,7 @@ done:
 
 int main(int argc, char **argv) {
     int code;
-    nf_petsc_take_options(&argc, argv); /* -snes_*, -ksp_*, -pc_*, ... for PETSc */
+    nf_petsc_take_options(&argc, argv); /* -ksp_*, -pc_*, -mat_*, ... for PETSc */
     if (argc < 2) {
         fputs(usage_main, stderr);
         return EXIT_USAGE;

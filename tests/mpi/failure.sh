@@ -17,8 +17,8 @@ mpi=("$MPIEXEC" --oversubscribe -np 2)
 rc=$?
 failed=0
 [ $rc -eq 3 ] && echo "ok    exit 3 (no answer)" || { echo "FAIL  exit $rc"; failed=1; }
-grep -q "PETSc SNES DIVERGED_LINEAR_SOLVE, KSP DIVERGED_ITS" "$tmp/stderr" \
-    && echo "ok    message names SNES and KSP reasons" || { echo "FAIL  message"; failed=1; }
+grep -q "PETSc KSP DIVERGED_ITS" "$tmp/stderr" \
+    && echo "ok    message names the KSP reason" || { echo "FAIL  message"; failed=1; }
 n=$(grep -c "^netfrac: diverged" "$tmp/stderr")
 [ "$n" -eq 1 ] && echo "ok    reported once" || { echo "FAIL  reported $n times"; failed=1; }
 [ ! -e "$tmp/out/results.json" ] && echo "ok    nothing written" || { echo "FAIL  wrote results"; failed=1; }
