@@ -247,10 +247,11 @@ static void test_write_run(void **state) {
     assert_int_equal(back.strand.law, NF_LAW_LINEAR);
     assert_int_equal(nf_case_validate(&back), NF_OK);
 
-    /* a second run replaces the files, still no temporaries */
+    /* a second run replaces the files, still no temporaries; the curves it
+       does not write are gone (one run's files in the folder) */
     f->r.gamma0 = 2.5;
     assert_int_equal(nf_io_write_run(f->dir, &f->c, f->s, &f->r, NULL, NULL, NULL), NF_OK);
-    assert_int_equal(count_entries(f->dir, &hidden), 4);
+    assert_int_equal(count_entries(f->dir, &hidden), 2);
     assert_int_equal(hidden, 0);
 }
 
