@@ -147,6 +147,14 @@ void nf_newton_destroy(nf_newton **p) {
     *p = NULL;
 }
 
+double nf__newton_memory_get(const nf_newton *nw) {
+    return nw->climb_shift;
+}
+
+void nf__newton_memory_set(nf_newton *nw, double memory) {
+    nw->climb_shift = memory;
+}
+
 /* Mean of the diagonal of the assembled Hessian (the diagonal is the last
  * entry of each sorted upper-triangular column). */
 static double mean_diagonal(const nf_system *sys) {

@@ -84,6 +84,12 @@ void nf_newton_destroy(nf_newton **nw);
 int nf_newton_solve(nf_newton *nw, double *x, const nf_newton_params *p,
                     nf_solver_stats *stats, nf_newton_report *rep);
 
+/* The memory a solve leaves for the next (the shift ladder's last climb,
+ * newton.c): saved and restored by a checkpoint so a resumed run follows the
+ * same path. */
+double nf__newton_memory_get(const nf_newton *nw);
+void nf__newton_memory_set(nf_newton *nw, double memory);
+
 /* The deterministic saddle-escape perturbation of the free coordinates of x
  * (size n_full), amplitude size, seeded by escape number: shared by the
  * backends so they leave a saddle the same way. */
