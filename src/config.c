@@ -217,6 +217,8 @@ static const key_def keys[] = {
        "give up if nothing breaks below this stretch h/h0"),
     KI("solver", "threads", solver.threads, "0", "-", GE(0),
        "worker threads (0 = all cores)"),
+    KD("solver", "checkpoint_every", solver.checkpoint_every, "60", "s", CC(0, 1e9),
+       "run: seconds of wall time between checkpoints (0 = only on SIGTERM/SIGINT)"),
     KE("solver", "backend", solver.backend, "cholmod", backend_names,
        "equilibrium solver: CHOLMOD here, or PETSc over the MPI ranks"),
     KE("solver", "petsc_solver", solver.petsc_solver, "direct", petsc_solver_names,

@@ -580,7 +580,8 @@ int nf_sweep_case(const nf_sweep *sw, int64_t index, nf_case *c, const char **va
 /* Keys that cannot change a result: not part of the id. */
 static int id_excluded(const char *section, const char *key) {
     return (!strcmp(section, "case") && !strcmp(key, "name")) ||
-           (!strcmp(section, "solver") && !strcmp(key, "threads")) ||
+           (!strcmp(section, "solver") &&
+            (!strcmp(key, "threads") || !strcmp(key, "checkpoint_every"))) ||
            !strcmp(section, "output");
 }
 

@@ -444,6 +444,7 @@ static const char *const every_key[] = {
     "solver.hc_tol",
     "solver.h_max_over_h0",
     "solver.threads",
+    "solver.checkpoint_every",
     "solver.backend",
     "solver.petsc_solver",
     "solver.petsc_options",

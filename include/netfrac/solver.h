@@ -15,6 +15,8 @@ typedef struct nf_solver_params {
     double hc_tol;            /* relative tolerance on h_c [-] */
     double h_max_over_h0;     /* give up if no rupture below this stretch [-] */
     int64_t threads;          /* worker threads for assembly/BLAS (0 = all cores) */
+    double checkpoint_every;  /* netfrac run: wall time between checkpoints [s]; 0 = only
+                                 on SIGTERM/SIGINT (puretest.h) */
     int backend;              /* NF_BACKEND_CHOLMOD | NF_BACKEND_PETSC */
     int petsc_solver;         /* NF_PETSC_DIRECT (MUMPS) | NF_PETSC_ITERATIVE (CG+GAMG) */
     char petsc_options[1024]; /* extra PETSc options, "-ksp_rtol 1e-12 ..." */
