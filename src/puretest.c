@@ -10,17 +10,23 @@
  * energy conservation (the work of the grip per unit width), checked by the
  * trapezoid rule on s dh and by the periodic unit cell.
  */
+#define _GNU_SOURCE /* open_memstream */
 #include "netfrac/puretest.h"
 
+#include <errno.h>
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
 #ifdef _OPENMP
 #include <omp.h>
 #endif
 
 #include "netfrac/assembly.h"
 #include "netfrac/coarse.h"
+#include "netfrac/io.h"
 #include "netfrac/lattice.h"
 #include "netfrac/newton.h"
 #include "netfrac/status.h"
@@ -48,6 +54,8 @@ const char *nf_outcome_name(int outcome) {
         return "no stable minimum";
     case NF_OUTCOME_FINE_REGION_TOO_SMALL:
         return "fine region too small";
+    case NF_OUTCOME_INTERRUPTED:
+        return "interrupted";
     default:
         return "none";
     }
@@ -171,6 +179,8 @@ static int sample_create(const nf_case *c, const nf_strand *law, double notch,
         goto fail;
     }
     memcpy(s->x, s->net->X, n * sizeof *s->x);
+    memcpy(s->x_prev, s->net->X, n * sizeof *s->x);  /* not yet used: defined */
+    memcpy(s->x_prev2, s->net->X, n * sizeof *s->x); /* contents for a checkpoint */
     s->h = s->net->h0;
     s->np.tol_step = c->solver.newton_tol * info.L0;
     s->np.tol_residual = c->solver.residual_tol * info.f_f;
@@ -246,13 +256,486 @@ static void predict(sample *s, double h) {
     }
 }
 
+/* ---- checkpoints (puretest.h; methods.md §3) ------------------------------------
+ *
+ * DIR/checkpoint.bin, native byte order, every field 8 bytes:
+ *   header: magic "NFCHKPT\0", format version, FNV-1a 64 hash of the case
+ *     echo (without solver.threads, solver.checkpoint_every), coarse attempt,
+ *     phase (1 notched loading, 2 locating h_c, 3 un-notched loading), n_full
+ *     of the notched sample, n_full of the un-notched sample (phase 3, else 0),
+ *     threads, body bytes, wall time so far [s];
+ *   body: phase 3: U(h0), s(h0), h_c, h_c/h0, its uncertainty, the critical
+ *     strand, its midpoint x, y, the coarse stretch, the notched counters, the
+ *     notched state at h_c (h, x); phase 2: the regula falsi state (iteration,
+ *     side, a, r(a), b, r(b), the two weights, the bracket states x_a, x_b);
+ *     then the load step dh, the notched and the un-notched curves (n, then
+ *     n values of h, force, s, stretch_max each), and the loading sample (h,
+ *     h_prev, h_prev2, have_prev, have_prev2, easy, easy_prev, U, force,
+ *     stretch, stretch_prev, which, coarse, the counters, Newton's memory, x,
+ *     x_prev, x_prev2);
+ *   trailer: FNV-1a 64 of header and body.
+ * Checkpoints are polled between load steps and between the iterations that
+ * locate h_c, where these are the whole state of the protocol. */
+
+enum { PHASE_NONE = 0, PHASE_NOTCHED = 1, PHASE_REFINE = 2, PHASE_UNNOTCHED = 3 };
+#define CKPT_MAGIC   "NFCHKPT" /* and its terminating NUL: 8 bytes */
+#define CKPT_VERSION 1
+#define CKPT_HEADER  (10 * 8) /* bytes */
+#define CKPT_BODY_AT (8 * 8)  /* offset of the body size in the header */
+#define FNV_BASIS    14695981039346656037ULL
+#define FNV_PRIME    1099511628211ULL
+
+static const char *phase_name(int64_t phase) {
+    return phase == PHASE_NOTCHED     ? "notched sample"
+           : phase == PHASE_REFINE    ? "notched sample, locating h_c,"
+           : phase == PHASE_UNNOTCHED ? "un-notched sample"
+                                      : "none";
+}
+
+static uint64_t fnv1a(uint64_t h, const unsigned char *p, size_t n) {
+    for (size_t i = 0; i < n; i++)
+        h = (h ^ p[i]) * FNV_PRIME;
+    return h;
+}
+
+/* The regula falsi of refine(): its whole state between iterations. */
+typedef struct refine_state {
+    int64_t it, side; /* iteration; Illinois: which end was kept twice */
+    double a, ra, b, rb, fa_w, fb_w;
+    double *xa, *xb; /* bracket states, size n_full */
+} refine_state;
+
+static void refine_free(refine_state *rs) {
+    free(rs->xa), free(rs->xb);
+    memset(rs, 0, sizeof *rs);
+}
+
+/* What a run knows of its checkpoints besides the loading sample. */
+typedef struct ckpt {
+    nf_checkpoint *opt;
+    uint64_t hash;
+    int64_t attempt, threads, phase;
+    double t_start, wall_before, t_last; /* [s] */
+    int64_t steps_start;                 /* load steps of both samples at the start */
+    const nf_curve *notched;             /* NULL: not kept (output.curves = false) */
+    const nf_puretest_result *r;         /* the notched results (phase 3) */
+    int64_t n_notched;                   /* n_full of the notched sample */
+    const double *x_crit;                /* phase 3: the notched state at h_c */
+    double h_crit, U0, s0;
+} ckpt;
+
+/* The checkpoint file, read whole and checked (ckpt_read). */
+typedef struct ckpt_file {
+    unsigned char *data;
+    size_t size;
+    char path[NF_PATH_MAX];
+    int64_t attempt, phase, n_notched, n_unnotched, threads, body;
+    double wall;
+} ckpt_file;
+
+/* A growing byte buffer, and a bounded reader. */
+typedef struct wbuf {
+    unsigned char *p;
+    size_t n, cap;
+    int oom;
+} wbuf;
+
+static void w_raw(wbuf *w, const void *v, size_t n) {
+    if (w->oom || n == 0) return;
+    if (w->n + n > w->cap) {
+        size_t cap = w->cap ? w->cap : 4096;
+        while (cap < w->n + n)
+            cap *= 2;
+        unsigned char *p = realloc(w->p, cap);
+        if (!p) {
+            w->oom = 1;
+            return;
+        }
+        w->p = p, w->cap = cap;
+    }
+    memcpy(w->p + w->n, v, n);
+    w->n += n;
+}
+static void w_i64(wbuf *w, int64_t v) {
+    w_raw(w, &v, sizeof v);
+}
+static void w_f64(wbuf *w, double v) {
+    w_raw(w, &v, sizeof v);
+}
+static void w_arr(wbuf *w, const double *v, int64_t n) {
+    w_raw(w, v, (size_t)n * sizeof *v);
+}
+
+typedef struct rbuf {
+    const unsigned char *p;
+    size_t n, at; /* size, position */
+    int bad;      /* a read past the end was refused */
+} rbuf;
+
+static void r_raw(rbuf *r, void *v, size_t n) {
+    if (r->bad || n > r->n - r->at) {
+        r->bad = 1;
+        return;
+    }
+    memcpy(v, r->p + r->at, n);
+    r->at += n;
+}
+static int64_t r_i64(rbuf *r) {
+    int64_t v = 0;
+    r_raw(r, &v, sizeof v);
+    return v;
+}
+static double r_f64(rbuf *r) {
+    double v = 0.0;
+    r_raw(r, &v, sizeof v);
+    return v;
+}
+static void r_arr(rbuf *r, double *v, int64_t n) {
+    if (n < 0 || (uint64_t)n > (r->n - r->at) / sizeof *v) {
+        r->bad = 1;
+        return;
+    }
+    r_raw(r, v, (size_t)n * sizeof *v);
+}
+
+static void w_stats(wbuf *w, const nf_solver_stats *st) {
+    const int64_t i[8] = {st->load_steps,     st->newton_iterations, st->factorizations,
+                          st->analyses,       st->shifted,           st->step_cuts,
+                          st->saddle_escapes, st->attained};
+    const double t[5] = {st->t_assembly, st->t_factor, st->t_solve, st->t_linesearch,
+                         st->t_total};
+    for (int q = 0; q < 8; q++)
+        w_i64(w, i[q]);
+    for (int q = 0; q < 5; q++)
+        w_f64(w, t[q]);
+}
+static void r_stats(rbuf *r, nf_solver_stats *st) {
+    int64_t *i[8] = {&st->load_steps,     &st->newton_iterations, &st->factorizations,
+                     &st->analyses,       &st->shifted,           &st->step_cuts,
+                     &st->saddle_escapes, &st->attained};
+    double *t[5] = {&st->t_assembly, &st->t_factor, &st->t_solve, &st->t_linesearch,
+                    &st->t_total};
+    for (int q = 0; q < 8; q++)
+        *i[q] = r_i64(r);
+    for (int q = 0; q < 5; q++)
+        *t[q] = r_f64(r);
+}
+
+static void w_curve(wbuf *w, const nf_curve *c) {
+    const int64_t n = c ? c->n : 0;
+    w_i64(w, n);
+    if (n == 0) return;
+    w_arr(w, c->h, n), w_arr(w, c->force, n), w_arr(w, c->s, n);
+    w_arr(w, c->stretch_max, n);
+}
+/* Into c (may be NULL: skipped). */
+static int r_curve(rbuf *r, nf_curve *c) {
+    const int64_t n = r_i64(r);
+    if (r->bad || n < 0 || (uint64_t)n > (r->n - r->at) / (4 * sizeof(double))) {
+        r->bad = 1;
+        return NF_OK;
+    }
+    if (c) {
+        c->n = 0;
+        const unsigned char *base = r->p + r->at;
+        for (int64_t k = 0; k < n; k++) {
+            double v[4];
+            for (int q = 0; q < 4; q++)
+                memcpy(&v[q], base + ((size_t)q * (size_t)n + (size_t)k) * sizeof(double),
+                       sizeof(double));
+            NF_TRY(nf_curve_push(c, v[0], v[1], v[2], v[3]));
+        }
+    }
+    r->at += (size_t)n * 4 * sizeof(double);
+    return NF_OK;
+}
+
+static void w_sample(wbuf *w, const sample *s) {
+    const int64_t n = s->sys->n_full;
+    w_f64(w, s->h), w_f64(w, s->h_prev), w_f64(w, s->h_prev2);
+    w_i64(w, s->have_prev), w_i64(w, s->have_prev2);
+    w_i64(w, s->easy), w_i64(w, s->easy_prev);
+    w_f64(w, s->U), w_f64(w, s->force), w_f64(w, s->stretch), w_f64(w, s->stretch_prev);
+    w_i64(w, s->which), w_f64(w, s->coarse);
+    w_stats(w, &s->st);
+    w_f64(w, nf__newton_memory_get(s->nw));
+    w_arr(w, s->x, n), w_arr(w, s->x_prev, n), w_arr(w, s->x_prev2, n);
+}
+static void r_sample(rbuf *r, sample *s) {
+    const int64_t n = s->sys->n_full;
+    s->h = r_f64(r), s->h_prev = r_f64(r), s->h_prev2 = r_f64(r);
+    s->have_prev = (int)r_i64(r), s->have_prev2 = (int)r_i64(r);
+    s->easy = (int)r_i64(r), s->easy_prev = (int)r_i64(r);
+    s->U = r_f64(r), s->force = r_f64(r), s->stretch = r_f64(r);
+    s->stretch_prev = r_f64(r);
+    s->which = r_i64(r), s->coarse = r_f64(r);
+    r_stats(r, &s->st);
+    nf__newton_memory_set(s->nw, r_f64(r));
+    r_arr(r, s->x, n), r_arr(r, s->x_prev, n), r_arr(r, s->x_prev2, n);
+}
+
+/* FNV-1a 64 of the case echo without the keys that cannot change the path
+ * (solver.threads: see puretest.h; solver.checkpoint_every). */
+static int case_hash(const nf_case *c, uint64_t *out) {
+    char *text = NULL;
+    size_t size = 0;
+    FILE *fp = open_memstream(&text, &size);
+    if (!fp) return nf_error(NF_ENOMEM, "checkpoint: out of memory");
+    int rc = nf_case_write_ini(c, fp);
+    if (fclose(fp) != 0 && rc >= 0) rc = nf_error(NF_ENOMEM, "checkpoint: out of memory");
+    if (rc < 0) {
+        free(text);
+        return rc;
+    }
+    uint64_t h = FNV_BASIS;
+    int solver = 0;
+    for (const char *line = text; *line;) {
+        const size_t len = strcspn(line, "\n");
+        if (line[0] == '[') solver = !strncmp(line, "[solver]", 8);
+        int skip = solver && (!strncmp(line, "threads ", 8) ||
+                              !strncmp(line, "checkpoint_every ", 17));
+        if (!skip) h = fnv1a(h, (const unsigned char *)line, len + (line[len] == '\n'));
+        line += len + (line[len] == '\n');
+    }
+    free(text);
+    *out = h;
+    return NF_OK;
+}
+
+/* Write DIR/checkpoint.bin from the state of the run: the loading sample s,
+ * the driver's step, and rs in phase 2. */
+static int ckpt_write(ckpt *k, const nf_curve *unnotched_curve, double dh,
+                      const sample *s, const refine_state *rs) {
+    wbuf w = {0};
+    w_raw(&w, CKPT_MAGIC, 8);
+    w_i64(&w, CKPT_VERSION);
+    w_i64(&w, (int64_t)k->hash);
+    w_i64(&w, k->attempt), w_i64(&w, k->phase), w_i64(&w, k->n_notched);
+    w_i64(&w, k->phase == PHASE_UNNOTCHED ? s->sys->n_full : 0);
+    w_i64(&w, k->threads);
+    w_i64(&w, 0); /* body bytes: below */
+    w_f64(&w, k->wall_before + (nf_clock() - k->t_start));
+    if (k->phase == PHASE_UNNOTCHED) {
+        const nf_puretest_result *r = k->r;
+        w_f64(&w, k->U0), w_f64(&w, k->s0);
+        w_f64(&w, r->h_c), w_f64(&w, r->h_c_over_h0), w_f64(&w, r->h_c_rel_uncertainty);
+        w_i64(&w, r->critical_strand), w_f64(&w, r->critical_x), w_f64(&w, r->critical_y);
+        w_f64(&w, r->coarse_stretch_max);
+        w_stats(&w, &r->notched_stats);
+        w_f64(&w, k->h_crit);
+        w_arr(&w, k->x_crit, k->n_notched);
+    } else if (k->phase == PHASE_REFINE) {
+        w_i64(&w, rs->it), w_i64(&w, rs->side);
+        w_f64(&w, rs->a), w_f64(&w, rs->ra), w_f64(&w, rs->b), w_f64(&w, rs->rb);
+        w_f64(&w, rs->fa_w), w_f64(&w, rs->fb_w);
+        w_arr(&w, rs->xa, k->n_notched), w_arr(&w, rs->xb, k->n_notched);
+    }
+    w_f64(&w, dh);
+    w_curve(&w, k->notched);
+    w_curve(&w, k->phase == PHASE_UNNOTCHED ? unnotched_curve : NULL);
+    w_sample(&w, s);
+    if (w.oom) {
+        free(w.p);
+        return nf_error(NF_ENOMEM, "out of memory writing a checkpoint");
+    }
+    const int64_t body = (int64_t)(w.n - CKPT_HEADER);
+    memcpy(w.p + CKPT_BODY_AT, &body, sizeof body);
+    const uint64_t sum = fnv1a(FNV_BASIS, w.p, w.n);
+    w_raw(&w, &sum, sizeof sum);
+    if (w.oom) {
+        free(w.p);
+        return nf_error(NF_ENOMEM, "out of memory writing a checkpoint");
+    }
+    nf_io_temp t;
+    FILE *fp;
+    int rc = nf_io_temp_open(k->opt->dir, NF_CHECKPOINT_FILE, &t, &fp);
+    if (rc < 0) {
+        free(w.p);
+        return rc;
+    }
+    int bad = fwrite(w.p, 1, w.n, fp) != w.n || fflush(fp) != 0;
+    int e = errno;
+    if (!bad && fsync(fileno(fp)) != 0) bad = 1, e = errno; /* whole after a crash */
+    free(w.p);
+    rc = nf_io_temp_close(&t, fp);
+    if (bad && rc >= 0)
+        rc = nf_error(NF_EIO, "cannot write '%s': %s", t.final, strerror(e));
+    if (rc >= 0) rc = nf_io_temp_commit(&t);
+    if (rc < 0) {
+        nf_io_temp_discard(&t);
+        return rc;
+    }
+    k->opt->written++;
+    return NF_OK;
+}
+
+/* Read DIR/checkpoint.bin whole and check it: magic, version, size, checksum,
+ * the case. *found = 0 when there is none. */
+static int ckpt_read(const char *dir, uint64_t hash, ckpt_file *f, int *found) {
+    memset(f, 0, sizeof *f);
+    *found = 0;
+    if (snprintf(f->path, sizeof f->path, "%s/%s", dir, NF_CHECKPOINT_FILE) >=
+        (int)sizeof f->path)
+        return nf_error(NF_EINVAL, "--resume: the path '%s/%s' is too long", dir,
+                        NF_CHECKPOINT_FILE);
+    FILE *fp = fopen(f->path, "rb");
+    if (!fp) {
+        if (errno == ENOENT) return NF_OK;
+        return nf_error(NF_EIO, "--resume: cannot read '%s': %s", f->path,
+                        strerror(errno));
+    }
+    struct stat sb;
+    int rc = NF_OK;
+    if (fstat(fileno(fp), &sb) != 0 || !S_ISREG(sb.st_mode)) {
+        rc = nf_error(NF_EINVAL, "--resume: '%s' is not a regular file", f->path);
+        goto done;
+    }
+    if ((uint64_t)sb.st_size < CKPT_HEADER + 8) {
+        rc = nf_error(NF_EINVAL,
+                      "--resume: '%s' is truncated (%lld bytes, shorter than its "
+                      "header): run without --resume to start over",
+                      f->path, (long long)sb.st_size);
+        goto done;
+    }
+    f->size = (size_t)sb.st_size;
+    f->data = malloc(f->size);
+    if (!f->data) {
+        rc = nf_error(NF_ENOMEM, "--resume: out of memory reading '%s' (%lld bytes)",
+                      f->path, (long long)sb.st_size);
+        goto done;
+    }
+    if (fread(f->data, 1, f->size, fp) != f->size) {
+        rc = nf_error(NF_EIO, "--resume: cannot read '%s'", f->path);
+        goto done;
+    }
+    rbuf r = {f->data, CKPT_HEADER, 0, 0};
+    char magic[8];
+    r_raw(&r, magic, 8);
+    if (memcmp(magic, CKPT_MAGIC, 8) != 0) {
+        rc = nf_error(NF_EINVAL,
+                      "--resume: '%s' is not a netfrac checkpoint (no magic number): "
+                      "run without --resume to start over",
+                      f->path);
+        goto done;
+    }
+    const int64_t version = r_i64(&r);
+    if (version != CKPT_VERSION) {
+        rc = nf_error(NF_EINVAL,
+                      "--resume: '%s' has format version %lld, this netfrac reads %d: "
+                      "run without --resume to start over",
+                      f->path, (long long)version, CKPT_VERSION);
+        goto done;
+    }
+    const uint64_t h = (uint64_t)r_i64(&r);
+    f->attempt = r_i64(&r), f->phase = r_i64(&r);
+    f->n_notched = r_i64(&r), f->n_unnotched = r_i64(&r);
+    f->threads = r_i64(&r), f->body = r_i64(&r), f->wall = r_f64(&r);
+    if (f->body < 0 || (uint64_t)f->body != f->size - CKPT_HEADER - 8) {
+        rc = nf_error(NF_EINVAL,
+                      "--resume: '%s' is truncated or corrupt (%zu bytes; its header "
+                      "says %lld): run without --resume to start over",
+                      f->path, f->size, (long long)f->body + CKPT_HEADER + 8);
+        goto done;
+    }
+    uint64_t sum;
+    memcpy(&sum, f->data + f->size - 8, sizeof sum);
+    if (fnv1a(FNV_BASIS, f->data, f->size - 8) != sum) {
+        rc = nf_error(NF_EINVAL,
+                      "--resume: '%s' is corrupt (checksum): run without --resume to "
+                      "start over",
+                      f->path);
+        goto done;
+    }
+    if (h != hash) {
+        rc = nf_error(NF_EINVAL,
+                      "--resume: '%s' was written for another case (case hash %016llx, "
+                      "this case %016llx; or by another netfrac version): resume with "
+                      "the case file and --set options that wrote it, or run without "
+                      "--resume to start over",
+                      f->path, (unsigned long long)h, (unsigned long long)hash);
+        goto done;
+    }
+    if (f->phase < PHASE_NOTCHED || f->phase > PHASE_UNNOTCHED || f->attempt < 0 ||
+        f->attempt > COARSE_GROWTHS || f->n_notched <= 0 || f->n_unnotched < 0 ||
+        !isfinite(f->wall) || f->wall < 0) {
+        rc = nf_error(NF_EINVAL, "--resume: '%s' is corrupt (header fields out of range)",
+                      f->path);
+        goto done;
+    }
+    *found = 1;
+done:
+    fclose(fp);
+    if (rc < 0) {
+        free(f->data);
+        f->data = NULL;
+    }
+    return rc;
+}
+
+/* The sample just built must be the one the checkpoint was written for. */
+static int ckpt_same_size(const ckpt_file *f, const char *phase, int64_t want,
+                          int64_t have) {
+    if (want == have) return NF_OK;
+    return nf_error(NF_EINVAL,
+                    "--resume: '%s' was written for a %s sample of %lld coordinates, "
+                    "this case builds %lld: run without --resume to start over",
+                    f->path, phase, (long long)want, (long long)have);
+}
+
+static int ckpt_body_end(const ckpt_file *f, const rbuf *r) {
+    if (!r->bad && r->at == r->n) return NF_OK;
+    return nf_error(NF_EINVAL,
+                    "--resume: '%s' is corrupt (its body does not fit this case's %s): "
+                    "run without --resume to start over",
+                    f->path, phase_name(f->phase));
+}
+
+int nf_checkpoint_remove(const char *dir) {
+    char path[NF_PATH_MAX];
+    if (snprintf(path, sizeof path, "%s/%s", dir, NF_CHECKPOINT_FILE) >= (int)sizeof path)
+        return nf_error(NF_EIO, "the path '%s/%s' is too long", dir, NF_CHECKPOINT_FILE);
+    if (unlink(path) != 0 && errno != ENOENT)
+        return nf_error(NF_EIO, "cannot remove '%s': %s", path, strerror(errno));
+    return NF_OK;
+}
+
 typedef struct driver {
     const nf_case *c;
     nf_curve *curve;
     nf_progress_fn progress;
     void *ctx;
     double dh; /* current load step [length] */
+    ckpt *ck;  /* NULL: no checkpoints */
 } driver;
+
+/* Between load steps (and h_c iterations): a checkpoint when one is due or a
+ * stop was asked; *stop = 1: the run ends here, interrupted (outcome, msg). */
+static int ckpt_poll(driver *d, const sample *s, const refine_state *rs, int *outcome,
+                     char *msg, size_t msg_len, int *stop) {
+    *stop = 0;
+    ckpt *k = d->ck;
+    if (!k) return NF_OK;
+    const nf_checkpoint *o = k->opt;
+    const int64_t total =
+        s->st.load_steps +
+        (k->phase == PHASE_UNNOTCHED ? k->r->notched_stats.load_steps : 0);
+    const int want =
+        (o->stop && *o->stop) || (o->stop_after_steps > 0 &&
+                                  total >= o->stop_after_steps && total > k->steps_start);
+    if (!want && !(o->every_s > 0 && nf_clock() - k->t_last >= o->every_s)) return NF_OK;
+    NF_TRY(ckpt_write(k, d->curve, d->dh, s, rs));
+    k->t_last = nf_clock();
+    if (!want) return NF_OK;
+    *stop = 1;
+    *outcome = NF_OUTCOME_INTERRUPTED;
+    snprintf(msg, msg_len,
+             "at h/h0 = %.9g (%s sample%s); the state is in %s/%s: continue "
+             "with the same command and --resume",
+             s->h / s->net->h0, s->phase,
+             k->phase == PHASE_REFINE ? ", locating h_c" : "", o->dir,
+             NF_CHECKPOINT_FILE);
+    return NF_OK;
+}
 
 static int record(driver *d, sample *s) {
     if (d->progress) d->progress(d->ctx, s->phase, s->h / s->net->h0, s->stretch);
@@ -307,43 +790,54 @@ static int load(driver *d, sample *s, double h_stop, int stop_at_rupture, int *o
         if (rc == 1 && dh >= 0.999 * d->dh) d->dh = fmin(GROW * d->dh, sp->dh_max * h0);
         NF_TRY(record(d, s));
         if (s->h > sp->h_max_over_h0 * h0) break;
+        int stop;
+        NF_TRY(ckpt_poll(d, s, NULL, outcome, msg, msg_len, &stop));
+        if (stop) return NF_OK;
     }
     return NF_OK;
 }
 
-/* Locate h_c in [s->h_prev, s->h] where the longest fine strand reaches L_f.
- * Keeps the bracket states in a (below) and b (above). */
-static int refine(driver *d, sample *s, double *h_c, double *rel_width, int *outcome,
-                  char *msg, size_t msg_len) {
-    const nf_solver_params *sp = &d->c->solver;
+/* The bracket [s->h_prev, s->h] of h_c, where the longest fine strand
+ * reaches L_f, as the start of refine(). */
+static int refine_begin(const sample *s, refine_state *rs) {
     const size_t bytes = (size_t)s->sys->n_full * sizeof(double);
-    double *xa = malloc(bytes), *xb = malloc(bytes);
-    if (!xa || !xb) {
-        free(xa), free(xb);
+    memset(rs, 0, sizeof *rs);
+    rs->xa = malloc(bytes), rs->xb = malloc(bytes);
+    if (!rs->xa || !rs->xb) {
+        refine_free(rs);
         return nf_error(NF_ENOMEM, "out of memory refining h_c");
     }
-    double a = s->h_prev, ra = s->stretch_prev - 1.0;
-    double b = s->h, rb = s->stretch - 1.0;
-    memcpy(xa, s->x_prev, bytes);
-    memcpy(xb, s->x, bytes);
-    int side = 0; /* Illinois: which end was kept twice */
-    double fa_w = 1.0, fb_w = 1.0;
+    rs->a = s->h_prev, rs->ra = s->stretch_prev - 1.0;
+    rs->b = s->h, rs->rb = s->stretch - 1.0;
+    memcpy(rs->xa, s->x_prev, bytes);
+    memcpy(rs->xb, s->x, bytes);
+    rs->side = 0; /* Illinois: which end was kept twice */
+    rs->fa_w = rs->fb_w = 1.0;
+    return NF_OK;
+}
+
+/* Locate h_c in the bracket rs (refine_begin, or a checkpoint's) by regula
+ * falsi. Keeps the bracket states in xa (below) and xb (above). */
+static int refine(driver *d, sample *s, refine_state *rs, double *h_c, double *rel_width,
+                  int *outcome, char *msg, size_t msg_len) {
+    const nf_solver_params *sp = &d->c->solver;
+    const size_t bytes = (size_t)s->sys->n_full * sizeof(double);
     *outcome = 0;
-    for (int it = 0; it < MAX_REFINE && (b - a) > sp->hc_tol * b; it++) {
-        double ga = ra * fa_w, gb = rb * fb_w;
+    for (; rs->it < MAX_REFINE && (rs->b - rs->a) > sp->hc_tol * rs->b; rs->it++) {
+        int stop;
+        NF_TRY(ckpt_poll(d, s, rs, outcome, msg, msg_len, &stop));
+        if (stop) return NF_OK;
+        const double a = rs->a, b = rs->b;
+        double ga = rs->ra * rs->fa_w, gb = rs->rb * rs->fb_w;
         double hm = a - ga * (b - a) / (gb - ga);
         double lo = a + 1e-3 * (b - a), hi = b - 1e-3 * (b - a);
         hm = fmin(fmax(hm, lo), hi);
         /* guess: interpolate the bracket states */
         double w = (hm - a) / (b - a);
         for (int64_t k = 0; k < s->sys->n_full; k++)
-            s->x_try[k] = xa[k] + w * (xb[k] - xa[k]);
+            s->x_try[k] = rs->xa[k] + w * (rs->xb[k] - rs->xa[k]);
         int reason;
-        int rc = solve_at(s, hm, &reason);
-        if (rc < 0) {
-            free(xa), free(xb);
-            return rc;
-        }
+        NF_TRY(solve_at(s, hm, &reason));
         if (reason != NF_NEWTON_CONVERGED) {
             *outcome = NF_OUTCOME_DIVERGED;
             snprintf(msg, msg_len,
@@ -355,26 +849,27 @@ static int refine(driver *d, sample *s, double *h_c, double *rel_width, int *out
         }
         double rm = s->stretch - 1.0;
         if (rm < 0) {
-            a = hm, ra = rm;
-            memcpy(xa, s->x, bytes);
-            fb_w = side == -1 ? 0.5 * fb_w : 1.0, fa_w = 1.0, side = -1;
+            rs->a = hm, rs->ra = rm;
+            memcpy(rs->xa, s->x, bytes);
+            rs->fb_w = rs->side == -1 ? 0.5 * rs->fb_w : 1.0, rs->fa_w = 1.0,
+            rs->side = -1;
         } else {
-            b = hm, rb = rm;
-            memcpy(xb, s->x, bytes);
-            fa_w = side == 1 ? 0.5 * fa_w : 1.0, fb_w = 1.0, side = 1;
+            rs->b = hm, rs->rb = rm;
+            memcpy(rs->xb, s->x, bytes);
+            rs->fa_w = rs->side == 1 ? 0.5 * rs->fa_w : 1.0, rs->fb_w = 1.0, rs->side = 1;
         }
-        if (rm == 0.0) a = b = hm;
+        if (rm == 0.0) rs->a = rs->b = hm;
     }
+    const double a = rs->a, ra = rs->ra, b = rs->b, rb = rs->rb;
     *h_c = (rb == ra) ? b : a - ra * (b - a) / (rb - ra);
     *rel_width = (b - a) / *h_c;
     /* leave the sample at the state just above h_c (its critical strand) */
-    memcpy(s->x, xb, bytes);
+    memcpy(s->x, rs->xb, bytes);
     s->h = b;
     /* forces, lengths, the critical strand and the coarse check of that state */
     nf_system_eval(s->sys, s->x, NF_EVAL_ENERGY | NF_EVAL_GRADIENT, &s->U);
     s->force = nf_system_grip_force(s->sys);
     s->stretch = nf_system_stretch_max(s->sys, &s->which, &s->coarse);
-    free(xa), free(xb);
     return NF_OK;
 }
 
@@ -396,9 +891,24 @@ static double trapezoid(const nf_curve *c, double h0, double s0) {
     return sum;
 }
 
+/* The notched sample's results at h_c from a phase-3 checkpoint into r, and
+ * its state at h_c into x (size n_full of the notched sample), *h. */
+static void r_notched(rbuf *rb, nf_puretest_result *r, ckpt *k, double *x, double *h) {
+    k->U0 = r_f64(rb), k->s0 = r_f64(rb);
+    r->h_c = r_f64(rb), r->h_c_over_h0 = r_f64(rb), r->h_c_rel_uncertainty = r_f64(rb);
+    r->critical_strand = r_i64(rb), r->critical_x = r_f64(rb), r->critical_y = r_f64(rb);
+    r->coarse_stretch_max = r_f64(rb);
+    r_stats(rb, &r->notched_stats);
+    *h = r_f64(rb);
+    r_arr(rb, x, k->n_notched);
+}
+
+/* One test. k: checkpoints (NULL: none); from: continue from this checkpoint
+ * (NULL: from the start). */
 static int run_once(const nf_case *c, const nf_strand *law, nf_puretest_result *r,
                     nf_curve *notched_curve, nf_curve *unnotched_curve,
-                    nf_state *critical, nf_progress_fn progress, void *ctx) {
+                    nf_state *critical, nf_progress_fn progress, void *ctx, ckpt *k,
+                    const ckpt_file *from) {
     double t_start = nf_clock();
     memset(r, 0, sizeof *r);
     nf_strand_info info;
@@ -406,10 +916,15 @@ static int run_once(const nf_case *c, const nf_strand *law, nf_puretest_result *
     const int threads = resolve_threads(c->solver.threads);
     sample N, U;
     memset(&U, 0, sizeof U);
-    nf_curve own = {0}; /* un-notched curve when the caller wants none */
+    refine_state rs = {0};
+    double *x_crit = NULL; /* the notched state at h_c, for checkpoints */
+    nf_curve own = {0};    /* un-notched curve when the caller wants none */
+    const int64_t phase0 = from ? from->phase : PHASE_NONE;
+    rbuf rb = {from ? from->data : NULL, from ? CKPT_HEADER + (size_t)from->body : 0,
+               CKPT_HEADER, 0};
     int rc = sample_create(c, law, c->lattice.notch, threads, "notched", &N);
     if (rc < 0) return rc;
-    driver d = {c, notched_curve, progress, ctx, c->solver.dh_initial * N.net->h0};
+    driver d = {c, notched_curve, progress, ctx, c->solver.dh_initial * N.net->h0, k};
     const double h0 = N.net->h0, area = nf_network_section(N.net);
     r->nodes = N.net->n_nodes;
     r->strands = N.net->n_strands;
@@ -421,73 +936,132 @@ static int run_once(const nf_case *c, const nf_strand *law, nf_puretest_result *
     r->M = nf_lattice_M_of(&lp);
     r->M_counted = nf_lattice_M_counted(N.net);
     r->U_strand = info.U_strand;
-
-    /* equilibrium at h0 (matters when prestressed: the crack faces retract) */
-    predict(&N, h0);
-    int reason;
-    rc = solve_at(&N, h0, &reason);
-    if (rc < 0) goto done;
-    if (reason != NF_NEWTON_CONVERGED) {
-        r->outcome = NF_OUTCOME_DIVERGED;
-        snprintf(r->message, sizeof r->message,
-                 "notched sample: no equilibrium at h0 (Newton: %s%s%s)",
-                 nf_newton_reason_name(reason), N.detail[0] ? "; " : "", N.detail);
+    if (k) {
+        k->phase = PHASE_NOTCHED, k->threads = threads, k->r = r;
+        k->notched = notched_curve, k->n_notched = N.sys->n_full;
+        k->x_crit = NULL, k->steps_start = 0;
+    }
+    if (from &&
+        (rc = ckpt_same_size(from, "notched", from->n_notched, N.sys->n_full)) < 0)
         goto done;
+    int outcome, reason;
+    double U0 = 0.0, s0 = 0.0;
+    if (phase0 == PHASE_NONE) {
+        /* equilibrium at h0 (matters when prestressed: the crack faces retract) */
+        predict(&N, h0);
+        rc = solve_at(&N, h0, &reason);
+        if (rc < 0) goto done;
+        if (reason != NF_NEWTON_CONVERGED) {
+            r->outcome = NF_OUTCOME_DIVERGED;
+            snprintf(r->message, sizeof r->message,
+                     "notched sample: no equilibrium at h0 (Newton: %s%s%s)",
+                     nf_newton_reason_name(reason), N.detail[0] ? "; " : "", N.detail);
+            goto done;
+        }
+        N.have_prev = N.have_prev2 = 0;
+        if ((rc = record(&d, &N)) < 0) goto done;
+        if (N.stretch >= 1.0) {
+            r->outcome = NF_OUTCOME_BROKEN_AT_H0;
+            snprintf(
+                r->message, sizeof r->message,
+                "the prestressed notched sample breaks already at h0: its longest strand "
+                "reaches %.6g L_f before loading",
+                N.stretch);
+            r->h_c = h0, r->h_c_over_h0 = 1.0;
+            goto done;
+        }
+    } else if (phase0 == PHASE_NOTCHED || phase0 == PHASE_REFINE) {
+        if (phase0 == PHASE_REFINE) {
+            const size_t bytes = (size_t)N.sys->n_full * sizeof(double);
+            rs.xa = malloc(bytes), rs.xb = malloc(bytes);
+            if (!rs.xa || !rs.xb) {
+                rc = nf_error(NF_ENOMEM, "out of memory refining h_c");
+                goto done;
+            }
+            rs.it = r_i64(&rb), rs.side = r_i64(&rb);
+            rs.a = r_f64(&rb), rs.ra = r_f64(&rb), rs.b = r_f64(&rb), rs.rb = r_f64(&rb);
+            rs.fa_w = r_f64(&rb), rs.fb_w = r_f64(&rb);
+            r_arr(&rb, rs.xa, N.sys->n_full), r_arr(&rb, rs.xb, N.sys->n_full);
+        }
+        d.dh = r_f64(&rb);
+        if ((rc = r_curve(&rb, notched_curve)) < 0 || (rc = r_curve(&rb, NULL)) < 0)
+            goto done;
+        r_sample(&rb, &N);
+        if ((rc = ckpt_body_end(from, &rb)) < 0) goto done;
+        k->steps_start = N.st.load_steps;
+        k->opt->resumed_h_over_h0 = N.h / h0;
     }
-    N.have_prev = N.have_prev2 = 0;
-    if ((rc = record(&d, &N)) < 0) goto done;
-    if (N.stretch >= 1.0) {
-        r->outcome = NF_OUTCOME_BROKEN_AT_H0;
-        snprintf(
-            r->message, sizeof r->message,
-            "the prestressed notched sample breaks already at h0: its longest strand "
-            "reaches %.6g L_f before loading",
-            N.stretch);
-        r->h_c = h0, r->h_c_over_h0 = 1.0;
-        goto done;
+    if (phase0 == PHASE_NONE || phase0 == PHASE_NOTCHED) {
+        rc = load(&d, &N, c->solver.h_max_over_h0 * h0, 1, &outcome, r->message,
+                  sizeof r->message);
+        if (rc < 0) goto done;
+        if (outcome < 0) {
+            r->outcome = outcome;
+            goto done;
+        }
+        if (N.stretch < 1.0) {
+            r->outcome = NF_OUTCOME_NO_RUPTURE;
+            snprintf(
+                r->message, sizeof r->message,
+                "no strand reached L_f up to h/h0 = %.6g (solver.h_max_over_h0); the "
+                "longest is at %.6g L_f",
+                N.h / h0, N.stretch);
+            goto done;
+        }
+        if ((rc = refine_begin(&N, &rs)) < 0) goto done;
     }
-    int outcome;
-    rc = load(&d, &N, c->solver.h_max_over_h0 * h0, 1, &outcome, r->message,
-              sizeof r->message);
-    if (rc < 0) goto done;
-    if (outcome < 0) {
-        r->outcome = outcome;
-        goto done;
+    if (phase0 != PHASE_UNNOTCHED) {
+        if (k) k->phase = PHASE_REFINE;
+        rc = refine(&d, &N, &rs, &r->h_c, &r->h_c_rel_uncertainty, &outcome, r->message,
+                    sizeof r->message);
+        if (rc < 0) goto done;
+        if (outcome < 0) {
+            r->outcome = outcome;
+            goto done;
+        }
+        r->h_c_over_h0 = r->h_c / h0;
+        r->coarse_stretch_max = N.coarse;
+        if (c->coarse_mode == NF_COARSE_AUTO && N.coarse > 1.0 - COARSE_MARGIN) {
+            r->outcome = NF_OUTCOME_FINE_REGION_TOO_SMALL;
+            snprintf(
+                r->message, sizeof r->message,
+                "a coarse strand reached %.4g L_f at h_c (more than 1 - %.2g): the "
+                "fully resolved region is too small; raise network.coarse_fine_radius "
+                "(now %g L0)",
+                N.coarse, COARSE_MARGIN, c->coarse.fine_radius);
+            goto done;
+        }
+        r->critical_strand = N.which;
+        if (N.which >= 0) {
+            const int64_t *e = N.net->ends + 2 * N.which;
+            const int dim = N.net->dim;
+            r->critical_x = 0.5 * (N.net->X[dim * e[0]] + N.net->X[dim * e[1]]);
+            r->critical_y = 0.5 * (N.net->X[dim * e[0] + 1] + N.net->X[dim * e[1] + 1]);
+        }
+        r->notched_stats = N.st;
+    } else {
+        /* the notched results and the notched state at h_c from the checkpoint */
+        x_crit = malloc((size_t)N.sys->n_full * sizeof *x_crit);
+        if (!x_crit) {
+            rc = nf_error(NF_ENOMEM, "out of memory reading a checkpoint");
+            goto done;
+        }
+        r_notched(&rb, r, k, x_crit, &N.h);
+        if (rb.bad) {
+            rc = ckpt_body_end(from, &rb);
+            goto done;
+        }
+        memcpy(N.x, x_crit, (size_t)N.sys->n_full * sizeof *x_crit);
     }
-    if (N.stretch < 1.0) {
-        r->outcome = NF_OUTCOME_NO_RUPTURE;
-        snprintf(r->message, sizeof r->message,
-                 "no strand reached L_f up to h/h0 = %.6g (solver.h_max_over_h0); the "
-                 "longest is at %.6g L_f",
-                 N.h / h0, N.stretch);
-        goto done;
+    if (k && !x_crit) { /* the notched state at h_c, kept for checkpoints */
+        x_crit = malloc((size_t)N.sys->n_full * sizeof *x_crit);
+        if (!x_crit) {
+            rc = nf_error(NF_ENOMEM, "out of memory for the checkpoint state");
+            goto done;
+        }
+        memcpy(x_crit, N.x, (size_t)N.sys->n_full * sizeof *x_crit);
     }
-    rc = refine(&d, &N, &r->h_c, &r->h_c_rel_uncertainty, &outcome, r->message,
-                sizeof r->message);
-    if (rc < 0) goto done;
-    if (outcome < 0) {
-        r->outcome = outcome;
-        goto done;
-    }
-    r->h_c_over_h0 = r->h_c / h0;
-    r->coarse_stretch_max = N.coarse;
-    if (c->coarse_mode == NF_COARSE_AUTO && N.coarse > 1.0 - COARSE_MARGIN) {
-        r->outcome = NF_OUTCOME_FINE_REGION_TOO_SMALL;
-        snprintf(
-            r->message, sizeof r->message,
-            "a coarse strand reached %.4g L_f at h_c (more than 1 - %.2g): the fully "
-            "resolved region is too small; raise network.coarse_fine_radius (now %g L0)",
-            N.coarse, COARSE_MARGIN, c->coarse.fine_radius);
-        goto done;
-    }
-    r->critical_strand = N.which;
-    if (N.which >= 0) {
-        const int64_t *e = N.net->ends + 2 * N.which;
-        const int dim = N.net->dim;
-        r->critical_x = 0.5 * (N.net->X[dim * e[0]] + N.net->X[dim * e[1]]);
-        r->critical_y = 0.5 * (N.net->X[dim * e[0] + 1] + N.net->X[dim * e[1] + 1]);
-    }
-    r->notched_stats = N.st;
+    if (k) k->x_crit = x_crit, k->h_crit = N.h;
     if (critical && (rc = state_take(&N, critical)) < 0) goto done;
     sample_free(&N);
 
@@ -496,19 +1070,35 @@ static int run_once(const nf_case *c, const nf_strand *law, nf_puretest_result *
     if (rc < 0) goto done;
     d.curve = unnotched_curve ? unnotched_curve : &own; /* the trapezoid check needs it */
     d.dh = c->solver.dh_initial * h0;
-    predict(&U, h0);
-    rc = solve_at(&U, h0, &reason);
-    if (rc < 0) goto done;
-    if (reason != NF_NEWTON_CONVERGED) {
-        r->outcome = NF_OUTCOME_DIVERGED;
-        snprintf(r->message, sizeof r->message,
-                 "un-notched sample: no equilibrium at h0 (Newton: %s%s%s)",
-                 nf_newton_reason_name(reason), U.detail[0] ? "; " : "", U.detail);
-        goto done;
+    if (k) k->phase = PHASE_UNNOTCHED;
+    if (phase0 != PHASE_UNNOTCHED) {
+        predict(&U, h0);
+        rc = solve_at(&U, h0, &reason);
+        if (rc < 0) goto done;
+        if (reason != NF_NEWTON_CONVERGED) {
+            r->outcome = NF_OUTCOME_DIVERGED;
+            snprintf(r->message, sizeof r->message,
+                     "un-notched sample: no equilibrium at h0 (Newton: %s%s%s)",
+                     nf_newton_reason_name(reason), U.detail[0] ? "; " : "", U.detail);
+            goto done;
+        }
+        U.have_prev = U.have_prev2 = 0;
+        U0 = U.U, s0 = U.force / area;
+        if ((rc = record(&d, &U)) < 0) goto done;
+        if (k) k->U0 = U0, k->s0 = s0;
+    } else {
+        if ((rc = ckpt_same_size(from, "un-notched", from->n_unnotched, U.sys->n_full)) <
+            0)
+            goto done;
+        d.dh = r_f64(&rb);
+        if ((rc = r_curve(&rb, notched_curve)) < 0 || (rc = r_curve(&rb, d.curve)) < 0)
+            goto done;
+        r_sample(&rb, &U);
+        if ((rc = ckpt_body_end(from, &rb)) < 0) goto done;
+        U0 = k->U0, s0 = k->s0;
+        k->steps_start = r->notched_stats.load_steps + U.st.load_steps;
+        k->opt->resumed_h_over_h0 = U.h / h0;
     }
-    U.have_prev = U.have_prev2 = 0;
-    double U0 = U.U, s0 = U.force / area;
-    if ((rc = record(&d, &U)) < 0) goto done;
     rc = load(&d, &U, r->h_c, 0, &outcome, r->message, sizeof r->message);
     if (rc < 0) goto done;
     if (outcome < 0) {
@@ -539,6 +1129,9 @@ done:
         nf_state_free(critical); /* outcome > 0 only */
     sample_free(&N);
     sample_free(&U);
+    refine_free(&rs);
+    free(x_crit);
+    if (k) k->x_crit = NULL;
     nf_curve_free(&own);
     r->wall_time_s = nf_clock() - t_start;
     return rc < 0 ? rc : NF_OK;
@@ -547,18 +1140,46 @@ done:
 /* With coarse-graining, a fine region too small for the case is doubled and
  * the test rerun (COARSE_GROWTHS times at most); the result says which fine
  * radius it used. */
-int nf_puretest_run(const nf_case *c, const nf_strand *law, nf_puretest_result *r,
-                    nf_curve *notched_curve, nf_curve *unnotched_curve,
-                    nf_state *critical, nf_progress_fn progress, void *ctx) {
+int nf_puretest_run_checkpointed(const nf_case *c, const nf_strand *law,
+                                 nf_puretest_result *r, nf_curve *notched_curve,
+                                 nf_curve *unnotched_curve, nf_state *critical,
+                                 nf_progress_fn progress, void *ctx, nf_checkpoint *opt) {
     double t_start = nf_clock();
     nf_case cc = *c;
     nf_coarse_auto_layout(c->lattice.kind, law, &cc.coarse); /* may grow below */
-    int rc = NF_OK;
-    for (int attempt = 0;; attempt++) {
+    ckpt k = {0};
+    ckpt_file f = {0};
+    int have = 0, first = 0, rc = NF_OK;
+    if (opt) {
+        opt->resumed = 0, opt->resumed_phase = NULL, opt->resumed_h_over_h0 = NAN;
+        opt->resumed_threads = 0, opt->written = 0;
+        if (!opt->dir || !opt->dir[0])
+            return nf_error(NF_EINVAL, "checkpoints: no directory given");
+        if (c->solver.backend != NF_BACKEND_CHOLMOD) {
+            if (opt->resume)
+                return nf_error(NF_EINVAL,
+                                "--resume: checkpoints need solver.backend = cholmod");
+            opt = NULL; /* PETSc's solver state is not saved: no checkpoints */
+        }
+    }
+    if (opt) {
+        NF_TRY(case_hash(c, &k.hash));
+        k.opt = opt, k.t_start = k.t_last = t_start;
+        if (opt->resume) NF_TRY(ckpt_read(opt->dir, k.hash, &f, &have));
+        if (have) {
+            first = (int)f.attempt, k.wall_before = f.wall;
+            opt->resumed = 1, opt->resumed_phase = phase_name(f.phase);
+            opt->resumed_threads = f.threads;
+        }
+    }
+    for (int g = 0; g < first; g++)
+        cc.coarse.fine_radius *= 2.0;
+    for (int attempt = first;; attempt++) {
         if (notched_curve) notched_curve->n = 0;
         if (unnotched_curve) unnotched_curve->n = 0;
+        k.attempt = attempt;
         rc = run_once(&cc, law, r, notched_curve, unnotched_curve, critical, progress,
-                      ctx);
+                      ctx, opt ? &k : NULL, have && attempt == first ? &f : NULL);
         r->coarse_fine_radius =
             cc.coarse_mode == NF_COARSE_AUTO ? cc.coarse.fine_radius : NAN;
         r->coarse_level_width =
@@ -568,8 +1189,16 @@ int nf_puretest_run(const nf_case *c, const nf_strand *law, nf_puretest_result *
             break;
         cc.coarse.fine_radius *= 2.0;
     }
-    r->wall_time_s = nf_clock() - t_start;
+    free(f.data);
+    r->wall_time_s = nf_clock() - t_start + k.wall_before;
     return rc;
+}
+
+int nf_puretest_run(const nf_case *c, const nf_strand *law, nf_puretest_result *r,
+                    nf_curve *notched_curve, nf_curve *unnotched_curve,
+                    nf_state *critical, nf_progress_fn progress, void *ctx) {
+    return nf_puretest_run_checkpointed(c, law, r, notched_curve, unnotched_curve,
+                                        critical, progress, ctx, NULL);
 }
 
 /* The un-notched sample of c, in equilibrium at h0 (the start of identify's
@@ -603,7 +1232,7 @@ int nf_puretest_unnotched(const nf_case *c, const nf_strand *law, double h_stop_
     sample U = {0};
     int rc = unnotched_at_rest(c, law, &U, outcome, msg, msg_len);
     if (rc < 0 || *outcome < 0) goto done;
-    driver d = {c, curve, NULL, NULL, c->solver.dh_initial * U.net->h0};
+    driver d = {c, curve, NULL, NULL, c->solver.dh_initial * U.net->h0, NULL};
     const double h0 = U.net->h0;
     if ((rc = record(&d, &U)) < 0) goto done;
     rc = load(&d, &U, h_stop_over_h0 * h0, 0, outcome, msg, msg_len);
@@ -623,7 +1252,7 @@ int nf_puretest_unnotched_at(const nf_case *c, const nf_strand *law, const doubl
     nf_curve own = {0};
     int rc = unnotched_at_rest(c, law, &U, outcome, msg, msg_len);
     if (rc < 0 || *outcome < 0) goto done;
-    driver d = {c, &own, NULL, NULL, c->solver.dh_initial * U.net->h0};
+    driver d = {c, &own, NULL, NULL, c->solver.dh_initial * U.net->h0, NULL};
     const double h0 = U.net->h0, w0 = U.net->w0;
     for (int64_t i = 0; i < n; i++) {
         if (lambda[i] * h0 > U.h) {

@@ -5,6 +5,7 @@
 #ifndef NETFRAC_PURETEST_H
 #define NETFRAC_PURETEST_H
 
+#include <signal.h>
 #include <stddef.h>
 #include <stdint.h>
 
@@ -15,12 +16,13 @@
 /* How a test ended. > 0: an answer; < 0: no answer (the message says why). */
 typedef enum nf_outcome {
     NF_OUTCOME_NONE = 0,
-    NF_OUTCOME_RUPTURE = 1,               /* h_c located to solver.hc_tol */
-    NF_OUTCOME_BROKEN_AT_H0 = 2,          /* prestressed notch already breaks at h0 */
-    NF_OUTCOME_NO_RUPTURE = -1,           /* reached solver.h_max_over_h0 intact */
-    NF_OUTCOME_DIVERGED = -2,             /* load step cut below solver.dh_min */
-    NF_OUTCOME_NO_STABLE_MINIMUM = -3,    /* could not reach a positive definite state */
-    NF_OUTCOME_FINE_REGION_TOO_SMALL = -4 /* coarse strands near L_f (coarse = auto) */
+    NF_OUTCOME_RUPTURE = 1,                /* h_c located to solver.hc_tol */
+    NF_OUTCOME_BROKEN_AT_H0 = 2,           /* prestressed notch already breaks at h0 */
+    NF_OUTCOME_NO_RUPTURE = -1,            /* reached solver.h_max_over_h0 intact */
+    NF_OUTCOME_DIVERGED = -2,              /* load step cut below solver.dh_min */
+    NF_OUTCOME_NO_STABLE_MINIMUM = -3,     /* could not reach a positive definite state */
+    NF_OUTCOME_FINE_REGION_TOO_SMALL = -4, /* coarse strands near L_f (coarse = auto) */
+    NF_OUTCOME_INTERRUPTED = -5 /* stopped on request; a checkpoint was written */
 } nf_outcome;
 const char *nf_outcome_name(int outcome);
 
@@ -85,6 +87,48 @@ typedef void (*nf_progress_fn)(void *ctx, const char *phase, double h_over_h0,
 int nf_puretest_run(const nf_case *c, const nf_strand *s, nf_puretest_result *r,
                     nf_curve *notched, nf_curve *unnotched, nf_state *critical,
                     nf_progress_fn progress, void *ctx);
+
+/* Checkpoints (methods.md §3). Between load steps and between the
+ * iterations that locate h_c, the test writes DIR/checkpoint.bin (a
+ * temporary renamed into place, so the file is always whole) every every_s
+ * seconds of wall time, and when *stop is nonzero it writes one and ends
+ * with NF_OUTCOME_INTERRUPTED. The file holds everything that decides the
+ * path from there (the sample's states and history, the load step, the
+ * curves, the work counters, Newton's memory, the notched results once the
+ * un-notched phase runs), so a run resumed from it gives bit for bit the
+ * result of an uninterrupted run (with the same number of threads: the
+ * energy sums are reduced over them). It is refused (NF_EINVAL) when it was
+ * written for another case (a hash of the case's keys, all but
+ * solver.threads and solver.checkpoint_every) or sample size, or is
+ * truncated or corrupt (size, checksum). CHOLMOD backend only. */
+#define NF_CHECKPOINT_FILE "checkpoint.bin"
+typedef struct nf_checkpoint {
+    const char *dir;             /* DIR of DIR/checkpoint.bin (must exist) */
+    double every_s;              /* wall time between checkpoints [s]; 0: only
+                                    on *stop */
+    int resume;                  /* continue from DIR/checkpoint.bin if it exists
+                                    (else start from the beginning) */
+    volatile sig_atomic_t *stop; /* may be NULL; set by a signal handler */
+    int64_t stop_after_steps;    /* test hook: as if *stop were set once both
+                                    samples' load steps reach this (and this
+                                    call has taken one); 0 off */
+    /* out */
+    int resumed;               /* 1: continued from a checkpoint */
+    const char *resumed_phase; /* "notched sample", "notched sample, locating
+                                  h_c,", "un-notched sample" */
+    double resumed_h_over_h0;  /* where it continued */
+    int64_t resumed_threads;   /* threads of the run that wrote it */
+    int64_t written;           /* checkpoints written by this call */
+} nf_checkpoint;
+
+/* nf_puretest_run with checkpoints (ck may be NULL: none). */
+int nf_puretest_run_checkpointed(const nf_case *c, const nf_strand *s,
+                                 nf_puretest_result *r, nf_curve *notched,
+                                 nf_curve *unnotched, nf_state *critical,
+                                 nf_progress_fn progress, void *ctx, nf_checkpoint *ck);
+
+/* Remove DIR/checkpoint.bin if it exists (a run that ended). */
+int nf_checkpoint_remove(const char *dir);
 
 /* The un-notched sample alone, loaded from h0 to h_stop_over_h0 * h0, its
  * states appended to curve (h, force, s, stretch_max); nothing breaks.
