@@ -5,12 +5,14 @@
  *   (I/O, memory, solver, bug), 2 invalid input or usage, 3 the test ran but
  *   gave no answer (no rupture, divergence, no stable minimum; nothing
  *   written), 4 a sweep completed but some of its cases failed (recorded
- *   with their reasons). Errors print one line "netfrac: error: <message>"
- *   to stderr.
+ *   with their reasons), 130 / 143 `run` interrupted by SIGINT / SIGTERM
+ *   (128 + the signal) after writing its checkpoint. Errors print one line
+ *   "netfrac: error: <message>" to stderr.
  */
 #include <cjson/cJSON.h>
 #include <errno.h>
 #include <math.h>
+#include <signal.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -39,7 +41,7 @@ enum {
     EXIT_USAGE = 2,
     EXIT_NO_ANSWER = 3,
     EXIT_CASES_FAILED = 4 /* sweep: completed, but some cases failed */
-};
+};                        /* and 128 + signal: run interrupted (checkpoint written) */
 
 #define DEFAULT_OUT    "out"
 #define DEFAULT_POINTS 201
@@ -59,7 +61,7 @@ static const char usage_main[] =
     "L_f).\n"
     "\n"
     "commands:\n"
-    "  run [CASE.ini] [--set section.key=value ...] [--out DIR]\n"
+    "  run [CASE.ini] [--set section.key=value ...] [--out DIR] [--resume]\n"
     "                    run the test; results in DIR (default: out)\n"
     "  strand [CASE.ini] [--set section.key=value ...] [--points N]\n"
     "                    tabulate the strand law as CSV (L,f,k,u) on stdout\n"
@@ -87,10 +89,12 @@ static const char usage_main[] =
     "\n"
     "Without CASE.ini the built-in default case is used (see examples/default.ini).\n"
     "Exit codes: 0 result, 1 error, 2 invalid input or usage, 3 no answer,\n"
-    "4 a sweep completed but some of its cases failed.\n";
+    "4 a sweep completed but some of its cases failed, 130/143 a run interrupted\n"
+    "by SIGINT/SIGTERM (its checkpoint written: continue with run --resume).\n";
 
 static const char usage_run[] =
     "usage: netfrac run [CASE.ini] [--set section.key=value ...] [--out DIR]\n"
+    "                   [--resume]\n"
     "\n"
     "Reads the case (built-in default without CASE.ini), applies the --set\n"
     "overrides in order, loads the notched sample to the critical height h_c at\n"
@@ -101,13 +105,23 @@ static const char usage_run[] =
     "  --set section.key=value   override one key (repeatable), e.g.\n"
     "                            --set network.layers=8 --set strand.f_f=2\n"
     "  --out DIR                 output directory (default: out; created)\n"
+    "  --resume                  continue from DIR/checkpoint.bin (if there is\n"
+    "                            none: start from the beginning)\n"
     "  -h, --help                this help\n"
+    "\n"
+    "Checkpoints: while the samples load, the run writes DIR/checkpoint.bin every\n"
+    "solver.checkpoint_every seconds (default 60; 0: never) and on SIGTERM or\n"
+    "SIGINT (then it exits 143 or 130). The same command with --resume continues\n"
+    "from it and gives the result of an uninterrupted run (bit for bit with the\n"
+    "same solver.threads); a checkpoint of another case or size, or a truncated or\n"
+    "corrupt one, is refused (exit 2). A run that ends removes its checkpoint.\n"
     "\n"
     "With --set solver.backend=petsc under mpirun/srun the equilibria are solved\n"
     "by PETSc over the ranks; PETSc's options (-snes_*, -ksp_*, -pc_*, -mat_*,\n"
     "-log_view, ...) after the case file go to PETSc (doc/cluster.md).\n"
     "\n"
-    "Exit codes: 0 result, 1 error, 2 invalid input, 3 the test gave no answer.\n";
+    "Exit codes: 0 result, 1 error, 2 invalid input, 3 the test gave no answer,\n"
+    "130 interrupted by SIGINT, 143 by SIGTERM (checkpoint written).\n";
 
 static const char usage_strand[] =
     "usage: netfrac strand [CASE.ini] [--set section.key=value ...] [--points N]\n"
@@ -154,8 +168,12 @@ typedef struct cli_args {
     int n_sets;
     const char *out;
     long long points;
+    int resume; /* run --resume */
     int help;
 } cli_args;
+
+/* parse_args: options a command takes besides --set and --out */
+enum { OPT_POINTS = 1, OPT_RESUME = 2 };
 
 __attribute__((format(printf, 2, 3))) static int usage_error(const char *cmd,
                                                              const char *fmt, ...) {
@@ -201,12 +219,13 @@ static const char *option_value(const char *opt, int argc, char **argv, int *i,
 /* Parse the arguments after the command. allow_out / allow_points select
  * the options the command takes. Returns 0 or an exit code. */
 static int parse_args(const char *cmd, int argc, char **argv, int allow_case,
-                      int allow_out, int allow_points, cli_args *a) {
+                      int allow_out, int opts, cli_args *a) {
     int only_positional = 0;
     a->case_path = NULL;
     a->n_sets = 0;
     a->out = DEFAULT_OUT;
     a->points = DEFAULT_POINTS;
+    a->resume = 0;
     a->help = 0;
     a->sets = malloc(sizeof *a->sets * (size_t)(argc > 0 ? argc : 1));
     if (!a->sets) {
@@ -232,7 +251,9 @@ static int parse_args(const char *cmd, int argc, char **argv, int allow_case,
                 if (missing || !v[0])
                     return usage_error(cmd, "option '%s' needs a directory", arg);
                 a->out = v;
-            } else if (allow_points &&
+            } else if ((opts & OPT_RESUME) && !strcmp(arg, "--resume")) {
+                a->resume = 1;
+            } else if ((opts & OPT_POINTS) &&
                        ((v = option_value("--points", argc, argv, &i, &missing)) ||
                         missing)) {
                 if (missing) return usage_error(cmd, "option '%s' needs a number", arg);
@@ -360,12 +381,13 @@ static void print_summary(const nf_case *c, const nf_strand_info *in,
 /* Run the pure-shear test with the progress line; prints the outcome when
  * there is no answer. Returns 0 or an exit code. */
 static int run_test(nf_case *c, nf_strand *s, nf_puretest_result *r, nf_curve *notched,
-                    nf_curve *unnotched, nf_state *critical) {
+                    nf_curve *unnotched, nf_state *critical, nf_checkpoint *ck) {
     /* with MPI every rank runs the same test; rank 0 alone speaks */
     const int quiet = nf_petsc_rank() != 0;
     progress_ctx pc = progress_start(quiet);
     memset(r, 0, sizeof *r);
-    int rc = nf_puretest_run(c, s, r, notched, unnotched, critical, progress, &pc);
+    int rc = nf_puretest_run_checkpointed(c, s, r, notched, unnotched, critical, progress,
+                                          &pc, ck);
     if (pc.shown) fprintf(stderr, "\r\033[K");
     if (rc < 0) return quiet ? (rc == NF_EINVAL ? EXIT_USAGE : EXIT_ERROR) : fail(rc);
     if (r->outcome < 0) {
@@ -383,7 +405,7 @@ static int run_test(nf_case *c, nf_strand *s, nf_puretest_result *r, nf_curve *n
 /* run_test with the critical state (for figures and the export). */
 static int run_critical(const char *cmd, nf_case *c, nf_strand *s, nf_puretest_result *r,
                         nf_curve *notched, nf_curve *unnotched, nf_state *critical) {
-    int code = run_test(c, s, r, notched, unnotched, critical);
+    int code = run_test(c, s, r, notched, unnotched, critical, NULL);
     if (code) return code;
     if (r->outcome != NF_OUTCOME_RUPTURE || !critical->net) {
         fprintf(stderr, "netfrac: %s: no critical state to %s (%s)\n", cmd,
@@ -391,6 +413,24 @@ static int run_critical(const char *cmd, nf_case *c, nf_strand *s, nf_puretest_r
         return EXIT_NO_ANSWER;
     }
     return 0;
+}
+
+/* run: SIGTERM / SIGINT ask the test to write its checkpoint and stop at the
+ * next load step; a second signal ends the process at once (the default). */
+static volatile sig_atomic_t stop_signal;
+
+static void on_stop_signal(int sig) {
+    stop_signal = sig;
+    signal(sig, SIG_DFL);
+}
+
+/* NF_TEST_STOP_AFTER_STEPS=N (a hidden test hook): interrupt the run, as
+ * SIGTERM would, once the samples have taken N load steps. */
+static int64_t test_stop_after_steps(void) {
+    const char *v = getenv("NF_TEST_STOP_AFTER_STEPS");
+    char *end;
+    long long n = v ? strtoll(v, &end, 10) : 0;
+    return v && v[0] && !*end && n > 0 ? (int64_t)n : 0;
 }
 
 static int cmd_run(int argc, char **argv) {
@@ -401,7 +441,9 @@ static int cmd_run(int argc, char **argv) {
     nf_puretest_result r;
     nf_curve notched = {0}, unnotched = {0};
     nf_state critical = {0};
-    int code = parse_args("run", argc, argv, 1, 1, 0, &a);
+    nf_checkpoint ck = {0};
+    int checkpoints = 0;
+    int code = parse_args("run", argc, argv, 1, 1, OPT_RESUME, &a);
     if (code || a.help) {
         if (!code) fputs(usage_run, stdout);
         goto done;
@@ -412,27 +454,74 @@ static int cmd_run(int argc, char **argv) {
                       "%d MPI ranks with solver.backend = cholmod: every rank "
                       "would solve the whole case; set solver.backend = petsc",
                       nf_petsc_size());
+    if (rc >= 0 && a.resume && c.solver.backend != NF_BACKEND_CHOLMOD)
+        rc = nf_error(NF_EINVAL, "--resume: checkpoints need solver.backend = cholmod");
     if (rc >= 0) rc = make_strand(&c, &s);
+    /* checkpoints (CHOLMOD: one process) go to the output directory */
+    checkpoints = rc >= 0 && c.solver.backend == NF_BACKEND_CHOLMOD;
+    if (checkpoints) rc = nf_io_mkdir_p(a.out);
     if (rc < 0) {
         code =
             nf_petsc_rank() == 0 ? fail(rc) : (rc == NF_EINVAL ? EXIT_USAGE : EXIT_ERROR);
         goto done;
     }
+    if (checkpoints) {
+        ck.dir = a.out;
+        ck.every_s = c.solver.checkpoint_every;
+        ck.resume = a.resume;
+        ck.stop = &stop_signal;
+        ck.stop_after_steps = test_stop_after_steps();
+        stop_signal = 0;
+        struct sigaction sa;
+        memset(&sa, 0, sizeof sa);
+        sa.sa_handler = on_stop_signal;
+        sigemptyset(&sa.sa_mask);
+        sigaction(SIGTERM, &sa, NULL);
+        sigaction(SIGINT, &sa, NULL);
+    }
+    if (checkpoints && a.resume) {
+        char path[NF_PATH_MAX];
+        snprintf(path, sizeof path, "%s/%s", a.out, NF_CHECKPOINT_FILE);
+        if (access(path, F_OK) != 0 && errno == ENOENT)
+            fprintf(stderr, "netfrac: --resume: no %s: starting from the beginning\n",
+                    path);
+    }
     code = run_test(&c, s, &r, c.write_curves ? &notched : NULL,
-                    c.write_curves ? &unnotched : NULL, c.write_vtk ? &critical : NULL);
-    if (code) goto done;
-    code = EXIT_RESULT;
-    if (nf_petsc_rank() != 0) goto done; /* rank 0 writes the outputs */
-    rc = nf_io_write_run(a.out, &c, s, &r, c.write_curves ? &notched : NULL,
-                         c.write_curves ? &unnotched : NULL,
-                         c.write_vtk ? &critical : NULL);
-    if (rc < 0) {
-        code = fail(rc);
+                    c.write_curves ? &unnotched : NULL, c.write_vtk ? &critical : NULL,
+                    checkpoints ? &ck : NULL);
+    if (ck.resumed) {
+        fprintf(stderr,
+                "netfrac: resumed from %s/%s (%s at h/h0 = %.9g, written with %lld "
+                "thread(s))\n",
+                a.out, NF_CHECKPOINT_FILE, ck.resumed_phase, ck.resumed_h_over_h0,
+                (long long)ck.resumed_threads);
+    }
+    if (code == EXIT_NO_ANSWER && r.outcome == NF_OUTCOME_INTERRUPTED) {
+        /* run_test printed the message; the checkpoint stays */
+        code = 128 + (stop_signal == SIGINT ? SIGINT : SIGTERM);
         goto done;
     }
-    nf_strand_get_info(s, &info);
-    print_summary(&c, &info, &r, a.out);
+    if (code == EXIT_RESULT && nf_petsc_rank() == 0) { /* rank 0 writes the outputs */
+        rc = nf_io_write_run(a.out, &c, s, &r, c.write_curves ? &notched : NULL,
+                             c.write_curves ? &unnotched : NULL,
+                             c.write_vtk ? &critical : NULL);
+        if (rc < 0) {
+            code = fail(rc);
+            goto done;
+        }
+        nf_strand_get_info(s, &info);
+        print_summary(&c, &info, &r, a.out);
+    }
+    /* a run that ended (a result or none) leaves no checkpoint; after an error
+       the last one stays, to resume from */
+    if (checkpoints && (code == EXIT_RESULT || code == EXIT_NO_ANSWER) &&
+        (rc = nf_checkpoint_remove(a.out)) < 0)
+        code = fail(rc);
 done:
+    if (checkpoints) {
+        signal(SIGTERM, SIG_DFL);
+        signal(SIGINT, SIG_DFL);
+    }
     nf_curve_free(&notched);
     nf_curve_free(&unnotched);
     nf_state_free(&critical);
@@ -535,7 +624,7 @@ static int cmd_strand(int argc, char **argv) {
     cli_args a;
     nf_case c;
     nf_strand *s = NULL;
-    int code = parse_args("strand", argc, argv, 1, 0, 1, &a);
+    int code = parse_args("strand", argc, argv, 1, 0, OPT_POINTS, &a);
     if (code || a.help) {
         if (!code) fputs(usage_strand, stdout);
         goto done;
