@@ -109,9 +109,10 @@ static const char usage_run[] =
     "                            none: start from the beginning)\n"
     "  -h, --help                this help\n"
     "\n"
-    "Checkpoints: while the samples load, the run writes DIR/checkpoint.bin every\n"
-    "solver.checkpoint_every seconds (default 60; 0: never) and on SIGTERM or\n"
-    "SIGINT (then it exits 143 or 130). The same command with --resume continues\n"
+    "Checkpoints (solver.backend = cholmod): while the samples load, the run\n"
+    "writes DIR/checkpoint.bin every solver.checkpoint_every seconds (default 60;\n"
+    "0: only on a signal) and on SIGTERM or SIGINT (then it stops at the next load\n"
+    "step and exits 143 or 130). The same command with --resume continues\n"
     "from it and gives the result of an uninterrupted run (bit for bit with the\n"
     "same solver.threads); a checkpoint of another case or size, or a truncated or\n"
     "corrupt one, is refused (exit 2). A run that ends removes its checkpoint.\n"
@@ -475,6 +476,7 @@ static int cmd_run(int argc, char **argv) {
         struct sigaction sa;
         memset(&sa, 0, sizeof sa);
         sa.sa_handler = on_stop_signal;
+        sa.sa_flags = SA_RESTART; /* the writes of the results go on */
         sigemptyset(&sa.sa_mask);
         sigaction(SIGTERM, &sa, NULL);
         sigaction(SIGINT, &sa, NULL);
