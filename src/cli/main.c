@@ -443,7 +443,7 @@ static int cmd_run(int argc, char **argv) {
     nf_curve notched = {0}, unnotched = {0};
     nf_state critical = {0};
     nf_checkpoint ck = {0};
-    int checkpoints = 0;
+    int checkpoints = 0, made_out = 0; /* made_out: DIR did not exist */
     int code = parse_args("run", argc, argv, 1, 1, OPT_RESUME, &a);
     if (code || a.help) {
         if (!code) fputs(usage_run, stdout);
@@ -460,7 +460,10 @@ static int cmd_run(int argc, char **argv) {
     if (rc >= 0) rc = make_strand(&c, &s);
     /* checkpoints (CHOLMOD: one process) go to the output directory */
     checkpoints = rc >= 0 && c.solver.backend == NF_BACKEND_CHOLMOD;
-    if (checkpoints) rc = nf_io_mkdir_p(a.out);
+    if (checkpoints) {
+        made_out = access(a.out, F_OK) != 0 && errno == ENOENT;
+        rc = nf_io_mkdir_p(a.out);
+    }
     if (rc < 0) {
         code =
             nf_petsc_rank() == 0 ? fail(rc) : (rc == NF_EINVAL ? EXIT_USAGE : EXIT_ERROR);
@@ -524,6 +527,8 @@ done:
         signal(SIGTERM, SIG_DFL);
         signal(SIGINT, SIG_DFL);
     }
+    if (made_out && code != EXIT_RESULT)
+        rmdir(a.out); /* made for the checkpoints; fails if anything is in it */
     nf_curve_free(&notched);
     nf_curve_free(&unnotched);
     nf_state_free(&critical);
