@@ -155,6 +155,14 @@ void nf_newton_destroy(nf_newton **p) {
     *p = NULL;
 }
 
+double nf__newton_memory_get(const nf_newton *nw) {
+    return nw->climb_shift;
+}
+
+void nf__newton_memory_set(nf_newton *nw, double memory) {
+    nw->climb_shift = memory;
+}
+
 /* The Newton step dx = -(H + sigma I)^{-1} g with the first sigma of the
  * ladder whose factorisation and solve work: start (the neutral shift, or a
  * guess from the previous iteration), then FIRST_SHIFT*d or 10x start, and

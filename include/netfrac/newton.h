@@ -85,6 +85,12 @@ void nf_newton_destroy(nf_newton **nw);
 int nf_newton_solve(nf_newton *nw, double *x, const nf_newton_params *p,
                     nf_solver_stats *stats, nf_newton_report *rep);
 
+/* The memory a solve leaves for the next (the shift ladder's last climb,
+ * newton.c): saved and restored by a checkpoint so a resumed run follows the
+ * same path. */
+double nf__newton_memory_get(const nf_newton *nw);
+void nf__newton_memory_set(nf_newton *nw, double memory);
+
 /* Seconds on a monotonic clock. */
 double nf_clock(void);
 
