@@ -873,6 +873,24 @@ static int refine(driver *d, sample *s, refine_state *rs, double *h_c, double *r
     return NF_OK;
 }
 
+/* The equilibrium of s at h0 (it matters when prestressed: the crack faces
+ * retract), the start of its loading. 1 if found; 0 with r's outcome and
+ * message set if not; a negative status on an error. */
+static int settle_at_h0(sample *s, double h0, nf_puretest_result *r) {
+    int reason;
+    predict(s, h0);
+    NF_TRY(solve_at(s, h0, &reason));
+    if (reason != NF_NEWTON_CONVERGED) {
+        r->outcome = NF_OUTCOME_DIVERGED;
+        snprintf(r->message, sizeof r->message,
+                 "%s sample: no equilibrium at h0 (Newton: %s%s%s)", s->phase,
+                 nf_newton_reason_name(reason), s->detail[0] ? "; " : "", s->detail);
+        return 0;
+    }
+    s->have_prev = s->have_prev2 = 0;
+    return 1;
+}
+
 static int resolve_threads(int64_t threads) {
     if (threads > 0) return (int)threads;
 #ifdef _OPENMP
@@ -944,21 +962,10 @@ static int run_once(const nf_case *c, const nf_strand *law, nf_puretest_result *
     if (from &&
         (rc = ckpt_same_size(from, "notched", from->n_notched, N.sys->n_full)) < 0)
         goto done;
-    int outcome, reason;
+    int outcome;
     double U0 = 0.0, s0 = 0.0;
     if (phase0 == PHASE_NONE) {
-        /* equilibrium at h0 (matters when prestressed: the crack faces retract) */
-        predict(&N, h0);
-        rc = solve_at(&N, h0, &reason);
-        if (rc < 0) goto done;
-        if (reason != NF_NEWTON_CONVERGED) {
-            r->outcome = NF_OUTCOME_DIVERGED;
-            snprintf(r->message, sizeof r->message,
-                     "notched sample: no equilibrium at h0 (Newton: %s%s%s)",
-                     nf_newton_reason_name(reason), N.detail[0] ? "; " : "", N.detail);
-            goto done;
-        }
-        N.have_prev = N.have_prev2 = 0;
+        if ((rc = settle_at_h0(&N, h0, r)) <= 0) goto done;
         if ((rc = record(&d, &N)) < 0) goto done;
         if (N.stretch >= 1.0) {
             r->outcome = NF_OUTCOME_BROKEN_AT_H0;
@@ -1072,17 +1079,7 @@ static int run_once(const nf_case *c, const nf_strand *law, nf_puretest_result *
     d.dh = c->solver.dh_initial * h0;
     if (k) k->phase = PHASE_UNNOTCHED;
     if (phase0 != PHASE_UNNOTCHED) {
-        predict(&U, h0);
-        rc = solve_at(&U, h0, &reason);
-        if (rc < 0) goto done;
-        if (reason != NF_NEWTON_CONVERGED) {
-            r->outcome = NF_OUTCOME_DIVERGED;
-            snprintf(r->message, sizeof r->message,
-                     "un-notched sample: no equilibrium at h0 (Newton: %s%s%s)",
-                     nf_newton_reason_name(reason), U.detail[0] ? "; " : "", U.detail);
-            goto done;
-        }
-        U.have_prev = U.have_prev2 = 0;
+        if ((rc = settle_at_h0(&U, h0, r)) <= 0) goto done;
         U0 = U.U, s0 = U.force / area;
         if ((rc = record(&d, &U)) < 0) goto done;
         if (k) k->U0 = U0, k->s0 = s0;
