@@ -32,6 +32,7 @@ test: deps-petsc build
 # curve, sweep file), each FUZZ_SECONDS from the seed corpus in fuzz/corpus, under
 # ASan + UBSan; a crash, a leak or a timeout fails (the input is left in build-fuzz)
 FUZZ_SECONDS ?= 30
+FUZZ_FLAGS ?=
 FUZZERS = fuzz_case fuzz_table fuzz_curve fuzz_sweep
 SAN = -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer
 fuzz: deps-fuzz
@@ -41,7 +42,7 @@ fuzz: deps-fuzz
 	cmake --build build-fuzz -j $(JOBS) --target $(FUZZERS)
 	cd build-fuzz && for t in $(FUZZERS); do \
 	  mkdir -p corpus/$$t && \
-	  ./fuzz/$$t -max_total_time=$(FUZZ_SECONDS) -timeout=10 -rss_limit_mb=2048 \
+	  ./fuzz/$$t -max_total_time=$(FUZZ_SECONDS) -timeout=10 -rss_limit_mb=2048 $(FUZZ_FLAGS) \
 	    -print_final_stats=1 corpus/$$t ../fuzz/corpus/$${t#fuzz_} 2>$$t.log || \
 	  { tail -40 $$t.log; echo "make fuzz: $$t failed (build-fuzz/$$t.log)"; exit 1; }; \
 	  grep -h "stat::number_of_executed_units" $$t.log | sed "s/^/$$t: /"; done
