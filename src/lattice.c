@@ -325,9 +325,7 @@ double nf_lattice_M_counted(const nf_network *net) {
 int nf_lattice_check_sample(const nf_lattice_params *p) {
     NF_TRY(check_orientation(p));
     if (!(isfinite(p->L0) && p->L0 > 0))
-        return nf_error(NF_EINVAL,
-                        "network.L0 = %g: must be a finite length > 0 (the strand's L0)",
-                        p->L0);
+        return nf_error(NF_EINVAL, "strand.L0 = %g: must be a finite length > 0", p->L0);
     if (p->layers < 2)
         return nf_error(NF_EINVAL, "network.layers = %lld: must be an integer >= 2",
                         (long long)p->layers);
@@ -346,7 +344,7 @@ int nf_lattice_check_sample(const nf_lattice_params *p) {
     if (!(p->L0 * p->L0 >= 1e-300 && w * h <= 1e300))
         return nf_error(
             NF_EINVAL,
-            "network.L0 = %g (the strand's L0) with network.layers = %lld and "
+            "strand.L0 = %g with network.layers = %lld and "
             "network.width_ratio = %g: the sample (about %g x %g) is outside the "
             "floating-point range (check strand.L_f, strand.stretch_f, strand.L0)",
             p->L0, (long long)p->layers, p->width_ratio, w, h);

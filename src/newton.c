@@ -14,7 +14,7 @@
  * (round-off, or a mechanism whose linear step creates force at second
  * order): it is kept as the answer.
  *
- * Two safeguards for networks with mechanisms (honeycomb, diamond, the
+ * Three safeguards for networks with mechanisms (honeycomb, diamond, the
  * floppy flanks of a notched square lattice; methods.md §4, "Floppy
  * networks"):
  *  - a trust region in strand geometry: a step is shortened so that no

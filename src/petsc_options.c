@@ -2,13 +2,11 @@
  * (petsc_options.h).
  *
  * Method. The text is split at blanks into words. A word that starts with '-'
- * followed by a letter is an option: it must be in allowed[] exactly, or one of
- * the indexed MUMPS controls -mat_mumps_icntl_N / -mat_mumps_cntl_N (N a decimal
- * integer). Any other word is the value of the option before it (at most one);
- * values use only [A-Za-z0-9_.+-] and so can name no file or viewer
- * (PETSc viewers are "type:path[:format]"). Everything outside this is refused:
- * the list is an allowlist, so an option PETSc adds later is refused until it is
- * reviewed here. */
+ * followed by a letter is an option: it must be in allowed[] exactly. Any other word is
+ * the value of the option before it (at most one); values use only [A-Za-z0-9_.+-] and so
+ * can name no file or viewer (PETSc viewers are "type:path[:format]"). Everything outside
+ * this is refused: the list is an allowlist, so an option PETSc adds later is refused
+ * until it is reviewed here. */
 #include "netfrac/petsc_options.h"
 
 #include <ctype.h>
@@ -17,59 +15,34 @@
 
 /* Linear solver and preconditioner choices and their numerical parameters: none
  * of them reads or writes a file, prints, or starts a program. */
-static const char *const allowed[] = {"-ksp_type",
-                                      "-ksp_rtol",
-                                      "-ksp_atol",
-                                      "-ksp_divtol",
-                                      "-ksp_max_it",
-                                      "-ksp_norm_type",
-                                      "-ksp_gmres_restart",
-                                      "-ksp_initial_guess_nonzero",
-                                      "-pc_type",
-                                      "-pc_factor_mat_solver_type",
-                                      "-pc_factor_mat_ordering_type",
-                                      "-pc_factor_shift_type",
-                                      "-pc_factor_shift_amount",
-                                      "-pc_factor_levels",
-                                      "-pc_gamg_type",
-                                      "-pc_gamg_threshold",
-                                      "-pc_gamg_agg_nsmooths",
-                                      "-pc_gamg_square_graph",
-                                      "-pc_gamg_coarse_eq_limit",
-                                      "-pc_gamg_process_eq_limit",
-                                      "-pc_gamg_reuse_interpolation",
-                                      "-pc_gamg_esteig_ksp_type",
-                                      "-pc_gamg_esteig_ksp_max_it",
-                                      "-pc_mg_levels",
-                                      "-pc_mg_cycle_type",
-                                      "-mg_levels_ksp_type",
-                                      "-mg_levels_ksp_max_it",
-                                      "-mg_levels_pc_type",
-                                      "-mg_coarse_ksp_type",
-                                      "-mg_coarse_pc_type",
-                                      "-pc_hypre_type",
-                                      "-pc_hypre_boomeramg_strong_threshold",
-                                      "-pc_hypre_boomeramg_max_iter",
-                                      "-pc_hypre_boomeramg_coarsen_type",
-                                      "-pc_hypre_boomeramg_interp_type",
-                                      "-pc_hypre_boomeramg_relax_type_all",
-                                      "-pc_hypre_boomeramg_agg_nl",
-                                      "-mat_partitioning_type",
-                                      NULL};
-
-static const char *const indexed[] = {"-mat_mumps_icntl_", "-mat_mumps_cntl_", NULL};
+static const char *const allowed[] = {
+    "-ksp_type", "-ksp_rtol", "-ksp_atol", "-ksp_divtol", "-ksp_max_it", "-ksp_norm_type",
+    "-ksp_gmres_restart", "-ksp_initial_guess_nonzero", "-pc_type",
+    "-pc_factor_mat_solver_type", "-pc_factor_mat_ordering_type", "-pc_factor_shift_type",
+    "-pc_factor_shift_amount", "-pc_factor_levels", "-pc_gamg_type", "-pc_gamg_threshold",
+    "-pc_gamg_agg_nsmooths", "-pc_gamg_square_graph", "-pc_gamg_coarse_eq_limit",
+    "-pc_gamg_process_eq_limit", "-pc_gamg_reuse_interpolation",
+    "-pc_gamg_esteig_ksp_type", "-pc_gamg_esteig_ksp_max_it", "-pc_mg_levels",
+    "-pc_mg_cycle_type", "-mg_levels_ksp_type", "-mg_levels_ksp_max_it",
+    "-mg_levels_pc_type", "-mg_coarse_ksp_type", "-mg_coarse_pc_type", "-pc_hypre_type",
+    "-pc_hypre_boomeramg_strong_threshold", "-pc_hypre_boomeramg_max_iter",
+    "-pc_hypre_boomeramg_coarsen_type", "-pc_hypre_boomeramg_interp_type",
+    "-pc_hypre_boomeramg_relax_type_all", "-pc_hypre_boomeramg_agg_nl",
+    "-mat_partitioning_type",
+    /* MUMPS: numerical controls only; ICNTL(1-4)
+       choose output streams and verbosity (a
+       stream is a file fort.N), ICNTL(22) writes
+       out-of-core files: refused */
+    "-mat_mumps_icntl_6", "-mat_mumps_icntl_7", "-mat_mumps_icntl_8",
+    "-mat_mumps_icntl_10", "-mat_mumps_icntl_12", "-mat_mumps_icntl_13",
+    "-mat_mumps_icntl_14", "-mat_mumps_icntl_23", "-mat_mumps_icntl_24",
+    "-mat_mumps_icntl_28", "-mat_mumps_icntl_29", "-mat_mumps_cntl_1",
+    "-mat_mumps_cntl_2", "-mat_mumps_cntl_3", "-mat_mumps_cntl_4", "-mat_mumps_cntl_5",
+    NULL};
 
 static int is_allowed(const char *w, size_t len) {
     for (int i = 0; allowed[i]; i++)
         if (strlen(allowed[i]) == len && !strncmp(allowed[i], w, len)) return 1;
-    for (int i = 0; indexed[i]; i++) {
-        size_t p = strlen(indexed[i]);
-        if (len <= p || len > p + 3 || strncmp(indexed[i], w, p)) continue;
-        size_t j = p;
-        while (j < len && isdigit((unsigned char)w[j]))
-            j++;
-        if (j == len) return 1;
-    }
     return 0;
 }
 
@@ -92,8 +65,6 @@ const char *nf_petsc_options_allowed(void) {
     for (int i = 0; allowed[i] && used < sizeof line; i++)
         used += (size_t)snprintf(line + used, sizeof line - used, "%s%s", i ? ", " : "",
                                  allowed[i]);
-    for (int i = 0; indexed[i] && used < sizeof line; i++)
-        used += (size_t)snprintf(line + used, sizeof line - used, ", %sN", indexed[i]);
     return line;
 }
 

@@ -874,17 +874,17 @@ static int refine(driver *d, sample *s, refine_state *rs, double *h_c, double *r
 }
 
 /* The equilibrium of s at h0 (it matters when prestressed: the crack faces
- * retract), the start of its loading. 1 if found; 0 with r's outcome and
- * message set if not; a negative status on an error. */
-static int settle_at_h0(sample *s, double h0, nf_puretest_result *r) {
+ * retract), the start of its loading. 1 if found; 0 with *outcome and msg set
+ * if not; a negative status on an error. */
+static int settle_at_h0(sample *s, double h0, int *outcome, char *msg, size_t msg_len) {
     int reason;
     predict(s, h0);
     NF_TRY(solve_at(s, h0, &reason));
     if (reason != NF_NEWTON_CONVERGED) {
-        r->outcome = NF_OUTCOME_DIVERGED;
-        snprintf(r->message, sizeof r->message,
-                 "%s sample: no equilibrium at h0 (Newton: %s%s%s)", s->phase,
-                 nf_newton_reason_name(reason), s->detail[0] ? "; " : "", s->detail);
+        *outcome = NF_OUTCOME_DIVERGED;
+        snprintf(msg, msg_len, "%s sample: no equilibrium at h0 (Newton: %s%s%s)",
+                 s->phase, nf_newton_reason_name(reason), s->detail[0] ? "; " : "",
+                 s->detail);
         return 0;
     }
     s->have_prev = s->have_prev2 = 0;
@@ -965,7 +965,8 @@ static int run_once(const nf_case *c, const nf_strand *law, nf_puretest_result *
     int outcome;
     double U0 = 0.0, s0 = 0.0;
     if (phase0 == PHASE_NONE) {
-        if ((rc = settle_at_h0(&N, h0, r)) <= 0) goto done;
+        if ((rc = settle_at_h0(&N, h0, &r->outcome, r->message, sizeof r->message)) <= 0)
+            goto done;
         if ((rc = record(&d, &N)) < 0) goto done;
         if (N.stretch >= 1.0) {
             r->outcome = NF_OUTCOME_BROKEN_AT_H0;
@@ -1079,7 +1080,8 @@ static int run_once(const nf_case *c, const nf_strand *law, nf_puretest_result *
     d.dh = c->solver.dh_initial * h0;
     if (k) k->phase = PHASE_UNNOTCHED;
     if (phase0 != PHASE_UNNOTCHED) {
-        if ((rc = settle_at_h0(&U, h0, r)) <= 0) goto done;
+        if ((rc = settle_at_h0(&U, h0, &r->outcome, r->message, sizeof r->message)) <= 0)
+            goto done;
         U0 = U.U, s0 = U.force / area;
         if ((rc = record(&d, &U)) < 0) goto done;
         if (k) k->U0 = U0, k->s0 = s0;
@@ -1208,18 +1210,8 @@ static int unnotched_at_rest(const nf_case *c, const nf_strand *law, sample *U,
     int rc =
         sample_create(c, law, 0.0, resolve_threads(c->solver.threads), "un-notched", U);
     if (rc < 0) return rc;
-    const double h0 = U->net->h0;
-    int reason;
-    predict(U, h0);
-    rc = solve_at(U, h0, &reason);
-    if (rc < 0) return rc;
-    if (reason != NF_NEWTON_CONVERGED) {
-        *outcome = NF_OUTCOME_DIVERGED;
-        snprintf(msg, msg_len, "un-notched sample: no equilibrium at h0 (Newton: %s)",
-                 nf_newton_reason_name(reason));
-    }
-    U->have_prev = U->have_prev2 = 0;
-    return NF_OK;
+    rc = settle_at_h0(U, U->net->h0, outcome, msg, msg_len);
+    return rc < 0 ? rc : NF_OK;
 }
 
 /* The un-notched sample alone, loaded from h0 to h_stop (identify's check of

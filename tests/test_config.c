@@ -169,6 +169,8 @@ static void test_petsc_options(void **state) {
         {"-ksp_rtol 1e-12 1e-11", "1e-11"},
         {"-mat_mumps_icntl_x 1", "-mat_mumps_icntl_x"},
         {"-mat_mumps_icntl_", "-mat_mumps_icntl_"},
+        {"-mat_mumps_icntl_2 78", "-mat_mumps_icntl_2"},  /* writes fort.78 */
+        {"-mat_mumps_icntl_22 1", "-mat_mumps_icntl_22"}, /* out-of-core files */
     };
     static const char *const accepted[] = {
         "",

@@ -488,9 +488,9 @@ static void test_bad_params(void **state) {
     nf_lattice_params p = params(NF_LATTICE_TRIANGULAR, 10, 2, 0, 0.5);
     nf_lattice_params q;
     q = p, q.kind = (nf_lattice_kind)7, expect_einval(q, "network.lattice");
-    q = p, q.L0 = 0, expect_einval(q, "network.L0");
-    q = p, q.L0 = -1, expect_einval(q, "network.L0");
-    q = p, q.L0 = NAN, expect_einval(q, "network.L0");
+    q = p, q.L0 = 0, expect_einval(q, "strand.L0");
+    q = p, q.L0 = -1, expect_einval(q, "strand.L0");
+    q = p, q.L0 = NAN, expect_einval(q, "strand.L0");
     q = p, q.layers = 1, expect_einval(q, "network.layers");
     q = p, q.width_ratio = 0, expect_einval(q, "network.width_ratio");
     q = p, q.width_ratio = INFINITY, expect_einval(q, "network.width_ratio");

@@ -60,10 +60,11 @@ typedef struct nf_newton_report {
     double step;     /* last max|dx| [length] */
     double energy;   /* total energy at the end [force*length] */
     int64_t escapes;
-    int64_t iterations_near; /* iterations until max|g| first fell to 1e3 x tol_residual
-                                (the rest: the slow tail along floppy modes) */
-    char detail[160];        /* backend's own words on a failure (PETSc's KSP
-                                converged reasons), "" if none */
+    int64_t
+        iterations_near; /* iterations until max|g| last stood above 1e3 x tol_residual
+                            (the rest: the slow tail along floppy modes) */
+    char detail[160];    /* backend's own words on a failure (PETSc's KSP
+                            converged reasons), "" if none */
 } nf_newton_report;
 
 typedef struct nf_newton nf_newton; /* workspace, allocated once */
