@@ -723,9 +723,14 @@ static int ckpt_poll(driver *d, const sample *s, const refine_state *rs, int *ou
         (o->stop && *o->stop) || (o->stop_after_steps > 0 &&
                                   total >= o->stop_after_steps && total > k->steps_start);
     if (!want && !(o->every_s > 0 && nf_clock() - k->t_last >= o->every_s)) return NF_OK;
-    NF_TRY(ckpt_write(k, d->curve, d->dh, s, rs));
+    int rc = ckpt_write(k, d->curve, d->dh, s, rs);
     k->t_last = nf_clock();
-    if (!want) return NF_OK;
+    if (!want) { /* a timed checkpoint that failed (a full disk): the run goes on,
+                    the next one is tried a period later */
+        if (rc < 0) nf_error_clear();
+        return NF_OK;
+    }
+    NF_TRY(rc);
     *stop = 1;
     *outcome = NF_OUTCOME_INTERRUPTED;
     snprintf(msg, msg_len,
