@@ -475,7 +475,8 @@ static void r_sample(rbuf *r, sample *s) {
 }
 
 /* FNV-1a 64 of the case echo without the keys that cannot change the path
- * (solver.threads: see puretest.h; solver.checkpoint_every). */
+ * (solver.threads: see puretest.h; solver.checkpoint_every), and of the strand
+ * table's size and modification time. */
 static int case_hash(const nf_case *c, uint64_t *out) {
     char *text = NULL;
     size_t size = 0;
@@ -498,6 +499,14 @@ static int case_hash(const nf_case *c, uint64_t *out) {
         line += len + (line[len] == '\n');
     }
     free(text);
+    /* a strand table edited since the checkpoint is another law: its size and
+       modification time are part of the case */
+    struct stat sb;
+    if (c->table_path[0] && stat(c->table_path, &sb) == 0) {
+        int64_t id[3] = {(int64_t)sb.st_size, (int64_t)sb.st_mtim.tv_sec,
+                         (int64_t)sb.st_mtim.tv_nsec};
+        h = fnv1a(h, (const unsigned char *)id, sizeof id);
+    }
     *out = h;
     return NF_OK;
 }

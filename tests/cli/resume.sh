@@ -15,6 +15,7 @@
 # usage: bash resume.sh PATH/TO/netfrac TESTS/DATA/DIR
 set -u
 NF=${1:?usage: resume.sh NETFRAC DATA_DIR}
+DATA=${2:?usage: resume.sh NETFRAC DATA_DIR}
 tmp=$(mktemp -d)
 bg=
 cleanup() {
@@ -178,6 +179,26 @@ cmp -s "$tmp/good.bin" "$d/checkpoint.bin" && ok "a refused checkpoint is left a
     || bad "the refused checkpoint was changed"
 "$NF" run "${CASE[@]}" --out "$d" --resume >/dev/null 2>&1 && same "$a/results.json" "$d/results.json" \
     && ok "the good checkpoint still resumes" || bad "the good checkpoint does not resume"
+
+# 6. a strand table edited after the checkpoint is another law: refused
+t="$tmp/table"
+cp "$DATA/strand_mfjc_table.csv" "$tmp/law.csv"
+TAB=(--set strand.law=table --set "strand.table=$tmp/law.csv" --set network.layers=8)
+NF_TEST_STOP_AFTER_STEPS=3 "$NF" run "${TAB[@]}" --out "$t" >/dev/null 2>"$t.err1"
+if [ $? -eq 143 ] && [ -e "$t/checkpoint.bin" ]; then
+    touch -d '+1 minute' "$tmp/law.csv"
+    "$NF" run "${TAB[@]}" --out "$t" --resume >/dev/null 2>"$t.err"
+    e=$?
+    if [ $e -eq 2 ] && grep -q "another case" "$t.err"; then
+        ok "an edited strand table: refused (exit 2)"
+    else
+        bad "an edited strand table: exit $e"
+        show "$t.err"
+    fi
+else
+    bad "the table case did not stop with a checkpoint"
+    show "$t.err1"
+fi
 
 # 6. real signals, once a periodic checkpoint exists: SIGTERM -> 143, SIGINT -> 130
 BIG=(--set network.layers=30 --set network.lattice=hexagonal --set strand.nonlinearity=1000
