@@ -803,12 +803,18 @@ static cJSON *make_record(const nf_sweep *sw, int64_t index, const char *case_di
     } else {
         if (join(path, sizeof path, case_dir, "/log.txt"))
             last_line(path, reason, sizeof reason);
-        if (WIFSIGNALED(exit_status)) {
+        /* a worker ended by a signal, or that caught SIGINT / SIGTERM, wrote its
+           checkpoint and exited 128 + the signal (netfrac run) */
+        const int code0 = WIFEXITED(exit_status) ? WEXITSTATUS(exit_status) : -1;
+        const int signo = WIFSIGNALED(exit_status) ? WTERMSIG(exit_status)
+                          : code0 == 128 + SIGINT  ? SIGINT
+                          : code0 == 128 + SIGTERM ? SIGTERM
+                                                   : 0;
+        if (signo) {
             snprintf(outcome, sizeof outcome, "killed");
             char sig[REASON_MAX];
-            snprintf(sig, sizeof sig, "killed by signal %d (%s)%s%.300s",
-                     WTERMSIG(exit_status), strsignal(WTERMSIG(exit_status)),
-                     reason[0] ? "; last output: " : "", reason);
+            snprintf(sig, sizeof sig, "killed by signal %d (%s)%s%.300s", signo,
+                     strsignal(signo), reason[0] ? "; last output: " : "", reason);
             snprintf(reason, sizeof reason, "%s", sig);
         } else {
             int code = WIFEXITED(exit_status) ? WEXITSTATUS(exit_status) : -1;

@@ -163,5 +163,21 @@ done
 "$NF" fit "$tmp/none.jsonl" >/dev/null 2>&1; [ $? -ne 0 ] && ok "fit: missing file fails" \
     || bad "fit: missing file"
 
+# a worker that caught SIGTERM (here the test hook that stops every run after two
+# load steps, as a batch system's kill would) is recorded as killed by signal 15
+cat >"$tmp/k.ini" <<'INI'
+[network]
+layers = 6
+[sweep]
+strand.f_f = 1, 2
+INI
+NF_TEST_STOP_AFTER_STEPS=2 "$NF" sweep "$tmp/k.ini" --out "$tmp/k_out" --jobs 1 >/dev/null 2>&1
+code=$?
+if [ "$code" -eq 4 ] && [ "$(grep -c '"killed by signal 15' "$tmp/k_out/results.jsonl")" -eq 2 ]; then
+    ok "an interrupted worker is recorded as killed by signal 15 (exit 4)"
+else
+    bad "interrupted workers: exit $code; $(head -c 300 "$tmp/k_out/results.jsonl" 2>&1)"
+fi
+
 echo "$pass passed, $failed failed"
 [ "$failed" -eq 0 ]
