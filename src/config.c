@@ -1106,3 +1106,53 @@ oom:
     cJSON_Delete(root);
     return NULL;
 }
+
+/* ---- the hash of what can change a result -------------------------------- */
+
+/* Keys that cannot change a result: not part of nf_case_hash. */
+static int id_excluded(const char *section, const char *key) {
+    return (!strcmp(section, "case") && !strcmp(key, "name")) ||
+           (!strcmp(section, "solver") &&
+            (!strcmp(key, "threads") || !strcmp(key, "checkpoint_every"))) ||
+           !strcmp(section, "output");
+}
+
+int nf_case_hash(const nf_case *c, uint64_t *out) {
+    char *text = NULL;
+    size_t size = 0;
+    FILE *fp = open_memstream(&text, &size);
+    if (!fp) return nf_error(NF_ENOMEM, "case hash: out of memory");
+    int rc = nf__case_write_ini_stored(c, fp);
+    if (fclose(fp) != 0 && rc >= 0) rc = nf_error(NF_ENOMEM, "case hash: out of memory");
+    if (rc < 0) {
+        free(text);
+        return rc;
+    }
+    uint64_t h = 14695981039346656037ULL; /* FNV-1a 64 offset basis */
+    char section[64] = "";
+    for (char *line = text; line && *line;) {
+        char *nl = strchr(line, '\n');
+        if (nl) *nl = '\0';
+        char *p = line;
+        while (*p == ' ' || *p == '\t')
+            p++;
+        if (*p == '[') {
+            snprintf(section, sizeof section, "%.*s", (int)strcspn(p + 1, "]"), p + 1);
+        } else if (*p && *p != ';' && *p != '#') {
+            char key[64];
+            snprintf(key, sizeof key, "%.*s", (int)strcspn(p, " ="), p);
+            if (!id_excluded(section, key)) {
+                const char *parts[3] = {section, ".", p};
+                for (int j = 0; j < 3; j++)
+                    for (const unsigned char *q = (const unsigned char *)parts[j]; *q;
+                         q++)
+                        h = (h ^ *q) * 1099511628211ULL; /* FNV prime */
+                h = (h ^ '\n') * 1099511628211ULL;
+            }
+        }
+        line = nl ? nl + 1 : NULL;
+    }
+    free(text);
+    *out = h;
+    return NF_OK;
+}

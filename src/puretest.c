@@ -31,6 +31,7 @@
 #include "netfrac/newton.h"
 #include "netfrac/status.h"
 #include "netfrac/unitcell.h"
+#include "netfrac/version.h"
 
 #define GROW            1.5  /* load-step growth after an easy step */
 #define EASY_ITERATIONS 4    /* Newton iterations that count as easy */
@@ -259,8 +260,8 @@ static void predict(sample *s, double h) {
 /* ---- checkpoints (puretest.h; methods.md §3) ------------------------------------
  *
  * DIR/checkpoint.bin, native byte order, every field 8 bytes:
- *   header: magic "NFCHKPT\0", format version, FNV-1a 64 hash of the case
- *     echo (without solver.threads, solver.checkpoint_every), coarse attempt,
+ *   header: magic "NFCHKPT\0", format version, the case hash (case_hash:
+ *     nf_case_hash, the version, the strand table's size and time), coarse attempt,
  *     phase (1 notched loading, 2 locating h_c, 3 un-notched loading), n_full
  *     of the notched sample, n_full of the un-notched sample (phase 3, else 0),
  *     threads, body bytes, wall time so far [s];
@@ -474,31 +475,13 @@ static void r_sample(rbuf *r, sample *s) {
     r_arr(r, s->x, n), r_arr(r, s->x_prev, n), r_arr(r, s->x_prev2, n);
 }
 
-/* FNV-1a 64 of the case echo without the keys that cannot change the path
- * (solver.threads: see puretest.h; solver.checkpoint_every), and of the strand
- * table's size and modification time. */
+/* The case a checkpoint belongs to: nf_case_hash (every key that can change
+ * the path; solver.threads: see puretest.h), the netfrac version, and the
+ * strand table's size and modification time. */
 static int case_hash(const nf_case *c, uint64_t *out) {
-    char *text = NULL;
-    size_t size = 0;
-    FILE *fp = open_memstream(&text, &size);
-    if (!fp) return nf_error(NF_ENOMEM, "checkpoint: out of memory");
-    int rc = nf_case_write_ini(c, fp);
-    if (fclose(fp) != 0 && rc >= 0) rc = nf_error(NF_ENOMEM, "checkpoint: out of memory");
-    if (rc < 0) {
-        free(text);
-        return rc;
-    }
-    uint64_t h = FNV_BASIS;
-    int solver = 0;
-    for (const char *line = text; *line;) {
-        const size_t len = strcspn(line, "\n");
-        if (line[0] == '[') solver = !strncmp(line, "[solver]", 8);
-        int skip = solver && (!strncmp(line, "threads ", 8) ||
-                              !strncmp(line, "checkpoint_every ", 17));
-        if (!skip) h = fnv1a(h, (const unsigned char *)line, len + (line[len] == '\n'));
-        line += len + (line[len] == '\n');
-    }
-    free(text);
+    uint64_t h;
+    NF_TRY(nf_case_hash(c, &h));
+    h = fnv1a(h, (const unsigned char *)NF_VERSION, strlen(NF_VERSION));
     /* a strand table edited since the checkpoint is another law: its size and
        modification time are part of the case */
     struct stat sb;

@@ -577,50 +577,9 @@ int nf_sweep_case(const nf_sweep *sw, int64_t index, nf_case *c, const char **va
 
 /* ---- case ids ---------------------------------------------------------------- */
 
-/* Keys that cannot change a result: not part of the id. */
-static int id_excluded(const char *section, const char *key) {
-    return (!strcmp(section, "case") && !strcmp(key, "name")) ||
-           (!strcmp(section, "solver") &&
-            (!strcmp(key, "threads") || !strcmp(key, "checkpoint_every"))) ||
-           !strcmp(section, "output");
-}
-
 int nf_sweep_case_id(const nf_case *c, char id[NF_SWEEP_ID_LEN + 1]) {
-    char *text = NULL;
-    size_t size = 0;
-    FILE *fp = open_memstream(&text, &size);
-    if (!fp) return nf_error(NF_ENOMEM, "case id: out of memory");
-    int rc = nf__case_write_ini_stored(c, fp);
-    if (fclose(fp) != 0 && rc >= 0) rc = nf_error(NF_ENOMEM, "case id: out of memory");
-    if (rc < 0) {
-        free(text);
-        return rc;
-    }
-    uint64_t h = 14695981039346656037ULL; /* FNV-1a 64 offset basis */
-    char section[64] = "";
-    for (char *line = text; line && *line;) {
-        char *nl = strchr(line, '\n');
-        if (nl) *nl = '\0';
-        char *p = line;
-        while (*p == ' ' || *p == '\t')
-            p++;
-        if (*p == '[') {
-            snprintf(section, sizeof section, "%.*s", (int)strcspn(p + 1, "]"), p + 1);
-        } else if (*p && *p != ';' && *p != '#') {
-            char key[64];
-            snprintf(key, sizeof key, "%.*s", (int)strcspn(p, " ="), p);
-            if (!id_excluded(section, key)) {
-                const char *parts[3] = {section, ".", p};
-                for (int j = 0; j < 3; j++)
-                    for (const unsigned char *q = (const unsigned char *)parts[j]; *q;
-                         q++)
-                        h = (h ^ *q) * 1099511628211ULL; /* FNV prime */
-                h = (h ^ '\n') * 1099511628211ULL;
-            }
-        }
-        line = nl ? nl + 1 : NULL;
-    }
-    free(text);
+    uint64_t h;
+    NF_TRY(nf_case_hash(c, &h));
     snprintf(id, NF_SWEEP_ID_LEN + 1, "%016llx", (unsigned long long)h);
     return NF_OK;
 }

@@ -75,6 +75,12 @@ int nf_case_write_ini(const nf_case *c, FILE *fp);
  * stay as they were, whatever the links on the way to a table). */
 int nf__case_write_ini_stored(const nf_case *c, FILE *fp);
 
+/* FNV-1a 64 of every key that can change a result, as
+ * nf__case_write_ini_stored writes it (section.key = value lines; not
+ * case.name, solver.threads, solver.checkpoint_every, [output]): a sweep's
+ * case id, and the case a checkpoint belongs to. NF_ENOMEM. */
+int nf_case_hash(const nf_case *c, uint64_t *out);
+
 /* Print the key table: section, key, default, unit, allowed, meaning. */
 void nf_case_print_keys(FILE *fp);
 

@@ -98,8 +98,8 @@ int nf_puretest_run(const nf_case *c, const nf_strand *s, nf_puretest_result *r,
  * un-notched phase runs), so a run resumed from it gives bit for bit the
  * result of an uninterrupted run (with the same number of threads: the
  * energy sums are reduced over them). It is refused (NF_EINVAL) when it was
- * written for another case (a hash of the case's keys, all but
- * solver.threads and solver.checkpoint_every) or sample size, or is
+ * written for another case (nf_case_hash: every key that can change the
+ * result; the netfrac version; the strand table's size and time) or sample size, or is
  * truncated or corrupt (size, checksum). CHOLMOD backend only. */
 #define NF_CHECKPOINT_FILE "checkpoint.bin"
 typedef struct nf_checkpoint {
