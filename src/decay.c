@@ -556,6 +556,7 @@ static cJSON *results_json(const nf_case *c, const nf_strand *law,
     nf_io_json_int(sv, "shifted", r->stats.shifted, &oom);
     nf_io_json_int(sv, "saddle_escapes", r->stats.saddle_escapes, &oom);
     nf_io_json_int(sv, "attained", r->stats.attained, &oom);
+    nf_io_json_int(sv, "marginal", r->stats.marginal, &oom);
     nf_io_json_num(sv, "t_assembly", r->stats.t_assembly, &oom);
     nf_io_json_num(sv, "t_factor", r->stats.t_factor, &oom);
     nf_io_json_num(sv, "t_solve", r->stats.t_solve, &oom);

@@ -148,6 +148,7 @@ static void add_stats(cJSON *o, const char *name, const nf_solver_stats *st, int
     nf_io_json_int(s, "step_cuts", st->step_cuts, oom);
     nf_io_json_int(s, "saddle_escapes", st->saddle_escapes, oom);
     nf_io_json_int(s, "attained", st->attained, oom);
+    nf_io_json_int(s, "marginal", st->marginal, oom);
     nf_io_json_num(s, "t_assembly", st->t_assembly, oom);
     nf_io_json_num(s, "t_factor", st->t_factor, oom);
     nf_io_json_num(s, "t_solve", st->t_solve, oom);

@@ -35,6 +35,11 @@
  *    length when that lowers the energy: along a mechanism of strands at rest
  *    length the energy is quartic, and a Newton step goes a third of the way.
  *
+ * A converged state that is not a minimum (the neutral shift does not
+ * factorise) is left along its mode of negative curvature
+ * (curvature_escape); if following that mode cannot lower the energy beyond
+ * round-off, the state is kept as marginally stable (st->marginal).
+ *
  * This is the only implementation of the method: the energy, gradient and
  * Hessian, the factorisations and solves and the step measures are a
  * backend's operations (backend.h: CHOLMOD in this process,
@@ -74,6 +79,14 @@
    square and honeycomb samples stay above 2e-5, diamond's slack-strand tail
    lies at 1e-9 - 1e-5; methods.md §4). */
 #define FLOPPY_STEP 1e-5
+/* Leaving a saddle along its mode of negative curvature: bisections of the
+   shift (in log scale) between the neutral shift and the first that
+   factorises, inverse iterations on H + sigma I, and the energy fall (in
+   units of its round-off) that the quadratic model predicts for the first
+   trial displacement along the mode. */
+#define MODE_BISECTIONS 6
+#define MODE_ITERATIONS 30
+#define MODE_FIRST_FALL 1e3
 
 struct nf_newton {
     nf_system *sys;
@@ -81,6 +94,7 @@ struct nf_newton {
     double *gf;         /* gradient over free coordinates, size n_free */
     double *dx;         /* Newton step, size n_free */
     double *x_kept;     /* a stable state with a small residual, size n_full */
+    double *v, *w;      /* negative-curvature mode and its inverse iterate, n_free */
     double climb_shift; /* sigma / mean diagonal that ended the last climb from
                            the neutral shift, 0 if none yet */
 };
@@ -121,7 +135,9 @@ static int newton_over(nf_system *sys, nf_backend be, nf_newton **out) {
     nw->gf = malloc(n * sizeof *nw->gf);
     nw->dx = malloc(n * sizeof *nw->dx);
     nw->x_kept = malloc(((size_t)sys->n_full + 1) * sizeof *nw->x_kept);
-    if (!nw->gf || !nw->dx || !nw->x_kept) {
+    nw->v = malloc(n * sizeof *nw->v);
+    nw->w = malloc(n * sizeof *nw->w);
+    if (!nw->gf || !nw->dx || !nw->x_kept || !nw->v || !nw->w) {
         nf_newton_destroy(&nw);
         return nf_error(NF_ENOMEM, "out of memory creating the Newton solver");
     }
@@ -151,6 +167,8 @@ void nf_newton_destroy(nf_newton **p) {
     free(nw->gf);
     free(nw->dx);
     free(nw->x_kept);
+    free(nw->v);
+    free(nw->w);
     free(nw);
     *p = NULL;
 }
@@ -213,6 +231,122 @@ static int shifted_step(nf_newton *nw, double dscale, double start, double *sigm
     if (s > NEUTRAL_SHIFT * dscale) st->shifted++;
     *sigma = s;
     *solved = 1;
+    return NF_OK;
+}
+
+/* The mode of most negative curvature of the Hessian held by the backend (at
+ * x, whose energy is U, mean diagonal dscale), where the neutral shift does
+ * not factorise and sigma_ok (relative to dscale) does: the shift is
+ * bisected (log scale) down towards the lowest eigenvalue's magnitude, then
+ * inverse iteration on H + sigma I, whose largest eigenvalue 1/(sigma +
+ * lambda_min) belongs to that mode, gives v in nw->v and *lambda (relative
+ * to dscale; >= 0 if the iteration did not find negative curvature). The
+ * energy is then followed along +v and -v from a tiny displacement, doubled
+ * while it falls, up to the trust region. *moved = 1 and x moved if that
+ * lowers U by more than round-off; otherwise U is the lowest energy within
+ * reach along the mode (the state is marginally stable: the negative
+ * curvature is too weak to lower the energy measurably before the quartic
+ * terms stop it). */
+static int curvature_escape(nf_newton *nw, double *x, double U, double dscale,
+                            double sigma_ok, nf_solver_stats *st, double *lambda,
+                            int *moved) {
+    const nf_backend_ops *ops = nw->be.ops;
+    void *be = nw->be.ctx;
+    nf_system *sys = nw->sys;
+    const int64_t n = sys->n_free;
+    double *v = nw->v, *w = nw->w;
+    *moved = 0;
+    *lambda = 0.0;
+    double lo = log10(NEUTRAL_SHIFT), hi = log10(sigma_ok);
+    for (int b = 0; b < MODE_BISECTIONS && hi - lo > 0.25; b++) {
+        double mid = 0.5 * (lo + hi);
+        int posdef = 0;
+        int rc = ops->factor(be, pow(10.0, mid) * dscale, &posdef);
+        st->factorizations++;
+        if (rc < 0) return rc;
+        if (posdef) hi = mid;
+        else lo = mid;
+    }
+    const double sigma = pow(10.0, hi) * dscale;
+    int posdef = 0;
+    int rc = ops->factor(be, sigma, &posdef);
+    st->factorizations++;
+    if (rc < 0) return rc;
+    if (!posdef) return NF_OK;
+    /* a deterministic start with a component along every mode */
+    uint64_t r = 0x2545F4914F6CDD1Dull;
+    for (int64_t k = 0; k < n; k++) {
+        r = r * 6364136223846793005ull + 1442695040888963407ull;
+        v[k] = (double)(r >> 11) * (1.0 / 9007199254740992.0) - 0.5;
+    }
+    double mu = 0.0; /* 1 / (sigma + lambda_min), estimated */
+    for (int it = 0; it < MODE_ITERATIONS; it++) {
+        double vv = 0.0;
+        for (int64_t k = 0; k < n; k++)
+            vv += v[k] * v[k];
+        if (!(vv > 0.0)) return NF_OK;
+        double inv = 1.0 / sqrt(vv);
+        for (int64_t k = 0; k < n; k++)
+            v[k] *= inv;
+        int failed = 0;
+        double t0 = nf_clock();
+        rc = ops->solve(be, v, w, &failed);
+        st->t_solve += nf_clock() - t0;
+        if (rc < 0) return rc;
+        if (failed) return NF_OK;
+        double vw = 0.0;
+        for (int64_t k = 0; k < n; k++)
+            vw += v[k] * w[k];
+        double mu_prev = mu;
+        mu = vw;
+        memcpy(v, w, (size_t)n * sizeof *v);
+        if (it > 2 && fabs(mu - mu_prev) <= 1e-3 * fabs(mu)) break;
+    }
+    double vv = 0.0;
+    for (int64_t k = 0; k < n; k++)
+        vv += v[k] * v[k];
+    if (!(vv > 0.0) || !(mu > 0.0)) return NF_OK;
+    for (int64_t k = 0; k < n; k++)
+        v[k] /= sqrt(vv);
+    *lambda = (1.0 / mu - sigma) / dscale;
+    if (!(*lambda < 0.0)) return NF_OK;
+    /* v scaled so that t = STRAND_STEP_MAX is the trust region's longest
+       step; the first trial t is where the quadratic model's fall
+       |lambda| d t^2 / 2 is MODE_FIRST_FALL times the energy's round-off */
+    double ss = ops->strand_step_max(be, v);
+    if (!(ss > 0.0 && isfinite(ss))) return NF_OK;
+    for (int64_t k = 0; k < n; k++)
+        v[k] /= ss;
+    const double noise = ENERGY_ROUNDOFF * fabs(U) + 1e-300;
+    double t_first = sqrt(2.0 * MODE_FIRST_FALL * noise / (-*lambda * dscale)) * ss;
+    t_first = fmin(fmax(t_first, 1e-12 * STRAND_STEP_MAX), STRAND_STEP_MAX);
+    double best = U, t_best = 0.0;
+    double t0 = nf_clock();
+    for (int sgn = -1; sgn <= 1; sgn += 2) {
+        /* from t_first: halve while the energy rises beyond round-off (the
+           quartic terms, or the rest of an inexact mode, already win), then
+           double while it does not */
+        double t = t_first, Ut = ops->energy_along(be, x, v, sgn * t);
+        for (int h = 0; h < 40 && !(Ut <= U + noise); h++) {
+            t *= 0.5;
+            Ut = ops->energy_along(be, x, v, sgn * t);
+        }
+        if (!(Ut <= U + noise)) continue;
+        if (Ut < best) best = Ut, t_best = sgn * t;
+        for (double Uprev = Ut; 2.0 * t <= STRAND_STEP_MAX * (1 + 1e-12);) {
+            t *= 2.0;
+            Ut = ops->energy_along(be, x, v, sgn * t);
+            if (!(Ut <= Uprev + noise)) break;
+            Uprev = fmin(Uprev, Ut);
+            if (Ut < best) best = Ut, t_best = sgn * t;
+        }
+    }
+    st->t_linesearch += nf_clock() - t0;
+    if (U - best > ENERGY_ROUNDOFF * fabs(U)) {
+        for (int64_t k = 0; k < n; k++)
+            x[sys->free_coord[k]] += t_best * v[k];
+        *moved = 1;
+    }
     return NF_OK;
 }
 
@@ -324,14 +458,26 @@ int nf_newton_solve(nf_newton *nw, double *x, const nf_newton_params *p,
                 rep->reason = NF_NEWTON_CONVERGED;
                 break;
             }
-            /* a stationary point that is not a minimum: leave it */
+            /* a stationary point that is not a minimum: leave it along its
+               mode of negative curvature; if that cannot lower the energy
+               beyond round-off, the state is a marginally stable minimum;
+               if no negative mode was found, by a small perturbation */
             if (rep->escapes >= p->max_escapes) {
                 rep->reason = NF_NEWTON_UNSTABLE;
                 break;
             }
+            double lambda = 0.0;
+            int moved = 0;
+            NF_TRY(curvature_escape(nw, x, U, dscale, sigma / dscale, st, &lambda, &moved));
+            if (!moved && lambda < 0.0) {
+                rep->step = 0.0;
+                rep->reason = NF_NEWTON_CONVERGED;
+                st->marginal++;
+                break;
+            }
             rep->escapes++;
             st->saddle_escapes++;
-            perturb(sys, x, p->escape_size, rep->escapes);
+            if (!moved) perturb(sys, x, p->escape_size, rep->escapes);
             continue;
         }
         if (gmax <= p->tol_residual && stable) {

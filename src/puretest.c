@@ -280,7 +280,7 @@ static void predict(sample *s, double h) {
 
 enum { PHASE_NONE = 0, PHASE_NOTCHED = 1, PHASE_REFINE = 2, PHASE_UNNOTCHED = 3 };
 #define CKPT_MAGIC   "NFCHKPT" /* and its terminating NUL: 8 bytes */
-#define CKPT_VERSION 1
+#define CKPT_VERSION 2
 #define CKPT_HEADER  (10 * 8) /* bytes */
 #define CKPT_BODY_AT (8 * 8)  /* offset of the body size in the header */
 #define FNV_BASIS    14695981039346656037ULL
@@ -400,23 +400,23 @@ static void r_arr(rbuf *r, double *v, int64_t n) {
 }
 
 static void w_stats(wbuf *w, const nf_solver_stats *st) {
-    const int64_t i[8] = {st->load_steps,     st->newton_iterations, st->factorizations,
+    const int64_t i[9] = {st->load_steps,     st->newton_iterations, st->factorizations,
                           st->analyses,       st->shifted,           st->step_cuts,
-                          st->saddle_escapes, st->attained};
+                          st->saddle_escapes, st->attained,          st->marginal};
     const double t[5] = {st->t_assembly, st->t_factor, st->t_solve, st->t_linesearch,
                          st->t_total};
-    for (int q = 0; q < 8; q++)
+    for (int q = 0; q < 9; q++)
         w_i64(w, i[q]);
     for (int q = 0; q < 5; q++)
         w_f64(w, t[q]);
 }
 static void r_stats(rbuf *r, nf_solver_stats *st) {
-    int64_t *i[8] = {&st->load_steps,     &st->newton_iterations, &st->factorizations,
+    int64_t *i[9] = {&st->load_steps,     &st->newton_iterations, &st->factorizations,
                      &st->analyses,       &st->shifted,           &st->step_cuts,
-                     &st->saddle_escapes, &st->attained};
+                     &st->saddle_escapes, &st->attained,          &st->marginal};
     double *t[5] = {&st->t_assembly, &st->t_factor, &st->t_solve, &st->t_linesearch,
                     &st->t_total};
-    for (int q = 0; q < 8; q++)
+    for (int q = 0; q < 9; q++)
         *i[q] = r_i64(r);
     for (int q = 0; q < 5; q++)
         *t[q] = r_f64(r);

@@ -1,7 +1,7 @@
 /* test_newton.c - nf_newton_solve on small networks of linear strands with
  * known answers: a zero-force mechanism, a von Mises truss snapping
  * through, a buckled pair from an indefinite start and from its saddle, a
- * stiff/soft pair 1e12 apart, and an unbounded iteration budget.
+ * saddle too weak to lower the energy beyond round-off, a stiff/soft pair 1e12 apart, and an unbounded iteration budget.
  *
  * The strands are linear (k = 1 unless weighted: F(L) = w k (L - L0)),
  * in compression too, so every equilibrium is a root of a scalar equation. */
@@ -260,8 +260,9 @@ static void test_saddle_escape(void **state) {
     nf_newton_params p = params();
     solve(&f, &p);
     assert_int_equal(f.rep.reason, NF_NEWTON_CONVERGED);
-    assert_true(f.rep.escapes >= 1);
+    assert_int_equal(f.rep.escapes, 1); /* along the mode of negative curvature */
     assert_true(f.st.saddle_escapes == f.rep.escapes);
+    assert_int_equal(f.st.marginal, 0);
     const double y_min = sqrt(BUCKLE_L0 * BUCKLE_L0 - 1.0);
     assert_true(fabs(f.x[4]) <= POS_TOL);
     assert_true(fabs(fabs(f.x[5]) - y_min) <= POS_TOL);
@@ -281,6 +282,60 @@ static void test_saddle_no_escape(void **state) {
     assert_int_equal(f.rep.reason, NF_NEWTON_UNSTABLE);
     assert_true(f.x[4] == 0.0 && f.x[5] == 0.0);
     teardown(&f);
+}
+
+/* ---- (4b) a weak saddle beside a loaded strand -------------------------------
+ * The buckled pair with rest length 1 + eps, beside a strand between two
+ * clamped nodes that holds energy 1: on the line y = 0 the curvature along y
+ * is -2 eps (a saddle), and buckling lowers the energy by eps^2. With eps =
+ * 2e-7 that is 4e-14 of the total, below the energy's round-off (1e-13
+ * relative): the state is marginally stable and is kept where it is; with
+ * eps = 1e-3 (a fall of 1e-6) Newton leaves the saddle along its mode and
+ * ends at the buckled minimum y = sqrt((1 + eps)^2 - 1). */
+static nf_network *weak_saddle(double L0) {
+    const double X[] = {-1.0, 0.0, 1.0, 0.0, 0.0, 0.0, -2.0, -5.0, 2.0, -5.0};
+    const uint8_t role[] = {NF_NODE_BOTTOM, NF_NODE_BOTTOM, 0, NF_NODE_BOTTOM,
+                            NF_NODE_BOTTOM};
+    const int64_t ends[] = {0, 2, 2, 1, 3, 4};
+    nf_network *net = small_network(5, X, role, 3, ends, L0);
+    net->weight[2] = 2.0 / ((4.0 - L0) * (4.0 - L0)); /* energy 1 at length 4 */
+    return net;
+}
+
+static void run_weak_saddle(double eps, int marginal) {
+    const double L0 = 1.0 + eps;
+    fixture f;
+    setup(&f, linear_law(L0), weak_saddle(L0), 1.0);
+    double U0;
+    nf_system_eval(f.sys, f.x, NF_EVAL_ENERGY | NF_EVAL_GRADIENT, &U0);
+    assert_true(fabs(U0 - 1.0 - eps * eps) <= 1e-15);
+    nf_newton_params p = params();
+    solve(&f, &p);
+    assert_int_equal(f.rep.reason, NF_NEWTON_CONVERGED);
+    assert_true(fabs(f.x[4]) <= POS_TOL);
+    if (marginal) {
+        assert_int_equal(f.st.marginal, 1);
+        assert_int_equal(f.rep.escapes, 0);
+        assert_true(f.x[5] == 0.0);
+        assert_true(f.rep.energy == U0);
+    } else {
+        assert_int_equal(f.st.marginal, 0);
+        assert_int_equal(f.rep.escapes, 1); /* one step along the mode */
+        assert_true(fabs(fabs(f.x[5]) - sqrt(L0 * L0 - 1.0)) <= POS_TOL);
+        assert_true(fabs(f.rep.energy - 1.0) <= 1e-15);
+        assert_stable(&f);
+    }
+    teardown(&f);
+}
+
+static void test_weak_saddle_marginal(void **state) {
+    (void)state;
+    run_weak_saddle(2e-7, 1);
+}
+
+static void test_weak_saddle_left(void **state) {
+    (void)state;
+    run_weak_saddle(1e-3, 0);
 }
 
 /* ---- (5) stiff and soft in series, 1e12 apart -------------------------------
@@ -364,6 +419,8 @@ int main(void) {
         cmocka_unit_test(test_indefinite_start),
         cmocka_unit_test(test_saddle_escape),
         cmocka_unit_test(test_saddle_no_escape),
+        cmocka_unit_test(test_weak_saddle_marginal),
+        cmocka_unit_test(test_weak_saddle_left),
         cmocka_unit_test(test_stiff_soft),
         cmocka_unit_test(test_unbounded_budget),
         cmocka_unit_test(test_budget_exhausted),

@@ -32,6 +32,9 @@ typedef struct nf_solver_stats {
                                state with a small residual from which the step
                                lowered neither the residual nor, beyond round-off,
                                the energy (newton.c) */
+    int64_t marginal;       /* converged at a stationary state with negative
+                               curvature so weak that following its mode lowers
+                               the energy by no more than round-off (newton.c) */
     double t_assembly, t_factor, t_solve, t_linesearch, t_total;
 } nf_solver_stats;
 
