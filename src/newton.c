@@ -97,6 +97,8 @@ struct nf_newton {
     double *v, *w;      /* negative-curvature mode and its inverse iterate, n_free */
     double climb_shift; /* sigma / mean diagonal that ended the last climb from
                            the neutral shift, 0 if none yet */
+    double failed_shift; /* the largest sigma / mean diagonal of the last
+                            shifted_step whose factorisation failed, 0 if none */
 };
 
 double nf_clock(void) {
@@ -197,6 +199,7 @@ static int shifted_step(nf_newton *nw, double dscale, double start, double *sigm
     int ok = 0, solve_failed = 0;
     const int from_neutral = s <= NEUTRAL_SHIFT * dscale;
     *solved = 0;
+    nw->failed_shift = 0.0;
     for (int tries = 0; tries <= MAX_SHIFT_TRIES; tries++) {
         int posdef = 0;
         double t0 = nf_clock();
@@ -205,6 +208,7 @@ static int shifted_step(nf_newton *nw, double dscale, double start, double *sigm
         st->t_factor += nf_clock() - t0;
         if (rc < 0) return rc;
         solve_failed = 0;
+        if (!posdef) nw->failed_shift = s / dscale;
         if (posdef) {
             t0 = nf_clock();
             for (int64_t k = 0; k < n; k++)
@@ -235,8 +239,9 @@ static int shifted_step(nf_newton *nw, double dscale, double start, double *sigm
 }
 
 /* The mode of most negative curvature of the Hessian held by the backend (at
- * x, whose energy is U, mean diagonal dscale), where the neutral shift does
- * not factorise and sigma_ok (relative to dscale) does: the shift is
+ * x, whose energy is U, mean diagonal dscale), where the shift sigma_failed
+ * (or the neutral one) does not factorise and sigma_ok (both relative to
+ * dscale) does: the shift is
  * bisected (log scale) down towards the lowest eigenvalue's magnitude, then
  * inverse iteration on H + sigma I, whose largest eigenvalue 1/(sigma +
  * lambda_min) belongs to that mode, gives v in nw->v and *lambda (relative
@@ -248,8 +253,8 @@ static int shifted_step(nf_newton *nw, double dscale, double start, double *sigm
  * curvature is too weak to lower the energy measurably before the quartic
  * terms stop it). */
 static int curvature_escape(nf_newton *nw, double *x, double U, double dscale,
-                            double sigma_ok, nf_solver_stats *st, double *lambda,
-                            int *moved) {
+                            double sigma_failed, double sigma_ok, nf_solver_stats *st,
+                            double *lambda, int *moved) {
     const nf_backend_ops *ops = nw->be.ops;
     void *be = nw->be.ctx;
     nf_system *sys = nw->sys;
@@ -257,7 +262,7 @@ static int curvature_escape(nf_newton *nw, double *x, double U, double dscale,
     double *v = nw->v, *w = nw->w;
     *moved = 0;
     *lambda = 0.0;
-    double lo = log10(NEUTRAL_SHIFT), hi = log10(sigma_ok);
+    double lo = log10(fmax(NEUTRAL_SHIFT, sigma_failed)), hi = log10(sigma_ok);
     for (int b = 0; b < MODE_BISECTIONS && hi - lo > 0.25; b++) {
         double mid = 0.5 * (lo + hi);
         int posdef = 0;
@@ -377,6 +382,7 @@ int nf_newton_solve(nf_newton *nw, double *x, const nf_newton_params *p,
     double t_start = nf_clock();
     double U = 0.0, sigma = 0.0;
     int64_t escaping = 0; /* iterations so far with an indefinite Hessian */
+    int64_t perturbations = 0; /* escapes by a random perturbation */
     double g_kept = -1.0; /* residual of x_kept, or < 0: none kept */
     double U_kept = 0.0;  /* energy of x_kept */
     for (int64_t it = 0;; it++) {
@@ -449,7 +455,7 @@ int nf_newton_solve(nf_newton *nw, double *x, const nf_newton_params *p,
         int small_step = dmax <= p->tol_step;
         int no_gain = -slope <= p->tol_residual * p->tol_step ||
                       gmax <= ROUNDOFF_RESIDUAL * p->tol_residual;
-        if (gmax <= p->tol_residual && (small_step || no_gain)) {
+        if (gmax <= p->tol_residual && (small_step || no_gain || !stable)) {
             if (stable) {
                 if (small_step)
                     for (int64_t k = 0; k < n; k++)
@@ -458,26 +464,34 @@ int nf_newton_solve(nf_newton *nw, double *x, const nf_newton_params *p,
                 rep->reason = NF_NEWTON_CONVERGED;
                 break;
             }
-            /* a stationary point that is not a minimum: leave it along its
-               mode of negative curvature; if that cannot lower the energy
-               beyond round-off, the state is a marginally stable minimum;
-               if no negative mode was found, by a small perturbation */
-            if (rep->escapes >= p->max_escapes) {
+            /* a stationary point that is not a minimum (shifted steps from
+               it crawl along the weak negative curvature: 800 iterations of
+               1e-15 |U| each on a simple cubic slab): leave it along its mode
+               of negative curvature; if that cannot lower the energy beyond
+               round-off, the state is a marginally stable minimum; if no
+               negative mode was found, by a small perturbation, at most
+               max_escapes times */
+            if (p->max_escapes <= 0) {
                 rep->reason = NF_NEWTON_UNSTABLE;
                 break;
             }
             double lambda = 0.0;
             int moved = 0;
-            NF_TRY(curvature_escape(nw, x, U, dscale, sigma / dscale, st, &lambda, &moved));
+            NF_TRY(curvature_escape(nw, x, U, dscale, nw->failed_shift, sigma / dscale, st,
+                                    &lambda, &moved));
             if (!moved && lambda < 0.0) {
                 rep->step = 0.0;
                 rep->reason = NF_NEWTON_CONVERGED;
                 st->marginal++;
                 break;
             }
+            if (!moved && perturbations >= p->max_escapes) {
+                rep->reason = NF_NEWTON_UNSTABLE;
+                break;
+            }
             rep->escapes++;
             st->saddle_escapes++;
-            if (!moved) perturb(sys, x, p->escape_size, rep->escapes);
+            if (!moved) perturb(sys, x, p->escape_size, ++perturbations);
             continue;
         }
         if (gmax <= p->tol_residual && stable) {

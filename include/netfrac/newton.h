@@ -51,7 +51,9 @@ typedef struct nf_newton_params {
     double tol_residual; /* ... and max|g| < tol_residual [force] */
     int64_t max_iter;    /* iterations with a positive definite Hessian; those with an
                             indefinite one (a snap-through) get 9 x max_iter more */
-    int64_t max_escapes; /* saddle escapes before giving up */
+    int64_t max_escapes; /* saddle escapes by a random perturbation (where no mode
+                            of negative curvature is found) before giving up;
+                            0: a saddle is reported at once */
     double escape_size;  /* perturbation amplitude for an escape [length] */
     double max_expand;   /* longest expanded step along negative curvature [length] */
 } nf_newton_params;
