@@ -15,6 +15,8 @@ Usage:
 The sets (every case with solver.threads = 1 and default settings otherwise):
   floppy80   full triangular, square, hexagonal at 80 layers, K2/K1 = 1, 100, 1e4
   coarse3d   coarse bcc and simple cubic at 64 layers, K2/K1 = 1, 100, 1e4
+  diamond    coarse diamond at 32 and 64 layers, K2/K1 = 1, 100, 1e4 (slow: the
+             64-layer baseline takes about 5 min CPU a case)
   reference  the triangular 4,000-layer reference (coarse), K2/K1 = 100 and 1e4
 Each case runs the baseline and the new binary side by side (--jobs 2: both at
 once, so both see the same machine); counts are exact, times are CPU seconds.
@@ -28,6 +30,7 @@ SETS = {
     "floppy80": [(lat, k, 80, False) for k in (1, 100, 10000)
                  for lat in ("triangular", "square", "hexagonal")],
     "coarse3d": [(lat, k, 64, True) for k in (1, 100, 10000) for lat in ("bcc", "simple_cubic")],
+    "diamond": [("diamond", k, layers, True) for layers in (32, 64) for k in (1, 100, 10000)],
     "reference": [("triangular", k, 4000, True) for k in (100, 10000)],
 }
 
