@@ -42,6 +42,7 @@ add_library(netfrac_core STATIC
   src/identify.c
   src/predict.c
   src/network.c
+  src/memory.c
   src/lattice.c
   src/lattice3d.c
   src/coarse.c

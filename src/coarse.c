@@ -30,9 +30,11 @@
 #include "netfrac/coarse.h"
 
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "netfrac/memory.h"
 #include "netfrac/status.h"
 
 #define SQRT3     1.7320508075688772935
@@ -392,20 +394,74 @@ static void layout_levels(geom *g, const nf_coarse_params *cp) {
         g->L++;
 }
 
+/* Step (1) without storing: add to *n the leaves refine(c) makes, stopping
+ * once *n exceeds cap. */
+static void count_leaves(const geom *g, const cell *c, double cap, double *n) {
+    if (*n > cap) return;
+    double box[4];
+    int f = classify(g, c, box);
+    if (f == OUTSIDE) return;
+    int face = g->fine_faces && box[2] < g->tipy && box[3] > g->tipy && box[0] < g->tipx;
+    if (c->level > 0 &&
+        ((f & CUT_Y) || face || ((f & CUT_X) && c->level > SIDE_MAX_LEVEL) ||
+         box_distance(g, box) < g->R[c->level])) {
+        cell ch[4];
+        cell_children(g, c, ch);
+        for (int k = 0; k < 4; k++)
+            count_leaves(g, &ch[k], cap, n);
+        return;
+    }
+    *n += 1;
+}
+
+/* The memory of a tree of `leaves` leaves once filled (budget b). */
+static nf_memory_need budget_need(const nf_coarse_budget *b, double n_leaves) {
+    nf_memory_need need;
+    double nodes = n_leaves * b->nodes_per_leaf;
+    nf_memory_sample(b->dim, nodes, nodes * b->strands_per_node, 1.0, NULL, &need);
+    need.bytes += b->extra_bytes;
+    return need;
+}
+
 /* Steps (1) and (2): root cells of level L over the bounding box, refined,
- * then balanced. s is the layer spacing. */
-static int grow_tree(const geom *g, leaves *lv, int tri, double s) {
+ * then balanced. s is the layer spacing. With a budget the leaves are first
+ * counted, up to the number the memory holds, and the balanced tree is
+ * checked again before it is filled. */
+static int grow_tree(const geom *g, leaves *lv, int tri, double s,
+                     const nf_coarse_budget *b) {
     double M = ldexp(1.0, g->L);
     int64_t j1 = (int64_t)ceil(g->H / (s * M)) + 1;
     int64_t i0 = (int64_t)floor(-0.5 * (double)j1 * (tri ? 1.0 : 0.0)) - 2;
     int64_t i1 = (int64_t)ceil(g->W / M) + 2;
+    if (b) {
+        double lim = nf_memory_limit(NULL), cap = 1024, n = 0;
+        while (cap < 1e15 && !(budget_need(b, cap).bytes > lim))
+            cap *= 2; /* the leaves that no longer fit, to a factor 2 */
+        for (int64_t j = -1; j <= j1 && n <= cap; j++)
+            for (int64_t i = i0; i <= i1 && n <= cap; i++)
+                for (int up = 1; up >= (tri ? 0 : 1); up--) {
+                    cell c = {g->L, up, i, j};
+                    count_leaves(g, &c, cap, &n);
+                }
+        nf_memory_need need = budget_need(b, n);
+        need.at_least = n > cap;
+        NF_TRY(nf_memory_check(&need, b->keys));
+    }
     for (int64_t j = -1; j <= j1; j++)
         for (int64_t i = i0; i <= i1; i++)
             for (int up = 1; up >= (tri ? 0 : 1); up--) {
                 cell c = {g->L, up, i, j};
                 NF_TRY(refine(g, lv, &c));
             }
-    return balance(g, lv);
+    NF_TRY(balance(g, lv));
+    if (b) { /* balance splits leaves: the tree as it will be filled */
+        double alive = 0;
+        for (int64_t k = 0; k < lv->n; k++)
+            alive += lv->alive[k];
+        nf_memory_need need = budget_need(b, alive);
+        NF_TRY(nf_memory_check(&need, b->keys));
+    }
+    return NF_OK;
 }
 
 /* A layout with what is not chosen (NAN) set to the base layout. */
@@ -417,8 +473,8 @@ static nf_coarse_params base_filled(const nf_coarse_params *c) {
 }
 
 int nf_coarse_square_leaves(double W, double H, double tipx, double tipy,
-                            const nf_coarse_params *cp_in, nf_coarse_leaf **out,
-                            int64_t *n) {
+                            const nf_coarse_params *cp_in, const nf_coarse_budget *budget,
+                            nf_coarse_leaf **out, int64_t *n) {
     *out = NULL, *n = 0;
     const nf_coarse_params filled = base_filled(cp_in);
     const nf_coarse_params *cp = &filled;
@@ -431,9 +487,11 @@ int nf_coarse_square_leaves(double W, double H, double tipx, double tipy,
     layout_levels(&g, cp);
     leaves lv = {0};
     int rc = hmap_init(&lv.map, 1024);
-    if (rc >= 0) rc = grow_tree(&g, &lv, 0, 1.0);
+    if (rc >= 0) rc = grow_tree(&g, &lv, 0, 1.0, budget);
     nf_coarse_leaf *L = rc >= 0 ? malloc(((size_t)lv.n + 1) * sizeof *L) : NULL;
-    if (!L) {
+    if (rc == NF_EINVAL) {
+        /* the budget's message stands */
+    } else if (!L) {
         rc = nf_error(NF_ENOMEM, "out of memory building the coarse layout");
     } else {
         for (int64_t k = 0; k < lv.n; k++)
@@ -529,7 +587,27 @@ int nf_coarse_build(const nf_lattice_params *p, const nf_coarse_params *cp_in,
     int rc = hmap_init(&lv.map, 1024);
     if (rc < 0) goto oom;
 
-    if ((rc = grow_tree(&g, &lv, tri, s)) < 0) goto oom;
+    /* the memory it will take: triangles share a vertex among 6, squares
+       among 4; the honeycomb's leaves hold a star centre each */
+    char keys[300];
+    snprintf(keys, sizeof keys,
+             "network.layers = %lld, network.width_ratio = %g with network.coarse = auto "
+             "(network.coarse_fine_radius = %g, network.coarse_level_width = %g, "
+             "network.coarse_max_level = %lld)",
+             (long long)p->layers, p->width_ratio, cp->fine_radius, cp->level_width,
+             (long long)cp->max_level);
+    const nf_coarse_budget budget = {2,
+                                     hex   ? 1.0
+                                     : tri ? 0.5
+                                           : 1.0,
+                                     hex   ? 1.5
+                                     : tri ? 3.0
+                                           : 2.0,
+                                     0.0, keys};
+    if ((rc = grow_tree(&g, &lv, tri, s, &budget)) < 0) {
+        if (rc == NF_EINVAL) goto fail;
+        goto oom;
+    }
 
     /* (3) nodes: vertices of live leaves inside the sample */
     if ((rc = hmap_init(&sites, (size_t)lv.n * 2)) < 0) goto oom;

@@ -41,11 +41,13 @@
  * corners on it; the fine lattice also holds its first centres).
  */
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "lattice3d.h"
 #include "netfrac/coarse.h"
+#include "netfrac/memory.h"
 #include "netfrac/status.h"
 
 #define TOL 1e-9 /* position tolerance / a */
@@ -236,7 +238,31 @@ static int build_cells(const nf_lattice_params *p, const nf_coarse_params *cp,
     tree.fine_radius = cp->fine_radius * p->L0 / a;
     nf_coarse_leaf *L = NULL;
     int64_t nL = 0;
-    NF_TRY(nf_coarse_square_leaves(W, H, cp->tip_fraction * W, y_crack, &tree, &L, &nL));
+    /* the memory it will take: per leaf, bcc 2 nodes (4 shared corners, the
+       centre) and 8 strands, diamond 8 nodes (corners, edge midpoints, the face
+       centre, 4 inner atoms) and 16 strands; the site grid below, 8 bytes a
+       point of the box the leaves span (the sample and its level-0 sides) */
+    char keys[300];
+    snprintf(keys, sizeof keys,
+             "network.layers = %lld, network.width_ratio = %g with network.coarse = auto "
+             "(network.lattice = %s, network.coarse_fine_radius = %g, "
+             "network.coarse_level_width = %g, network.coarse_max_level = %lld)",
+             (long long)p->layers, p->width_ratio, nf_lattice_name(p->kind),
+             cp->fine_radius, cp->level_width, (long long)cp->max_level);
+    const int bcc = p->kind == NF_LATTICE_BCC;
+    const double grid = 8.0 * ((W + 2) * q + 1) * ((H + 2) * q + 1);
+    const char *what;
+    double lim = nf_memory_limit(&what);
+    if (grid > lim)
+        return nf_error(NF_EINVAL,
+                        "%s: the coarse builder's grid of sites (8 bytes for each site "
+                        "of the fine lattice in x-y) would take about %.4g GB, more than "
+                        "the %.4g GB of %s; refused before building it (make the sample "
+                        "smaller)",
+                        keys, grid / 1e9, lim / 1e9, what);
+    const nf_coarse_budget budget = {3, bcc ? 2.0 : 8.0, bcc ? 4.0 : 2.0, grid, keys};
+    NF_TRY(nf_coarse_square_leaves(W, H, cp->tip_fraction * W, y_crack, &tree, &budget,
+                                   &L, &nL));
     sites S = {0};
     strands T = {0};
     nf_network *net = NULL;

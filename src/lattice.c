@@ -62,10 +62,12 @@
 #include "netfrac/lattice.h"
 
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "lattice3d.h"
+#include "netfrac/memory.h"
 #include "netfrac/status.h"
 
 #define SQRT3 1.7320508075688772935
@@ -374,7 +376,18 @@ static int validate(const nf_lattice_params *p) {
                         "network.layers = %lld, network.width_ratio = %g: about %.3g "
                         "nodes, more than the %.0e allowed (coarse-grain instead)",
                         (long long)p->layers, p->width_ratio, est, MAX_NODES);
-    return NF_OK;
+    /* what it will need in memory, before anything is allocated */
+    double nodes = (w0 + d_row) * (h0 + s) / cell.area * cell.n_basis;
+    double free_frac =
+        (double)(p->layers - 1) / (double)(p->layers + 1); /* not gripped */
+    double shape[3] = {w0, free_frac * h0, 0.0};
+    nf_memory_need need;
+    nf_memory_sample(2, nodes, nodes * cell.n_bonds / cell.n_basis, free_frac, shape,
+                     &need);
+    char keys[160];
+    snprintf(keys, sizeof keys, "network.layers = %lld, network.width_ratio = %g",
+             (long long)p->layers, p->width_ratio);
+    return nf_memory_check(&need, keys);
 }
 
 /* The clipped lattice: row r = (j - j_lo)*n_basis + b holds the nodes

@@ -50,9 +50,11 @@
 #include "lattice3d.h"
 
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "netfrac/memory.h"
 #include "netfrac/status.h"
 
 #define SQRT3     1.7320508075688772935
@@ -380,7 +382,21 @@ static int validate(const nf_lattice_params *p, double R[3][3], double *period) 
                         "a 3D sample may have",
                         (long long)p->layers, p->width_ratio, (long long)p->thickness,
                         est, MAX_NODES);
-    return NF_OK;
+    /* what it will need in memory, before anything is allocated */
+    double t_nodes = t0 + (p->z_faces == NF_Z_FREE ? a : 0.0);
+    double nodes = (w0 + 0.5 * a) * (h0 + 0.5 * a) * t_nodes / cell.area * cell.n_basis;
+    double free_frac = (double)(p->layers - 1) / (double)(p->layers + 1); /* not gripped */
+    double shape[3] = {w0, free_frac * h0, t_nodes};
+    nf_memory_need need;
+    nf_memory_sample(3, nodes, nodes * cell.n_bonds / cell.n_basis, free_frac, shape,
+                     &need);
+    char keys[200];
+    snprintf(keys, sizeof keys,
+             "network.layers = %lld, network.width_ratio = %g, network.thickness = %lld "
+             "(network.lattice = %s)",
+             (long long)p->layers, p->width_ratio, (long long)p->thickness,
+             nf_lattice_name(p->kind));
+    return nf_memory_check(&need, keys);
 }
 
 /* The sites of the box: the placed lattice, its nodes hashed by (cell,

@@ -95,8 +95,18 @@ typedef struct nf_coarse_leaf {
     int level;
     int64_t i, j;
 } nf_coarse_leaf;
+/* What a tree's leaves will cost once filled (nf_memory_sample): the check
+ * runs before the tree is stored (its leaves counted, up to what the memory
+ * allows) and again on the balanced tree; NF_EINVAL names `keys`. */
+typedef struct nf_coarse_budget {
+    int dim;
+    double nodes_per_leaf, strands_per_node;
+    double extra_bytes; /* the builder's own arrays beyond the network [bytes] */
+    const char *keys;   /* the keys and values that set the size */
+} nf_coarse_budget;
 int nf_coarse_square_leaves(double W, double H, double tipx, double tipy,
-                            const nf_coarse_params *cp, nf_coarse_leaf **out, int64_t *n);
+                            const nf_coarse_params *cp, const nf_coarse_budget *budget,
+                            nf_coarse_leaf **out, int64_t *n);
 
 /* nf_coarse_build for the 3D lattices (coarse3d.c): a periodic slab one
  * cube cell thick, coarse-grained in x and y. simple_cubic and bcc; NF_EINVAL

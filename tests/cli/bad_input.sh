@@ -9,6 +9,10 @@ tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 pass=0
 failed=0
+WRAP=""   # a command to run netfrac under (limited: a 2 GB address space)
+MAX_MS="" # if set: the refusal must come within this many milliseconds
+EXIT=""   # if set: the exit code expected
+limited() { (ulimit -v 2000000 && "$@"); }
 
 # expect NAME KEY VALUE -- ARGS...: `netfrac run ARGS --out DIR` must fail
 # with KEY and VALUE in stderr and leave no DIR/results.json.
@@ -16,9 +20,13 @@ expect() {
     local name=$1 key=$2 value=$3
     shift 4
     local out="$tmp/out_$name" why=""
-    "$NF" run "$@" --out "$out" >"$tmp/stdout" 2>"$tmp/stderr"
+    local t0=$(date +%s%N)
+    $WRAP "$NF" run "$@" --out "$out" >"$tmp/stdout" 2>"$tmp/stderr"
     local rc=$?
+    local ms=$((($(date +%s%N) - t0) / 1000000))
     [ "$rc" -ne 0 ] || why="exit code 0"
+    [ -z "$MAX_MS" ] || [ "$ms" -le "$MAX_MS" ] || why="${why:+$why; }took $ms ms (> $MAX_MS)"
+    [ -z "$EXIT" ] || [ "$rc" -eq "$EXIT" ] || why="${why:+$why; }exit $rc, not $EXIT"
     grep -qF -- "$key" "$tmp/stderr" || why="${why:+$why; }stderr lacks '$key'"
     grep -qF -- "$value" "$tmp/stderr" || why="${why:+$why; }stderr lacks '$value'"
     [ ! -e "$out/results.json" ] || why="${why:+$why; }$out/results.json exists"
@@ -105,6 +113,36 @@ for f in ran log.txt; do
         echo "FAIL  petsc options: $tmp/$f was written"
     fi
 done
+
+# memory: a sample that cannot fit is refused before it is built, with the
+# keys, the estimate and the limit (under a 2 GB address space, so that a
+# regression fails at once instead of filling the machine's memory)
+WRAP=limited MAX_MS=3000 EXIT=2
+expect memory_wide_2d     "network.width_ratio = 1e+06" "refused before building it" -- \
+                                                              --set network.width_ratio=1e6
+expect memory_thick_3d    "network.thickness = 100000" "GB of the address-space limit (ulimit -v)" -- \
+                                                              --set network.lattice=bcc --set network.thickness=100000 \
+                                                              --set network.layers=4
+expect memory_coarse_wide "network.width_ratio = 1e+06 with network.coarse = auto" \
+                                                              "refused before building it" -- \
+                                                              --set network.coarse=auto --set network.width_ratio=1e6
+expect memory_coarse_grid "network.layers = 100000" "grid of sites" -- --set network.coarse=auto \
+                                                              --set network.lattice=bcc --set network.layers=100000
+WRAP="" MAX_MS="" EXIT=""
+# ... while what is built coarse-grained is judged by its own size: the
+# 4,000-layer reference (29,171 nodes for 28 million) gets past the build
+# under the same limit (and stops at once: no rupture below h/h0 = 1.02)
+limited "$NF" run --set network.coarse=auto --set network.layers=4000 \
+    --set solver.h_max_over_h0=1.02 --out "$tmp/ref" >/dev/null 2>"$tmp/stderr"
+rc=$?
+if [ "$rc" -eq 3 ] && grep -q "no rupture" "$tmp/stderr"; then
+    pass=$((pass + 1))
+    echo "ok    memory_coarse_reference (exit 3, built)"
+else
+    failed=$((failed + 1))
+    echo "FAIL  memory_coarse_reference: exit $rc"
+    sed 's/^/      stderr: /' "$tmp/stderr"
+fi
 
 echo "$pass passed, $failed failed"
 [ "$failed" -eq 0 ]
