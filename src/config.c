@@ -191,14 +191,14 @@ static const key_def keys[] = {
     KE("network", "coarse", coarse_mode, "off", coarse_names,
        "coarse-grain far from the crack tip (angle 0; 3D: one periodic cell thick)"),
     KDA("network", "coarse_fine_radius", coarse.fine_radius, "L0", GE(1),
-        "coarse: half-size of the fully resolved box around the crack tip (not "
-        "given: 24; strands stiffening over 100-fold: 96, bcc/diamond 48, honeycomb "
-        "24)"),
+        "coarse: half-size of the fully resolved box around the crack tip, >= 24 "
+        "(validated; not given: 24; strands stiffening over 100-fold: 96, bcc/diamond "
+        "48, honeycomb 24)"),
     KDA("network", "coarse_level_width", coarse.level_width, "-", GE(2),
-        "coarse: cells of each level between transitions (not given: 8; strands "
-        "stiffening over 100-fold: 32, bcc/diamond and honeycomb 16)"),
+        "coarse: cells of each level between transitions, >= 8 (validated; not "
+        "given: 8; strands stiffening over 100-fold: 32, bcc/diamond and honeycomb 16)"),
     KI("network", "coarse_max_level", coarse.max_level, "12", "-", CC(0, 24),
-       "coarse: coarsest level (strand spacing 2^level L0)"),
+       "coarse: coarsest level (strand spacing 2^level L0), <= 12 (validated)"),
 
     KD("solver", "newton_tol", solver.newton_tol, "1e-10", "-", GT(0),
        "Newton stops when max|dx| < newton_tol * L0"),
@@ -873,6 +873,31 @@ int nf_case_validate(const nf_case *c) {
                 "diamond) has z faces; network.lattice = %s is 2D (remove the "
                 "key, or leave it periodic)",
                 z_faces_names[c->lattice.z_faces], lat);
+    }
+    /* coarse layouts only where they were checked against full networks and
+     * larger layouts (benchmarks §2: fine radius 24-192 L0, 8-32 cells per
+     * level, coarsest level 12): a finer grading gave alpha 0.773 for 0.696 at
+     * 64 layers (fine radius 1, width 2, level 24), +11 % and exit 0. The
+     * builders take any layout (tests of the coarse-graining itself). */
+    if (c->coarse_mode == NF_COARSE_AUTO) {
+        if (!isnan(c->coarse.fine_radius) && c->coarse.fine_radius < NF_COARSE_BASE_RADIUS)
+            return nf_error(NF_EINVAL,
+                            "network.coarse_fine_radius = '%g': below the layouts "
+                            "validated against full networks; allowed >= %g [L0] "
+                            "(doc/benchmarks.md §2)",
+                            c->coarse.fine_radius, NF_COARSE_BASE_RADIUS);
+        if (!isnan(c->coarse.level_width) && c->coarse.level_width < NF_COARSE_BASE_WIDTH)
+            return nf_error(NF_EINVAL,
+                            "network.coarse_level_width = '%g': below the layouts "
+                            "validated against full networks; allowed >= %g cells "
+                            "(doc/benchmarks.md §2)",
+                            c->coarse.level_width, NF_COARSE_BASE_WIDTH);
+        if (c->coarse.max_level > NF_COARSE_VALIDATED_LEVEL)
+            return nf_error(NF_EINVAL,
+                            "network.coarse_max_level = '%lld': above the layouts "
+                            "validated against full networks; allowed in [0, %d] "
+                            "(doc/benchmarks.md §2)",
+                            (long long)c->coarse.max_level, NF_COARSE_VALIDATED_LEVEL);
     }
     char unused[768];
     size_t used = 0;

@@ -45,7 +45,7 @@ if(NETFRAC_HAVE_PETSC AND MPIEXEC_EXECUTABLE)
   # coarse-grained: hanging nodes expand a strand over up to 16 terms
   add_test(NAME mpi_agree_coarse_direct COMMAND bash ${NF_MPI_AGREE}
     $<TARGET_FILE:netfrac> ${MPIEXEC_EXECUTABLE} 1e-8 direct --set network.coarse=auto
-    --set network.layers=64 --set network.coarse_fine_radius=8)
+    --set network.layers=64 --set network.coarse_fine_radius=24)
   # 3D: periodic z offsets and three coordinates per node reach the backend
   add_test(NAME mpi_agree_bcc_direct COMMAND bash ${NF_MPI_AGREE}
     $<TARGET_FILE:netfrac> ${MPIEXEC_EXECUTABLE} 1e-8 direct --set network.lattice=bcc

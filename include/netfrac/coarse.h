@@ -80,6 +80,10 @@ int nf_coarse_build(const nf_lattice_params *p, const nf_coarse_params *c,
 #define NF_COARSE_AUTO_STIFFENING 100.0
 #define NF_COARSE_BASE_RADIUS     24.0
 #define NF_COARSE_BASE_WIDTH      8.0
+/* the coarsest level of every layout checked (benchmarks §2); a case may not
+ * choose a layout finer-graded than the base one or coarser than this
+ * (nf_case_validate) */
+#define NF_COARSE_VALIDATED_LEVEL 12
 int nf_coarse_stiffening(const nf_strand *law);
 void nf_coarse_auto_layout(nf_lattice_kind kind, const nf_strand *law,
                            nf_coarse_params *c);

@@ -113,6 +113,16 @@ for f in ran log.txt; do
         echo "FAIL  petsc options: $tmp/$f was written"
     fi
 done
+# coarse layouts outside those validated against full networks (this one gave
+# alpha 0.773 for the full network's 0.696, exit 0)
+expect coarse_fine_radius network.coarse_fine_radius "'1': below the layouts validated" -- \
+                                                              --set network.coarse=auto --set network.coarse_max_level=24 \
+                                                              --set network.coarse_fine_radius=1 \
+                                                              --set network.coarse_level_width=2 --set network.layers=64
+expect coarse_level_width network.coarse_level_width "'4': below the layouts validated" -- \
+                                                              --set network.coarse=auto --set network.coarse_level_width=4
+expect coarse_max_level   network.coarse_max_level "'13': above the layouts validated" -- \
+                                                              --set network.coarse=auto --set network.coarse_max_level=13
 
 # memory: a sample that cannot fit is refused before it is built, with the
 # keys, the estimate and the limit (under a 2 GB address space, so that a
