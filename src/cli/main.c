@@ -194,7 +194,11 @@ static int int_opt(const char *cmd, const char *name, const char *text, long lon
     char *end;
     errno = 0;
     long long n = strtoll(text, &end, 10);
-    if (!text[0] || *end || errno == ERANGE || n < lo || n > hi)
+    /* digits only, with an optional '-': strtoll also skips leading blanks and
+       takes a '+' (' 5', '+5' were accepted) */
+    int plain = text[0] == '-' ? text[1] >= '0' && text[1] <= '9'
+                               : text[0] >= '0' && text[0] <= '9';
+    if (!plain || *end || errno == ERANGE || n < lo || n > hi)
         return usage_error(cmd, "%s '%s': expected an integer in [%lld, %lld]", name,
                            text, lo, hi);
     *v = n;

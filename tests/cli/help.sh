@@ -47,6 +47,10 @@ expect bad_points      2 "--points"              stderr -- strand --points 1
 # option, the value and the allowed range
 expect points_overflow 2 "--points '99999999999999999999': expected an integer in [2, 1000000]" \
     stderr -- strand --points 99999999999999999999
+expect points_blank    2 "--points ' 5': expected an integer in [2, 1000000]" \
+    stderr -- strand "--points= 5"
+expect points_plus     2 "--points '+5': expected an integer in [2, 1000000]" \
+    stderr -- strand --points +5
 expect points_too_many 2 "--points '1000001': expected an integer in [2, 1000000]" \
     stderr -- strand --points 1000001
 expect jobs_overflow   2 "--jobs '99999999999999999999': expected an integer in [1, 1024]" \
