@@ -80,6 +80,10 @@ int nf_coarse_build(const nf_lattice_params *p, const nf_coarse_params *c,
 #define NF_COARSE_AUTO_STIFFENING 100.0
 #define NF_COARSE_BASE_RADIUS     24.0
 #define NF_COARSE_BASE_WIDTH      8.0
+/* the coarsest level of every layout checked (benchmarks §2); a case may not
+ * choose a layout finer-graded than the base one or coarser than this
+ * (nf_case_validate) */
+#define NF_COARSE_VALIDATED_LEVEL 12
 int nf_coarse_stiffening(const nf_strand *law);
 void nf_coarse_auto_layout(nf_lattice_kind kind, const nf_strand *law,
                            nf_coarse_params *c);
@@ -95,8 +99,18 @@ typedef struct nf_coarse_leaf {
     int level;
     int64_t i, j;
 } nf_coarse_leaf;
+/* What a tree's leaves will cost once filled (nf_memory_sample): the check
+ * runs before the tree is stored (its leaves counted, up to what the memory
+ * allows) and again on the balanced tree; NF_EINVAL names `keys`. */
+typedef struct nf_coarse_budget {
+    int dim;
+    double nodes_per_leaf, strands_per_node;
+    double extra_bytes; /* the builder's own arrays beyond the network [bytes] */
+    const char *keys;   /* the keys and values that set the size */
+} nf_coarse_budget;
 int nf_coarse_square_leaves(double W, double H, double tipx, double tipy,
-                            const nf_coarse_params *cp, nf_coarse_leaf **out, int64_t *n);
+                            const nf_coarse_params *cp, const nf_coarse_budget *budget,
+                            nf_coarse_leaf **out, int64_t *n);
 
 /* nf_coarse_build for the 3D lattices (coarse3d.c): a periodic slab one
  * cube cell thick, coarse-grained in x and y. simple_cubic and bcc; NF_EINVAL
