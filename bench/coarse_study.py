@@ -14,6 +14,10 @@ Common options: --netfrac build/netfrac --out bench/out/coarse --lattices ...
 The honeycomb: --lattices hexagonal (its full networks are slow: 80 layers take
   about 5 minutes, 160 layers most of an hour on this machine).
 
+Every run is started with --resume: one stopped by SIGTERM or SIGINT (or a
+session's end, after its last timed checkpoint) continues where it was when the
+same command is given again (with --reuse, finished runs are not rerun).
+
 validate: runs each case coarse (network.coarse = auto) and full; full results
   may be taken from a core_table.csv of bench/core_table.py (same cases, full
   networks) instead of rerunning them. Writes <out>_validate.{csv,md}.
@@ -66,7 +70,9 @@ def run(netfrac, outdir, sets, reuse=False):
                         r["rss_mb"] = int(line.split(":")[1]) / 1024
                 break
         return r
-    cmd = [netfrac, "run", "--out", outdir]
+    # --resume: a run killed earlier (a session's end, SIGTERM) continues from
+    # its checkpoint in outdir; without one it starts from the beginning
+    cmd = [netfrac, "run", "--out", outdir, "--resume"]
     for s in COMMON + THREADS + sets:
         cmd.append(s)
     t0 = time.time()
@@ -81,7 +87,7 @@ def run(netfrac, outdir, sets, reuse=False):
     if os.waitstatus_to_exitcode(status) != 0:
         return dict(outcome="failed: " + message, wall=wall, rss_mb=ru.ru_maxrss / 1024)
     r = json.load(open(os.path.join(outdir, "results.json")))["results"]
-    r["wall"] = wall
+    r["wall"] = r.get("wall_time_s", wall)  # netfrac's: includes the time before a resume
     r["rss_mb"] = ru.ru_maxrss / 1024
     return r
 
