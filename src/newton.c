@@ -35,10 +35,11 @@
  *    length when that lowers the energy: along a mechanism of strands at rest
  *    length the energy is quartic, and a Newton step goes a third of the way.
  *
- * A converged state that is not a minimum (the neutral shift does not
- * factorise) is left along its mode of negative curvature
- * (curvature_escape); if following that mode cannot lower the energy beyond
- * round-off, the state is kept as marginally stable (st->marginal).
+ * A state with a residual below tolerance that is not a minimum (the
+ * neutral shift does not factorise) is left along its mode of negative
+ * curvature (curvature_escape); if following that mode cannot lower the
+ * energy beyond round-off, the state is kept as marginally stable
+ * (st->marginal).
  *
  * This is the only implementation of the method: the energy, gradient and
  * Hessian, the factorisations and solves and the step measures are a
@@ -80,8 +81,8 @@
    lies at 1e-9 - 1e-5; methods.md §4). */
 #define FLOPPY_STEP 1e-5
 /* Leaving a saddle along its mode of negative curvature: bisections of the
-   shift (in log scale) between the neutral shift and the first that
-   factorises, inverse iterations on H + sigma I, and the energy fall (in
+   shift (in log scale) between the largest that failed and the first that
+   factorised, inverse iterations on H + sigma I, and the energy fall (in
    units of its round-off) that the quadratic model predicts for the first
    trial displacement along the mode. */
 #define MODE_BISECTIONS 6
@@ -246,8 +247,10 @@ static int shifted_step(nf_newton *nw, double dscale, double start, double *sigm
  * inverse iteration on H + sigma I, whose largest eigenvalue 1/(sigma +
  * lambda_min) belongs to that mode, gives v in nw->v and *lambda (relative
  * to dscale; >= 0 if the iteration did not find negative curvature). The
- * energy is then followed along +v and -v from a tiny displacement, doubled
- * while it falls, up to the trust region. *moved = 1 and x moved if that
+ * energy is then followed along +v and -v from the displacement where the
+ * quadratic model falls by MODE_FIRST_FALL round-offs, halved while the
+ * energy rises, then doubled while it does not, up to the trust region (its
+ * longest step is STRAND_STEP_MAX). *moved = 1 and x moved if that
  * lowers U by more than round-off; otherwise U is the lowest energy within
  * reach along the mode (the state is marginally stable: the negative
  * curvature is too weak to lower the energy measurably before the quartic
@@ -266,16 +269,20 @@ static int curvature_escape(nf_newton *nw, double *x, double U, double dscale,
     for (int b = 0; b < MODE_BISECTIONS && hi - lo > 0.25; b++) {
         double mid = 0.5 * (lo + hi);
         int posdef = 0;
+        double t0 = nf_clock();
         int rc = ops->factor(be, pow(10.0, mid) * dscale, &posdef);
         st->factorizations++;
+        st->t_factor += nf_clock() - t0;
         if (rc < 0) return rc;
         if (posdef) hi = mid;
         else lo = mid;
     }
     const double sigma = pow(10.0, hi) * dscale;
     int posdef = 0;
+    double t0 = nf_clock();
     int rc = ops->factor(be, sigma, &posdef);
     st->factorizations++;
+    st->t_factor += nf_clock() - t0;
     if (rc < 0) return rc;
     if (!posdef) return NF_OK;
     /* a deterministic start with a component along every mode */
@@ -294,7 +301,7 @@ static int curvature_escape(nf_newton *nw, double *x, double U, double dscale,
         for (int64_t k = 0; k < n; k++)
             v[k] *= inv;
         int failed = 0;
-        double t0 = nf_clock();
+        t0 = nf_clock();
         rc = ops->solve(be, v, w, &failed);
         st->t_solve += nf_clock() - t0;
         if (rc < 0) return rc;
@@ -326,7 +333,7 @@ static int curvature_escape(nf_newton *nw, double *x, double U, double dscale,
     double t_first = sqrt(2.0 * MODE_FIRST_FALL * noise / (-*lambda * dscale)) * ss;
     t_first = fmin(fmax(t_first, 1e-12 * STRAND_STEP_MAX), STRAND_STEP_MAX);
     double best = U, t_best = 0.0;
-    double t0 = nf_clock();
+    t0 = nf_clock();
     for (int sgn = -1; sgn <= 1; sgn += 2) {
         /* from t_first: halve while the energy rises beyond round-off (the
            quartic terms, or the rest of an inexact mode, already win), then
