@@ -661,9 +661,9 @@ done:
 
 enum { W_CSV, W_CASE, W_PNG, W_SVG, W_RESULTS, W_COUNT };
 
-int nf_decay_write(const char *dir, const nf_case *c, const nf_strand *law,
-                   const nf_puretest_result *pt, const nf_decay_result *r,
-                   const nf_decay_curve *cv) {
+static int write_files(const char *dir, const nf_case *c, const nf_strand *law,
+                       const nf_puretest_result *pt, const nf_decay_result *r,
+                       const nf_decay_curve *cv) {
     nf_io_temp *f = calloc(W_COUNT, sizeof *f);
     char base[NF_PATH_MAX] = "";
     char *text = NULL;
@@ -735,4 +735,27 @@ done:
     cJSON_free(text);
     cJSON_Delete(root);
     return rc;
+}
+
+typedef struct decay_files {
+    const nf_case *c;
+    const nf_strand *law;
+    const nf_puretest_result *pt;
+    const nf_decay_result *r;
+    const nf_decay_curve *cv;
+} decay_files;
+
+static int write_set(const char *stage, void *ctx) {
+    const decay_files *x = ctx;
+    return write_files(stage, x->c, x->law, x->pt, x->r, x->cv);
+}
+
+/* The files as one output set of command decay (io.h). */
+int nf_decay_write(const char *dir, const nf_case *c, const nf_strand *law,
+                   const nf_puretest_result *pt, const nf_decay_result *r,
+                   const nf_decay_curve *cv) {
+    if (!cv || cv->n < 2)
+        return nf_error(NF_EINVAL, "writing the decay results: no decay curve");
+    decay_files x = {c, law, pt, r, cv};
+    return nf_io_write_set(dir, "decay", "results.json", write_set, &x);
 }

@@ -341,8 +341,8 @@ static int w_input(FILE *fp, const void *c) {
     return nf_lammps_write_input(x->st, x->s, x->o, "network.data", "strand.table", fp);
 }
 
-int nf_lammps_export(const char *dir, const nf_state *st, const nf_strand *s,
-                     const nf_lammps_options *o, const char *title) {
+static int export_files(const char *dir, const nf_state *st, const nf_strand *s,
+                        const nf_lammps_options *o, const char *title) {
     static const char *const names[3] = {"network.data", "strand.table", "in.minimize"};
     int (*const writers[3])(FILE *, const void *) = {w_data, w_table, w_input};
     char tmp[3][NF_PATH_MAX], final[3][NF_PATH_MAX];
@@ -373,4 +373,26 @@ fail:
         if (renamed[i]) unlink(final[i]);
     }
     return rc;
+}
+
+typedef struct export_set {
+    const nf_state *st;
+    const nf_strand *s;
+    const nf_lammps_options *o;
+    const char *title;
+} export_set;
+
+static int write_set(const char *stage, void *ctx) {
+    const export_set *x = ctx;
+    return export_files(stage, x->st, x->s, x->o, x->title);
+}
+
+/* The three files as one output set of command export-lammps (io.h). */
+int nf_lammps_export(const char *dir, const nf_state *st, const nf_strand *s,
+                     const nf_lammps_options *o, const char *title) {
+    if (!st || !st->net || !st->x)
+        return nf_error(NF_EINVAL, "LAMMPS export: no network state");
+    NF_TRY(check_options(o)); /* before the folder is claimed */
+    export_set x = {st, s, o, title};
+    return nf_io_write_set(dir, "export-lammps", "in.minimize", write_set, &x);
 }

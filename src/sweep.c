@@ -966,11 +966,26 @@ static int write_atomic(const char *path, const char *text, size_t len) {
     if (fd < 0) return nf_error(NF_EIO, "cannot write '%s': %s", path, strerror(errno));
     fchmod(fd, 0644);
     int rc = len ? append_line(fd, tmp, text, len) : NF_OK;
+    if (rc >= 0 && fsync(fd) != 0) /* whole after a crash */
+        rc = nf_error(NF_EIO, "cannot write '%s': %s", path, strerror(errno));
     if (close(fd) != 0 && rc >= 0) rc = nf_error(NF_EIO, "cannot write '%s'", path);
     if (rc >= 0 && rename(tmp, path) != 0)
         rc = nf_error(NF_EIO, "cannot rename '%s' to '%s': %s", tmp, path,
                       strerror(errno));
-    if (rc < 0) unlink(tmp);
+    if (rc < 0) {
+        unlink(tmp);
+        return rc;
+    }
+    /* the rename itself persists: flush the folder */
+    char dir[NF_PATH_MAX];
+    snprintf(dir, sizeof dir, "%s", path);
+    char *slash = strrchr(dir, '/');
+    if (slash) *slash = '\0';
+    int dfd = open(slash ? dir : ".", O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+    if (dfd < 0 || (fsync(dfd) != 0 && errno != EINVAL))
+        rc = nf_error(NF_EIO, "cannot flush the folder of '%s': %s", path,
+                      strerror(errno));
+    if (dfd >= 0) close(dfd);
     return rc;
 }
 
@@ -1088,19 +1103,24 @@ typedef struct worker {
     double t_start;
 } worker;
 
-/* Remove the files (not directories) of a case directory: a clean rerun. */
-static void clear_dir(const char *dir) {
+/* Remove the files (not directories) of a case directory: a clean rerun.
+ * A file that cannot be removed is an error (it would mix with the rerun). */
+static int clear_dir(const char *dir) {
     DIR *d = opendir(dir);
-    if (!d) return;
+    if (!d) return nf_error(NF_EIO, "cannot read '%s': %s", dir, strerror(errno));
     struct dirent *e;
     char p[NF_PATH_MAX];
-    while ((e = readdir(d))) {
+    int rc = NF_OK;
+    while (rc >= 0 && (e = readdir(d))) {
         if (!strcmp(e->d_name, ".") || !strcmp(e->d_name, "..")) continue;
         if (snprintf(p, sizeof p, "%s/%s", dir, e->d_name) >= (int)sizeof p) continue;
         struct stat st;
-        if (lstat(p, &st) == 0 && !S_ISDIR(st.st_mode)) unlink(p);
+        if (lstat(p, &st) == 0 && !S_ISDIR(st.st_mode) && unlink(p) != 0 &&
+            errno != ENOENT)
+            rc = nf_error(NF_EIO, "cannot remove '%s': %s", p, strerror(errno));
     }
     closedir(d);
+    return rc;
 }
 
 static int launch(const nf_sweep *sw, const nf_sweep_options *opt, int64_t index,
@@ -1110,7 +1130,9 @@ static int launch(const nf_sweep *sw, const nf_sweep_options *opt, int64_t index
         (int)sizeof dir - 16)
         return nf_error(NF_EIO, "output path '%s' too long", opt->out_dir);
     NF_TRY(nf_io_mkdir_p(dir));
-    clear_dir(dir);
+    NF_TRY(clear_dir(dir));
+    /* the worker's folder: netfrac run's (its set goes beside input.ini) */
+    NF_TRY(nf_io_set_adopt(dir, "run"));
     if (!join(ini, sizeof ini, dir, "/input.ini") ||
         !join(log, sizeof log, dir, "/log.txt"))
         return nf_error(NF_EIO, "output path '%s' too long", dir);
@@ -1253,6 +1275,8 @@ int nf_sweep_run(const nf_sweep *sw, const nf_sweep_options *opt, nf_sweep_summa
         !join(csv, sizeof csv, opt->out_dir, "/results.csv") ||
         !join(lock, sizeof lock, opt->out_dir, "/.sweep.lock"))
         return nf_error(NF_EIO, "output path '%s' too long", opt->out_dir);
+    nf_io_set own; /* a folder of other files is refused; the manifest stays */
+    NF_TRY(nf_io_set_claim(&own, opt->out_dir, "sweep"));
     NF_TRY(nf_io_mkdir_p(cases));
     if ((rc = regular_or_absent(lock)) < 0) return rc;
     fd_lock = open(lock, O_RDWR | O_CREAT | O_NOFOLLOW | O_CLOEXEC, 0644);

@@ -21,6 +21,7 @@
 #include "netfrac/assembly.h"
 #include "netfrac/config.h"
 #include "netfrac/decay.h"
+#include "netfrac/io.h"
 #include "netfrac/lattice.h"
 #include "netfrac/newton.h"
 #include "netfrac/puretest.h"
@@ -361,6 +362,7 @@ static int count_entries(const char *dir, int *hidden) {
     if (!dp) return -1;
     for (struct dirent *e; (e = readdir(dp));) {
         if (!strcmp(e->d_name, ".") || !strcmp(e->d_name, "..")) continue;
+        if (!strcmp(e->d_name, NF_IO_MANIFEST)) continue; /* the set's manifest */
         n++;
         if (e->d_name[0] == '.') (*hidden)++;
     }
@@ -396,7 +398,7 @@ static void test_write_atomic(void **st) {
             break;
         }
         assert_int_equal(rc, NF_EIO);
-        if (n != 0) fail_msg("failure at file step %d left %d files", k, n);
+        if (n != 0 || hidden) fail_msg("failure at file step %d left %d files", k, n);
         assert_true(k < 50);
     }
     assert_int_equal(n, 5);
@@ -410,6 +412,8 @@ static void test_write_atomic(void **st) {
         assert_true(sb.st_size > 0);
         unlink(path);
     }
+    snprintf(path, sizeof path, "%s/%s", dir, NF_IO_MANIFEST);
+    assert_int_equal(unlink(path), 0); /* the set is listed */
     rmdir(dir);
     nf_decay_curve_free(&cv);
     nf_state_free(&crit);

@@ -1,7 +1,12 @@
 /* test_io.c - result files: results.json parses back with every required
  * name, the curves and strand CSVs have their headers and rows, no temporary
  * file survives, and every failure (unwritable directory, or a failure
- * injected at each file step) returns NF_EIO and leaves nothing (io.h). */
+ * injected at each file step) returns NF_EIO and leaves nothing (io.h).
+ * Output sets: a folder of other files is refused; a second run replaces the
+ * first as a set, and a failure at any step of it leaves the first set whole
+ * or no set, never a mix; a run without an answer removes the previous set;
+ * a swap killed half-way and its staging folder are cleaned by the next run;
+ * a manifest naming a path outside its folder is refused. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -44,6 +49,7 @@ static int count_entries(const char *dir, int *hidden) {
     if (!d) return -1;
     while ((e = readdir(d))) {
         if (!strcmp(e->d_name, ".") || !strcmp(e->d_name, "..")) continue;
+        if (!strcmp(e->d_name, NF_IO_MANIFEST)) continue; /* counted apart */
         n++;
         if (hidden && e->d_name[0] == '.') (*hidden)++;
     }
@@ -59,9 +65,19 @@ static void empty_dir(const char *dir) {
     while ((e = readdir(d))) {
         if (!strcmp(e->d_name, ".") || !strcmp(e->d_name, "..")) continue;
         snprintf(path, sizeof path, "%s/%s", dir, e->d_name);
-        remove(path);
+        if (remove(path) != 0) { /* a staging folder */
+            empty_dir(path);
+            rmdir(path);
+        }
     }
     closedir(d);
+}
+
+/* 1 if dir holds the netfrac manifest. */
+static int has_manifest(const char *dir) {
+    char path[512];
+    snprintf(path, sizeof path, "%s/%s", dir, NF_IO_MANIFEST);
+    return access(path, F_OK) == 0;
 }
 
 static char *slurp(const char *path) {
@@ -315,8 +331,194 @@ static void test_injected_failures(void **state) {
     }
     nf__io_fail_at = 0;
     assert_true(k < 100);
-    assert_int_equal(failures, 12); /* 4 files x (create, close, rename) */
+    assert_true(failures >= 12); /* 4 files x (create, close, rename), and the set */
     assert_int_equal(count_entries(f->dir, NULL), 4);
+    assert_true(has_manifest(f->dir));
+}
+
+/* ---- output sets ---------------------------------------------------------------- */
+
+/* gamma0 in DIR/results.json, or NAN without one. */
+static double results_gamma0(const char *dir) {
+    char path[512];
+    snprintf(path, sizeof path, "%s/results.json", dir);
+    char *text = slurp(path);
+    if (!text) return NAN;
+    cJSON *root = cJSON_Parse(text);
+    free(text);
+    cJSON *g = cJSON_GetObjectItemCaseSensitive(
+        cJSON_GetObjectItemCaseSensitive(root, "results"), "gamma0");
+    double v = cJSON_IsNumber(g) ? g->valuedouble : NAN;
+    cJSON_Delete(root);
+    return v;
+}
+
+static int exists_in(const char *dir, const char *name) {
+    char path[512];
+    snprintf(path, sizeof path, "%s/%s", dir, name);
+    return access(path, F_OK) == 0;
+}
+
+/* A folder of someone else's files is refused, naming --out and a file. */
+static void test_set_foreign(void **state) {
+    fixture *f = *state;
+    char path[512];
+    snprintf(path, sizeof path, "%s/thesis.tex", f->dir);
+    FILE *fp = fopen(path, "w");
+    assert_non_null(fp);
+    fputs("precious\n", fp);
+    fclose(fp);
+    nf_error_clear();
+    assert_int_equal(nf_io_write_run(f->dir, &f->c, f->s, &f->r, NULL, NULL, NULL),
+                     NF_EINVAL);
+    assert_non_null(strstr(nf_error_message(), "--out"));
+    assert_non_null(strstr(nf_error_message(), "thesis.tex"));
+    assert_int_equal(count_entries(f->dir, NULL), 1); /* nothing written */
+    assert_false(has_manifest(f->dir));
+    char *text = slurp(path);
+    assert_string_equal(text, "precious\n");
+    free(text);
+    /* an empty or missing folder is taken */
+    unlink(path);
+    assert_int_equal(nf_io_write_run(f->dir, &f->c, f->s, &f->r, NULL, NULL, NULL), NF_OK);
+    assert_true(has_manifest(f->dir));
+}
+
+/* A second set replaces the first; a failure at each of its steps leaves
+ * the first set whole or no set, never the new results.json beside the old
+ * curves, and no staging folder. */
+static void test_set_replace(void **state) {
+    fixture *f = *state;
+    int k, hidden, kept = 0, gone = 0;
+    for (k = 1; k < 200; k++) {
+        empty_dir(f->dir);
+        f->r.gamma0 = 1.25;
+        assert_int_equal(
+            nf_io_write_run(f->dir, &f->c, f->s, &f->r, &f->notched, &f->unnotched, NULL),
+            NF_OK);
+        f->r.gamma0 = 2.5;
+        nf__io_fail_at = k;
+        int rc = nf_io_write_run(f->dir, &f->c, f->s, &f->r, NULL, NULL, NULL);
+        nf__io_fail_at = 0;
+        int n = count_entries(f->dir, &hidden);
+        assert_int_equal(hidden, 0); /* no temporary, no staging folder */
+        assert_true(has_manifest(f->dir) == (n > 0)); /* no set: no manifest alone */
+        if (rc == NF_OK) break;
+        assert_int_equal(rc, NF_EIO);
+        if (n == 4) { /* the first set, whole */
+            assert_true(results_gamma0(f->dir) == 1.25);
+            assert_true(exists_in(f->dir, "notched.csv"));
+            kept++;
+        } else {
+            if (n != 0) fail_msg("failure at file step %d left %d files", k, n);
+            gone++;
+        }
+    }
+    assert_true(k < 200);
+    assert_true(kept > 0 && gone > 0); /* both before and during the swap */
+    assert_int_equal(count_entries(f->dir, NULL), 2); /* the second set */
+    assert_true(results_gamma0(f->dir) == 2.5);
+    assert_false(exists_in(f->dir, "notched.csv"));
+}
+
+/* A run that ends without an answer removes the previous set (its
+ * results.json first); a folder it made is removed with it. */
+static void test_set_no_answer(void **state) {
+    fixture *f = *state;
+    nf_io_set set;
+    assert_int_equal(
+        nf_io_write_run(f->dir, &f->c, f->s, &f->r, &f->notched, &f->unnotched, NULL),
+        NF_OK);
+    assert_int_equal(nf_io_set_claim(&set, f->dir, "run"), NF_OK);
+    assert_int_equal(nf_io_set_end(&set, 0), NF_OK);
+    assert_int_equal(count_entries(f->dir, NULL), 0);
+    assert_false(has_manifest(f->dir)); /* nothing else was there */
+    /* kept beside a file that is not the set's (a checkpoint) */
+    assert_int_equal(nf_io_write_run(f->dir, &f->c, f->s, &f->r, NULL, NULL, NULL), NF_OK);
+    assert_int_equal(nf_io_set_claim(&set, f->dir, "run"), NF_OK);
+    char path[512];
+    snprintf(path, sizeof path, "%s/checkpoint.bin", f->dir);
+    FILE *fp = fopen(path, "w");
+    assert_non_null(fp);
+    fclose(fp);
+    assert_int_equal(nf_io_set_end(&set, 0), NF_OK);
+    assert_int_equal(count_entries(f->dir, NULL), 1);
+    assert_false(exists_in(f->dir, "results.json"));
+    assert_true(has_manifest(f->dir)); /* the folder stays netfrac's */
+    /* a missing folder claimed and ended without a set is removed */
+    char sub[160];
+    snprintf(sub, sizeof sub, "%s/new", f->dir);
+    assert_int_equal(nf_io_set_claim(&set, sub, "run"), NF_OK);
+    assert_true(has_manifest(sub));
+    assert_int_equal(nf_io_set_end(&set, 0), NF_OK);
+    assert_true(access(sub, F_OK) != 0);
+}
+
+/* What a swap killed half-way leaves (a manifest of both sets, state
+ * replacing; a staging folder) is cleaned by the next run into the folder. */
+static void test_set_killed(void **state) {
+    fixture *f = *state;
+    char path[512];
+    assert_int_equal(nf_io_write_run(f->dir, &f->c, f->s, &f->r, NULL, NULL, NULL), NF_OK);
+    snprintf(path, sizeof path, "%s/%s", f->dir, NF_IO_MANIFEST);
+    FILE *fp = fopen(path, "w");
+    assert_non_null(fp);
+    fprintf(fp, "%s\ncommand run\nstate replacing\nmain results.json\n"
+                "file results.json\nfile case.ini\nfile notched.csv\n",
+            NF_IO_MANIFEST_HEADER);
+    fclose(fp);
+    snprintf(path, sizeof path, "%s/notched.csv", f->dir);
+    fp = fopen(path, "w");
+    fclose(fp);
+    snprintf(path, sizeof path, "%s/%sabc123", f->dir, NF_IO_STAGE_PREFIX);
+    assert_int_equal(mkdir(path, 0755), 0);
+    snprintf(path, sizeof path, "%s/%sabc123/critical.vtu", f->dir, NF_IO_STAGE_PREFIX);
+    fp = fopen(path, "w");
+    fclose(fp);
+    unlink(strcat(strcpy(path, f->dir), "/results.json")); /* killed before it */
+    f->r.gamma0 = 3.0;
+    assert_int_equal(nf_io_write_run(f->dir, &f->c, f->s, &f->r, NULL, NULL, NULL), NF_OK);
+    int hidden;
+    assert_int_equal(count_entries(f->dir, &hidden), 2);
+    assert_int_equal(hidden, 0);
+    assert_true(results_gamma0(f->dir) == 3.0);
+    char *text = slurp(strcat(strcpy(path, f->dir), "/" NF_IO_MANIFEST));
+    assert_non_null(strstr(text, "state complete\n"));
+    assert_null(strstr(text, "notched.csv"));
+    free(text);
+}
+
+/* A manifest that names a path (or is not a manifest) is refused, and
+ * nothing outside the folder is removed. */
+static void test_set_bad_manifest(void **state) {
+    fixture *f = *state;
+    char path[512], victim[512];
+    snprintf(victim, sizeof victim, "%s.victim", f->dir);
+    FILE *fp = fopen(victim, "w");
+    assert_non_null(fp);
+    fclose(fp);
+    static const char *const bodies[] = {"file ../x.victim\n", "file /etc/passwd\n",
+                                         "main .netfrac\n", "rm -rf\n"};
+    for (int i = 0; i < 4; i++) {
+        snprintf(path, sizeof path, "%s/%s", f->dir, NF_IO_MANIFEST);
+        fp = fopen(path, "w");
+        assert_non_null(fp);
+        fprintf(fp, "%s\ncommand run\n%s", NF_IO_MANIFEST_HEADER, bodies[i]);
+        fclose(fp);
+        nf_error_clear();
+        assert_int_equal(nf_io_write_run(f->dir, &f->c, f->s, &f->r, NULL, NULL, NULL),
+                         NF_EINVAL);
+        assert_non_null(strstr(nf_error_message(), "not a netfrac manifest"));
+        assert_int_equal(count_entries(f->dir, NULL), 0);
+    }
+    assert_int_equal(access(victim, F_OK), 0);
+    unlink(victim);
+    unlink(path);
+    /* a symbolic link in place of the manifest */
+    assert_int_equal(symlink("/etc/hostname", path), 0);
+    assert_int_equal(nf_io_write_run(f->dir, &f->c, f->s, &f->r, NULL, NULL, NULL),
+                     NF_EINVAL);
+    unlink(path);
 }
 
 /* ---- the strand table -----------------------------------------------------------------
@@ -374,6 +576,11 @@ int main(void) {
         cmocka_unit_test_setup_teardown(test_without_curves, setup, teardown),
         cmocka_unit_test_setup_teardown(test_unwritable, setup, teardown),
         cmocka_unit_test_setup_teardown(test_injected_failures, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_set_foreign, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_set_replace, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_set_no_answer, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_set_killed, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_set_bad_manifest, setup, teardown),
         cmocka_unit_test_setup_teardown(test_strand_csv, setup, teardown),
         cmocka_unit_test_setup_teardown(test_mkdir_p, setup, teardown),
     };

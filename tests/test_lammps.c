@@ -20,6 +20,7 @@
 #include <unistd.h>
 
 #include "netfrac/lammps.h"
+#include "netfrac/io.h"
 #include "netfrac/lattice.h"
 #include "netfrac/status.h"
 #include "netfrac/strand.h"
@@ -163,7 +164,8 @@ static void test_data_and_export(void **state) {
     struct dirent *e;
     int n = 0;
     while ((e = readdir(d)))
-        if (strcmp(e->d_name, ".") && strcmp(e->d_name, "..")) {
+        if (strcmp(e->d_name, ".") && strcmp(e->d_name, "..") &&
+            strcmp(e->d_name, NF_IO_MANIFEST)) { /* the set's manifest */
             assert_true(e->d_name[0] != '.');
             n++;
         }
@@ -182,9 +184,12 @@ static void test_data_and_export(void **state) {
         snprintf(f, sizeof f, "%s/%s", dir, names[i]);
         unlink(f);
     }
+    snprintf(f, sizeof f, "%s/%s", dir, NF_IO_MANIFEST);
+    unlink(f);
     rmdir(dir);
     o.table_points = 5;
     assert_int_equal(nf_lammps_export("/tmp", &st, s, &o, "t"), NF_EINVAL);
+    assert_non_null(strstr(nf_error_message(), "5 points"));
     nf_network_destroy(&net);
     nf_strand_destroy(&s);
 }

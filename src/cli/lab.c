@@ -160,12 +160,36 @@ static int number_opt(const char *cmd, const char *name, const char *text, doubl
 
 /* ---- outputs -------------------------------------------------------------- */
 
+/* The files of one command, written into the staging folder of an output
+ * set (io.h) and swapped into --out together. */
 typedef struct outset {
-    const char *dir;
+    const char *dir; /* the staging folder */
     nf_io_temp t[MAX_FILES];
     int n;
     char plot[NF_PATH_MAX]; /* plot base path written (PNG, SVG) or "" */
+    nf_io_set set;
 } outset;
+
+/* Claim out for command and stage its files (o->dir: the staging folder). */
+static int out_begin(outset *o, const char *out, const char *command) {
+    NF_TRY(nf_io_set_claim(&o->set, out, command));
+    int rc = nf_io_set_stage(&o->set);
+    if (rc < 0) {
+        nf_io_set_end(&o->set, 1);
+        return rc;
+    }
+    o->dir = o->set.stage;
+    return NF_OK;
+}
+
+/* A command that ends without its result removes the previous set in out
+ * (io.h), so that no earlier result stands for it. Returns code. */
+static int end_out(nf_io_set *out, int code) {
+    int rc = nf_io_set_end(out, code == 0 || code == 2); /* 2: input refused */
+    if (rc < 0 && code == 0) return fail(rc);
+    if (rc < 0) fprintf(stderr, "netfrac: error: %s\n", nf_error_message());
+    return code;
+}
 
 static int out_open(outset *o, const char *name, FILE **fp) {
     if (o->n >= MAX_FILES) return nf_error(NF_EINTERNAL, "too many output files");
@@ -187,17 +211,16 @@ static int out_json(outset *o, const char *name, cJSON *root) {
     return rc;
 }
 
-/* Rename every file into place; on failure remove what was renamed. */
-static int out_commit(outset *o) {
-    for (int i = 0; i < o->n; i++) {
-        int rc = nf_io_temp_commit(&o->t[i]);
-        if (rc < 0) {
-            for (int j = 0; j < o->n; j++)
-                nf_io_temp_discard(&o->t[j]);
-            return rc;
-        }
-    }
-    return NF_OK;
+/* Rename every file into place in the staging folder, then swap the set in
+ * (main_file last); on failure nothing of it stays. */
+static int out_commit(outset *o, const char *main_file) {
+    int rc = NF_OK;
+    for (int i = 0; i < o->n && rc >= 0; i++)
+        rc = nf_io_temp_commit(&o->t[i]);
+    if (rc >= 0) rc = nf_io_set_commit(&o->set, main_file);
+    o->n = 0, o->plot[0] = '\0'; /* in the set, or gone with the staging folder */
+    int rc2 = nf_io_set_end(&o->set, 1);
+    return rc < 0 ? rc : rc2;
 }
 
 static void out_discard(outset *o) {
@@ -212,6 +235,7 @@ static void out_discard(outset *o) {
         unlink(p);
         o->plot[0] = '\0';
     }
+    nf_io_set_end(&o->set, 1); /* the staging folder goes */
 }
 
 /* The case with its strand replaced by the m-FJC law (K1, K2, Lx, L0, f_f),
@@ -267,7 +291,7 @@ static int cmd_fit_strand_files(const char *dir, const nf_case *c, const nf_case
                                 const nf_strand *table, const nf_strand *fitted,
                                 const nf_measured *m, int64_t i0, int64_t n,
                                 const nf_strandfit_result *r, int fit_L0) {
-    outset o = {.dir = dir};
+    outset o = {0};
     nf_strand_info ti, fi;
     nf_strand_get_info(table, &ti);
     nf_strand_get_info(fitted, &fi);
@@ -311,7 +335,7 @@ static int cmd_fit_strand_files(const char *dir, const nf_case *c, const nf_case
     nf_io_json_derived(root, fitted, &oom);
     rc = oom ? nf_error(NF_ENOMEM, "writing fit.json: out of memory") : NF_OK;
     FILE *fp = NULL;
-    if (rc == NF_OK) rc = nf_io_mkdir_p(dir);
+    if (rc == NF_OK) rc = out_begin(&o, dir, "fit-strand");
     if (rc == NF_OK) rc = out_json(&o, "fit.json", root);
     if (rc == NF_OK) rc = out_open(&o, "fit.csv", &fp);
     if (rc == NF_OK) {
@@ -351,11 +375,11 @@ static int cmd_fit_strand_files(const char *dir, const nf_case *c, const nf_case
         if (rc == NF_OK) rc = nf_plot_note(p, 0.04, 0.63, note);
     }
     if (rc == NF_OK) {
-        snprintf(o.plot, sizeof o.plot, "%s/fit", dir);
+        snprintf(o.plot, sizeof o.plot, "%s/fit", o.dir);
         rc = nf_plot_write(p, o.plot);
     }
     nf_plot_destroy(&p);
-    if (rc == NF_OK) rc = out_commit(&o);
+    if (rc == NF_OK) rc = out_commit(&o, "fit.json");
     if (rc < 0) out_discard(&o);
     cJSON_Delete(root);
     return rc;
@@ -368,6 +392,7 @@ int nf_cli_fit_strand(int argc, char **argv) {
     nf_case c, fc;
     nf_strand *table = NULL, *fitted = NULL;
     nf_measured m = {0};
+    nf_io_set out = {0}; /* --out, refused or owned before the fit */
     int code = parse("fit-strand", argc, argv, opts, 1, &a), rc;
     if (code || a.help) {
         if (!code && a.help) fputs(usage_fit_strand, stdout);
@@ -388,6 +413,7 @@ int nf_cli_fit_strand(int argc, char **argv) {
         goto failed;
     }
     if ((rc = make_strand(&c, &table)) < 0) goto failed;
+    if ((rc = nf_io_set_claim(&out, a.out, "fit-strand")) < 0) goto failed;
     nf_strand_info ti;
     nf_strand_get_info(table, &ti);
     rc = nf_measured_read(c.table_path, "strand.table", "length,force",
@@ -438,6 +464,7 @@ int nf_cli_fit_strand(int argc, char **argv) {
 failed:
     code = fail(rc);
 done:
+    code = end_out(&out, code);
     nf_measured_free(&m);
     nf_strand_destroy(&table);
     nf_strand_destroy(&fitted);
@@ -515,6 +542,7 @@ int nf_cli_identify(int argc, char **argv) {
     cJSON *root = NULL;
     nf_plot *p = NULL;
     outset o = {0};
+    nf_io_set out = {0}; /* --out, refused or owned before the fit */
     int code = parse("identify", argc, argv, opts, 2, &a), rc = NF_OK;
     if (code || a.help) {
         if (!code && a.help) fputs(usage_identify, stdout);
@@ -537,6 +565,7 @@ int nf_cli_identify(int argc, char **argv) {
         goto done;
     }
     if ((rc = load_case(a.pos[0], &a, &c)) < 0) goto failed;
+    if ((rc = nf_io_set_claim(&out, a.out, "identify")) < 0) goto failed;
     if (!nf_case_is_given(&c, "strand.L0") || !nf_case_is_given(&c, "strand.f_f")) {
         rc = nf_error(NF_EINVAL,
                       "strand.%s = (not given): identify needs strand.L0 (the lattice "
@@ -679,9 +708,8 @@ int nf_cli_identify(int argc, char **argv) {
         rc = nf_error(NF_ENOMEM, "writing identify.json: out of memory");
         goto failed;
     }
-    o.dir = a.out;
     FILE *fp = NULL;
-    if ((rc = nf_io_mkdir_p(a.out)) < 0 ||
+    if ((rc = out_begin(&o, a.out, "identify")) < 0 ||
         (rc = out_json(&o, "identify.json", root)) < 0 ||
         (rc = out_open(&o, "identify.csv", &fp)) < 0)
         goto failed;
@@ -733,8 +761,9 @@ int nf_cli_identify(int argc, char **argv) {
         snprintf(note, sizeof note, "rms residual %.2g of max s", r.rms_rel);
         if ((rc = nf_plot_note(p, 0.04, 0.63, note)) < 0) goto failed;
     }
-    snprintf(o.plot, sizeof o.plot, "%s/identify", a.out);
-    if ((rc = nf_plot_write(p, o.plot)) < 0 || (rc = out_commit(&o)) < 0) goto failed;
+    snprintf(o.plot, sizeof o.plot, "%s/identify", o.dir);
+    if ((rc = nf_plot_write(p, o.plot)) < 0 || (rc = out_commit(&o, "identify.json")) < 0)
+        goto failed;
     printf("netfrac %s identify: %s on the %s lattice (L0 = %.6g), %lld points to h/h0 = "
            "%.4g\n",
            NF_VERSION, a.pos[1], nf_lattice_name(c.lattice.kind), c.strand.L0,
@@ -769,6 +798,7 @@ failed:
     out_discard(&o);
     code = fail(rc);
 done:
+    code = end_out(&out, code);
     nf_plot_destroy(&p);
     cJSON_Delete(root);
     nf_curve_free(&sample);
@@ -835,6 +865,7 @@ int nf_cli_predict(int argc, char **argv) {
     nf_puretest_result res;
     cJSON *root = NULL;
     outset o = {0};
+    nf_io_set out = {0}; /* --out, refused or owned before the prediction */
     int code = parse("predict", argc, argv, opts, 1, &a), rc = NF_OK;
     if (code || a.help || table) {
         if (!code && a.help) fputs(usage_predict, stdout);
@@ -842,7 +873,8 @@ int nf_cli_predict(int argc, char **argv) {
         goto done;
     }
     if ((rc = load_case(a.n_pos ? a.pos[0] : NULL, &a, &c)) < 0 ||
-        (rc = make_strand(&c, &law)) < 0)
+        (rc = make_strand(&c, &law)) < 0 ||
+        (rc = nf_io_set_claim(&out, a.out, "predict")) < 0)
         goto failed;
     nf_prediction pr;
     double M = NAN;
@@ -910,10 +942,9 @@ int nf_cli_predict(int argc, char **argv) {
         rc = nf_error(NF_ENOMEM, "writing predict.json: out of memory");
         goto failed;
     }
-    o.dir = a.out;
-    if ((rc = nf_io_mkdir_p(a.out)) < 0 ||
+    if ((rc = out_begin(&o, a.out, "predict")) < 0 ||
         (rc = out_json(&o, "predict.json", root)) < 0 ||
-        (rc = write_case_ini(&o, &c)) < 0 || (rc = out_commit(&o)) < 0)
+        (rc = write_case_ini(&o, &c)) < 0 || (rc = out_commit(&o, "predict.json")) < 0)
         goto failed;
     printf("netfrac %s predict: case '%s' (%s lattice, %s strand)\n", NF_VERSION, c.name,
            nf_lattice_name(c.lattice.kind), nf_case_law_name(in.law));
@@ -955,6 +986,7 @@ failed:
     out_discard(&o);
     code = fail(rc);
 done:
+    code = end_out(&out, code);
     cJSON_Delete(root);
     nf_strand_destroy(&law);
     free(a.sets);

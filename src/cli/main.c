@@ -420,6 +420,19 @@ static int run_critical(const char *cmd, nf_case *c, nf_strand *s, nf_puretest_r
     return 0;
 }
 
+/* End the use of an output folder: a command that ended without its result
+ * (no answer, an error) removes the previous run's set, so that no earlier
+ * results.json stands for it; refused input (2) leaves it; one stopped by SIGINT / SIGTERM (130 / 143)
+ * leaves the previous set whole beside its checkpoint. Returns the exit code. */
+static int end_out(nf_io_set *out, int code) {
+    int keep = code == EXIT_RESULT || code == EXIT_USAGE || code == 128 + SIGINT ||
+               code == 128 + SIGTERM;
+    int rc = nf_io_set_end(out, keep);
+    if (rc < 0 && code == EXIT_RESULT) return fail(rc);
+    if (rc < 0) fprintf(stderr, "netfrac: error: %s\n", nf_error_message());
+    return code;
+}
+
 /* run: SIGTERM / SIGINT ask the test to write its checkpoint and stop at the
  * next load step; a second signal ends the process at once (the default). */
 static volatile sig_atomic_t stop_signal;
@@ -447,7 +460,8 @@ static int cmd_run(int argc, char **argv) {
     nf_curve notched = {0}, unnotched = {0};
     nf_state critical = {0};
     nf_checkpoint ck = {0};
-    int checkpoints = 0, made_out = 0; /* made_out: DIR did not exist */
+    nf_io_set out = {0};
+    int checkpoints = 0;
     int code = parse_args("run", argc, argv, 1, 1, OPT_RESUME, &a);
     if (code || a.help) {
         if (!code) fputs(usage_run, stdout);
@@ -464,10 +478,8 @@ static int cmd_run(int argc, char **argv) {
     if (rc >= 0) rc = make_strand(&c, &s);
     /* checkpoints (CHOLMOD: one process) go to the output directory */
     checkpoints = rc >= 0 && c.solver.backend == NF_BACKEND_CHOLMOD;
-    if (checkpoints) {
-        made_out = access(a.out, F_OK) != 0 && errno == ENOENT;
-        rc = nf_io_mkdir_p(a.out);
-    }
+    /* the output folder is refused or owned before the run (rank 0 writes) */
+    if (rc >= 0 && nf_petsc_rank() == 0) rc = nf_io_set_claim(&out, a.out, "run");
     if (rc < 0) {
         code =
             nf_petsc_rank() == 0 ? fail(rc) : (rc == NF_EINVAL ? EXIT_USAGE : EXIT_ERROR);
@@ -531,8 +543,7 @@ done:
         signal(SIGTERM, SIG_DFL);
         signal(SIGINT, SIG_DFL);
     }
-    if (made_out && code != EXIT_RESULT)
-        rmdir(a.out); /* made for the checkpoints; fails if anything is in it */
+    code = end_out(&out, code);
     nf_curve_free(&notched);
     nf_curve_free(&unnotched);
     nf_state_free(&critical);
@@ -551,6 +562,7 @@ static int cmd_decay(int argc, char **argv) {
     nf_decay_result dr;
     nf_decay_curve curve = {0};
     nf_state critical = {0};
+    nf_io_set out = {0};
     progress_ctx pc = progress_start(nf_petsc_rank() != 0);
     int code = parse_args("decay", argc, argv, 1, 1, 0, &a);
     if (code || a.help) {
@@ -559,6 +571,7 @@ static int cmd_decay(int argc, char **argv) {
     }
     int rc = load_case(&a, &c);
     if (rc >= 0) rc = make_strand(&c, &s);
+    if (rc >= 0 && nf_petsc_rank() == 0) rc = nf_io_set_claim(&out, a.out, "decay");
     if (rc >= 0) rc = nf_puretest_run(&c, s, &r, NULL, NULL, &critical, progress, &pc);
     if (pc.shown) fprintf(stderr, "\r\033[K");
     if (rc < 0) {
@@ -624,6 +637,7 @@ static int cmd_decay(int argc, char **argv) {
            a.out, a.out, a.out, a.out, a.out);
     code = EXIT_RESULT;
 done:
+    code = end_out(&out, code);
     nf_decay_curve_free(&curve);
     nf_state_free(&critical);
     nf_strand_destroy(&s);
@@ -1044,12 +1058,19 @@ static int cmd_fit(int argc, char **argv) {
     }
     if (plots) {
         char fig[NF_PATH_MAX];
-        rc = nf_io_mkdir_p(plots);
-        if (rc >= 0 && snprintf(fig, sizeof fig, "%s/collapse", plots) < (int)sizeof fig)
+        nf_io_set ps; /* the figures: one set in DIR */
+        rc = nf_io_set_claim(&ps, plots, "fit");
+        if (rc >= 0) rc = nf_io_set_stage(&ps);
+        if (rc >= 0 && snprintf(fig, sizeof fig, "%s/collapse", ps.stage) < (int)sizeof fig)
             rc = nf_figure_collapse(&d, lat, n_lat, fig);
         if (rc >= 0 &&
-            snprintf(fig, sizeof fig, "%s/alpha_loop", plots) < (int)sizeof fig)
+            snprintf(fig, sizeof fig, "%s/alpha_loop", ps.stage) < (int)sizeof fig)
             rc = nf_figure_alpha_loop(lat, n_lat, &loop, fig);
+        if (rc >= 0) rc = nf_io_set_commit(&ps, NULL);
+        if (ps.dir[0]) {
+            int rc2 = nf_io_set_end(&ps, rc >= 0);
+            if (rc >= 0) rc = rc2;
+        }
         if (rc < 0) {
             code = fail(rc);
             goto done;
@@ -1072,6 +1093,7 @@ static int cmd_figures(int argc, char **argv) {
     nf_puretest_result r;
     nf_curve notched = {0}, unnotched = {0};
     nf_state critical = {0};
+    nf_io_set out = {0};
     int code = parse_args("figures", argc, argv, 1, 1, 0, &a);
     if (code || a.help) {
         if (!code) fputs(usage_figures, stdout);
@@ -1079,21 +1101,25 @@ static int cmd_figures(int argc, char **argv) {
     }
     int rc = load_case(&a, &c);
     if (rc >= 0) rc = make_strand(&c, &s);
+    if (rc >= 0) rc = nf_io_set_claim(&out, a.out, "figures");
     if (rc < 0) {
         code = fail(rc);
         goto done;
     }
     code = run_critical("figures", &c, s, &r, &notched, &unnotched, &critical);
     if (code) goto done;
-    rc = nf_io_write_run(a.out, &c, s, &r, c.write_curves ? &notched : NULL,
-                         c.write_curves ? &unnotched : NULL,
-                         c.write_vtk ? &critical : NULL);
+    /* the run's files and the figures: one set */
+    rc = nf_io_set_stage(&out);
+    if (rc >= 0)
+        rc = nf_io_write_run_files(out.stage, &c, s, &r, c.write_curves ? &notched : NULL,
+                                   c.write_curves ? &unnotched : NULL,
+                                   c.write_vtk ? &critical : NULL);
     static const char *const names[4] = {"network_tip", "network", "loading",
                                          "strand_laws"};
     static const double ratios[6] = {1, 10, 100, 1e3, 1e4, 3e4};
     char fig[NF_PATH_MAX];
     for (int k = 0; k < 4 && rc >= 0; k++) {
-        if (snprintf(fig, sizeof fig, "%s/%s", a.out, names[k]) >= (int)sizeof fig) {
+        if (snprintf(fig, sizeof fig, "%s/%s", out.stage, names[k]) >= (int)sizeof fig) {
             rc = nf_error(NF_EINVAL, "--out '%s': path too long", a.out);
             break;
         }
@@ -1102,6 +1128,7 @@ static int cmd_figures(int argc, char **argv) {
              : k == 2 ? nf_figure_loading(&notched, &unnotched, &r, fig)
                       : nf_figure_strand_laws(s, ratios, 6, fig);
     }
+    if (rc >= 0) rc = nf_io_set_commit(&out, "results.json");
     if (rc < 0) {
         code = fail(rc);
         goto done;
@@ -1111,6 +1138,7 @@ static int cmd_figures(int argc, char **argv) {
     printf("figures: %s/{network_tip,network,loading,strand_laws}.{png,svg}\n", a.out);
     code = EXIT_RESULT;
 done:
+    code = end_out(&out, code);
     nf_curve_free(&notched);
     nf_curve_free(&unnotched);
     nf_state_free(&critical);
@@ -1125,6 +1153,7 @@ static int cmd_export_lammps(int argc, char **argv) {
     nf_strand *s = NULL;
     nf_puretest_result r;
     nf_state critical = {0};
+    nf_io_set out = {0};
     nf_lammps_options o;
     nf_lammps_options_default(&o);
     /* this command's own options first; the rest as for run */
@@ -1164,6 +1193,7 @@ static int cmd_export_lammps(int argc, char **argv) {
     if (!out_given) a.out = "lammps";
     int rc = load_case(&a, &c);
     if (rc >= 0) rc = make_strand(&c, &s);
+    if (rc >= 0) rc = nf_io_set_claim(&out, a.out, "export-lammps");
     if (rc < 0) {
         code = fail(rc);
         goto done;
@@ -1191,6 +1221,7 @@ static int cmd_export_lammps(int argc, char **argv) {
     printf("run: cd %s && lmp -in in.minimize\n", a.out);
     code = EXIT_RESULT;
 done:
+    code = end_out(&out, code);
     nf_state_free(&critical);
     nf_strand_destroy(&s);
     free(a.sets);

@@ -64,7 +64,7 @@ fi
 head -c 8 "$tmp/out/decay.png" | od -An -c | grep -q "P   N   G" && ok "decay.png is a PNG" \
     || bad "decay.png is not a PNG"
 grep -q "<svg" "$tmp/out/decay.svg" && ok "decay.svg is an SVG" || bad "decay.svg is not an SVG"
-ls -A "$tmp/out" | grep -q '^\.' && bad "temporary files left" || ok "no temporary files"
+ls -A "$tmp/out" | grep '^\.' | grep -qvx '\.netfrac' && bad "temporary files left" || ok "no temporary files (the .netfrac manifest only)"
 
 # the echoed case reruns
 if "$NF" decay "$tmp/out/case.ini" --out "$tmp/rerun" >/dev/null 2>"$tmp/stderr" &&

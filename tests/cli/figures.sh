@@ -26,7 +26,7 @@ for f in network_tip network loading strand_laws; do
     fi
 done
 [ -s "$tmp/f/results.json" ] && ok "figures also writes the run's results" || bad "results.json"
-ls -A "$tmp/f" | grep -q '^\.' && bad "temporary files left" || ok "no temporary files"
+ls -A "$tmp/f" | grep '^\.' | grep -qvx '\.netfrac' && bad "temporary files left" || ok "no temporary files (the .netfrac manifest only)"
 
 if "$NF" export-lammps --set network.layers=6 --out "$tmp/l" >"$tmp/out" 2>"$tmp/err"; then
     ok "export-lammps exits 0"

@@ -126,7 +126,7 @@ grep -q "resumed from .*(notched sample at" "$d.err2" && [ "$e1" -eq 143 ] && [ 
 d="$tmp/often"
 "$NF" run "${CASE[@]}" --set solver.checkpoint_every=1e-9 --out "$d" >/dev/null 2>"$d.err" \
     && same "$a/results.json" "$d/results.json" && [ ! -e "$d/checkpoint.bin" ] \
-    && [ -z "$(ls -A "$d" | grep '^\.')" ] \
+    && [ -z "$(ls -A "$d" | grep '^\.' | grep -vx '\.netfrac')" ] \
     && ok "checkpoints at every load step: the same result, no checkpoint or temporary left" \
     || { bad "checkpoints at every load step"; ls -A "$d"; show "$d.err"; }
 d="$tmp/often2"

@@ -40,7 +40,7 @@ head -1 "$tmp/out/notched.csv" | grep -qx "h,force,stretch_max" && ok "notched.c
     || bad "notched.csv header"
 head -1 "$tmp/out/unnotched.csv" | grep -qx "h,s" && ok "unnotched.csv header" \
     || bad "unnotched.csv header"
-ls -A "$tmp/out" | grep -q '^\.' && bad "temporary files left" || ok "no temporary files"
+ls -A "$tmp/out" | grep '^\.' | grep -qvx '\.netfrac' && bad "temporary files left" || ok "no temporary files (the .netfrac manifest only)"
 
 # the echoed case reruns (provenance): same key values
 if "$NF" strand "$tmp/out/case.ini" --points 11 >"$tmp/strand.csv" 2>"$tmp/stderr" &&

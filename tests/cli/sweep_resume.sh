@@ -98,6 +98,7 @@ INI
 tout="$tmp/two_out"
 id2=$("$NF" sweep "$tmp/two.ini" --list | sed -n 3p | cut -d' ' -f1)
 mkdir -p "$tout/cases/$id2/results.json"
+printf 'netfrac output set 1\ncommand sweep\nstate empty\n' >"$tout/.netfrac" # a sweep's folder
 "$NF" sweep "$tmp/two.ini" --out "$tout" --jobs 2 >"$tmp/t1.out" 2>"$tmp/t1.err"
 code=$?
 [ "$code" -eq 4 ] && grep -q "(1 ok, 1 failed)" "$tmp/t1.out" &&
@@ -135,6 +136,7 @@ grep -q "2 recorded earlier, 0 run now" "$tmp/t3.out" && ok "then nothing to do"
 for f in results.jsonl results.csv; do
     lout="$tmp/link_out_$f"
     mkdir -p "$lout"
+    printf 'netfrac output set 1\ncommand sweep\nstate empty\n' >"$lout/.netfrac" # a sweep's folder
     printf 'precious\n' >"$tmp/victim_$f"
     ln -s "$tmp/victim_$f" "$lout/$f"
     "$NF" sweep "$tmp/two.ini" --out "$lout" --jobs 2 >"$tmp/l.out" 2>"$tmp/l.err"
@@ -151,6 +153,7 @@ done
 # a torn last line in a linked file: not truncated through the link either
 printf 'precious' >"$tmp/victim_torn"
 mkdir -p "$tmp/link_torn"
+printf 'netfrac output set 1\ncommand sweep\nstate empty\n' >"$tmp/link_torn/.netfrac"
 ln -s "$tmp/victim_torn" "$tmp/link_torn/results.jsonl"
 "$NF" sweep "$tmp/two.ini" --out "$tmp/link_torn" >/dev/null 2>&1
 [ $? -eq 1 ] && [ "$(cat "$tmp/victim_torn")" = "precious" ] && [ -L "$tmp/link_torn/results.jsonl" ] \

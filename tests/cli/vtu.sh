@@ -47,7 +47,7 @@ if "$NF" run --set network.layers=6 --set output.curves=false --out "$tmp/out" \
     for f in critical.vtu notched.csv unnotched.csv; do
         [ ! -e "$tmp/out/$f" ] || stale="$stale $f"
     done
-    left=$(ls -A "$tmp/out" | grep -v -x -e results.json -e case.ini)
+    left=$(ls -A "$tmp/out" | grep -v -x -e results.json -e case.ini -e .netfrac)
     if [ -z "$stale" ] && [ -z "$left" ] && grep -Eq '"layers":[[:space:]]*6,' "$tmp/out/results.json"; then
         ok "a rerun into the same folder leaves one run's files"
     else
