@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # bad_input.sh - every bad input is refused: non-zero exit, a message on
-# stderr naming the key and the bad value, and no results.json.
+# stderr naming the key and the bad value, and no results.json; the same for
+# strand, decay, sweep, identify and fit-strand (expect_cmd: exit 2 unless
+# said, nothing written at all: no --out folder, nothing on stdout).
 # usage: bash bad_input.sh PATH/TO/netfrac TESTS/DATA/DIR
 set -u
 NF=${1:?usage: bad_input.sh NETFRAC DATA_DIR}
@@ -154,5 +156,77 @@ else
     sed 's/^/      stderr: /' "$tmp/stderr"
 fi
 
-echo "$pass passed, $failed failed"
+# expect_cmd NAME KEY VALUE CMD -- ARGS...: `netfrac CMD ARGS --out DIR`
+# (strand: no --out) must exit with $EXIT (default 2), name KEY and VALUE on
+# stderr, print nothing on stdout and leave no DIR
+expect_cmd() {
+    local name=$1 key=$2 value=$3 cmd=$4
+    shift 5
+    local out="$tmp/out_${cmd}_$name" why="" want=${EXIT:-2}
+    local o=(--out "$out")
+    [ "$cmd" = strand ] && o=()
+    "$NF" "$cmd" "$@" "${o[@]}" >"$tmp/stdout" 2>"$tmp/stderr"
+    local rc=$?
+    [ "$rc" -eq "$want" ] || why="exit $rc, not $want"
+    grep -qF -- "$key" "$tmp/stderr" || why="${why:+$why; }stderr lacks '$key'"
+    grep -qF -- "$value" "$tmp/stderr" || why="${why:+$why; }stderr lacks '$value'"
+    [ ! -s "$tmp/stdout" ] || why="${why:+$why; }stdout not empty"
+    [ ! -e "$out" ] || why="${why:+$why; }$out written: $(ls -A "$out" | tr '\n' ' ')"
+    if [ -z "$why" ]; then
+        pass=$((pass + 1))
+        echo "ok    $cmd $name (exit $rc)"
+    else
+        failed=$((failed + 1))
+        echo "FAIL  $cmd $name: $why"
+        sed 's/^/      stderr: /' "$tmp/stderr"
+    fi
+}
+EX=$(cd "$DATA/../../examples" && pwd)
+CURVE="$EX/data/pure_shear_measured_invented.csv"
+LAB="$EX/lab_identify.ini"
+TAB="$DATA/case_table.ini"
+printf '[sweep]\nstrand.L_f = 1, 2\n' >"$tmp/sw_ok.ini"
+printf '[sweep]\nstrand.foo = 1, 2\n' >"$tmp/sw_unknown.ini"
+printf '[sweep]\nstrand.L_f = lin(1,2,0)\n' >"$tmp/sw_lin0.ini"
+printf '[sweep]\nstrand.L_f = log(-1,2,3)\n' >"$tmp/sw_logneg.ini"
+printf '[sweep]\nnetwork.lattice = square, kagome\n' >"$tmp/sw_lattice.ini"
+printf '[base]\nstrand.L0 = -1\n[sweep]\nstrand.L_f = 1, 2\n' >"$tmp/sw_base.ini"
+printf 'h,force\n1,2\n' >"$tmp/short.csv"
+
+expect_cmd points_one      --points "'1'"              strand -- --points 1
+expect_cmd points_text     --points "'abc'"            strand -- --points abc
+expect_cmd points_huge     --points "'1000001'"        strand -- --points 1000001
+expect_cmd law_unknown     strand.law "'foo'"          strand -- --set strand.law=foo
+expect_cmd K1_negative     strand.K1 "'-1'"            strand -- --set strand.K1=-1
+expect_cmd option_unknown  --bogus "netfrac strand"    strand -- --bogus
+expect_cmd step_min_zero   decay.step_min "'0'"        decay -- --set decay.step_min=0
+expect_cmd stiffness_neg   decay.stiffness "'-1'"      decay -- --set decay.stiffness=-1
+expect_cmd key_unknown     decay.foo "valid keys in [decay]" decay -- --set decay.foo=1
+expect_cmd step_max_text   decay.step_max "'abc'"      decay -- --set decay.step_max=abc
+expect_cmd key_unknown     strand.foo sw_unknown.ini   sweep -- "$tmp/sw_unknown.ini"
+expect_cmd lin_n_zero      strand.L_f "n = '0'"        sweep -- "$tmp/sw_lin0.ini"
+expect_cmd log_negative    strand.L_f "log(-1,2,3)"    sweep -- "$tmp/sw_logneg.ini"
+expect_cmd lattice_unknown network.lattice "'kagome'"  sweep -- "$tmp/sw_lattice.ini"
+expect_cmd section_unknown "[base]" base.strand.L0     sweep -- "$tmp/sw_base.ini"
+expect_cmd jobs_zero       --jobs "'0'"                sweep -- "$tmp/sw_ok.ini" --jobs 0
+expect_cmd jobs_huge       --jobs "'2000'"             sweep -- "$tmp/sw_ok.ini" --jobs 2000
+EXIT=1 expect_cmd file_missing "sweep file" nowhere.ini sweep -- "$tmp/nowhere.ini"
+expect_cmd w0_negative     --w0 "'-1'"                 identify -- "$LAB" "$CURVE" --w0 -1
+expect_cmd w0_text         --w0 "'abc'"                identify -- "$LAB" "$CURVE" --w0 abc
+expect_cmd h0_zero         --h0 "'0'"                  identify -- "$LAB" "$CURVE" --w0 100 --h0 0
+expect_cmd model_unknown   --model "'foo'"             identify -- "$LAB" "$CURVE" --w0 100 --model foo
+expect_cmd length_unit_neg --length-unit "'-2'"        identify -- "$LAB" "$CURVE" --w0 100 --length-unit -2
+expect_cmd force_unit_inf  --force-unit "'inf'"        identify -- "$LAB" "$CURVE" --w0 100 --force-unit inf
+expect_cmd curve_short     short.csv "1 data rows"     identify -- "$LAB" "$tmp/short.csv" --w0 100
+expect_cmd curve_device    /dev/zero "not a regular file" identify -- "$LAB" /dev/zero --w0 100
+expect_cmd f_f_negative    strand.f_f "'-1'"           identify -- "$LAB" "$CURVE" --w0 100 --set strand.f_f=-1
+EXIT=1 expect_cmd curve_missing nowhere.csv "cannot open" identify -- "$LAB" "$tmp/nowhere.csv" --w0 100
+expect_cmd law_not_table   strand.law mfjc             fit-strand -- "$TAB" --set strand.law=mfjc
+expect_cmd table_malformed strand.table "line 4"       fit-strand -- "$TAB" --set "strand.table=$DATA/strand_malformed.csv"
+expect_cmd table_few       strand.table "3 data rows"  fit-strand -- "$TAB" --set "strand.table=$DATA/strand_few.csv"
+expect_cmd unit_zero       strand.table_length_unit "'0'" fit-strand -- "$TAB" --set strand.table_length_unit=0
+expect_cmd option_unknown  --bogus "unknown option"    fit-strand -- "$TAB" --bogus
+EXIT=1 expect_cmd table_missing strand.table "cannot open" fit-strand -- "$TAB" --set "strand.table=$tmp/nowhere.csv"
+
+echo "$pass passed, $failed failed (the bad-input catalogue: $((pass + failed)) cases over run, strand, decay, sweep, identify and fit-strand)"
 [ "$failed" -eq 0 ]
