@@ -683,6 +683,57 @@ static int first_entry(const char *dir, const char *skip, char *name, size_t siz
     return found;
 }
 
+/* A folder that an earlier netfrac (before output sets) wrote: no manifest,
+ * only regular files, every one of a name netfrac writes (LEGACY_NAMES, or a
+ * figure or VTK file), among them results.json, case.ini or checkpoint.bin.
+ * Its files are listed in *m as the previous set (so the new set replaces
+ * them); 1 if it is one, 0 if not (then bad names an entry that is not
+ * netfrac's, if there is one). */
+static const char *const LEGACY_NAMES[] = {
+    "results.json", "case.ini",      "notched.csv",  "unnotched.csv", "checkpoint.bin",
+    "critical.vtu", "decay.csv",     "fit.csv",      "fit.json",      "identify.csv",
+    "identify.json", "network.data", "in.minimize",  "strand.table",  "predict.json"};
+static int legacy_folder(const char *dir, manifest *m, char *bad, size_t bad_size) {
+    DIR *d = opendir(dir);
+    if (!d) return 0;
+    int ok = 1, signature = 0;
+    struct dirent *e;
+    memset(m, 0, sizeof *m);
+    while (ok && (e = readdir(d))) {
+        const char *name = e->d_name;
+        if (!strcmp(name, ".") || !strcmp(name, "..")) continue;
+        if (!strncmp(name, NF_IO_STAGE_PREFIX, strlen(NF_IO_STAGE_PREFIX))) continue;
+        char p[NF_PATH_MAX];
+        struct stat st;
+        if (!set_name_ok(name) || join_path(p, dir, name) < 0 || lstat(p, &st) != 0 ||
+            !S_ISREG(st.st_mode)) {
+            snprintf(bad, bad_size, "%s", name);
+            ok = 0;
+            break;
+        }
+        int known = 0;
+        for (size_t i = 0; i < sizeof LEGACY_NAMES / sizeof *LEGACY_NAMES; i++)
+            if (!strcmp(name, LEGACY_NAMES[i])) known = 1;
+        size_t len = strlen(name);
+        const char *ext = len > 4 ? name + len - 4 : "";
+        if (!strcmp(ext, ".png") || !strcmp(ext, ".svg") || !strcmp(ext, ".vtu") ||
+            !strcmp(ext, ".pvd"))
+            known = 1;
+        if (!known || m->n >= NF_IO_SET_MAX) {
+            snprintf(bad, bad_size, "%s", name);
+            ok = 0;
+            break;
+        }
+        if (!strcmp(name, "results.json") || !strcmp(name, "case.ini") ||
+            !strcmp(name, "checkpoint.bin"))
+            signature = 1;
+        snprintf(m->file[m->n++], SET_NAME_MAX, "%s", name);
+    }
+    closedir(d);
+    if (!(ok && signature)) memset(m, 0, sizeof *m);
+    return ok && signature;
+}
+
 int nf_io_set_claim(nf_io_set *set, const char *dir, const char *command) {
     struct stat st;
     char other[SET_NAME_MAX];
@@ -706,7 +757,15 @@ int nf_io_set_claim(nf_io_set *set, const char *dir, const char *command) {
         goto done;
     }
     if ((rc = read_manifest(dir, m, &exists)) < 0) goto done;
-    if (!exists && !set->made_dir && first_entry(dir, NULL, other, sizeof other)) {
+    const int nonempty = !exists && !set->made_dir && first_entry(dir, NULL, other, sizeof other);
+    if (nonempty && strcmp(command, "sweep") && legacy_folder(dir, m, other, sizeof other)) {
+        /* an earlier netfrac's folder: its files become the previous set */
+        snprintf(m->command, sizeof m->command, "%s", command);
+        snprintf(m->state, sizeof m->state, "complete");
+        if ((rc = write_manifest(dir, m)) < 0) goto done;
+        exists = 1;
+    }
+    if (!exists && nonempty) {
         rc = nf_error(NF_EINVAL,
                       "--out '%s': the folder holds files that netfrac did not write "
                       "(e.g. '%s'); netfrac writes only into an empty folder or one "

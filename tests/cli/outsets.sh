@@ -122,5 +122,24 @@ rc=$?
 [ "$rc" -eq 2 ] && grep -q "holds the files of netfrac sweep" "$tmp/stderr" && [ ! -e "$tmp/sw/results.json" ] \
     && ok "run into a sweep's folder: refused" || bad "run into a sweep's folder: exit $rc"
 
+# a folder an earlier netfrac wrote (no manifest, only netfrac's file names,
+# results.json among them) is adopted: its files are the previous set and go
+lg="$tmp/legacy"
+mkdir -p "$lg" && printf '{}\n' >"$lg/results.json" && printf 'x\n' >"$lg/network.png"
+"$NF" run "${small[@]}" --out "$lg" >/dev/null 2>"$tmp/stderr"
+rc=$?
+[ "$rc" -eq 0 ] && [ ! -e "$lg/network.png" ] && grep -q '"gamma0"' "$lg/results.json" &&
+    grep -qx "state complete" "$lg/.netfrac" \
+    && ok "an earlier netfrac's folder (no manifest): adopted, its files replaced" \
+    || bad "legacy folder: exit $rc, left: $(ls -A "$lg" | tr '\n' ' ')"
+# ... but not with a file of someone else's in it, which the message names
+lg2="$tmp/legacy2"
+mkdir -p "$lg2" && printf '{}\n' >"$lg2/results.json" && printf 'x\n' >"$lg2/mydata.csv"
+"$NF" run "${small[@]}" --out "$lg2" >/dev/null 2>"$tmp/stderr"
+rc=$?
+[ "$rc" -eq 2 ] && grep -qF "mydata.csv" "$tmp/stderr" && [ "$(ls -A "$lg2" | tr '\n' ' ')" = "mydata.csv results.json " ] \
+    && ok "a netfrac-looking folder with a foreign file: refused, the file named" \
+    || bad "legacy folder with a foreign file: exit $rc"
+
 echo "$pass passed, $failed failed"
 [ "$failed" -eq 0 ]
