@@ -686,8 +686,8 @@ static int first_entry(const char *dir, const char *skip, char *name, size_t siz
 /* A folder that an earlier netfrac (before output sets) wrote: no manifest,
  * only regular files, every one of a name netfrac writes (LEGACY_NAMES, or a
  * figure or VTK file), among them results.json, case.ini or checkpoint.bin.
- * Its files are listed in *m as the previous set (so the new set replaces
- * them); 1 if it is one, 0 if not (then bad names an entry that is not
+ * Its files but checkpoint.bin are listed in *m as the previous set (so the
+ * new set replaces them); 1 if it is one, 0 if not (then bad names an entry that is not
  * netfrac's, if there is one). */
 static const char *const LEGACY_NAMES[] = {
     "results.json", "case.ini",      "notched.csv",  "unnotched.csv", "checkpoint.bin",
@@ -727,7 +727,8 @@ static int legacy_folder(const char *dir, manifest *m, char *bad, size_t bad_siz
         if (!strcmp(name, "results.json") || !strcmp(name, "case.ini") ||
             !strcmp(name, "checkpoint.bin"))
             signature = 1;
-        snprintf(m->file[m->n++], SET_NAME_MAX, "%s", name);
+        if (strcmp(name, "checkpoint.bin")) /* not a set's file: the run keeps it */
+            snprintf(m->file[m->n++], SET_NAME_MAX, "%s", name);
     }
     closedir(d);
     if (!(ok && signature)) memset(m, 0, sizeof *m);
