@@ -354,6 +354,16 @@ static int bad_value(const key_def *k, const char *text, const char *why) {
                     why, exp);
 }
 
+/* 1 if a path reads back from an INI line as it was written: no control
+ * characters, no ';' or '#' (comments), no space at either end. */
+static int path_text_ok(const char *p) {
+    size_t n = strlen(p);
+    if (n && (p[0] == ' ' || p[n - 1] == ' ')) return 0;
+    for (; *p; p++)
+        if ((unsigned char)*p < 0x20 || *p == 0x7f || *p == ';' || *p == '#') return 0;
+    return 1;
+}
+
 /* solver.petsc_options: only the reviewed set (petsc_options.h). */
 static int check_petsc_options(const key_def *k, const char *text) {
     char why[2560];
@@ -463,10 +473,20 @@ static int parse_value(const key_def *k, const char *text, void *dst,
             return bad_value(k, text, why);
         }
         if (k->flags & KF_PETSC) NF_TRY(check_petsc_options(k, text));
+        if ((k->flags & KF_PATH) && !path_text_ok(text))
+            return bad_value(k, text,
+                             "a path here may not hold control characters, ';' or '#', "
+                             "nor begin or end with a space (the echoed case could not "
+                             "be read back)");
         if ((k->flags & KF_PATH) && base_dir && text[0] && text[0] != '/')
             snprintf(s, k->size, "%s/%s", base_dir, text);
         else
             memcpy(s, text, (size_t)n + 1);
+        if ((k->flags & KF_PATH) && !path_text_ok(s))
+            return bad_value(k, s,
+                             "the case file's folder makes a path that holds control "
+                             "characters, ';' or '#' (the echoed case could not be read "
+                             "back)");
         return NF_OK;
     }
     }
@@ -1007,7 +1027,8 @@ int nf_case_validate(const nf_case *c) {
  * by --set is relative to the working directory, one read from a file
  * relative to that file's directory); if the file cannot be resolved (gone),
  * the path made absolute against the working directory; if even that does not
- * fit the key, the path as stored. */
+ * fit the key or would not read back (a ';' or '#' in a folder's name), the
+ * path as stored. */
 static void echo_path(const key_def *k, const char *stored, char *buf, size_t n) {
     char real[PATH_MAX], cwd[PATH_MAX];
     int w = -1;
@@ -1015,7 +1036,8 @@ static void echo_path(const key_def *k, const char *stored, char *buf, size_t n)
         w = snprintf(buf, n, "%s", real);
     else if (stored[0] && stored[0] != '/' && getcwd(cwd, sizeof cwd))
         w = snprintf(buf, n, "%s/%s", cwd, stored);
-    if (w < 0 || (size_t)w >= n || (size_t)w >= k->size) snprintf(buf, n, "%s", stored);
+    if (w < 0 || (size_t)w >= n || (size_t)w >= k->size || !path_text_ok(buf))
+        snprintf(buf, n, "%s", stored); /* stored passed path_text_ok */
 }
 
 static int write_ini(const nf_case *c, FILE *fp, int canonical_paths) {

@@ -56,6 +56,10 @@ expect stretch_f_half     strand.stretch_f  "'0.5'"        -- --set strand.stret
 expect nonlinearity_zero  strand.nonlinearity "'0'"        -- --set strand.nonlinearity=0
 expect nonlinearity_neg   strand.nonlinearity "'-2'"       -- --set strand.nonlinearity=-2
 # extreme values that once passed (UB in the lattice): refused with the range
+# a path that the echoed case.ini could not read back (inline comment, newline)
+expect table_semicolon    strand.table      "'a;b.csv'"     -- --set strand.law=table --set "strand.table=a;b.csv"
+expect table_hash         strand.table      "'a#b.csv'"     -- --set strand.law=table --set "strand.table=a#b.csv"
+expect table_newline      strand.table      "control characters" -- --set strand.law=table --set "strand.table=$(printf 'a\nb.csv')"
 expect L_f_huge           strand.L_f        "'1e308': out of range (expected a real in [1e-30, 1e+30]" \
                                                               -- --set strand.L_f=1e308
 expect stretch_f_huge     strand.stretch_f  "'1e308': out of range (expected a real in (1, 1000000]" \
