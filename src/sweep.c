@@ -52,6 +52,7 @@
 #include "netfrac/io.h"
 #include "netfrac/lattice.h"
 #include "netfrac/newton.h"
+#include "netfrac/puretest.h" /* NF_CHECKPOINT_FILE, which a worker resumes from */
 #include "netfrac/status.h"
 #include "netfrac/strand.h"
 
@@ -957,6 +958,33 @@ static int record_add(recorded *r, const char *id) {
     return 1;
 }
 
+/* The last line of each id in results.jsonl: sorted by id (then by line, the
+ * last of an id kept), bsearch by id. */
+typedef struct id_line {
+    char id[NF_SWEEP_ID_LEN + 1];
+    int64_t line;
+} id_line;
+
+static int cmp_id_line(const void *a, const void *b) {
+    const id_line *x = a, *y = b;
+    int c = strcmp(x->id, y->id);
+    return c ? c : (x->line > y->line) - (x->line < y->line);
+}
+
+static int64_t last_line_of(const id_line *v, int64_t n, const char *id) {
+    id_line key;
+    snprintf(key.id, sizeof key.id, "%s", id);
+    int64_t lo = 0, hi = n; /* the first entry with an id > id */
+    while (lo < hi) {
+        int64_t mid = lo + (hi - lo) / 2;
+        if (strcmp(v[mid].id, key.id) <= 0)
+            lo = mid + 1;
+        else
+            hi = mid;
+    }
+    return lo > 0 && !strcmp(v[lo - 1].id, id) ? v[lo - 1].line : -1;
+}
+
 /* Replace path by text (a temporary file in the same directory, renamed over
  * it: never half-written, and a symbolic link is replaced, not followed). */
 static int write_atomic(const char *path, const char *text, size_t len) {
@@ -1000,15 +1028,20 @@ static int record_id(const cJSON *r, const char **id, int *ok) {
 }
 
 /* Read DIR/results.jsonl, collect the ids recorded ok (rec: skipped on
- * resume) and rebuild DIR/results.csv from it. A case of this sweep recorded
- * as failed (and not also ok) is run again: its line is removed (*retried
- * counts them), so every case keeps one final line. A torn last line is cut.
+ * resume) and rebuild DIR/results.csv from it. A case of this sweep whose
+ * last line says it failed (and that is not also recorded ok) is run again
+ * (*retried counts them); its failure line stays until a later line of the
+ * same case supersedes it (the rerun's, appended), and superseded failure
+ * lines go here, so that after a sweep that ends (nf_sweep_run calls this
+ * again) every case keeps one final line. A torn last line is cut.
  * results.jsonl is rewritten (atomically) only when a line goes. */
 static int load_records(const nf_sweep *sw, const char *jsonl, const char *csv,
                         recorded *rec, int64_t *ignored, int64_t *retried) {
     size_t size = 0;
     sbuf out = {0}, kept = {0};
     recorded mine = {0};
+    id_line *last = NULL;
+    int64_t n_last = 0, cap_last = 0;
     int rc = NF_OK, changed = 0;
     *ignored = *retried = 0;
     char *text = slurp(jsonl, &size);
@@ -1023,35 +1056,51 @@ static int load_records(const nf_sweep *sw, const char *jsonl, const char *csv,
     for (int64_t i = 0; i < sw->n_cases; i++)
         if (!record_add(&mine, sw->ids[i])) goto oom;
     if (mine.n > 0) qsort(mine.ids, (size_t)mine.n, sizeof *mine.ids, cmp_id);
-    /* pass 1: the ids recorded ok */
-    for (char *line = text; line && *line;) {
+    /* pass 1: the ids recorded ok, and the last line of every id */
+    int64_t lineno = 0;
+    for (char *line = text; line && *line; lineno++) {
         char *nl = strchr(line, '\n');
         if (nl) *nl = '\0';
         cJSON *r = line[0] ? cJSON_Parse(line) : NULL;
         const char *id;
         int ok;
-        if (record_id(r, &id, &ok) && ok && !record_add(rec, id)) {
-            cJSON_Delete(r);
-            goto oom;
+        if (record_id(r, &id, &ok)) {
+            if (n_last == cap_last) {
+                int64_t cap = cap_last ? 2 * cap_last : 256;
+                void *p = realloc(last, (size_t)cap * sizeof *last);
+                if (!p) {
+                    cJSON_Delete(r);
+                    goto oom;
+                }
+                last = p, cap_last = cap;
+            }
+            snprintf(last[n_last].id, sizeof last[n_last].id, "%s", id);
+            last[n_last++].line = lineno;
+            if (ok && !record_add(rec, id)) {
+                cJSON_Delete(r);
+                goto oom;
+            }
         }
         cJSON_Delete(r);
         if (nl) *nl = '\n';
         line = nl ? nl + 1 : NULL;
     }
     if (rec->n > 0) qsort(rec->ids, (size_t)rec->n, sizeof *rec->ids, cmp_id);
+    if (n_last > 0) qsort(last, (size_t)n_last, sizeof *last, cmp_id_line);
     /* pass 2: the lines kept, and results.csv from them */
     csv_header(sw, &out);
-    for (char *line = text; line && *line;) {
+    lineno = 0;
+    for (char *line = text; line && *line; lineno++) {
         char *nl = strchr(line, '\n');
         if (nl) *nl = '\0';
         cJSON *r = line[0] ? cJSON_Parse(line) : NULL;
         const char *id;
         int ok, keep = 1;
         if (record_id(r, &id, &ok)) {
-            if (!ok && (is_recorded(&mine, id) || is_recorded(rec, id))) {
-                keep = 0; /* failed: run again (or superseded by an ok line) */
-                if (!is_recorded(rec, id)) (*retried)++;
+            if (!ok && (is_recorded(rec, id) || last_line_of(last, n_last, id) > lineno)) {
+                keep = 0; /* a failure superseded by a later line of its case */
             } else {
+                if (!ok && is_recorded(&mine, id)) (*retried)++; /* run again */
                 csv_row(sw, r, &out);
             }
         } else if (line[0]) {
@@ -1079,6 +1128,7 @@ done:
     free(out.s);
     free(kept.s);
     free(mine.ids);
+    free(last);
     return rc;
 }
 
@@ -1103,8 +1153,10 @@ typedef struct worker {
     double t_start;
 } worker;
 
-/* Remove the files (not directories) of a case directory: a clean rerun.
- * A file that cannot be removed is an error (it would mix with the rerun). */
+/* Remove the files (not directories) of a case directory but the checkpoint
+ * of a worker that was stopped (the rerun resumes from it: the case id is the
+ * hash of the case, so it is the same case): a clean rerun. A file that
+ * cannot be removed is an error (it would mix with the rerun). */
 static int clear_dir(const char *dir) {
     DIR *d = opendir(dir);
     if (!d) return nf_error(NF_EIO, "cannot read '%s': %s", dir, strerror(errno));
@@ -1113,6 +1165,7 @@ static int clear_dir(const char *dir) {
     int rc = NF_OK;
     while (rc >= 0 && (e = readdir(d))) {
         if (!strcmp(e->d_name, ".") || !strcmp(e->d_name, "..")) continue;
+        if (!strcmp(e->d_name, NF_CHECKPOINT_FILE)) continue;
         if (snprintf(p, sizeof p, "%s/%s", dir, e->d_name) >= (int)sizeof p) continue;
         struct stat st;
         if (lstat(p, &st) == 0 && !S_ISDIR(st.st_mode) && unlink(p) != 0 &&
@@ -1152,7 +1205,8 @@ static int launch(const nf_sweep *sw, const nf_sweep_options *opt, int64_t index
     int pass_threads = opt->threads_per_case > 0 && !sw->sets_threads;
     snprintf(threads, sizeof threads, "solver.threads=%d", opt->threads_per_case);
     snprintf(nthr, sizeof nthr, "%d", opt->threads_per_case);
-    char *argv[] = {(char *)opt->program,          "run",   ini, "--out", dir,
+    /* --resume: from the checkpoint of a worker stopped earlier, if any */
+    char *argv[] = {(char *)opt->program,          "run",   ini,     "--out", dir, "--resume",
                     pass_threads ? "--set" : NULL, threads, NULL};
     pid_t parent = getpid();
     pid_t pid = fork();
@@ -1399,6 +1453,14 @@ done:
     }
     if (fd_jsonl >= 0) close(fd_jsonl);
     if (fd_csv >= 0) close(fd_csv);
+    /* a sweep that ended: the failure lines its reruns superseded go (each
+       case one final line), under the lock */
+    if (rc >= 0 && !sum->interrupted && sum->retried > 0) {
+        recorded again = {0};
+        int64_t ign = 0, re = 0;
+        rc = load_records(sw, jsonl, csv, &again, &ign, &re);
+        free(again.ids);
+    }
     if (fd_lock >= 0) close(fd_lock); /* releases the lock */
     free(rec.ids);
     free(queue);

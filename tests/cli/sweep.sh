@@ -179,5 +179,18 @@ else
     bad "interrupted workers: exit $code; $(head -c 300 "$tmp/k_out/results.jsonl" 2>&1)"
 fi
 
+# the sweep run again: each stopped worker resumes from its checkpoint (kept in
+# its case folder) and the sweep ends with both cases ok
+"$NF" sweep "$tmp/k.ini" --out "$tmp/k_out" --jobs 1 >/dev/null 2>&1
+code=$?
+resumed=$(cat "$tmp"/k_out/cases/*/log.txt | grep -c "resumed from .*checkpoint.bin")
+okl=$(grep -c '"status": *"ok"' "$tmp/k_out/results.jsonl")
+if [ "$code" -eq 0 ] && [ "$resumed" -eq 2 ] && [ "$okl" -eq 2 ] &&
+    [ -z "$(ls "$tmp"/k_out/cases/*/checkpoint.bin 2>/dev/null)" ]; then
+    ok "the sweep rerun: both stopped workers resume from their checkpoints, both ok"
+else
+    bad "sweep rerun after stopped workers: exit $code, $resumed resumed, $okl ok"
+fi
+
 echo "$pass passed, $failed failed"
 [ "$failed" -eq 0 ]

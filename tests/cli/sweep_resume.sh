@@ -105,6 +105,14 @@ code=$?
     grep -q "\"$id2\",\"status\":\"failed\"" "$tout/results.jsonl" \
     && ok "results.json blocked: 1 ok, 1 failed, exit 4" \
     || { bad "first run: exit $code"; sed 's/^/      /' "$tmp/t1.out" "$tmp/t1.err"; }
+# rerun while the cause is still there: the case fails again, and its earlier
+# failure line gives way to the new one (one final line per case)
+"$NF" sweep "$tmp/two.ini" --out "$tout" --jobs 2 >"$tmp/t1b.out" 2>&1
+code=$?
+[ "$code" -eq 4 ] && [ "$(wc -l <"$tout/results.jsonl")" -eq 2 ] &&
+    [ "$(grep -c "\"$id2\",\"status\":\"failed\"" "$tout/results.jsonl")" -eq 1 ] \
+    && ok "a rerun that fails again: one failure line for the case (the new one), exit 4" \
+    || { bad "rerun failing again: exit $code"; cat "$tout/results.jsonl"; }
 rmdir "$tout/cases/$id2/results.json" # the failure's cause is gone
 "$NF" sweep "$tmp/two.ini" --out "$tout" --jobs 2 >"$tmp/t2.out" 2>"$tmp/t2.err"
 code=$?
