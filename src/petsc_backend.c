@@ -45,6 +45,7 @@
 #include "netfrac/status.h"
 
 static char cli_options[4096]; /* PETSc options taken from the command line */
+static int cli_overflow;       /* 1: they did not fit cli_options (refused) */
 
 static int env_int(const char *const *names, int fallback) {
     for (int i = 0; names[i]; i++) {
@@ -157,11 +158,15 @@ void nf_petsc_take_options(int *argc, char **argv) {
             continue;
         }
         int take = 1 + (i + 1 < *argc && is_value(argv[i + 1]));
-        for (int k = 0; k < take; k++)
-            used += (size_t)snprintf(cli_options + used,
-                                     used < sizeof cli_options ? sizeof cli_options - used
-                                                               : 0,
-                                     " %s", argv[i + k]);
+        for (int k = 0; k < take; k++) {
+            size_t len = strlen(argv[i + k]) + 1; /* " word" */
+            if (cli_overflow || used + len >= sizeof cli_options) {
+                cli_overflow = 1; /* refused when PETSc starts, never cut */
+                continue;
+            }
+            snprintf(cli_options + used, sizeof cli_options - used, " %s", argv[i + k]);
+            used += len;
+        }
         i += take - 1;
     }
     *argc = w;
@@ -209,9 +214,17 @@ static int initialise(const nf_solver_params *sp) {
     static char *args[512];
     int n = 0;
     snprintf(words, sizeof words, "%s %s", sp->petsc_options, cli_options);
+    if (cli_overflow)
+        return nf_error(NF_EINVAL, "the PETSc options on the command line are longer than "
+                                   "%zu characters (allowed at most that)",
+                        sizeof cli_options - 1);
     args[n++] = "netfrac";
-    for (char *w = strtok(words, " \t"); w && n < 511; w = strtok(NULL, " \t"))
+    char *w = strtok(words, " \t");
+    for (; w && n < 511; w = strtok(NULL, " \t"))
         args[n++] = w;
+    if (w)
+        return nf_error(NF_EINVAL, "solver.petsc_options and the command line's PETSc "
+                                   "options: more than 510 words (allowed at most 510)");
     args[n] = NULL;
     int argc = n;
     char **argv = args;

@@ -56,6 +56,11 @@ expect stretch_f_half     strand.stretch_f  "'0.5'"        -- --set strand.stret
 expect nonlinearity_zero  strand.nonlinearity "'0'"        -- --set strand.nonlinearity=0
 expect nonlinearity_neg   strand.nonlinearity "'-2'"       -- --set strand.nonlinearity=-2
 # extreme values that once passed (UB in the lattice): refused with the range
+# PETSc options on the command line: refused when too many, never cut short
+expect petsc_cli_long     "PETSc options"   "4095 characters" -- --set solver.backend=petsc \
+    --set network.layers=4 $(for i in $(seq 300); do printf -- '-ksp_rtol 1e-12 '; done)
+expect petsc_cli_words    "PETSc options"   "510 words"     -- --set solver.backend=petsc \
+    --set network.layers=4 $(for i in $(seq 260); do printf -- '-ksp_type cg '; done)
 # a path that the echoed case.ini could not read back (inline comment, newline)
 expect table_semicolon    strand.table      "'a;b.csv'"     -- --set strand.law=table --set "strand.table=a;b.csv"
 expect table_hash         strand.table      "'a#b.csv'"     -- --set strand.law=table --set "strand.table=a#b.csv"
