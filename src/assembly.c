@@ -469,7 +469,7 @@ static void scatter(nf_system *sys, int64_t s, int what, double f, double k, dou
         }
     if (!(what & NF_EVAL_HESSIAN)) return;
     double B[3][3];
-    nf_system_strand_block(d, n, L, f, k, B);
+    nf_system_strand_block(d, n, L, (what & NF_EVAL_CONVEX) && f < 0.0 ? 0.0 : f, k, B);
     const int64_t *sl = sys->slot + sys->slot_ptr[s];
     int64_t m = 0;
     for (int64_t a = t0; a < t1; a++)

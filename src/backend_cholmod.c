@@ -17,7 +17,10 @@ static int cb_eval(void *ctx, const double *x, int hessian, double *U, double *g
     cholmod_backend *b = ctx;
     nf_system *sys = b->sys;
     nf_system_eval(
-        sys, x, NF_EVAL_ENERGY | NF_EVAL_GRADIENT | (hessian ? NF_EVAL_HESSIAN : 0), U);
+        sys, x,
+        NF_EVAL_ENERGY | NF_EVAL_GRADIENT | (hessian ? NF_EVAL_HESSIAN : 0) |
+            (hessian == NF_HESSIAN_CONVEX ? NF_EVAL_CONVEX : 0),
+        U);
     for (int64_t k = 0; k < sys->n_free; k++)
         gf[k] = sys->g[sys->free_coord[k]];
     return NF_OK;

@@ -35,6 +35,13 @@
  *    length when that lowers the energy: along a mechanism of strands at rest
  *    length the energy is quartic, and a Newton step goes a third of the way.
  *
+ * After an iteration whose Hessian was indefinite far from convergence
+ * (max|g| above NEAR_CONVERGED x tol), the next ones factorise the
+ * convexified Hessian (the compressed strands' geometric stiffness left out:
+ * positive semidefinite, so the neutral shift factorises it) until max|g|
+ * falls to NEAR_CONVERGED x tol: a large shift would shorten the step along
+ * every soft mode, the crawl of a buckling fine region (methods.md §4).
+ *
  * A state with a residual below tolerance that is not a minimum (the
  * neutral shift does not factorise) is left along its mode of negative
  * curvature (curvature_escape); if following that mode cannot lower the
@@ -390,15 +397,26 @@ int nf_newton_solve(nf_newton *nw, double *x, const nf_newton_params *p,
     double U = 0.0, sigma = 0.0;
     int64_t escaping = 0; /* iterations so far with an indefinite Hessian */
     int64_t perturbations = 0; /* escapes by a random perturbation */
+    int convex = 0;            /* this iteration's Hessian is convexified */
+    int indefinite_far = 0;    /* the last iteration's Hessian was indefinite while
+                                  max|g| > NEAR_CONVERGED * tol_residual */
     double g_kept = -1.0; /* residual of x_kept, or < 0: none kept */
     double U_kept = 0.0;  /* energy of x_kept */
     for (int64_t it = 0;; it++) {
+        /* far from convergence after an indefinite Hessian, the convexified
+           one (methods.md §4): no shift ladder, no crawl at a large shift */
+        convex = indefinite_far;
         double t0 = nf_clock();
-        NF_TRY(ops->eval(be, x, 1, &U, nw->gf));
-        st->t_assembly += nf_clock() - t0;
+        NF_TRY(ops->eval(be, x, convex ? NF_HESSIAN_CONVEX : NF_HESSIAN_EXACT, &U, nw->gf));
         double gmax = 0.0;
         for (int64_t k = 0; k < n; k++)
             gmax = fmax(gmax, fabs(nw->gf[k]));
+        if (convex && !(gmax > NEAR_CONVERGED * p->tol_residual)) {
+            /* near convergence: the exact Hessian (stability, saddles) */
+            convex = 0;
+            NF_TRY(ops->eval(be, x, NF_HESSIAN_EXACT, &U, nw->gf));
+        }
+        st->t_assembly += nf_clock() - t0;
         rep->residual = gmax;
         rep->energy = U;
         if (gmax > NEAR_CONVERGED * p->tol_residual) rep->iterations_near = it + 1;
@@ -433,18 +451,20 @@ int nf_newton_solve(nf_newton *nw, double *x, const nf_newton_params *p,
            since only that proves a stable minimum */
         double dscale = ops->diagonal_mean(be);
         if (!(isfinite(dscale) && dscale > 0)) dscale = 1.0; /* unloaded floppy */
-        double start =
-            (sigma > NEUTRAL_SHIFT * dscale && gmax > NEAR_CONVERGED * p->tol_residual)
-                ? 0.1 * sigma
-                : 0.0;
+        double start = (!convex && sigma > NEUTRAL_SHIFT * dscale &&
+                        gmax > NEAR_CONVERGED * p->tol_residual)
+                           ? 0.1 * sigma
+                           : 0.0;
         int solved = 0;
         NF_TRY(shifted_step(nw, dscale, start, &sigma, st, &solved));
         if (!solved) { /* the backend's linear solver failed at every shift */
             rep->reason = NF_NEWTON_NO_DESCENT;
             break;
         }
-        int stable = sigma <= NEUTRAL_SHIFT * dscale;
+        /* stable: the exact Hessian factorised at the neutral shift */
+        int stable = sigma <= NEUTRAL_SHIFT * dscale && !convex;
         if (!stable) escaping++;
+        indefinite_far = !stable && gmax > NEAR_CONVERGED * p->tol_residual;
         double dmax = 0.0, slope = 0.0, dd = 0.0;
         for (int64_t k = 0; k < n; k++) {
             dmax = fmax(dmax, fabs(nw->dx[k]));

@@ -309,8 +309,9 @@ static PetscErrorCode gather_all(nf_petsc *ps, Vec V, double *out) {
 }
 
 /* H over the free coordinates into J (pattern of every strand, zeros for
- * broken ones; the diagonal always present for MatShift). */
-static PetscErrorCode assemble_hessian(nf_petsc *ps, const double *x, Mat J) {
+ * broken ones; the diagonal always present for MatShift); convex: without
+ * the compressed strands' geometric stiffness (backend.h). */
+static PetscErrorCode assemble_hessian(nf_petsc *ps, const double *x, int convex, Mat J) {
     const nf_system *sys = ps->sys;
     const int d = sys->dim;
     PetscFunctionBeginUser;
@@ -326,7 +327,7 @@ static PetscErrorCode assemble_hessian(nf_petsc *ps, const double *x, Mat J) {
         } else {
             double n[3], f, k, B[3][3];
             double L = nf_system_strand_eval(sys, x, s, n, &f, &k, NULL);
-            nf_system_strand_block(d, n, L, f, k, B);
+            nf_system_strand_block(d, n, L, convex && f < 0.0 ? 0.0 : f, k, B);
             for (int64_t a = 0; a < T; a++)
                 for (int64_t b = 0; b < T; b++) {
                     double c = sys->term_coef[t0 + a] * sys->term_coef[t0 + b];
@@ -386,7 +387,7 @@ static PetscErrorCode eval_(nf_petsc *ps, const double *x, int hessian, double *
         Vec diag;
         PetscReal dsum;
         PetscInt N;
-        PetscCall(assemble_hessian(ps, x, ps->J));
+        PetscCall(assemble_hessian(ps, x, hessian == NF_HESSIAN_CONVEX, ps->J));
         ps->shift = 0.0;
         PetscCall(MatCreateVecs(ps->J, &diag, NULL));
         PetscCall(MatGetDiagonal(ps->J, diag));

@@ -86,8 +86,10 @@ void nf_system_apply_grip(const nf_system *sys, double h, double *x);
 /* Place the hanging nodes of x at their masters' midpoints. */
 void nf_system_place_hanging(const nf_system *sys, double *x);
 
-/* What to compute. */
-enum { NF_EVAL_ENERGY = 1, NF_EVAL_GRADIENT = 2, NF_EVAL_HESSIAN = 4 };
+/* What to compute. NF_EVAL_CONVEX (with NF_EVAL_HESSIAN): the Hessian without
+ * the geometric stiffness f/L (I - n n') of strands in compression (f < 0),
+ * a sum of positive semidefinite blocks (newton.c, methods.md §4). */
+enum { NF_EVAL_ENERGY = 1, NF_EVAL_GRADIENT = 2, NF_EVAL_HESSIAN = 4, NF_EVAL_CONVEX = 8 };
 
 /* Evaluate at x (size n_full). Energy returned in *U (if NF_EVAL_ENERGY),
  * gradient over all coordinates in sys->g (reactions included), Hessian
@@ -104,7 +106,8 @@ void nf_system_eval(nf_system *sys, const double *x, int what, double *U);
 double nf_system_strand_eval(const nf_system *sys, const double *x, int64_t s, double *n,
                              double *f, double *k, double *u);
 
-/* B = k n n' + (f/L)(I - n n') (d x d in the top-left of B). */
+/* B = k n n' + (f/L)(I - n n') (d x d in the top-left of B); for the
+ * convexified Hessian (NF_EVAL_CONVEX) pass f = max(f, 0). */
 void nf_system_strand_block(int d, const double *n, double L, double f, double k,
                             double B[3][3]);
 

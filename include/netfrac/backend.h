@@ -27,11 +27,15 @@
 
 #include "netfrac/assembly.h"
 
+/* eval's hessian argument */
+enum { NF_HESSIAN_NONE = 0, NF_HESSIAN_EXACT = 1, NF_HESSIAN_CONVEX = 2 };
+
 typedef struct nf_backend_ops {
     const char *name; /* "cholmod", "petsc" */
     /* At x (size n_full, prescribed coordinates set): the total energy *U,
      * the gradient over the free coordinates gf (size n_free), and when
-     * hessian != 0 the Hessian H, kept for diagonal_mean and factor. */
+     * hessian != 0 the Hessian H, kept for diagonal_mean and factor
+     * (hessian = NF_HESSIAN_CONVEX: convexified, assembly.h NF_EVAL_CONVEX). */
     int (*eval)(void *ctx, const double *x, int hessian, double *U, double *gf);
     /* Mean |H_ii| over the free coordinates of the last Hessian (not
      * guarded: newton.c replaces a zero or non-finite mean by 1). */
