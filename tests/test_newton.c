@@ -338,6 +338,30 @@ static void test_weak_saddle_left(void **state) {
     run_weak_saddle(1e-3, 0);
 }
 
+/* The convexified Hessian (NF_EVAL_CONVEX) of the buckled pair on the line:
+ * both strands compressed, f = L - 1.2 = -0.2: the exact H_yy of C is
+ * 2 f / L = -0.4, the convexified one leaves the compressive geometric
+ * stiffness out (0); H_xx = 2 k = 2 in both. */
+static void test_convex_hessian(void **state) {
+    (void)state;
+    fixture f;
+    setup(&f, linear_law(BUCKLE_L0), buckled(), 1.0);
+    nf_system *sys = f.sys;
+    assert_int_equal(sys->n_free, 2);
+    double U;
+    for (int convex = 0; convex <= 1; convex++) {
+        nf_system_eval(sys, f.x,
+                       NF_EVAL_ENERGY | NF_EVAL_GRADIENT | NF_EVAL_HESSIAN |
+                           (convex ? NF_EVAL_CONVEX : 0),
+                       &U);
+        double hxx = sys->Ax[sys->Ap[1] - 1], hyy = sys->Ax[sys->Ap[2] - 1];
+        assert_true(fabs(hxx - 2.0) <= 1e-15);
+        assert_true(fabs(hyy - (convex ? 0.0 : 2.0 * (1.0 - BUCKLE_L0))) <= 1e-15);
+        assert_true(fabs(U - (BUCKLE_L0 - 1.0) * (BUCKLE_L0 - 1.0)) <= 1e-15);
+    }
+    teardown(&f);
+}
+
 /* ---- (5) stiff and soft in series, 1e12 apart -------------------------------
  * A (clamped) - C - D (grip) vertically, rest 1: A-C of weight STIFF, C-D of
  * weight 1. Moving the grip up by PULL_SOFT: C rises by PULL_SOFT/(1 +
@@ -421,6 +445,7 @@ int main(void) {
         cmocka_unit_test(test_saddle_no_escape),
         cmocka_unit_test(test_weak_saddle_marginal),
         cmocka_unit_test(test_weak_saddle_left),
+        cmocka_unit_test(test_convex_hessian),
         cmocka_unit_test(test_stiff_soft),
         cmocka_unit_test(test_unbounded_budget),
         cmocka_unit_test(test_budget_exhausted),
