@@ -729,10 +729,43 @@ static int legacy_folder(const char *dir, manifest *m, char *bad, size_t bad_siz
             signature = 1;
         if (strcmp(name, "checkpoint.bin")) /* not a set's file: the run keeps it */
             snprintf(m->file[m->n++], SET_NAME_MAX, "%s", name);
+        if (!strcmp(name, "results.json")) /* removed first, renamed in last */
+            snprintf(m->main, sizeof m->main, "results.json");
     }
     closedir(d);
     if (!(ok && signature)) memset(m, 0, sizeof *m);
     return ok && signature;
+}
+
+/* A sweep folder that an earlier netfrac (before output sets) wrote: no
+ * manifest, a regular results.jsonl, and nothing but results.jsonl,
+ * results.csv, .sweep.lock and the folder cases. 1 if it is one (else bad
+ * names an entry that is not the sweep's). */
+static int legacy_sweep_folder(const char *dir, char *bad, size_t bad_size) {
+    DIR *d = opendir(dir);
+    if (!d) return 0;
+    int ok = 1, jsonl = 0;
+    struct dirent *e;
+    while (ok && (e = readdir(d))) {
+        const char *name = e->d_name;
+        if (!strcmp(name, ".") || !strcmp(name, "..")) continue;
+        if (!strncmp(name, NF_IO_STAGE_PREFIX, strlen(NF_IO_STAGE_PREFIX))) continue;
+        char p[NF_PATH_MAX];
+        struct stat st;
+        if (join_path(p, dir, name) < 0 || lstat(p, &st) != 0) {
+            ok = 0;
+        } else if (!strcmp(name, "cases")) {
+            ok = S_ISDIR(st.st_mode);
+        } else if (!strcmp(name, "results.jsonl")) {
+            ok = S_ISREG(st.st_mode), jsonl = 1;
+        } else {
+            ok = S_ISREG(st.st_mode) &&
+                 (!strcmp(name, "results.csv") || !strcmp(name, ".sweep.lock"));
+        }
+        if (!ok) snprintf(bad, bad_size, "%s", name);
+    }
+    closedir(d);
+    return ok && jsonl;
 }
 
 int nf_io_set_claim(nf_io_set *set, const char *dir, const char *command) {
@@ -759,7 +792,15 @@ int nf_io_set_claim(nf_io_set *set, const char *dir, const char *command) {
     }
     if ((rc = read_manifest(dir, m, &exists)) < 0) goto done;
     const int nonempty = !exists && !set->made_dir && first_entry(dir, NULL, other, sizeof other);
-    if (nonempty && strcmp(command, "sweep") && legacy_folder(dir, m, other, sizeof other)) {
+    if (nonempty && !strcmp(command, "sweep") && legacy_sweep_folder(dir, other, sizeof other)) {
+        /* an earlier netfrac's sweep: its records are read and resumed */
+        memset(m, 0, sizeof *m);
+        snprintf(m->command, sizeof m->command, "sweep");
+        snprintf(m->state, sizeof m->state, "empty");
+        if ((rc = write_manifest(dir, m)) < 0) goto done;
+        exists = 1;
+    } else if (nonempty && strcmp(command, "sweep") &&
+               legacy_folder(dir, m, other, sizeof other)) {
         /* an earlier netfrac's folder: its files become the previous set */
         snprintf(m->command, sizeof m->command, "%s", command);
         snprintf(m->state, sizeof m->state, "complete");

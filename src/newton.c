@@ -333,7 +333,10 @@ static int curvature_escape(nf_newton *nw, double *x, double U, double dscale,
        step; the first trial t is where the quadratic model's fall
        |lambda| d t^2 / 2 is MODE_FIRST_FALL times the energy's round-off */
     double ss = ops->strand_step_max(be, v);
-    if (!(ss > 0.0 && isfinite(ss))) return NF_OK;
+    if (!(ss > 0.0 && isfinite(ss))) {
+        *lambda = 0.0; /* no mode to follow: not a marginal state (perturbed instead) */
+        return NF_OK;
+    }
     for (int64_t k = 0; k < n; k++)
         v[k] /= ss;
     const double noise = ENERGY_ROUNDOFF * fabs(U) + 1e-300;

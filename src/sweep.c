@@ -1153,10 +1153,11 @@ typedef struct worker {
     double t_start;
 } worker;
 
-/* Remove the files (not directories) of a case directory but the checkpoint
- * of a worker that was stopped (the rerun resumes from it: the case id is the
- * hash of the case, so it is the same case): a clean rerun. A file that
- * cannot be removed is an error (it would mix with the rerun). */
+/* Remove the files (not directories) of a case directory but its
+ * checkpoint (left by a worker that was stopped, or that failed after
+ * writing one: the rerun resumes from it; the case id is the hash of the
+ * case, so it is the same case). A file that cannot be removed is an error
+ * (it would mix with the rerun). */
 static int clear_dir(const char *dir) {
     DIR *d = opendir(dir);
     if (!d) return nf_error(NF_EIO, "cannot read '%s': %s", dir, strerror(errno));
@@ -1205,9 +1206,18 @@ static int launch(const nf_sweep *sw, const nf_sweep_options *opt, int64_t index
     int pass_threads = opt->threads_per_case > 0 && !sw->sets_threads;
     snprintf(threads, sizeof threads, "solver.threads=%d", opt->threads_per_case);
     snprintf(nthr, sizeof nthr, "%d", opt->threads_per_case);
-    /* --resume: from the checkpoint of a worker stopped earlier, if any */
-    char *argv[] = {(char *)opt->program,          "run",   ini,     "--out", dir, "--resume",
-                    pass_threads ? "--set" : NULL, threads, NULL};
+    /* --resume only from the checkpoint of a worker stopped earlier (only
+       the CHOLMOD backend writes them; PETSc cases refuse --resume) */
+    char ckpt[NF_PATH_MAX];
+    const int resume = join(ckpt, sizeof ckpt, dir, "/" NF_CHECKPOINT_FILE) &&
+                       access(ckpt, F_OK) == 0;
+    char *argv[9];
+    int na = 0;
+    argv[na++] = (char *)opt->program, argv[na++] = "run", argv[na++] = ini;
+    argv[na++] = "--out", argv[na++] = dir;
+    if (resume) argv[na++] = "--resume";
+    if (pass_threads) argv[na++] = "--set", argv[na++] = threads;
+    argv[na] = NULL;
     pid_t parent = getpid();
     pid_t pid = fork();
     if (pid < 0) {

@@ -141,5 +141,14 @@ rc=$?
     && ok "a netfrac-looking folder with a foreign file: refused, the file named" \
     || bad "legacy folder with a foreign file: exit $rc"
 
+# a sweep folder from before output sets (no manifest): taken over and resumed
+"$NF" sweep "$EX/sweep_size.ini" --out "$tmp/lsw" --jobs 2 >/dev/null 2>&1
+rm -f "$tmp/lsw/.netfrac"
+"$NF" sweep "$EX/sweep_size.ini" --out "$tmp/lsw" --jobs 2 >"$tmp/stdout" 2>"$tmp/stderr"
+rc=$?
+[ "$rc" -eq 0 ] && grep -q "recorded earlier" "$tmp/stdout" && [ -e "$tmp/lsw/.netfrac" ] \
+    && ok "an earlier netfrac's sweep folder (no manifest): taken over and resumed" \
+    || bad "legacy sweep folder: exit $rc"
+
 echo "$pass passed, $failed failed"
 [ "$failed" -eq 0 ]

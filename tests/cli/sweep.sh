@@ -192,5 +192,13 @@ else
     bad "sweep rerun after stopped workers: exit $code, $resumed resumed, $okl ok"
 fi
 
+# cases on the PETSc backend (which writes no checkpoints and refuses --resume)
+printf '[network]\nlayers = 4\n[solver]\nbackend = petsc\n[sweep]\nstrand.f_f = 1, 2\n' >"$tmp/p.ini"
+"$NF" sweep "$tmp/p.ini" --out "$tmp/p_out" --jobs 1 >"$tmp/p.out" 2>&1
+code=$?
+[ "$code" -eq 0 ] && grep -q "(2 ok, 0 failed)" "$tmp/p.out" \
+    && ok "a sweep of PETSc cases: both ok (workers get --resume only with a checkpoint)" \
+    || bad "PETSc sweep: exit $code; $(tail -2 "$tmp/p.out")"
+
 echo "$pass passed, $failed failed"
 [ "$failed" -eq 0 ]
