@@ -40,7 +40,11 @@
  * convexified Hessian (the compressed strands' geometric stiffness left out:
  * positive semidefinite, so the neutral shift factorises it) until max|g|
  * falls to NEAR_CONVERGED x tol: a large shift would shorten the step along
- * every soft mode, the crawl of a buckling fine region (methods.md §4).
+ * every soft mode, the crawl of a buckling fine region (methods.md §4). Such
+ * iterations count as indefinite ones (the snap-through budget, the
+ * expansion of a step while the energy falls), and a ladder climb on the
+ * convexified Hessian (rare: it is positive semidefinite) also sets the
+ * remembered climb shift.
  *
  * A state with a residual below tolerance that is not a minimum (the
  * neutral shift does not factorise) is left along its mode of negative
