@@ -249,19 +249,26 @@ static int leaf_add(leaves *lv, const cell *c) {
     return NF_OK;
 }
 
-/* Insert c as leaves, refined by the layout rules. */
-static int refine(const geom *g, leaves *lv, const cell *c) {
+/* The layout rules for cell c: -1 outside the sample, 1 split it, 0 a leaf. */
+static int split_rule(const geom *g, const cell *c) {
     double box[4];
     int f = classify(g, c, box);
-    if (f == OUTSIDE) return NF_OK;
+    if (f == OUTSIDE) return -1;
     /* honeycomb and 3D bcc: the crack faces behind the tip are free edges
        like the sides, kept fine (coarse honeycomb faces buckled for many load
        steps; a coarse bcc cell cut by the notch leaves an untied, floppy
        midpoint node) */
     int face = g->fine_faces && box[2] < g->tipy && box[3] > g->tipy && box[0] < g->tipx;
-    if (c->level > 0 &&
-        ((f & CUT_Y) || face || ((f & CUT_X) && c->level > SIDE_MAX_LEVEL) ||
-         box_distance(g, box) < g->R[c->level])) {
+    return c->level > 0 &&
+           ((f & CUT_Y) || face || ((f & CUT_X) && c->level > SIDE_MAX_LEVEL) ||
+            box_distance(g, box) < g->R[c->level]);
+}
+
+/* Insert c as leaves, refined by the layout rules. */
+static int refine(const geom *g, leaves *lv, const cell *c) {
+    int rule = split_rule(g, c);
+    if (rule < 0) return NF_OK;
+    if (rule) {
         cell ch[4];
         cell_children(g, c, ch);
         for (int k = 0; k < 4; k++)
@@ -398,13 +405,9 @@ static void layout_levels(geom *g, const nf_coarse_params *cp) {
  * once *n exceeds cap. */
 static void count_leaves(const geom *g, const cell *c, double cap, double *n) {
     if (*n > cap) return;
-    double box[4];
-    int f = classify(g, c, box);
-    if (f == OUTSIDE) return;
-    int face = g->fine_faces && box[2] < g->tipy && box[3] > g->tipy && box[0] < g->tipx;
-    if (c->level > 0 &&
-        ((f & CUT_Y) || face || ((f & CUT_X) && c->level > SIDE_MAX_LEVEL) ||
-         box_distance(g, box) < g->R[c->level])) {
+    int rule = split_rule(g, c);
+    if (rule < 0) return;
+    if (rule) {
         cell ch[4];
         cell_children(g, c, ch);
         for (int k = 0; k < 4; k++)
