@@ -664,19 +664,27 @@ static int remove_stage(const char *stage) {
     return rc;
 }
 
-/* The first entry of dir other than ".", ".." and skip (NULL: none) to *name;
- * 0 if there is none. */
+/* The name of d's next entry other than ".", ".." and netfrac's staging
+ * folders, or NULL at the end. */
+static const char *next_entry(DIR *d) {
+    struct dirent *e;
+    while ((e = readdir(d)))
+        if (strcmp(e->d_name, ".") && strcmp(e->d_name, "..") &&
+            strncmp(e->d_name, NF_IO_STAGE_PREFIX, strlen(NF_IO_STAGE_PREFIX)))
+            return e->d_name;
+    return NULL;
+}
+
+/* The first entry of dir other than ".", "..", staging folders and skip
+ * (NULL: none) to *name; 0 if there is none. */
 static int first_entry(const char *dir, const char *skip, char *name, size_t size) {
     DIR *d = opendir(dir);
     int found = 0;
     if (!d) return 0;
-    struct dirent *e;
-    while (!found && (e = readdir(d))) {
-        if (!strcmp(e->d_name, ".") || !strcmp(e->d_name, "..")) continue;
-        if (skip && !strcmp(e->d_name, skip)) continue;
-        if (!strncmp(e->d_name, NF_IO_STAGE_PREFIX, strlen(NF_IO_STAGE_PREFIX)))
-            continue; /* a staging folder of netfrac's */
-        snprintf(name, size, "%s", e->d_name);
+    const char *e;
+    while (!found && (e = next_entry(d))) {
+        if (skip && !strcmp(e, skip)) continue;
+        snprintf(name, size, "%s", e);
         found = 1;
     }
     closedir(d);
@@ -697,12 +705,9 @@ static int legacy_folder(const char *dir, manifest *m, char *bad, size_t bad_siz
     DIR *d = opendir(dir);
     if (!d) return 0;
     int ok = 1, signature = 0;
-    struct dirent *e;
+    const char *name;
     memset(m, 0, sizeof *m);
-    while (ok && (e = readdir(d))) {
-        const char *name = e->d_name;
-        if (!strcmp(name, ".") || !strcmp(name, "..")) continue;
-        if (!strncmp(name, NF_IO_STAGE_PREFIX, strlen(NF_IO_STAGE_PREFIX))) continue;
+    while (ok && (name = next_entry(d))) {
         char p[NF_PATH_MAX];
         struct stat st;
         if (!set_name_ok(name) || join_path(p, dir, name) < 0 || lstat(p, &st) != 0 ||
@@ -745,11 +750,8 @@ static int legacy_sweep_folder(const char *dir, char *bad, size_t bad_size) {
     DIR *d = opendir(dir);
     if (!d) return 0;
     int ok = 1, jsonl = 0;
-    struct dirent *e;
-    while (ok && (e = readdir(d))) {
-        const char *name = e->d_name;
-        if (!strcmp(name, ".") || !strcmp(name, "..")) continue;
-        if (!strncmp(name, NF_IO_STAGE_PREFIX, strlen(NF_IO_STAGE_PREFIX))) continue;
+    const char *name;
+    while (ok && (name = next_entry(d))) {
         char p[NF_PATH_MAX];
         struct stat st;
         if (join_path(p, dir, name) < 0 || lstat(p, &st) != 0) {
