@@ -195,6 +195,15 @@ void nf__newton_memory_set(nf_newton *nw, double memory) {
     nw->climb_shift = memory;
 }
 
+/* Factor H + sigma I with the backend, counted and timed in st. */
+static int factor_counted(nf_newton *nw, double sigma, nf_solver_stats *st, int *posdef) {
+    double t0 = nf_clock();
+    int rc = nw->be.ops->factor(nw->be.ctx, sigma, posdef);
+    st->factorizations++;
+    st->t_factor += nf_clock() - t0;
+    return rc;
+}
+
 /* The Newton step dx = -(H + sigma I)^{-1} g with the first sigma of the
  * ladder whose factorisation and solve work: start (the neutral shift, or a
  * guess from the previous iteration), then FIRST_SHIFT*d or 10x start, and
@@ -214,15 +223,12 @@ static int shifted_step(nf_newton *nw, double dscale, double start, double *sigm
     nw->failed_shift = 0.0;
     for (int tries = 0; tries <= MAX_SHIFT_TRIES; tries++) {
         int posdef = 0;
-        double t0 = nf_clock();
-        int rc = ops->factor(nw->be.ctx, s, &posdef);
-        st->factorizations++;
-        st->t_factor += nf_clock() - t0;
+        int rc = factor_counted(nw, s, st, &posdef);
         if (rc < 0) return rc;
         solve_failed = 0;
         if (!posdef) nw->failed_shift = s / dscale;
         if (posdef) {
-            t0 = nf_clock();
+            double t0 = nf_clock();
             for (int64_t k = 0; k < n; k++)
                 nw->dx[k] = -nw->gf[k];
             rc = ops->solve(nw->be.ctx, nw->dx, nw->dx, &solve_failed); /* -(H+sI)\g */
@@ -280,22 +286,17 @@ static int curvature_escape(nf_newton *nw, double *x, double U, double dscale,
     for (int b = 0; b < MODE_BISECTIONS && hi - lo > 0.25; b++) {
         double mid = 0.5 * (lo + hi);
         int posdef = 0;
-        double t0 = nf_clock();
-        int rc = ops->factor(be, pow(10.0, mid) * dscale, &posdef);
-        st->factorizations++;
-        st->t_factor += nf_clock() - t0;
+        int rc = factor_counted(nw, pow(10.0, mid) * dscale, st, &posdef);
         if (rc < 0) return rc;
         if (posdef) hi = mid;
         else lo = mid;
     }
     const double sigma = pow(10.0, hi) * dscale;
     int posdef = 0;
-    double t0 = nf_clock();
-    int rc = ops->factor(be, sigma, &posdef);
-    st->factorizations++;
-    st->t_factor += nf_clock() - t0;
+    int rc = factor_counted(nw, sigma, st, &posdef);
     if (rc < 0) return rc;
     if (!posdef) return NF_OK;
+    double t0;
     /* a deterministic start with a component along every mode */
     uint64_t r = 0x2545F4914F6CDD1Dull;
     for (int64_t k = 0; k < n; k++) {
