@@ -34,35 +34,45 @@ find_library(CHOLMOD_LIBRARY cholmod REQUIRED)
 find_library(SUITESPARSECONFIG_LIBRARY suitesparseconfig REQUIRED)
 
 add_library(netfrac_core STATIC
-  src/status.c
-  src/strand.c
-  src/measured.c
-  src/lsq.c
-  src/strandfit.c
-  src/identify.c
-  src/predict.c
-  src/network.c
-  src/memory.c
-  src/lattice.c
-  src/lattice3d.c
-  src/coarse.c
-  src/coarse3d.c
-  src/unitcell.c
-  src/assembly.c
-  src/linsolve.c
-  src/newton.c
-  src/backend_cholmod.c
-  src/puretest.c
-  src/config.c
-  src/io.c
-  src/plot.c
-  src/sweep.c
-  src/fit.c
-  src/lammps.c
-  src/figures.c
-  src/decay.c
-  src/petsc_options.c
-  src/petsc_backend.c
+  # base
+  src/base/status.c
+  src/base/clock.c
+  src/base/atomic_file.c
+  src/base/memory.c
+  # law
+  src/law/strand.c
+  src/law/measured.c
+  # geom
+  src/geom/network.c
+  src/geom/lattice.c
+  src/geom/lattice3d.c
+  src/geom/coarse.c
+  src/geom/coarse3d.c
+  src/geom/unitcell.c
+  # solve
+  src/solve/assembly.c
+  src/solve/linsolve.c
+  src/solve/backend_cholmod.c
+  src/solve/petsc_options.c
+  src/solve/petsc_backend.c
+  src/solve/newton.c
+  # protocol
+  src/protocol/puretest.c
+  src/protocol/decay.c
+  # app
+  src/app/config.c
+  src/app/io.c
+  src/app/decay_output.c
+  src/app/plot.c
+  src/app/lammps.c
+  # study
+  src/study/lsq.c
+  src/study/strandfit.c
+  src/study/identify.c
+  src/study/predict.c
+  src/study/fit.c
+  src/study/sweep.c
+  src/study/figures.c
 )
 target_include_directories(netfrac_core PUBLIC include PRIVATE src ${CHOLMOD_INCLUDE_DIR})
 target_link_libraries(netfrac_core PUBLIC PkgConfig::INIH PkgConfig::CJSON PkgConfig::PLPLOT
@@ -95,7 +105,7 @@ file(GLOB NF_BENCHES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/bench/*.c)
 foreach(src ${NF_BENCHES})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
-  target_include_directories(${name} PRIVATE ${CHOLMOD_INCLUDE_DIR})
+  target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR}/src ${CHOLMOD_INCLUDE_DIR})
   target_link_libraries(${name} PRIVATE netfrac_core)
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
 endforeach()

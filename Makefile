@@ -69,7 +69,7 @@ report: build
 	python3 bench/report.py --jobs $(JOBS)
 
 format:
-	clang-format -i include/netfrac/*.h src/*.c src/*.h src/cli/*.c tests/*.c
+	clang-format -i include/netfrac/*.h src/*/*.c src/*/*.h tests/*.c
 
 clean:
 	rm -rf $(BUILD) build-fuzz build-sanitize out

@@ -12,7 +12,7 @@
 #include "netfrac/assembly.h"
 #include "netfrac/config.h"
 #include "netfrac/lattice.h"
-#include "netfrac/linsolve.h"
+#include "solve/linsolve.h"
 #include "netfrac/newton.h"
 #include "netfrac/status.h"
 

@@ -15,8 +15,8 @@
 #include "netfrac/coarse.h"
 #include "netfrac/config.h"
 #include "netfrac/lattice.h"
-#include "netfrac/linsolve.h"
-#include "netfrac/memory.h"
+#include "solve/linsolve.h"
+#include "base/memory.h"
 #include "netfrac/status.h"
 
 int main(int argc, char **argv) {

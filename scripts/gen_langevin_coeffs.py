@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""gen_langevin_coeffs.py - constants and reference data for src/strand.c.
+"""gen_langevin_coeffs.py - constants and reference data for src/law/strand.c.
 
 Usage:
   gen_langevin_coeffs.py coeffs        C arrays of the Langevin series (stdout)

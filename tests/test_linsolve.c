@@ -14,7 +14,7 @@
 #include <omp.h>
 #endif
 
-#include "netfrac/linsolve.h"
+#include "solve/linsolve.h"
 #include "netfrac/status.h"
 
 #define SOLVE_TOL 1e-10 /* residual / (|A| |x|) for well-conditioned systems */

@@ -17,7 +17,7 @@
 #include <string.h>
 
 #include "netfrac/assembly.h"
-#include "netfrac/linsolve.h"
+#include "solve/linsolve.h"
 #include "netfrac/network.h"
 #include "netfrac/newton.h"
 #include "netfrac/status.h"

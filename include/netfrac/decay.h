@@ -27,7 +27,7 @@
  * F dD by the trapezoid rule) is checked against it.
  *
  * Conventions: lengths [length], forces [force], energies [force*length];
- * the controls in nf_decay_params (config.h, section [decay]) are relative
+ * the controls in nf_decay_params (case.h, section [decay]) are relative
  * to L_f, f_f and the bridging strand's stiffness. Not reaching the force
  * tolerance is an outcome (nf_decay_end), not an error.
  */
@@ -36,7 +36,7 @@
 
 #include <stdint.h>
 
-#include "netfrac/config.h"
+#include "netfrac/case.h"
 #include "netfrac/newton.h"
 #include "netfrac/puretest.h"
 #include "netfrac/strand.h"
@@ -123,17 +123,5 @@ typedef struct nf_decay_result {
  * NF_ENOMEM, NF_ESOLVER. */
 int nf_decay_run(const nf_state *critical, int64_t strand, const nf_strand *law,
                  const nf_case *c, nf_decay_result *r, nf_decay_curve *curve);
-
-/* Write DIR/decay.csv (the curve), DIR/case.ini (the echo), DIR/decay.png
- * and DIR/decay.svg (the figure) and DIR/results.json ({"netfrac", "command":
- * "decay", "case", "derived", "results": U_strand, U_nonlocal, U_total =
- * their sum (per strand), n_springs, gamma0_over_M, relative_difference,
- * end_distance_over_Lf, relaxation_length_over_Lf, n_loop, spring stiffness, energy
- * balance, steps, ... and the pure-shear summary}). Temporary names, renamed when all are
- * complete (results.json last); a failure leaves none of them. NF_EIO naming the path,
- * NF_ENOMEM. */
-int nf_decay_write(const char *dir, const nf_case *c, const nf_strand *law,
-                   const nf_puretest_result *pt, const nf_decay_result *r,
-                   const nf_decay_curve *curve);
 
 #endif

@@ -9,6 +9,7 @@
 #include <stdio.h>
 
 #include "netfrac/config.h"
+#include "netfrac/decay.h"
 #include "netfrac/puretest.h"
 #include "netfrac/strand.h"
 
@@ -53,22 +54,21 @@ int nf_io_write_vtu(const nf_state *st, const nf_strand *s, FILE *fp);
  * prestressed) to L_f, to fp. */
 int nf_io_write_strand_csv(const nf_strand *s, int64_t n, FILE *fp);
 
-/* One output file written atomically: nf_io_temp_open() creates DIR/.NAME.XXXXXX
- * and opens it, nf_io_temp_close() closes it (NF_EIO on any write error),
- * nf_io_temp_commit() renames it to DIR/NAME, and nf_io_temp_discard()
- * removes whatever exists of it: the temporary, or the final file if this
- * nf_io_temp renamed it (to undo a set of files when a later one fails).
- * A file made by another writer under a temporary name can be committed the
- * same way by filling tmp and final and leaving renamed = 0. */
-typedef struct nf_io_temp {
-    char tmp[NF_PATH_MAX];   /* "" once removed or renamed */
-    char final[NF_PATH_MAX]; /* DIR/NAME */
-    int renamed;             /* 1 after a successful commit */
-} nf_io_temp;
-int nf_io_temp_open(const char *dir, const char *name, nf_io_temp *t, FILE **fp);
-int nf_io_temp_close(nf_io_temp *t, FILE *fp);
-int nf_io_temp_commit(nf_io_temp *t);
-void nf_io_temp_discard(nf_io_temp *t);
+/* Single files written atomically: atomic_file.h. */
+
+/* ---- netfrac decay (decay_output.c) ---- */
+/* Write DIR/decay.csv (the curve), DIR/case.ini (the echo), DIR/decay.png
+ * and DIR/decay.svg (the figure) and DIR/results.json ({"netfrac", "command":
+ * "decay", "case", "derived", "results": U_strand, U_nonlocal, U_total =
+ * their sum (per strand), n_springs, gamma0_over_M, relative_difference,
+ * end_distance_over_Lf, relaxation_length_over_Lf, n_loop, spring stiffness, energy
+ * balance, steps, ... and the pure-shear summary}). Temporary names, renamed when all are
+ * complete (results.json last); a failure leaves none of them. NF_EIO naming the path,
+ * NF_ENOMEM. */
+int nf_decay_write(const char *dir, const nf_case *c, const nf_strand *law,
+                   const nf_puretest_result *pt, const nf_decay_result *r,
+                   const nf_decay_curve *curve);
+
 
 /* ---- output sets ------------------------------------------------------------
  * An output folder holds the files of one command, listed in its manifest

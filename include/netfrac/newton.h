@@ -4,10 +4,12 @@
  * Damped Newton: solve (H + sigma I) dx = -g, sigma = 0 when H is positive
  * definite, else raised tenfold from a small multiple of the mean diagonal
  * until the factorisation succeeds (a shifted, Levenberg-type step that
- * always descends); Armijo backtracking on the energy. A point with a small
- * gradient is accepted only if H itself factorises (a stable minimum); a
- * saddle (e.g. a buckling flank) is left by a small deterministic
- * perturbation and minimised again.
+ * always descends); far from convergence after an indefinite Hessian, the
+ * convexified one; Armijo backtracking on the energy within a trust region
+ * in strand geometry. A point with a small gradient is accepted only if H
+ * itself factorises (a stable minimum); a saddle (e.g. a buckling flank) is
+ * left along its mode of negative curvature, or kept as marginally stable
+ * when that mode cannot lower the energy beyond round-off (newton.c).
  *
  * Non-convergence is an outcome (reason < 0), not an error. */
 #ifndef NETFRAC_NEWTON_H
@@ -16,7 +18,7 @@
 #include <stdint.h>
 
 #include "netfrac/assembly.h"
-#include "netfrac/linsolve.h"
+#include "netfrac/clock.h"
 #include "netfrac/solver.h"
 
 /* Work counters and where the time went [s]. */
@@ -96,8 +98,5 @@ int nf_newton_solve(nf_newton *nw, double *x, const nf_newton_params *p,
  * same path. */
 double nf__newton_memory_get(const nf_newton *nw);
 void nf__newton_memory_set(nf_newton *nw, double memory);
-
-/* Seconds on a monotonic clock. */
-double nf_clock(void);
 
 #endif

@@ -22,14 +22,13 @@
  * gives up.
  *
  * Built without PETSc (no pkg-config PETSc at configure time),
- * nf_petsc_backend returns NF_EINVAL saying so and the rest are no-ops. */
+ * nf_backend_petsc (solve/backend.h) returns NF_EINVAL saying so and the rest are no-ops. */
 #ifndef NETFRAC_PETSC_BACKEND_H
 #define NETFRAC_PETSC_BACKEND_H
 
 #include <stdint.h>
 
 #include "netfrac/assembly.h"
-#include "netfrac/backend.h"
 #include "netfrac/solver.h"
 
 /* 1 if netfrac was built with PETSc. */
@@ -50,11 +49,5 @@ int nf_petsc_size(void);
 /* Finalize PETSc and MPI if this process initialised them (call once, at
  * the end of main, on every rank). */
 void nf_petsc_finalize(void);
-
-/* Partition sys over the ranks and set KSP and PC up from sp (petsc_solver,
- * petsc_options) and the options taken from the command line (PETSc's own,
- * which win): the backend's operations in *out (backend.h; out->ops->destroy
- * frees it). Initialises PETSc on first use. Collective. */
-int nf_petsc_backend(nf_system *sys, const nf_solver_params *sp, nf_backend *out);
 
 #endif

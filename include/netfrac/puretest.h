@@ -9,7 +9,7 @@
 #include <stddef.h>
 #include <stdint.h>
 
-#include "netfrac/config.h"
+#include "netfrac/case.h"
 #include "netfrac/newton.h"
 #include "netfrac/strand.h"
 
@@ -98,12 +98,14 @@ int nf_puretest_run(const nf_case *c, const nf_strand *s, nf_puretest_result *r,
  * un-notched phase runs), so a run resumed from it gives bit for bit the
  * result of an uninterrupted run (with the same number of threads: the
  * energy sums are reduced over them). It is refused (NF_EINVAL) when it was
- * written for another case (nf_case_hash: every key that can change the
+ * written for another case (case_hash: every key that can change the
  * result; the netfrac version; the strand table's size and time) or sample size, or is
  * truncated or corrupt (size, checksum). CHOLMOD backend only. */
 #define NF_CHECKPOINT_FILE "checkpoint.bin"
 typedef struct nf_checkpoint {
     const char *dir;             /* DIR of DIR/checkpoint.bin (must exist) */
+    uint64_t case_hash;          /* nf_case_hash (config.h) of the case: every key
+                                    that can change the result */
     double every_s;              /* wall time between checkpoints [s]; 0: only
                                     on *stop */
     int resume;                  /* continue from DIR/checkpoint.bin if it exists

@@ -17,6 +17,7 @@
 
 #include "netfrac/config.h"
 #include "netfrac/identify.h"
+#include "netfrac/atomic_file.h"
 #include "netfrac/io.h"
 #include "netfrac/measured.h"
 #include "netfrac/plot.h"
@@ -164,7 +165,7 @@ static int number_opt(const char *cmd, const char *name, const char *text, doubl
  * set (io.h) and swapped into --out together. */
 typedef struct outset {
     const char *dir; /* the staging folder */
-    nf_io_temp t[MAX_FILES];
+    nf_atomic_file t[MAX_FILES];
     int n;
     char plot[NF_PATH_MAX]; /* plot base path written (PNG, SVG) or "" */
     nf_io_set set;
@@ -193,7 +194,7 @@ static int end_out(nf_io_set *out, int code) {
 
 static int out_open(outset *o, const char *name, FILE **fp) {
     if (o->n >= MAX_FILES) return nf_error(NF_EINTERNAL, "too many output files");
-    NF_TRY(nf_io_temp_open(o->dir, name, &o->t[o->n], fp));
+    NF_TRY(nf_atomic_open(o->dir, name, &o->t[o->n], fp));
     o->n++;
     return NF_OK;
 }
@@ -205,7 +206,7 @@ static int out_json(outset *o, const char *name, cJSON *root) {
     int rc = out_open(o, name, &fp);
     if (rc == NF_OK) {
         fprintf(fp, "%s\n", text);
-        rc = nf_io_temp_close(&o->t[o->n - 1], fp);
+        rc = nf_atomic_close(&o->t[o->n - 1], fp);
     }
     cJSON_free(text);
     return rc;
@@ -216,7 +217,7 @@ static int out_json(outset *o, const char *name, cJSON *root) {
 static int out_commit(outset *o, const char *main_file) {
     int rc = NF_OK;
     for (int i = 0; i < o->n && rc >= 0; i++)
-        rc = nf_io_temp_commit(&o->t[i]);
+        rc = nf_atomic_commit(&o->t[i]);
     if (rc >= 0) rc = nf_io_set_commit(&o->set, main_file);
     o->n = 0, o->plot[0] = '\0'; /* in the set, or gone with the staging folder */
     int rc2 = nf_io_set_end(&o->set, 1);
@@ -225,7 +226,7 @@ static int out_commit(outset *o, const char *main_file) {
 
 static void out_discard(outset *o) {
     for (int j = 0; j < o->n; j++)
-        nf_io_temp_discard(&o->t[j]);
+        nf_atomic_discard(&o->t[j]);
     o->n = 0;
     if (o->plot[0]) { /* the plot renames its own files: remove them */
         char p[NF_PATH_MAX + 8];
@@ -259,7 +260,7 @@ static int write_case_ini(outset *o, const nf_case *c) {
     FILE *fp;
     NF_TRY(out_open(o, "case.ini", &fp));
     int rc = nf_case_write_ini(c, fp);
-    int rc2 = nf_io_temp_close(&o->t[o->n - 1], fp);
+    int rc2 = nf_atomic_close(&o->t[o->n - 1], fp);
     return rc < 0 ? rc : rc2;
 }
 
@@ -346,7 +347,7 @@ static int cmd_fit_strand_files(const char *dir, const nf_case *c, const nf_case
             fprintf(fp, "%.17g,%.17g,%.17g,%.6e\n", m->x[i], m->y[i], ff,
                     (ff - m->y[i]) / fmax);
         }
-        rc = nf_io_temp_close(&o.t[o.n - 1], fp);
+        rc = nf_atomic_close(&o.t[o.n - 1], fp);
     }
     if (rc == NF_OK) rc = write_case_ini(&o, fc);
     nf_plot *p = NULL;
@@ -717,7 +718,7 @@ int nf_cli_identify(int argc, char **argv) {
     for (int64_t i = 0; i < m.n; i++)
         fprintf(fp, "%.17g,%.17g,%.17g,%.17g,%.17g\n", m.x[i], lambda[i], s[i], s_cell[i],
                 s_samp[i]);
-    if ((rc = nf_io_temp_close(&o.t[o.n - 1], fp)) < 0 ||
+    if ((rc = nf_atomic_close(&o.t[o.n - 1], fp)) < 0 ||
         (rc = write_case_ini(&o, &fc)) < 0)
         goto failed;
     if ((rc = nf_plot_create("identify: measured vs simulated un-notched pure shear",
@@ -915,7 +916,7 @@ int nf_cli_predict(int argc, char **argv) {
     nf_io_json_num(jp, "alpha", pr.alpha, &oom);
     nf_io_json_num(jp, "alpha_spread", pr.alpha_spread, &oom);
     nf_io_json_str(jp, "alpha_basis", nf_predict_basis_name(pr.basis), &oom);
-    nf_io_json_str(jp, "alpha_source", "src/predict.c table; methods.md §8", &oom);
+    nf_io_json_str(jp, "alpha_source", "src/study/predict.c table; methods.md §8", &oom);
     nf_io_json_num(jp, "table_stretch_f", NF_PREDICT_TABLE_STRETCH_F, &oom);
     nf_io_json_num(jp, "table_Lx_over_Lf", NF_PREDICT_TABLE_LX_OVER_LF, &oom);
     nf_io_json_num(jp, "strand_stretch_f", stretch_f, &oom);

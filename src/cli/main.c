@@ -491,6 +491,11 @@ static int cmd_run(int argc, char **argv) {
         ck.resume = a.resume;
         ck.stop = &stop_signal;
         ck.stop_after_steps = test_stop_after_steps();
+        rc = nf_case_hash(&c, &ck.case_hash);
+        if (rc < 0) {
+            code = fail(rc);
+            goto done;
+        }
         stop_signal = 0;
         struct sigaction sa;
         memset(&sa, 0, sizeof sa);

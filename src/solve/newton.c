@@ -65,10 +65,9 @@
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
-#include "netfrac/backend.h"
-#include "netfrac/petsc_backend.h"
+#include "solve/backend.h"
+#include "netfrac/clock.h"
 #include "netfrac/status.h"
 
 #define NEUTRAL_SHIFT   1e-10 /* relative to the mean diagonal: "zero" stiffness */
@@ -112,12 +111,6 @@ struct nf_newton {
     double failed_shift; /* the largest sigma / mean diagonal of the last
                             shifted_step whose factorisation failed, 0 if none */
 };
-
-double nf_clock(void) {
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
 
 const char *nf_newton_reason_name(int reason) {
     switch (reason) {
@@ -170,7 +163,7 @@ int nf_newton_create_with(nf_system *sys, const nf_solver_params *sp, nf_newton 
     if (!sp || sp->backend == NF_BACKEND_CHOLMOD) return nf_newton_create(sys, out);
     nf_backend be;
     *out = NULL;
-    NF_TRY(nf_petsc_backend(sys, sp, &be));
+    NF_TRY(nf_backend_petsc(sys, sp, &be));
     return newton_over(sys, be, out);
 }
 

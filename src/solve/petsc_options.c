@@ -7,7 +7,7 @@
  * can name no file or viewer (PETSc viewers are "type:path[:format]"). Everything outside
  * this is refused: the list is an allowlist, so an option PETSc adds later is refused
  * until it is reviewed here. */
-#include "netfrac/petsc_options.h"
+#include "solve/petsc_options.h"
 
 #include <ctype.h>
 #include <stdio.h>

@@ -51,7 +51,7 @@
 
 #include "netfrac/io.h"
 #include "netfrac/lattice.h"
-#include "netfrac/newton.h"
+#include "netfrac/clock.h"
 #include "netfrac/puretest.h" /* NF_CHECKPOINT_FILE, which a worker resumes from */
 #include "netfrac/status.h"
 #include "netfrac/strand.h"

@@ -67,7 +67,7 @@
 #include <string.h>
 
 #include "lattice3d.h"
-#include "netfrac/memory.h"
+#include "base/memory.h"
 #include "netfrac/status.h"
 
 #define SQRT3 1.7320508075688772935

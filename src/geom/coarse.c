@@ -34,7 +34,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "netfrac/memory.h"
+#include "base/memory.h"
 #include "netfrac/status.h"
 
 #define SQRT3     1.7320508075688772935

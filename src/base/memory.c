@@ -13,7 +13,7 @@
  * (triangular 640, square 320, honeycomb 160 layers: 0.92, 0.95, 0.91), 3D
  * 0.34 (the bcc slab of 1,024 layers, 270 M entries).
  */
-#include "netfrac/memory.h"
+#include "base/memory.h"
 
 #include <math.h>
 #include <stdio.h>

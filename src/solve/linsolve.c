@@ -28,7 +28,7 @@
  * oversubscribe the cores beside the assembly, so OpenBLAS is set to one
  * thread unless OPENBLAS_NUM_THREADS says otherwise. */
 #define _GNU_SOURCE /* dlvsym, RTLD_NEXT */
-#include "netfrac/linsolve.h"
+#include "solve/linsolve.h"
 
 #include <dlfcn.h>
 #include <stdlib.h>

@@ -26,7 +26,7 @@
 
 #include "netfrac/assembly.h"
 #include "netfrac/coarse.h"
-#include "netfrac/io.h"
+#include "netfrac/atomic_file.h"
 #include "netfrac/lattice.h"
 #include "netfrac/newton.h"
 #include "netfrac/status.h"
@@ -261,7 +261,7 @@ static void predict(sample *s, double h) {
  *
  * DIR/checkpoint.bin, native byte order, every field 8 bytes:
  *   header: magic "NFCHKPT\0", format version, the case hash (case_hash:
- *     nf_case_hash, the version, the strand table's size and time), coarse attempt,
+ *     the caller's nf_case_hash, the version, the strand table's size and time), coarse attempt,
  *     phase (1 notched loading, 2 locating h_c, 3 un-notched loading), n_full
  *     of the notched sample, n_full of the un-notched sample (phase 3, else 0),
  *     threads, body bytes, wall time so far [s];
@@ -475,12 +475,11 @@ static void r_sample(rbuf *r, sample *s) {
     r_arr(r, s->x, n), r_arr(r, s->x_prev, n), r_arr(r, s->x_prev2, n);
 }
 
-/* The case a checkpoint belongs to: nf_case_hash (every key that can change
- * the path; solver.threads: see puretest.h), the netfrac version, and the
- * strand table's size and modification time. */
-static int case_hash(const nf_case *c, uint64_t *out) {
-    uint64_t h;
-    NF_TRY(nf_case_hash(c, &h));
+/* The case a checkpoint belongs to: the caller's hash of every key that can
+ * change the path (ck->case_hash; solver.threads: see puretest.h), the
+ * netfrac version, and the strand table's size and modification time. */
+static int case_hash(const nf_case *c, uint64_t keys, uint64_t *out) {
+    uint64_t h = keys;
     h = fnv1a(h, (const unsigned char *)NF_VERSION, strlen(NF_VERSION));
     /* a strand table edited since the checkpoint is another law: its size and
        modification time are part of the case */
@@ -538,9 +537,9 @@ static int ckpt_write(ckpt *k, const nf_curve *unnotched_curve, double dh,
         free(w.p);
         return nf_error(NF_ENOMEM, "out of memory writing a checkpoint");
     }
-    nf_io_temp t;
+    nf_atomic_file t;
     FILE *fp;
-    int rc = nf_io_temp_open(k->opt->dir, NF_CHECKPOINT_FILE, &t, &fp);
+    int rc = nf_atomic_open(k->opt->dir, NF_CHECKPOINT_FILE, &t, &fp);
     if (rc < 0) {
         free(w.p);
         return rc;
@@ -549,12 +548,12 @@ static int ckpt_write(ckpt *k, const nf_curve *unnotched_curve, double dh,
     int e = errno;
     if (!bad && fsync(fileno(fp)) != 0) bad = 1, e = errno; /* whole after a crash */
     free(w.p);
-    rc = nf_io_temp_close(&t, fp);
+    rc = nf_atomic_close(&t, fp);
     if (bad && rc >= 0)
         rc = nf_error(NF_EIO, "cannot write '%s': %s", t.final, strerror(e));
-    if (rc >= 0) rc = nf_io_temp_commit(&t);
+    if (rc >= 0) rc = nf_atomic_commit(&t);
     if (rc < 0) {
-        nf_io_temp_discard(&t);
+        nf_atomic_discard(&t);
         return rc;
     }
     k->opt->written++;
@@ -1159,7 +1158,7 @@ int nf_puretest_run_checkpointed(const nf_case *c, const nf_strand *law,
         }
     }
     if (opt) {
-        NF_TRY(case_hash(c, &k.hash));
+        NF_TRY(case_hash(c, opt->case_hash, &k.hash));
         k.opt = opt, k.t_start = k.t_last = t_start;
         if (opt->resume) NF_TRY(ckpt_read(opt->dir, k.hash, &f, &have));
         if (have) {

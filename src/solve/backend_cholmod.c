@@ -4,8 +4,8 @@
 #include <math.h>
 #include <stdlib.h>
 
-#include "netfrac/backend.h"
-#include "netfrac/linsolve.h"
+#include "solve/backend.h"
+#include "solve/linsolve.h"
 #include "netfrac/status.h"
 
 typedef struct cholmod_backend {

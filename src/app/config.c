@@ -35,7 +35,7 @@
 #include <unistd.h>
 
 #include "netfrac/measured.h"
-#include "netfrac/petsc_options.h"
+#include "solve/petsc_options.h"
 #include "netfrac/status.h"
 #include "netfrac/version.h"
 

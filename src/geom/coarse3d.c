@@ -47,7 +47,7 @@
 
 #include "lattice3d.h"
 #include "netfrac/coarse.h"
-#include "netfrac/memory.h"
+#include "base/memory.h"
 #include "netfrac/status.h"
 
 #define TOL 1e-9 /* position tolerance / a */

@@ -26,6 +26,7 @@
 #include <stddef.h>
 
 #include "netfrac/assembly.h"
+#include "netfrac/solver.h"
 
 /* eval's hessian argument */
 enum { NF_HESSIAN_NONE = 0, NF_HESSIAN_EXACT = 1, NF_HESSIAN_CONVEX = 2 };
@@ -70,5 +71,11 @@ typedef struct nf_backend {
 
 /* CHOLMOD in this process on sys (which must outlive the backend). */
 int nf_backend_cholmod(nf_system *sys, nf_backend *out);
+
+/* Partition sys over the ranks and set KSP and PC up from sp (petsc_solver,
+ * petsc_options) and the options taken from the command line (PETSc's own,
+ * which win): the backend's operations in *out (backend.h; out->ops->destroy
+ * frees it). Initialises PETSc on first use. Collective. */
+int nf_backend_petsc(nf_system *sys, const nf_solver_params *sp, nf_backend *out);
 
 #endif

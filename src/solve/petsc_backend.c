@@ -40,8 +40,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "netfrac/backend.h"
-#include "netfrac/petsc_options.h"
+#include "solve/backend.h"
+#include "solve/petsc_options.h"
 #include "netfrac/status.h"
 
 static char cli_options[4096]; /* PETSc options taken from the command line */
@@ -74,7 +74,7 @@ int nf_petsc_size(void) {
     return env_int(size_env, 1);
 }
 void nf_petsc_finalize(void) {}
-int nf_petsc_backend(nf_system *sys, const nf_solver_params *sp, nf_backend *out) {
+int nf_backend_petsc(nf_system *sys, const nf_solver_params *sp, nf_backend *out) {
     out->ops = NULL, out->ctx = NULL;
     return nf_error(NF_EINVAL,
                     "solver.backend = 'petsc': this netfrac was built without "
@@ -615,7 +615,7 @@ static void default_options(void) {
     }
 }
 
-int nf_petsc_backend(nf_system *sys, const nf_solver_params *sp, nf_backend *out) {
+int nf_backend_petsc(nf_system *sys, const nf_solver_params *sp, nf_backend *out) {
     out->ops = NULL, out->ctx = NULL;
     int rc = initialise(sp);
     if (rc < 0) return rc;

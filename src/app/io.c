@@ -12,9 +12,9 @@
  * set (state complete). A reader that sees results.json sees only its own
  * run's files beside it. Files and the folder are fsync'd at each step.
  *
- * nf__io_fail_at (tests only): when > 0, the k-th fallible file step (create,
- * close, rename, the staging folder, the manifest, the swap) of this module
- * fails as if the disk did, so tests can drive every cleanup path.
+ * Every file is written through atomic_file.h, whose failure injection
+ * (nf__io_fail_at, tests only) also counts this module's other fallible
+ * steps: the staging folder, the manifest, the swap.
  */
 #include "netfrac/io.h"
 
@@ -29,20 +29,10 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include "netfrac/atomic_file.h"
 #include "netfrac/petsc_backend.h"
 #include "netfrac/status.h"
 #include "netfrac/version.h"
-
-int nf__io_fail_at = 0;
-
-/* Fault injection: 1 if this step must fail. */
-static int injected_failure(void) {
-    if (nf__io_fail_at > 0 && --nf__io_fail_at == 0) {
-        errno = EIO;
-        return 1;
-    }
-    return 0;
-}
 
 int nf_io_mkdir_p(const char *dir) {
     char buf[NF_PATH_MAX];
@@ -66,84 +56,6 @@ int nf_io_mkdir_p(const char *dir) {
         return nf_error(NF_EIO, "output directory '%s' exists and is not a directory",
                         buf);
     return NF_OK;
-}
-
-/* ---- temporary files ------------------------------------------------------ */
-
-typedef struct out_file {
-    char tmp[NF_PATH_MAX]; /* "" once removed or renamed */
-    char final[NF_PATH_MAX];
-    int renamed;
-} out_file;
-
-/* Create DIR/.NAME.XXXXXX and open it for writing. */
-static int open_temp(const char *dir, const char *name, out_file *f, FILE **fp) {
-    *fp = NULL;
-    f->renamed = 0;
-    f->tmp[0] = '\0';
-    if (snprintf(f->final, sizeof f->final, "%s/%s", dir, name) >= (int)sizeof f->final)
-        return nf_error(NF_EIO, "output path '%s/%s' too long", dir, name);
-    snprintf(f->tmp, sizeof f->tmp, "%s/.%s.XXXXXX", dir, name);
-    int fd = injected_failure() ? -1 : mkstemp(f->tmp);
-    if (fd < 0) {
-        int e = errno;
-        f->tmp[0] = '\0';
-        return nf_error(NF_EIO, "cannot create '%s' (temporary in '%s'): %s", f->final,
-                        dir, strerror(e));
-    }
-    fchmod(fd, 0644); /* mkstemp makes 0600; results are for reading */
-    *fp = fdopen(fd, "w");
-    if (!*fp) {
-        int e = errno;
-        close(fd);
-        return nf_error(NF_EIO, "cannot write '%s': %s", f->final, strerror(e));
-    }
-    return NF_OK;
-}
-
-/* Close a temporary, reporting any write error on it. */
-static int close_temp(out_file *f, FILE *fp) {
-    int bad = ferror(fp) || fflush(fp) != 0;
-    int e = errno;
-    if (!bad && fsync(fileno(fp)) != 0) bad = 1, e = errno; /* whole after a crash */
-    if (fclose(fp) != 0) {
-        bad = 1;
-        e = errno;
-    }
-    if (!bad && injected_failure()) {
-        bad = 1;
-        e = errno;
-    }
-    if (bad) return nf_error(NF_EIO, "cannot write '%s': %s", f->final, strerror(e));
-    return NF_OK;
-}
-
-/* fsync the folder that holds path (its renames and removals persist). */
-static int sync_parent(const char *path) {
-    char d[NF_PATH_MAX];
-    snprintf(d, sizeof d, "%s", path);
-    char *slash = strrchr(d, '/');
-    if (slash == d) slash[1] = '\0';
-    else if (slash) *slash = '\0';
-    else snprintf(d, sizeof d, ".");
-    int fd = open(d, O_RDONLY | O_DIRECTORY | O_CLOEXEC);
-    if (fd < 0 || fsync(fd) != 0) {
-        int e = errno;
-        if (fd >= 0) close(fd);
-        if (e == EINVAL || e == EROFS) return NF_OK; /* a folder that cannot be synced */
-        return nf_error(NF_EIO, "cannot flush the folder '%s': %s", d, strerror(e));
-    }
-    close(fd);
-    return NF_OK;
-}
-
-static int rename_temp(out_file *f) {
-    if (injected_failure() || rename(f->tmp, f->final) != 0)
-        return nf_error(NF_EIO, "cannot rename '%s' to '%s': %s", f->tmp, f->final,
-                        strerror(errno));
-    f->tmp[0] = '\0';
-    f->renamed = 1;
-    return sync_parent(f->final);
 }
 
 /* ---- results.json ------------------------------------------------------------ */
@@ -357,7 +269,7 @@ int nf_io_write_run_files(const char *dir, const nf_case *c, const nf_strand *s,
                           const nf_curve *unnotched, const nf_state *critical) {
     static const char *const names[F_COUNT] = {"case.ini", "notched.csv", "unnotched.csv",
                                                "critical.vtu", "results.json"};
-    out_file *f = calloc(F_COUNT, sizeof *f);
+    nf_atomic_file *f = calloc(F_COUNT, sizeof *f);
     const nf_curve *curve[F_COUNT] = {NULL, notched, unnotched, NULL};
     char *text = NULL;
     cJSON *root = NULL;
@@ -375,7 +287,7 @@ int nf_io_write_run_files(const char *dir, const nf_case *c, const nf_strand *s,
     for (int i = 0; i < F_COUNT; i++) {
         if ((i == F_NOTCHED || i == F_UNNOTCHED) && !curve[i]) continue;
         if (i == F_VTU && !(critical && critical->net)) continue;
-        rc = open_temp(dir, names[i], &f[i], &fp);
+        rc = nf_atomic_open(dir, names[i], &f[i], &fp);
         if (rc < 0) goto done;
         if (i == F_CASE) {
             rc = nf_case_write_ini(c, fp);
@@ -394,7 +306,7 @@ int nf_io_write_run_files(const char *dir, const nf_case *c, const nf_strand *s,
             for (int64_t j = 0; j < unnotched->n; j++)
                 fprintf(fp, "%.17g,%.17g\n", unnotched->h[j], unnotched->s[j]);
         }
-        int rc2 = close_temp(&f[i], fp);
+        int rc2 = nf_atomic_close(&f[i], fp);
         fp = NULL;
         if (rc < 0) rc = nf_error(NF_EIO, "cannot write '%s'", f[i].final);
         if (rc2 < 0) rc = rc2;
@@ -402,7 +314,7 @@ int nf_io_write_run_files(const char *dir, const nf_case *c, const nf_strand *s,
     }
     for (int i = 0; i < F_COUNT; i++) { /* results.json is last */
         if (!f[i].tmp[0]) continue;
-        rc = rename_temp(&f[i]);
+        rc = nf_atomic_commit(&f[i]);
         if (rc < 0) goto done;
     }
 done:
@@ -467,41 +379,6 @@ int nf_io_write_strand_csv(const nf_strand *s, int64_t n, FILE *fp) {
     return NF_OK;
 }
 
-/* ---- atomic files for other writers ------------------------------------------- */
-
-int nf_io_temp_open(const char *dir, const char *name, nf_io_temp *t, FILE **fp) {
-    out_file f;
-    int rc = open_temp(dir, name, &f, fp);
-    memcpy(t->tmp, f.tmp, sizeof t->tmp);
-    memcpy(t->final, f.final, sizeof t->final);
-    t->renamed = 0;
-    return rc;
-}
-
-int nf_io_temp_close(nf_io_temp *t, FILE *fp) {
-    out_file f;
-    memcpy(f.final, t->final, sizeof f.final);
-    return close_temp(&f, fp);
-}
-
-int nf_io_temp_commit(nf_io_temp *t) {
-    out_file f;
-    memcpy(f.tmp, t->tmp, sizeof f.tmp);
-    memcpy(f.final, t->final, sizeof f.final);
-    f.renamed = 0;
-    NF_TRY(rename_temp(&f));
-    t->tmp[0] = '\0';
-    t->renamed = 1;
-    return NF_OK;
-}
-
-void nf_io_temp_discard(nf_io_temp *t) {
-    if (t->tmp[0]) unlink(t->tmp);
-    if (t->renamed) unlink(t->final);
-    t->tmp[0] = '\0';
-    t->renamed = 0;
-}
-
 /* ---- output sets (io.h) -------------------------------------------------------- */
 
 #define SET_NAME_MAX 256
@@ -547,7 +424,7 @@ static int join_path(char *buf, const char *dir, const char *name) {
 static int sync_dir(const char *dir) {
     char probe[NF_PATH_MAX];
     NF_TRY(join_path(probe, dir, "x"));
-    return sync_parent(probe);
+    return nf_sync_parent(probe);
 }
 
 static int not_manifest(const char *dir, const char *path, int line) {
@@ -620,9 +497,9 @@ static int read_manifest(const char *dir, manifest *m, int *exists) {
 
 /* Replace DIR/.netfrac by m (a temporary, flushed, renamed, the folder flushed). */
 static int write_manifest(const char *dir, const manifest *m) {
-    out_file f;
+    nf_atomic_file f;
     FILE *fp;
-    NF_TRY(open_temp(dir, NF_IO_MANIFEST, &f, &fp));
+    NF_TRY(nf_atomic_open(dir, NF_IO_MANIFEST, &f, &fp));
     fprintf(fp,
             "%s\n# the files of the last netfrac command run in this folder; netfrac "
             "replaces them as a set\n"
@@ -631,15 +508,15 @@ static int write_manifest(const char *dir, const manifest *m) {
     if (m->main[0]) fprintf(fp, "main %s\n", m->main);
     for (int i = 0; i < m->n; i++)
         fprintf(fp, "file %s\n", m->file[i]);
-    int rc = close_temp(&f, fp);
-    if (rc >= 0) rc = rename_temp(&f);
+    int rc = nf_atomic_close(&f, fp);
+    if (rc >= 0) rc = nf_atomic_commit(&f);
     if (f.tmp[0]) unlink(f.tmp);
     return rc;
 }
 
 /* Remove path; one that is already gone is fine. */
 static int unlink_checked(const char *path) {
-    if ((injected_failure() || unlink(path) != 0) && errno != ENOENT)
+    if ((nf__io_injected_failure() || unlink(path) != 0) && errno != ENOENT)
         return nf_error(NF_EIO, "cannot remove '%s': %s", path, strerror(errno));
     return NF_OK;
 }
@@ -860,7 +737,7 @@ int nf_io_set_stage(nf_io_set *set) {
         set->stage[0] = '\0';
         return nf_error(NF_EIO, "output path '%s' too long", set->dir);
     }
-    if (injected_failure() || !mkdtemp(set->stage)) {
+    if (nf__io_injected_failure() || !mkdtemp(set->stage)) {
         int e = errno;
         set->stage[0] = '\0';
         return nf_error(NF_EIO, "cannot create a folder in '%s': %s", set->dir,
@@ -891,7 +768,7 @@ static int list_stage(const nf_io_set *set, manifest *m) {
         }
         if ((rc = add_file(m, e->d_name, set->dir)) < 0) break;
         int fd = open(p, O_RDONLY | O_CLOEXEC);
-        if (fd < 0 || injected_failure() || fsync(fd) != 0)
+        if (fd < 0 || nf__io_injected_failure() || fsync(fd) != 0)
             rc = nf_error(NF_EIO, "cannot write '%s': %s", p, strerror(errno));
         if (fd >= 0) close(fd);
     }
@@ -943,7 +820,7 @@ int nf_io_set_commit(nf_io_set *set, const char *main_file) {
             if ((rc = join_path(from, set->stage, nw->file[i])) < 0 ||
                 (rc = join_path(to, set->dir, nw->file[i])) < 0)
                 goto done;
-            if (injected_failure() || rename(from, to) != 0) {
+            if (nf__io_injected_failure() || rename(from, to) != 0) {
                 rc = nf_error(NF_EIO, "cannot rename '%s' to '%s': %s", from, to,
                               strerror(errno));
                 goto done;
