@@ -44,10 +44,14 @@ add_library(netfrac_core STATIC
   src/law/measured.c
   # geom
   src/geom/network.c
-  src/geom/lattice.c
+  src/geom/kind.c
+  src/geom/sample_steps.c
   src/geom/lattice3d.c
+  src/geom/lattice.c
+  src/geom/lattice2d.c
   src/geom/coarse.c
   src/geom/coarse3d.c
+  src/geom/sample.c
   src/geom/unitcell.c
   # solve
   src/solve/assembly.c

@@ -112,11 +112,4 @@ int nf_coarse_square_leaves(double W, double H, double tipx, double tipy,
                             const nf_coarse_params *cp, const nf_coarse_budget *budget,
                             nf_coarse_leaf **out, int64_t *n);
 
-/* nf_coarse_build for the 3D lattices (coarse3d.c): a periodic slab one
- * cube cell thick, coarse-grained in x and y. simple_cubic and bcc; NF_EINVAL
- * for diamond (its coarse atoms are not fine lattice sites), free z faces
- * or a thickness other than 1, naming the key. */
-int nf_coarse3d_build(const nf_lattice_params *p, const nf_coarse_params *c,
-                      nf_network **out);
-
 #endif

@@ -108,7 +108,7 @@ double nf_lattice_M_counted(const nf_network *net);
  * is its vector (length L0). 2D cells have dim 2 (z components and a3, dk
  * zero); 3D cells are the conventional cubic cells (a1, a2, a3 along the
  * rotated x, y and z). The cell of the built sample is this cell, placed as
- * documented in lattice.c and lattice3d.c. */
+ * documented in lattice2d.c and lattice3d.c. */
 #define NF_LATTICE_MAX_BASIS 8
 #define NF_LATTICE_MAX_BONDS 16
 typedef struct nf_lattice_cell {

@@ -17,7 +17,7 @@
  * inside the sample, hanging nodes = midpoints of a leaf's edge that are
  * vertices of finer leaves; (4) strands = leaf edges, weight m/2 per leaf
  * (+1/2 on the sample boundary); (5) roles, crossing, notch, pruning as in
- * lattice.c. Cells that cross the left or right edge are refined to level
+ * lattice2d.c. Cells that cross the left or right edge are refined to level
  * SIDE_MAX_LEVEL (0: the full lattice's own zigzag side), and cells that
  * cross the top or bottom edge until they fit, so the grips are whole rows
  * and the sides are the full network's.
@@ -35,6 +35,7 @@
 #include <string.h>
 
 #include "base/memory.h"
+#include "geom/builders.h"
 #include "netfrac/status.h"
 
 #define SQRT3     1.7320508075688772935
@@ -467,8 +468,7 @@ static int grow_tree(const geom *g, leaves *lv, int tri, double s,
     return NF_OK;
 }
 
-/* A layout with what is not chosen (NAN) set to the base layout. */
-static nf_coarse_params base_filled(const nf_coarse_params *c) {
+nf_coarse_params nf_coarse_base_filled(const nf_coarse_params *c) {
     nf_coarse_params b = *c;
     if (isnan(b.fine_radius)) b.fine_radius = NF_COARSE_BASE_RADIUS;
     if (isnan(b.level_width)) b.level_width = NF_COARSE_BASE_WIDTH;
@@ -479,7 +479,7 @@ int nf_coarse_square_leaves(double W, double H, double tipx, double tipy,
                             const nf_coarse_params *cp_in, const nf_coarse_budget *budget,
                             nf_coarse_leaf **out, int64_t *n) {
     *out = NULL, *n = 0;
-    const nf_coarse_params filled = base_filled(cp_in);
+    const nf_coarse_params filled = nf_coarse_base_filled(cp_in);
     const nf_coarse_params *cp = &filled;
     geom g;
     memset(&g, 0, sizeof g);
@@ -546,12 +546,9 @@ static int push_node(double **X, int **level, int64_t *n, double x, double y, in
     return NF_OK;
 }
 
-int nf_coarse_build(const nf_lattice_params *p, const nf_coarse_params *cp_in,
-                    nf_network **out) {
+int nf_coarse2d_build(const nf_lattice_params *p, const nf_coarse_params *cp,
+                      nf_network **out) {
     *out = NULL;
-    const nf_coarse_params filled = base_filled(cp_in);
-    const nf_coarse_params *cp = &filled;
-    if (nf_lattice_dim(p->kind) == 3) return nf_coarse3d_build(p, cp, out);
     NF_TRY(validate(p, cp));
     const int hex = p->kind == NF_LATTICE_HEXAGONAL;
     const int tri = p->kind == NF_LATTICE_TRIANGULAR || hex;
@@ -570,7 +567,7 @@ int nf_coarse_build(const nf_lattice_params *p, const nf_coarse_params *cp_in,
     g.H = (double)p->layers * s;
     g.W = p->width_ratio * g.H;
     double y_crack = ((double)(p->layers / 2) + 0.5) * s;
-    if (hex) { /* the vertical-bond midplane nearest h0/2, as lattice.c */
+    if (hex) { /* the vertical-bond midplane nearest h0/2, as lattice2d.c */
         int64_t mid = p->layers % 2 ? (p->layers - 1) / 2 : p->layers / 2 - 1;
         y_crack = 1.5 * (double)mid + 1.0;
     }

@@ -45,7 +45,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "lattice3d.h"
+#include "geom/builders.h"
 #include "netfrac/coarse.h"
 #include "base/memory.h"
 #include "netfrac/status.h"
@@ -90,7 +90,7 @@ static int build_simple_cubic(const nf_lattice_params *p, const nf_coarse_params
     nf_lattice_params q = *p;
     q.kind = NF_LATTICE_SQUARE;
     nf_network *flat = NULL;
-    NF_TRY(nf_coarse_build(&q, cp, &flat));
+    NF_TRY(nf_coarse2d_build(&q, cp, &flat));
     nf_network *net = NULL;
     int rc = nf_network_create(3, flat->n_nodes, flat->n_strands, &net);
     if (rc < 0) {

@@ -1,5 +1,5 @@
 /* lattice3d.c - the 3D lattices and their pure-shear samples (lattice.h,
- * lattice3d.h; methods.md §7).
+ * builders.h; methods.md §7).
  *
  * Cells (angle 0, cube edge a; nf_lattice3d_cell), positions in units of a:
  *   simple_cubic: one atom (0,0,0); bonds a1, a2, a3 (a = L0).
@@ -27,7 +27,7 @@
  *   to vary: it is not made a strand.
  * Crack plane: default orientation, angle 0: y_crack = (floor(layers/2) + 1/2)
  *   s, midway between two atom layers (as for the triangular and square
- *   lattices); turned about z: h0/2 moved off any node level (lattice.c); a
+ *   lattices); turned about z: h0/2 moved off any node level (sample_steps.c); a
  *   tilt: the widest gap between (h k l) atom planes nearest h0/2, with M
  *   counted across it in closed form (nf_lattice3d_tilted_crack).
  * Roles: BOTTOM y < band_y, TOP y > h0 - band_y, LEFT x < band_x, RIGHT
@@ -47,7 +47,7 @@
  *   cells along an axis. NF_EINVAL names network.<key>, the value and what
  *   is allowed; NF_ENOMEM; *out = NULL on failure.
  */
-#include "lattice3d.h"
+#include "geom/builders.h"
 
 #include <math.h>
 #include <stdio.h>
