@@ -62,6 +62,7 @@ add_library(netfrac_core STATIC
   # app
   src/app/config.c
   src/app/io.c
+  src/app/results.c
   src/app/decay_output.c
   src/app/plot.c
   src/app/lammps.c

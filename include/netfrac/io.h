@@ -27,9 +27,8 @@ void nf_io_json_derived(void *root, const nf_strand *s, int *oom);
 int nf_io_mkdir_p(const char *dir);
 
 /* DIR/results.json: {"netfrac": version, "case": <every key>, "derived":
- * {K1, K2, Lx, L0, L_f, f_f, k0, ...}, "results": {gamma0, M, gamma0_over_M,
- * alpha, h_c_over_h0, U_strand, lake_thomas_ratio, nodes, strands, load_steps,
- * newton_iterations, factorizations, wall_time_s, outcome, ...}}; and the
+ * {K1, K2, Lx, L0, L_f, f_f, k0, ...}, "results": the fields of results.h
+ * (nf_result_fields: gamma0, M, gamma0_over_M, alpha, h_c_over_h0, ...)}; and the
  * curves DIR/notched.csv (h,force,stretch_max) and DIR/unnotched.csv (h,s)
  * when given, and DIR/critical.vtu (the notched sample at h_c) when critical
  * is not NULL. */
@@ -62,13 +61,12 @@ int nf_io_write_strand_csv(const nf_strand *s, int64_t n, FILE *fp);
  * "decay", "case", "derived", "results": U_strand, U_nonlocal, U_total =
  * their sum (per strand), n_springs, gamma0_over_M, relative_difference,
  * end_distance_over_Lf, relaxation_length_over_Lf, n_loop, spring stiffness, energy
- * balance, steps, ... and the pure-shear summary}). Temporary names, renamed when all are
- * complete (results.json last); a failure leaves none of them. NF_EIO naming the path,
- * NF_ENOMEM. */
+ * balance, steps, ... and the pure-shear summary: fields of results.h}). Temporary names,
+ * renamed when all are complete (results.json last); a failure leaves none of them.
+ * NF_EIO naming the path, NF_ENOMEM. */
 int nf_decay_write(const char *dir, const nf_case *c, const nf_strand *law,
                    const nf_puretest_result *pt, const nf_decay_result *r,
                    const nf_decay_curve *curve);
-
 
 /* ---- output sets ------------------------------------------------------------
  * An output folder holds the files of one command, listed in its manifest

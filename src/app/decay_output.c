@@ -14,6 +14,7 @@
 #include "netfrac/decay.h"
 #include "netfrac/lattice.h"
 #include "netfrac/plot.h"
+#include "netfrac/results.h"
 #include "netfrac/status.h"
 #include "netfrac/version.h"
 
@@ -49,13 +50,13 @@ static cJSON *results_json(const nf_case *c, const nf_strand *law,
     nf_io_json_int(o, "n_springs", r->n_springs, &oom);
     nf_io_json_num(o, "equivalent_tol_over_Lf", NF_DECAY_EQUIVALENT_TOL, &oom);
     nf_io_json_num(o, "distance_spread_over_Lf", r->D_spread / in.L_f, &oom);
-    nf_io_json_num(o, "gamma0_over_M", pt->gamma0_over_M, &oom);
+    nf_results_add(o, NF_RESULT_GAMMA0_OVER_M, c, pt, &oom);
     nf_io_json_num(o, "relative_difference",
                    (U_total - pt->gamma0_over_M) / pt->gamma0_over_M, &oom);
     nf_io_json_num(o, "U_strand_over_fL", r->U_strand / fL, &oom);
     nf_io_json_num(o, "U_nonlocal_over_fL", r->U_nonlocal / fL, &oom);
     nf_io_json_num(o, "U_total_over_fL", U_total / fL, &oom);
-    nf_io_json_num(o, "alpha", pt->alpha, &oom);
+    nf_results_add(o, NF_RESULT_ALPHA, c, pt, &oom);
     nf_io_json_num(o, "end_distance_over_Lf", r->end_distance / in.L_f, &oom);
     nf_io_json_num(o, "relaxation_length_over_Lf", r->relaxation_length / in.L_f, &oom);
     nf_io_json_int(o, "n_loop", n_loop, &oom);
@@ -86,28 +87,16 @@ static cJSON *results_json(const nf_case *c, const nf_strand *law,
     nf_io_json_int(o, "newton_iterations", r->stats.newton_iterations, &oom);
     nf_io_json_int(o, "factorizations", r->stats.factorizations, &oom);
     nf_io_json_num(o, "decay_wall_time_s", r->wall_time_s, &oom);
-    cJSON *sv = cJSON_AddObjectToObject(o, "decay_solver");
-    if (!sv) oom = 1;
-    nf_io_json_int(sv, "newton_iterations", r->stats.newton_iterations, &oom);
-    nf_io_json_int(sv, "factorizations", r->stats.factorizations, &oom);
-    nf_io_json_int(sv, "shifted", r->stats.shifted, &oom);
-    nf_io_json_int(sv, "saddle_escapes", r->stats.saddle_escapes, &oom);
-    nf_io_json_int(sv, "attained", r->stats.attained, &oom);
-    nf_io_json_int(sv, "marginal", r->stats.marginal, &oom);
-    nf_io_json_num(sv, "t_assembly", r->stats.t_assembly, &oom);
-    nf_io_json_num(sv, "t_factor", r->stats.t_factor, &oom);
-    nf_io_json_num(sv, "t_solve", r->stats.t_solve, &oom);
-    nf_io_json_num(sv, "t_linesearch", r->stats.t_linesearch, &oom);
-    nf_io_json_num(sv, "t_total", r->stats.t_total, &oom);
+    nf_results_add_solver(o, "decay_solver", &r->stats, 1, &oom);
     nf_io_json_int(o, "critical_strand", r->strand, &oom);
     /* the pure-shear test of the same case */
-    nf_io_json_num(o, "gamma0", pt->gamma0, &oom);
-    nf_io_json_num(o, "M", pt->M, &oom);
-    nf_io_json_num(o, "h_c_over_h0", pt->h_c_over_h0, &oom);
-    nf_io_json_num(o, "lake_thomas_ratio", pt->lake_thomas_ratio, &oom);
-    nf_io_json_int(o, "nodes", pt->nodes, &oom);
-    nf_io_json_int(o, "strands", pt->strands, &oom);
-    nf_io_json_num(o, "puretest_wall_time_s", pt->wall_time_s, &oom);
+    static const nf_result_id puretest[] = {
+        NF_RESULT_GAMMA0,      NF_RESULT_M,
+        NF_RESULT_H_C_OVER_H0, NF_RESULT_LAKE_THOMAS_RATIO,
+        NF_RESULT_NODES,       NF_RESULT_STRANDS};
+    for (size_t j = 0; j < sizeof puretest / sizeof *puretest; j++)
+        nf_results_add(o, puretest[j], c, pt, &oom);
+    nf_results_add_as(o, "puretest_wall_time_s", NF_RESULT_WALL_TIME_S, c, pt, &oom);
     nf_io_json_str(root, "reference_state", nf_case_reference_name(in.reference), &oom);
     if (oom) {
         cJSON_Delete(root);

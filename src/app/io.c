@@ -30,7 +30,7 @@
 #include <unistd.h>
 
 #include "netfrac/atomic_file.h"
-#include "netfrac/petsc_backend.h"
+#include "netfrac/results.h"
 #include "netfrac/status.h"
 #include "netfrac/version.h"
 
@@ -75,25 +75,6 @@ void nf_io_json_str(void *obj, const char *name, const char *v, int *oom) {
     if (!cJSON_AddStringToObject((cJSON *)obj, name, v)) *oom = 1;
 }
 
-static void add_stats(cJSON *o, const char *name, const nf_solver_stats *st, int *oom) {
-    cJSON *s = cJSON_AddObjectToObject(o, name);
-    if (!s) *oom = 1;
-    nf_io_json_int(s, "load_steps", st->load_steps, oom);
-    nf_io_json_int(s, "newton_iterations", st->newton_iterations, oom);
-    nf_io_json_int(s, "factorizations", st->factorizations, oom);
-    nf_io_json_int(s, "analyses", st->analyses, oom);
-    nf_io_json_int(s, "shifted", st->shifted, oom);
-    nf_io_json_int(s, "step_cuts", st->step_cuts, oom);
-    nf_io_json_int(s, "saddle_escapes", st->saddle_escapes, oom);
-    nf_io_json_int(s, "attained", st->attained, oom);
-    nf_io_json_int(s, "marginal", st->marginal, oom);
-    nf_io_json_num(s, "t_assembly", st->t_assembly, oom);
-    nf_io_json_num(s, "t_factor", st->t_factor, oom);
-    nf_io_json_num(s, "t_solve", st->t_solve, oom);
-    nf_io_json_num(s, "t_linesearch", st->t_linesearch, oom);
-    nf_io_json_num(s, "t_total", st->t_total, oom);
-}
-
 /* The whole results document; NULL on out of memory. */
 static cJSON *results_json(const nf_case *c, const nf_strand *s,
                            const nf_puretest_result *r) {
@@ -117,50 +98,7 @@ static cJSON *results_json(const nf_case *c, const nf_strand *s,
     }
     cJSON *o = cJSON_AddObjectToObject(root, "results");
     if (!o) oom = 1;
-    const nf_solver_stats *a = &r->notched_stats, *b = &r->unnotched_stats;
-    nf_io_json_num(o, "gamma0", r->gamma0, &oom);
-    nf_io_json_num(o, "M", r->M, &oom);
-    nf_io_json_num(o, "gamma0_over_M", r->gamma0_over_M, &oom);
-    nf_io_json_num(o, "alpha", r->alpha, &oom);
-    nf_io_json_num(o, "h_c_over_h0", r->h_c_over_h0, &oom);
-    nf_io_json_num(o, "U_strand", r->U_strand, &oom);
-    nf_io_json_num(o, "lake_thomas_ratio", r->lake_thomas_ratio, &oom);
-    nf_io_json_int(o, "nodes", r->nodes, &oom);
-    nf_io_json_int(o, "strands", r->strands, &oom);
-    nf_io_json_int(o, "load_steps", a->load_steps + b->load_steps, &oom);
-    nf_io_json_int(o, "newton_iterations", a->newton_iterations + b->newton_iterations,
-                   &oom);
-    nf_io_json_int(o, "factorizations", a->factorizations + b->factorizations, &oom);
-    nf_io_json_num(o, "wall_time_s", r->wall_time_s, &oom);
-    /* solver.backend = petsc: the ranks the run was spread over */
-    nf_io_json_int(o, "mpi_ranks",
-                   c->solver.backend == NF_BACKEND_PETSC ? nf_petsc_size() : 1, &oom);
-    nf_io_json_str(o, "outcome", nf_outcome_name(r->outcome), &oom);
-    nf_io_json_int(o, "outcome_code", r->outcome, &oom);
-    nf_io_json_str(o, "message", r->message, &oom);
-    nf_io_json_num(o, "h_c", r->h_c, &oom);
-    nf_io_json_num(o, "h0", r->h0, &oom);
-    nf_io_json_num(o, "w0", r->w0, &oom);
-    if (r->t0 > 0) {
-        nf_io_json_num(o, "t0", r->t0, &oom);
-        nf_io_json_num(o, "section", r->section, &oom);
-    }
-    nf_io_json_num(o, "M_counted", r->M_counted, &oom);
-    nf_io_json_num(o, "gamma0_integrated", r->gamma0_integrated, &oom);
-    nf_io_json_num(o, "gamma0_cell", r->gamma0_cell, &oom);
-    nf_io_json_int(o, "dofs", r->dofs, &oom);
-    nf_io_json_int(o, "notched_strands", r->notched_strands, &oom);
-    nf_io_json_num(o, "h_c_rel_uncertainty", r->h_c_rel_uncertainty, &oom);
-    nf_io_json_int(o, "critical_strand", r->critical_strand, &oom);
-    nf_io_json_num(o, "critical_x", r->critical_x, &oom);
-    nf_io_json_num(o, "critical_y", r->critical_y, &oom);
-    nf_io_json_num(o, "coarse_stretch_max", r->coarse_stretch_max, &oom);
-    nf_io_json_num(o, "coarse_fine_radius", r->coarse_fine_radius, &oom);
-    nf_io_json_num(o, "coarse_level_width", r->coarse_level_width, &oom);
-    cJSON *sv = cJSON_AddObjectToObject(o, "solver");
-    if (!sv) oom = 1;
-    add_stats(sv, "notched", a, &oom);
-    add_stats(sv, "unnotched", b, &oom);
+    nf_results_add_all(o, c, r, &oom);
     nf_io_json_str(root, "reference_state", nf_case_reference_name(reference), &oom);
     if (oom) {
         cJSON_Delete(root);
