@@ -63,6 +63,7 @@ typedef struct nf_result_field {
 } nf_result_field;
 
 /* ---- results.json "results": the fields in the order written -------------- */
+#define NF_RESULTS_BLOCK "results" /* the block's key in results.json */
 typedef enum nf_result_id {
     NF_RESULT_GAMMA0,
     NF_RESULT_M,

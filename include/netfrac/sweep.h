@@ -141,8 +141,6 @@ typedef struct nf_sweep_summary {
  * not vary). */
 int nf_sweep_run(const nf_sweep *sw, const nf_sweep_options *opt, nf_sweep_summary *sum);
 
-/* Columns of results.csv after id, status and the sweep's varying keys
- * (NULL-terminated). */
-extern const char *const nf_sweep_result_columns[];
+/* The columns of results.csv and results.jsonl: results.h (nf_column_id). */
 
 #endif

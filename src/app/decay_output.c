@@ -41,7 +41,7 @@ static cJSON *results_json(const nf_case *c, const nf_strand *law,
     }
     nf_io_json_derived(root, law, &oom);
 
-    cJSON *o = cJSON_AddObjectToObject(root, "results");
+    cJSON *o = cJSON_AddObjectToObject(root, NF_RESULTS_BLOCK);
     if (!o) oom = 1;
     const double U_total = r->U_strand + r->U_nonlocal;
     nf_io_json_num(o, "U_strand", r->U_strand, &oom);

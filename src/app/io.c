@@ -96,7 +96,7 @@ static cJSON *results_json(const nf_case *c, const nf_strand *s,
     } else if (!cJSON_AddNullToObject(root, "derived")) {
         oom = 1;
     }
-    cJSON *o = cJSON_AddObjectToObject(root, "results");
+    cJSON *o = cJSON_AddObjectToObject(root, NF_RESULTS_BLOCK);
     if (!o) oom = 1;
     nf_results_add_all(o, c, r, &oom);
     nf_io_json_str(root, "reference_state", nf_case_reference_name(reference), &oom);

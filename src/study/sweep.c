@@ -13,9 +13,10 @@
  * dies (PR_SET_PDEATHSIG), so a killed sweep leaves no orphans. When a
  * worker ends, its record (the varying keys, the case's lattice and strand
  * law, the results from its results.json, or its outcome and the reason from
- * the last line of its log) is formatted in memory and appended to
- * results.jsonl and then to results.csv, each with one write() on an O_APPEND
- * descriptor: a line is either whole or absent. results.jsonl is the record:
+ * the last line of its log; the columns of results.h) is formatted in memory
+ * and appended to results.jsonl and then to results.csv, each with one write()
+ * on an O_APPEND descriptor: a line is either whole or absent.
+ * results.jsonl is the record:
  * at start a torn last line (no newline: a crash mid-write, which one write()
  * makes practically impossible) is cut off, the recorded ids are read, and
  * results.csv is rebuilt from the records (temporary + rename), so the two
@@ -50,39 +51,15 @@
 #endif
 
 #include "netfrac/io.h"
-#include "netfrac/lattice.h"
 #include "netfrac/clock.h"
 #include "netfrac/puretest.h" /* NF_CHECKPOINT_FILE, which a worker resumes from */
+#include "netfrac/results.h"
 #include "netfrac/status.h"
 #include "netfrac/strand.h"
 
 #define VALUE_MAX      1024 /* longest value text of one item */
 #define REASON_MAX     400  /* longest failure reason kept in a record */
 #define SWEEP_FILE_MAX (1 << 20)
-
-const char *const nf_sweep_result_columns[] = {"lattice",
-                                               "n_loop",
-                                               "layers",
-                                               "angle",
-                                               "law",
-                                               "reference",
-                                               "K2_over_K1",
-                                               "f_f",
-                                               "L_f",
-                                               "L0",
-                                               "U_strand",
-                                               "M",
-                                               "gamma0",
-                                               "gamma0_over_M",
-                                               "alpha",
-                                               "h_c_over_h0",
-                                               "lake_thomas_ratio",
-                                               "nodes",
-                                               "strands",
-                                               "wall_time_s",
-                                               "outcome",
-                                               "reason",
-                                               NULL};
 
 /* ---- value lists ----------------------------------------------------------- */
 
@@ -702,21 +679,11 @@ static void last_line(const char *path, char *out, size_t size) {
     free(text);
 }
 
-static int add_num(cJSON *o, const char *name, double v) {
-    return (isfinite(v) ? cJSON_AddNumberToObject(o, name, v)
-                        : cJSON_AddNullToObject(o, name)) != NULL;
-}
-
 /* A value as it would read back: a number when the text is one. */
 static int add_value(cJSON *o, const char *name, const char *text) {
     double v;
     if (parse_number(text, &v)) return cJSON_AddNumberToObject(o, name, v) != NULL;
     return cJSON_AddStringToObject(o, name, text) != NULL;
-}
-
-static double json_num(const cJSON *o, const char *name) {
-    const cJSON *it = cJSON_GetObjectItemCaseSensitive(o, name);
-    return cJSON_IsNumber(it) ? it->valuedouble : NAN;
 }
 
 /* The record of a finished case: NULL on out of memory. exit_status as from
@@ -729,7 +696,7 @@ static cJSON *make_record(const nf_sweep *sw, int64_t index, const char *case_di
     nf_strand *s = NULL;
     nf_strand_info in;
     nf_strand_params sp;
-    int ok = 1;
+    int oom = 0;
     cJSON *res_root = NULL;
     const cJSON *res = NULL;
     memset(&in, 0, sizeof in);
@@ -747,11 +714,13 @@ static cJSON *make_record(const nf_sweep *sw, int64_t index, const char *case_di
             join(path, sizeof path, case_dir, "/results.json") ? slurp(path, NULL) : NULL;
         res_root = text ? cJSON_Parse(text) : NULL;
         free(text);
-        res = cJSON_GetObjectItemCaseSensitive(res_root, "results");
-        const cJSON *oc = cJSON_GetObjectItemCaseSensitive(res, "outcome");
+        res = cJSON_GetObjectItemCaseSensitive(res_root, NF_RESULTS_BLOCK);
+        const cJSON *oc =
+            cJSON_GetObjectItemCaseSensitive(res, nf_result_name(NF_RESULT_OUTCOME));
         if (cJSON_IsString(oc)) {
             snprintf(outcome, sizeof outcome, "%s", oc->valuestring);
-            const cJSON *m = cJSON_GetObjectItemCaseSensitive(res, "message");
+            const cJSON *m =
+                cJSON_GetObjectItemCaseSensitive(res, nf_result_name(NF_RESULT_MESSAGE));
             if (cJSON_IsString(m)) snprintf(reason, sizeof reason, "%s", m->valuestring);
             status_ok = 1;
         } else {
@@ -801,36 +770,13 @@ static cJSON *make_record(const nf_sweep *sw, int64_t index, const char *case_di
     }
     cJSON *r = cJSON_CreateObject();
     if (!r) goto oom;
-    ok &= cJSON_AddStringToObject(r, "id", sw->ids[index]) != NULL;
-    ok &= cJSON_AddStringToObject(r, "status", status_ok ? "ok" : "failed") != NULL;
+    const nf_sweep_outcome o = {sw->ids[index], status_ok, wall, outcome, reason};
+    nf_sweep_record_head(r, &o, &oom);
     for (int a = 0; a < sw->n_axes; a++)
-        ok &= add_value(r, sw->axes[a].key, values[a]);
-    int kind = c.lattice.kind;
-    ok &= cJSON_AddStringToObject(r, "lattice", nf_lattice_name(kind)) != NULL;
-    ok &= cJSON_AddNumberToObject(r, "n_loop", nf_lattice_n_loop(kind)) != NULL;
-    ok &= cJSON_AddNumberToObject(r, "layers", (double)c.lattice.layers) != NULL;
-    ok &= add_num(r, "angle", c.lattice.angle);
-    ok &= cJSON_AddStringToObject(r, "law", nf_case_law_name(c.strand.law)) != NULL;
-    ok &= cJSON_AddStringToObject(r, "reference",
-                                  nf_case_reference_name(c.strand.reference)) != NULL;
-    ok &= add_num(r, "K2_over_K1", in.K2 / in.K1);
-    ok &= add_num(r, "f_f", in.f_f);
-    ok &= add_num(r, "L_f", in.L_f);
-    ok &= add_num(r, "L0", in.L0);
-    ok &= add_num(r, "U_strand", in.U_strand);
-    nf_lattice_params lp = c.lattice;
-    lp.L0 = in.L0;
-    ok &= add_num(r, "M", isfinite(in.L0) ? nf_lattice_M_of(&lp) : NAN);
-    static const char *const from_results[] = {
-        "gamma0", "gamma0_over_M", "alpha", "h_c_over_h0", "lake_thomas_ratio",
-        "nodes",  "strands"};
-    for (int j = 0; j < 7; j++)
-        ok &= add_num(r, from_results[j], res ? json_num(res, from_results[j]) : NAN);
-    ok &= add_num(r, "wall_time_s", round(wall * 1000.0) / 1000.0); /* ms */
-    ok &= cJSON_AddStringToObject(r, "outcome", outcome) != NULL;
-    ok &= cJSON_AddStringToObject(r, "reason", reason) != NULL;
+        oom |= !add_value(r, sw->axes[a].key, values[a]);
+    nf_sweep_record_tail(r, &c, &in, res, &o, &oom);
     cJSON_Delete(res_root);
-    if (!ok) {
+    if (oom) {
         cJSON_Delete(r);
         return NULL;
     }
@@ -895,30 +841,28 @@ static void csv_item(sbuf *b, const cJSON *it) {
     } /* null, missing: empty */
 }
 
+/* The varying keys come after id and status, before NF_COLUMN_LATTICE. */
 static void csv_header(const nf_sweep *sw, sbuf *b) {
-    sb_str(b, "id,status");
-    for (int a = 0; a < sw->n_axes; a++) {
-        sb_str(b, ",");
-        csv_cell(b, sw->axes[a].key);
-    }
-    for (int j = 0; nf_sweep_result_columns[j]; j++) {
-        sb_str(b, ",");
-        sb_str(b, nf_sweep_result_columns[j]);
+    for (int j = 0; j < NF_COLUMN_COUNT; j++) {
+        for (int a = 0; j == NF_COLUMN_LATTICE && a < sw->n_axes; a++) {
+            sb_str(b, ",");
+            csv_cell(b, sw->axes[a].key);
+        }
+        if (j) sb_str(b, ",");
+        sb_str(b, nf_sweep_column_name((nf_column_id)j));
     }
     sb_str(b, "\n");
 }
 
 static void csv_row(const nf_sweep *sw, const cJSON *r, sbuf *b) {
-    csv_item(b, cJSON_GetObjectItemCaseSensitive(r, "id"));
-    sb_str(b, ",");
-    csv_item(b, cJSON_GetObjectItemCaseSensitive(r, "status"));
-    for (int a = 0; a < sw->n_axes; a++) {
-        sb_str(b, ",");
-        csv_item(b, cJSON_GetObjectItemCaseSensitive(r, sw->axes[a].key));
-    }
-    for (int j = 0; nf_sweep_result_columns[j]; j++) {
-        sb_str(b, ",");
-        csv_item(b, cJSON_GetObjectItemCaseSensitive(r, nf_sweep_result_columns[j]));
+    for (int j = 0; j < NF_COLUMN_COUNT; j++) {
+        for (int a = 0; j == NF_COLUMN_LATTICE && a < sw->n_axes; a++) {
+            sb_str(b, ",");
+            csv_item(b, cJSON_GetObjectItemCaseSensitive(r, sw->axes[a].key));
+        }
+        if (j) sb_str(b, ",");
+        csv_item(b, cJSON_GetObjectItemCaseSensitive(
+                        r, nf_sweep_column_name((nf_column_id)j)));
     }
     sb_str(b, "\n");
 }
@@ -1019,8 +963,10 @@ static int write_atomic(const char *path, const char *text, size_t len) {
 
 /* The id of a record line and whether its status is "ok" (0: no id). */
 static int record_id(const cJSON *r, const char **id, int *ok) {
-    const cJSON *i = cJSON_GetObjectItemCaseSensitive(r, "id");
-    const cJSON *st = cJSON_GetObjectItemCaseSensitive(r, "status");
+    const cJSON *i =
+        cJSON_GetObjectItemCaseSensitive(r, nf_sweep_column_name(NF_COLUMN_ID));
+    const cJSON *st =
+        cJSON_GetObjectItemCaseSensitive(r, nf_sweep_column_name(NF_COLUMN_STATUS));
     if (!cJSON_IsString(i) || strlen(i->valuestring) != NF_SWEEP_ID_LEN) return 0;
     *id = i->valuestring;
     *ok = cJSON_IsString(st) && !strcmp(st->valuestring, "ok");
@@ -1259,8 +1205,10 @@ static int finish(const nf_sweep *sw, const nf_sweep_options *opt, const worker 
     cJSON *r = make_record(sw, w->index, dir, status, nf_clock() - w->t_start);
     if (!r)
         return nf_error(NF_ENOMEM, "recording case %s: out of memory", sw->ids[w->index]);
-    const cJSON *st = cJSON_GetObjectItemCaseSensitive(r, "status");
-    const cJSON *oc = cJSON_GetObjectItemCaseSensitive(r, "outcome");
+    const cJSON *st =
+        cJSON_GetObjectItemCaseSensitive(r, nf_sweep_column_name(NF_COLUMN_STATUS));
+    const cJSON *oc =
+        cJSON_GetObjectItemCaseSensitive(r, nf_sweep_column_name(NF_COLUMN_OUTCOME));
     *failed = !(cJSON_IsString(st) && !strcmp(st->valuestring, "ok"));
     snprintf(outcome, outcome_size, "%s", cJSON_IsString(oc) ? oc->valuestring : "?");
     char *line = cJSON_PrintUnformatted(r);
