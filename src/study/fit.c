@@ -17,6 +17,7 @@
 #include <string.h>
 
 #include "netfrac/lattice.h"
+#include "netfrac/results.h"
 #include "netfrac/status.h"
 
 #define FLAT_LOG_X 1e-12 /* ln x spread below this: x does not vary */
@@ -117,26 +118,37 @@ static int n_loop_of(const char *lattice) {
     return kind < 0 ? 0 : nf_lattice_n_loop((nf_lattice_kind)kind);
 }
 
+/* The name of a sweep's column, of a run's result (results.h). */
+static const char *column_name(nf_column_id j) {
+    return nf_sweep_column_name(j);
+}
+static const char *result_name(nf_result_id id) {
+    return nf_result_name(id);
+}
+
 /* A point from a sweep record (flat object). */
 static void from_record(const cJSON *r, nf_fit_point *p) {
     memset(p, 0, sizeof *p);
-    const char *s = jstr(r, "id");
+    const char *s = jstr(r, column_name(NF_COLUMN_ID));
     snprintf(p->id, sizeof p->id, "%s", s ? s : "");
-    s = jstr(r, "lattice");
+    s = jstr(r, column_name(NF_COLUMN_LATTICE));
     snprintf(p->lattice, sizeof p->lattice, "%s", s ? s : "");
-    double nl = jnum(r, "n_loop");
+    double nl = jnum(r, column_name(NF_COLUMN_N_LOOP));
     p->n_loop = isfinite(nl) ? (int)nl : n_loop_of(p->lattice);
-    p->f_f = jnum(r, "f_f"), p->L_f = jnum(r, "L_f");
-    p->gamma0_over_M = jnum(r, "gamma0_over_M");
-    if (!isfinite(p->gamma0_over_M)) p->gamma0_over_M = jnum(r, "gamma0") / jnum(r, "M");
-    p->U_strand = jnum(r, "U_strand");
-    p->lake_thomas_ratio = jnum(r, "lake_thomas_ratio");
-    p->K2_over_K1 = jnum(r, "K2_over_K1");
+    p->f_f = jnum(r, column_name(NF_COLUMN_F_F));
+    p->L_f = jnum(r, column_name(NF_COLUMN_L_F));
+    p->gamma0_over_M = jnum(r, column_name(NF_COLUMN_GAMMA0_OVER_M));
+    if (!isfinite(p->gamma0_over_M))
+        p->gamma0_over_M =
+            jnum(r, column_name(NF_COLUMN_GAMMA0)) / jnum(r, column_name(NF_COLUMN_M));
+    p->U_strand = jnum(r, column_name(NF_COLUMN_U_STRAND));
+    p->lake_thomas_ratio = jnum(r, column_name(NF_COLUMN_LAKE_THOMAS_RATIO));
+    p->K2_over_K1 = jnum(r, column_name(NF_COLUMN_K2_OVER_K1));
 }
 
 /* One results.json of `netfrac run`. */
 static int from_run(const cJSON *root, nf_fit_data *d, int64_t *cap) {
-    const cJSON *res = cJSON_GetObjectItemCaseSensitive(root, "results");
+    const cJSON *rs = cJSON_GetObjectItemCaseSensitive(root, NF_RESULTS_BLOCK);
     const cJSON *der = cJSON_GetObjectItemCaseSensitive(root, "derived");
     const cJSON *cs = cJSON_GetObjectItemCaseSensitive(root, "case");
     const cJSON *net = cJSON_GetObjectItemCaseSensitive(cs, "network");
@@ -149,11 +161,11 @@ static int from_run(const cJSON *root, nf_fit_data *d, int64_t *cap) {
     snprintf(p.lattice, sizeof p.lattice, "%s", s ? s : "");
     p.n_loop = n_loop_of(p.lattice);
     p.f_f = jnum(der, "f_f"), p.L_f = jnum(der, "L_f");
-    p.gamma0_over_M = jnum(res, "gamma0_over_M");
-    p.U_strand = jnum(res, "U_strand");
-    p.lake_thomas_ratio = jnum(res, "lake_thomas_ratio");
+    p.gamma0_over_M = jnum(rs, result_name(NF_RESULT_GAMMA0_OVER_M));
+    p.U_strand = jnum(rs, result_name(NF_RESULT_U_STRAND));
+    p.lake_thomas_ratio = jnum(rs, result_name(NF_RESULT_LAKE_THOMAS_RATIO));
     p.K2_over_K1 = jnum(der, "K2") / jnum(der, "K1");
-    if (!usable(&p, jstr(res, "outcome"))) {
+    if (!usable(&p, jstr(rs, result_name(NF_RESULT_OUTCOME)))) {
         d->excluded++;
         return NF_OK;
     }
@@ -195,26 +207,6 @@ static int csv_split(char *line, char **cells, int max) {
     return n;
 }
 
-enum {
-    C_ID,
-    C_LATTICE,
-    C_NLOOP,
-    C_FF,
-    C_LF,
-    C_G0M,
-    C_G0,
-    C_M,
-    C_U,
-    C_LT,
-    C_K,
-    C_OUT,
-    NCOL
-};
-static const char *const csv_names[NCOL] = {
-    "id",       "lattice",           "n_loop",     "f_f",
-    "L_f",      "gamma0_over_M",     "gamma0",     "M",
-    "U_strand", "lake_thomas_ratio", "K2_over_K1", "outcome"};
-
 static double cnum(char **cells, int n, const int *col, int c) {
     if (col[c] < 0 || col[c] >= n || !cells[col[c]][0]) return NAN;
     char *end;
@@ -225,23 +217,25 @@ static double cnum(char **cells, int n, const int *col, int c) {
 static int read_csv(char *text, const char *path, nf_fit_data *d, int64_t *cap) {
     enum { MAXC = 256 };
     char *cells[MAXC];
-    int col[NCOL];
+    int col[NF_COLUMN_COUNT]; /* of each column of results.h, or -1 */
     char *line = text, *nl = strchr(line, '\n');
     if (nl) *nl = '\0';
     if (nl && nl > line && nl[-1] == '\r') nl[-1] = '\0';
     int nh = csv_split(line, cells, MAXC);
-    for (int c = 0; c < NCOL; c++) {
+    for (int c = 0; c < NF_COLUMN_COUNT; c++) {
         col[c] = -1;
         for (int j = 0; j < nh; j++)
-            if (!strcmp(cells[j], csv_names[c])) col[c] = j;
+            if (!strcmp(cells[j], column_name((nf_column_id)c))) col[c] = j;
     }
-    if (col[C_LATTICE] < 0 || col[C_FF] < 0 || col[C_LF] < 0 ||
-        (col[C_G0M] < 0 && (col[C_G0] < 0 || col[C_M] < 0)))
-        return nf_error(
-            NF_EINVAL,
-            "'%s': a CSV results table needs the columns lattice, f_f, L_f and "
-            "gamma0_over_M (or gamma0 and M)",
-            path);
+    if (col[NF_COLUMN_LATTICE] < 0 || col[NF_COLUMN_F_F] < 0 || col[NF_COLUMN_L_F] < 0 ||
+        (col[NF_COLUMN_GAMMA0_OVER_M] < 0 &&
+         (col[NF_COLUMN_GAMMA0] < 0 || col[NF_COLUMN_M] < 0)))
+        return nf_error(NF_EINVAL,
+                        "'%s': a CSV results table needs the columns %s, %s, %s and %s "
+                        "(or %s and %s)",
+                        path, column_name(NF_COLUMN_LATTICE), column_name(NF_COLUMN_F_F),
+                        column_name(NF_COLUMN_L_F), column_name(NF_COLUMN_GAMMA0_OVER_M),
+                        column_name(NF_COLUMN_GAMMA0), column_name(NF_COLUMN_M));
     for (line = nl ? nl + 1 : NULL; line && *line; line = nl ? nl + 1 : NULL) {
         nl = strchr(line, '\n');
         if (nl) *nl = '\0';
@@ -254,18 +248,22 @@ static int read_csv(char *text, const char *path, nf_fit_data *d, int64_t *cap) 
         }
         nf_fit_point p;
         memset(&p, 0, sizeof p);
-        snprintf(p.id, sizeof p.id, "%s", col[C_ID] >= 0 ? cells[col[C_ID]] : "");
-        snprintf(p.lattice, sizeof p.lattice, "%s", cells[col[C_LATTICE]]);
-        double nlp = cnum(cells, n, col, C_NLOOP);
+        const int id = col[NF_COLUMN_ID], out = col[NF_COLUMN_OUTCOME];
+        snprintf(p.id, sizeof p.id, "%s", id >= 0 ? cells[id] : "");
+        snprintf(p.lattice, sizeof p.lattice, "%s", cells[col[NF_COLUMN_LATTICE]]);
+        double nlp = cnum(cells, n, col, NF_COLUMN_N_LOOP);
         p.n_loop = isfinite(nlp) ? (int)nlp : n_loop_of(p.lattice);
-        p.f_f = cnum(cells, n, col, C_FF), p.L_f = cnum(cells, n, col, C_LF);
-        p.gamma0_over_M = cnum(cells, n, col, C_G0M);
+        p.f_f = cnum(cells, n, col, NF_COLUMN_F_F);
+        p.L_f = cnum(cells, n, col, NF_COLUMN_L_F);
+        p.gamma0_over_M = cnum(cells, n, col, NF_COLUMN_GAMMA0_OVER_M);
         if (!isfinite(p.gamma0_over_M))
-            p.gamma0_over_M = cnum(cells, n, col, C_G0) / cnum(cells, n, col, C_M);
-        p.U_strand = cnum(cells, n, col, C_U);
-        p.lake_thomas_ratio = cnum(cells, n, col, C_LT);
-        p.K2_over_K1 = cnum(cells, n, col, C_K);
-        const char *outcome = col[C_OUT] >= 0 ? cells[col[C_OUT]] : "rupture";
+            p.gamma0_over_M =
+                cnum(cells, n, col, NF_COLUMN_GAMMA0) / cnum(cells, n, col, NF_COLUMN_M);
+        p.U_strand = cnum(cells, n, col, NF_COLUMN_U_STRAND);
+        p.lake_thomas_ratio = cnum(cells, n, col, NF_COLUMN_LAKE_THOMAS_RATIO);
+        p.K2_over_K1 = cnum(cells, n, col, NF_COLUMN_K2_OVER_K1);
+        /* a table without outcomes: every row is a rupture */
+        const char *outcome = out >= 0 ? cells[out] : "rupture";
         if (!usable(&p, outcome)) {
             d->excluded++;
             continue;
@@ -310,7 +308,7 @@ int nf_fit_read(const char *path, nf_fit_data *d) {
         p++;
     if (*p == '{') {
         cJSON *whole = cJSON_Parse(p);
-        if (whole && cJSON_GetObjectItemCaseSensitive(whole, "results")) {
+        if (whole && cJSON_GetObjectItemCaseSensitive(whole, NF_RESULTS_BLOCK)) {
             rc = from_run(whole, d, &cap);
             cJSON_Delete(whole);
             goto done;
@@ -331,7 +329,7 @@ int nf_fit_read(const char *path, nf_fit_data *d) {
             }
             nf_fit_point pt;
             from_record(r, &pt);
-            const char *outcome = jstr(r, "outcome");
+            const char *outcome = jstr(r, column_name(NF_COLUMN_OUTCOME));
             if (usable(&pt, outcome))
                 rc = push(d, &cap, &pt);
             else
