@@ -23,6 +23,7 @@
 #include "netfrac/plot.h"
 #include "netfrac/predict.h"
 #include "netfrac/puretest.h"
+#include "netfrac/results.h"
 #include "netfrac/status.h"
 #include "netfrac/strand.h"
 #include "netfrac/strandfit.h"
@@ -928,15 +929,18 @@ int nf_cli_predict(int argc, char **argv) {
     nf_io_json_num(jp, "gamma0_lake_thomas", pr.gamma0_LT, &oom);
     nf_io_json_num(jp, "ratio_to_lake_thomas", pr.ratio_to_LT, &oom);
     if (simulate) {
+        /* the run's results (results.h), with the sample's layers */
+        static const nf_result_id before[] = {NF_RESULT_GAMMA0, NF_RESULT_ALPHA,
+                                              NF_RESULT_H_C_OVER_H0,
+                                              NF_RESULT_LAKE_THOMAS_RATIO};
+        static const nf_result_id after[] = {NF_RESULT_NODES, NF_RESULT_WALL_TIME_S,
+                                             NF_RESULT_OUTCOME};
         cJSON *js = cJSON_AddObjectToObject(root, "simulation");
-        nf_io_json_num(js, "gamma0", res.gamma0, &oom);
-        nf_io_json_num(js, "alpha", res.alpha, &oom);
-        nf_io_json_num(js, "h_c_over_h0", res.h_c_over_h0, &oom);
-        nf_io_json_num(js, "lake_thomas_ratio", res.lake_thomas_ratio, &oom);
+        for (size_t j = 0; j < sizeof before / sizeof *before; j++)
+            nf_results_add(js, before[j], &c, &res, &oom);
         nf_io_json_int(js, "layers", c.lattice.layers, &oom);
-        nf_io_json_int(js, "nodes", res.nodes, &oom);
-        nf_io_json_num(js, "wall_time_s", res.wall_time_s, &oom);
-        nf_io_json_str(js, "outcome", nf_outcome_name(res.outcome), &oom);
+        for (size_t j = 0; j < sizeof after / sizeof *after; j++)
+            nf_results_add(js, after[j], &c, &res, &oom);
         nf_io_json_num(js, "gamma0_over_predicted", res.gamma0 / pr.gamma0, &oom);
     }
     if (oom) {
