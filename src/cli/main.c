@@ -28,6 +28,7 @@
 #include "netfrac/lattice.h"
 #include "netfrac/petsc_backend.h"
 #include "netfrac/puretest.h"
+#include "netfrac/results.h"
 #include "netfrac/status.h"
 #include "netfrac/strand.h"
 #include "netfrac/sweep.h"
@@ -920,11 +921,66 @@ done:
     return code;
 }
 
-static void fit_json_num(cJSON *o, const char *name, double v) {
-    if (isfinite(v))
-        cJSON_AddNumberToObject(o, name, v);
-    else
-        cJSON_AddNullToObject(o, name);
+/* fit --json: per lattice its fit, the loop fit and its cases (a case's
+ * fields are named as the sweep's columns, results.h); NULL on out of memory. */
+static cJSON *fit_json(const nf_fit_data *d, const nf_fit_lattice *lat, int n_lat,
+                       const nf_fit_loop *loop) {
+    int oom = 0;
+    cJSON *root = cJSON_CreateObject();
+    for (int j = 0; root && j < n_lat; j++) {
+        const nf_fit_lattice *L = &lat[j];
+        const nf_fit_result *f = &L->fit;
+        cJSON *o = cJSON_AddObjectToObject(root, L->lattice);
+        if (!o) oom = 1;
+        nf_io_json_num(o, "alpha", f->alpha, &oom);
+        nf_io_json_num(o, "r2", f->r2, &oom);
+        nf_io_json_int(o, "n", f->n, &oom);
+        nf_io_json_num(o, "max_rel_dev", f->max_rel_dev, &oom);
+        nf_io_json_num(o, "alpha_ls", f->alpha_ls, &oom);
+        nf_io_json_num(o, "r2_ls", f->r2_ls, &oom);
+        nf_io_json_num(o, "slope_log", f->slope_log, &oom);
+        nf_io_json_num(o, "r2_slope", f->r2_slope, &oom);
+        nf_io_json_num(o, "ratio_mean", f->ratio_mean, &oom);
+        nf_io_json_num(o, "ratio_sd", f->ratio_sd, &oom);
+        nf_io_json_int(o, nf_sweep_column_name(NF_COLUMN_N_LOOP), L->n_loop, &oom);
+        nf_io_json_num(o, "alpha_over_n_loop_minus_2",
+                       L->n_loop > 2 ? f->alpha / (L->n_loop - 2.0) : NAN, &oom);
+        nf_io_json_num(o, "loop_fit_c", loop->c, &oom);
+        nf_io_json_num(o, "loop_fit_r2", loop->r2, &oom);
+        nf_io_json_num(o, "lake_thomas_ratio_min", L->lt_min, &oom);
+        nf_io_json_num(o, "lake_thomas_ratio_mean", L->lt_mean, &oom);
+        nf_io_json_num(o, "lake_thomas_ratio_max", L->lt_max, &oom);
+        nf_io_json_num(o, "K2_over_K1_min", L->K2_over_K1_min, &oom);
+        nf_io_json_num(o, "K2_over_K1_max", L->K2_over_K1_max, &oom);
+        cJSON *cases = cJSON_AddArrayToObject(o, "cases");
+        if (!cases) oom = 1;
+        for (int64_t i = 0; cases && i < d->n; i++) {
+            const nf_fit_point *p = &d->p[i];
+            if (strcmp(p->lattice, L->lattice)) continue;
+            cJSON *c = cJSON_CreateObject();
+            if (!c || !cJSON_AddItemToArray(cases, c)) {
+                cJSON_Delete(c);
+                oom = 1;
+                break;
+            }
+            nf_io_json_str(c, nf_sweep_column_name(NF_COLUMN_ID), p->id, &oom);
+            nf_io_json_num(c, nf_sweep_column_name(NF_COLUMN_F_F), p->f_f, &oom);
+            nf_io_json_num(c, nf_sweep_column_name(NF_COLUMN_L_F), p->L_f, &oom);
+            nf_io_json_num(c, nf_sweep_column_name(NF_COLUMN_K2_OVER_K1), p->K2_over_K1,
+                           &oom);
+            nf_io_json_num(c, nf_result_name(NF_RESULT_GAMMA0_OVER_M), p->gamma0_over_M,
+                           &oom);
+            nf_io_json_num(c, nf_result_name(NF_RESULT_ALPHA),
+                           p->gamma0_over_M / (p->f_f * p->L_f), &oom);
+            nf_io_json_num(c, nf_result_name(NF_RESULT_LAKE_THOMAS_RATIO),
+                           p->lake_thomas_ratio, &oom);
+        }
+    }
+    if (oom) {
+        cJSON_Delete(root);
+        return NULL;
+    }
+    return root;
 }
 
 static int cmd_fit(int argc, char **argv) {
@@ -970,48 +1026,7 @@ static int cmd_fit(int argc, char **argv) {
         goto done;
     }
     if (json) {
-        cJSON *root = cJSON_CreateObject();
-        for (int j = 0; root && j < n_lat; j++) {
-            const nf_fit_lattice *L = &lat[j];
-            const nf_fit_result *f = &L->fit;
-            cJSON *o = cJSON_AddObjectToObject(root, L->lattice);
-            if (!o) continue;
-            fit_json_num(o, "alpha", f->alpha);
-            fit_json_num(o, "r2", f->r2);
-            cJSON_AddNumberToObject(o, "n", (double)f->n);
-            fit_json_num(o, "max_rel_dev", f->max_rel_dev);
-            fit_json_num(o, "alpha_ls", f->alpha_ls);
-            fit_json_num(o, "r2_ls", f->r2_ls);
-            fit_json_num(o, "slope_log", f->slope_log);
-            fit_json_num(o, "r2_slope", f->r2_slope);
-            fit_json_num(o, "ratio_mean", f->ratio_mean);
-            fit_json_num(o, "ratio_sd", f->ratio_sd);
-            cJSON_AddNumberToObject(o, "n_loop", L->n_loop);
-            fit_json_num(o, "alpha_over_n_loop_minus_2",
-                         L->n_loop > 2 ? f->alpha / (L->n_loop - 2.0) : NAN);
-            fit_json_num(o, "loop_fit_c", loop.c);
-            fit_json_num(o, "loop_fit_r2", loop.r2);
-            fit_json_num(o, "lake_thomas_ratio_min", L->lt_min);
-            fit_json_num(o, "lake_thomas_ratio_mean", L->lt_mean);
-            fit_json_num(o, "lake_thomas_ratio_max", L->lt_max);
-            fit_json_num(o, "K2_over_K1_min", L->K2_over_K1_min);
-            fit_json_num(o, "K2_over_K1_max", L->K2_over_K1_max);
-            cJSON *cases = cJSON_AddArrayToObject(o, "cases");
-            for (int64_t i = 0; cases && i < d.n; i++) {
-                const nf_fit_point *p = &d.p[i];
-                if (strcmp(p->lattice, L->lattice)) continue;
-                cJSON *c = cJSON_CreateObject();
-                if (!c) continue;
-                cJSON_AddStringToObject(c, "id", p->id);
-                fit_json_num(c, "f_f", p->f_f);
-                fit_json_num(c, "L_f", p->L_f);
-                fit_json_num(c, "K2_over_K1", p->K2_over_K1);
-                fit_json_num(c, "gamma0_over_M", p->gamma0_over_M);
-                fit_json_num(c, "alpha", p->gamma0_over_M / (p->f_f * p->L_f));
-                fit_json_num(c, "lake_thomas_ratio", p->lake_thomas_ratio);
-                cJSON_AddItemToArray(cases, c);
-            }
-        }
+        cJSON *root = fit_json(&d, lat, n_lat, &loop);
         char *text = root ? cJSON_Print(root) : NULL;
         if (!text) {
             cJSON_Delete(root);
