@@ -45,11 +45,11 @@ typedef enum nf_result_from {
     NF_FROM_SOLVER_STATS  /* the member of nf_solver_stats at offset */
 } nf_result_from;
 
-#define NF_RESULT_3D    1u /* written for a 3D sample only (t0 > 0) */
-#define NF_RESULT_CLOCK 2u /* a wall time: differs from run to run */
-#define NF_RESULT_LOADING                                                                \
-    4u /* counts the loading of a sample: not in                                         \
-          results.decay_solver */
+/* flags; a number without NF_RESULT_OPTIONAL is finite after a rupture */
+#define NF_RESULT_3D       1u /* written for a 3D sample only (t0 > 0) */
+#define NF_RESULT_CLOCK    2u /* a wall time: differs from run to run */
+#define NF_RESULT_LOADING  4u /* counts a sample's loading: not in decay_solver */
+#define NF_RESULT_OPTIONAL 8u /* null where it does not apply (coarse = off) */
 
 typedef struct nf_result_field {
     const char *name; /* the JSON key */

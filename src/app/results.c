@@ -47,8 +47,6 @@
 /* a value computed from the result or the case */
 #define CALC(type, from, source) type, from, 0, source
 
-#define LEN_D "length (3D: length^2)" /* per crack-front length; 3D: per area */
-
 const nf_result_field nf_result_fields[NF_RESULT_COUNT] = {
     [NF_RESULT_GAMMA0] = {"gamma0", R_NUM(gamma0), "force/length",
                           "intrinsic fracture energy: (U(h_c) - U(h0)) of the un-notched "
@@ -59,8 +57,8 @@ const nf_result_field nf_result_fields[NF_RESULT_COUNT] = {
                                  "gamma0/M: energy per strand crossing the crack plane"},
     [NF_RESULT_ALPHA] = {"alpha", R_NUM(alpha), "-", "gamma0/(M f_f L_f)"},
     [NF_RESULT_H_C_OVER_H0] = {"h_c_over_h0", R_NUM(h_c_over_h0), "-",
-                               "critical stretch: first strand of the notched sample at "
-                               "L_f"},
+                               "critical stretch: the notched sample's first strand "
+                               "reaches L_f"},
     [NF_RESULT_U_STRAND] = {"U_strand", R_NUM(U_strand), "force*length",
                             "energy of one strand from L0 to L_f, int f dL"},
     [NF_RESULT_LAKE_THOMAS_RATIO] = {"lake_thomas_ratio", R_NUM(lake_thomas_ratio), "-",
@@ -83,7 +81,8 @@ const nf_result_field nf_result_fields[NF_RESULT_COUNT] = {
     [NF_RESULT_OUTCOME] = {"outcome",
                            CALC(NF_RESULT_STRING, NF_FROM_OUTCOME_NAME,
                                 "nf_outcome_name(nf_puretest_result.outcome)"),
-                           "-", "how the test ended: rupture, broken_at_h0, ..."},
+                           "-",
+                           "how the test ended: rupture, broken at h0, no rupture, ..."},
     [NF_RESULT_OUTCOME_CODE] = {"outcome_code",
                                 CALC(NF_RESULT_INTEGER, NF_FROM_OUTCOME_CODE,
                                      "nf_puretest_result.outcome"),
@@ -94,7 +93,7 @@ const nf_result_field nf_result_fields[NF_RESULT_COUNT] = {
     [NF_RESULT_W0] = {"w0", R_NUM(w0), "length", "sample width at rest"},
     [NF_RESULT_T0] = {"t0", R_NUM(t0), "length", "sample thickness (3D only)",
                       NF_RESULT_3D},
-    [NF_RESULT_SECTION] = {"section", R_NUM(section), LEN_D,
+    [NF_RESULT_SECTION] = {"section", R_NUM(section), "length^2",
                            "crack-plane reference section w0 t0 (3D only)", NF_RESULT_3D},
     [NF_RESULT_M_COUNTED] = {"M_counted", R_NUM(M_counted), "1/length (3D: 1/length^2)",
                              "M counted on the sample, a check of the closed form"},
@@ -121,11 +120,13 @@ const nf_result_field nf_result_fields[NF_RESULT_COUNT] = {
     [NF_RESULT_COARSE_FINE_RADIUS] = {"coarse_fine_radius", R_NUM(coarse_fine_radius),
                                       "L0",
                                       "network.coarse = auto: the fine region used "
-                                      "(null: off)"},
+                                      "(null: off)",
+                                      NF_RESULT_OPTIONAL},
     [NF_RESULT_COARSE_LEVEL_WIDTH] = {"coarse_level_width", R_NUM(coarse_level_width),
                                       "-",
                                       "network.coarse = auto: cells per level used "
-                                      "(null: off)"},
+                                      "(null: off)",
+                                      NF_RESULT_OPTIONAL},
     [NF_RESULT_SOLVER] = {"solver",
                           CALC(NF_RESULT_OBJECT, NF_FROM_STATS,
                                "nf_puretest_result.notched_stats, unnotched_stats"),
@@ -387,10 +388,9 @@ void nf_sweep_record_tail(void *rec, const nf_case *c, const nf_strand_info *in,
 
 static void print_row(FILE *fp, const char *name, nf_result_type type, const char *unit,
                       const char *meaning, const char *source, unsigned flags) {
-    fprintf(fp, "| `%s` | %s | %s | %s%s%s | %s%s%s |\n", name, nf_result_type_name(type),
+    fprintf(fp, "| `%s` | %s | %s | %s%s%s | %s |\n", name, nf_result_type_name(type),
             unit, meaning, (flags & NF_RESULT_LOADING) ? " (not in `decay_solver`)" : "",
-            (flags & NF_RESULT_CLOCK) ? " (differs from run to run)" : "",
-            source ? "`" : "", source ? source : "", source ? "`" : "");
+            (flags & NF_RESULT_CLOCK) ? " (differs from run to run)" : "", source);
 }
 
 void nf_results_print(FILE *fp) {
@@ -412,15 +412,17 @@ void nf_results_print(FILE *fp) {
     fprintf(fp,
             "\nA sweep's `results.jsonl` and `results.csv` (`netfrac sweep`), a "
             "record per case: `id`, `status`, the varying keys (`section.key`), "
-            "then the rest:\n\n%s",
+            "then the rest; taken from the case's keys, its strand, its run "
+            "(`cases/ID/results.json`) or the sweep:\n\n%s",
             head);
+    static const char *const from[] = {"case", "strand", "run", "sweep"};
     for (int j = 0; j < NF_COLUMN_COUNT; j++) {
         nf_sweep_column col = nf_sweep_column_of((nf_column_id)j);
         char source[160];
         if (!col.source) /* read back from the case's results.json */
-            snprintf(source, sizeof source, "results.%s", col.name);
+            snprintf(source, sizeof source, "%s: results.%s", from[col.from], col.name);
         else
-            snprintf(source, sizeof source, "%s", col.source);
+            snprintf(source, sizeof source, "%s: %s", from[col.from], col.source);
         print_row(fp, col.name, col.type, col.unit, col.meaning, source, 0);
     }
 }

@@ -82,7 +82,8 @@ static const char usage_main[] =
     "                    the strand law from a measured un-notched pure-shear curve\n"
     "  predict [CASE.ini] [--simulate] [--table] [--out DIR]\n"
     "                    gamma0 by the scaling law (measured alpha) and Lake-Thomas\n"
-    "  keys              list every case-file key with default, unit and range\n"
+    "  keys [--results]  list every case-file key with default, unit and range\n"
+    "                    (--results: every field of the results)\n"
     "\n"
     "options:\n"
     "  -h, --help        this help (netfrac COMMAND --help: help on COMMAND)\n"
@@ -159,10 +160,16 @@ static const char usage_decay[] =
     "no answer.\n";
 
 static const char usage_keys[] =
-    "usage: netfrac keys\n"
+    "usage: netfrac keys [--results]\n"
     "\n"
     "Lists every key of a case file: section.key, type, default, unit, allowed\n"
-    "values and meaning.\n";
+    "values and meaning.\n"
+    "\n"
+    "  --results   list instead the fields of the results: results.json's\n"
+    "              \"results\" (netfrac run), its solver counters, and the columns\n"
+    "              of a sweep's results.jsonl / results.csv, each with its type,\n"
+    "              unit, meaning and where it is taken from (Markdown tables, as\n"
+    "              in doc/usage.md)\n";
 
 typedef struct cli_args {
     const char *case_path; /* NULL: built-in default case */
@@ -170,12 +177,13 @@ typedef struct cli_args {
     int n_sets;
     const char *out;
     long long points;
-    int resume; /* run --resume */
+    int resume;  /* run --resume */
+    int results; /* keys --results */
     int help;
 } cli_args;
 
 /* parse_args: options a command takes besides --set and --out */
-enum { OPT_POINTS = 1, OPT_RESUME = 2 };
+enum { OPT_POINTS = 1, OPT_RESUME = 2, OPT_RESULTS = 4 };
 
 __attribute__((format(printf, 2, 3))) static int usage_error(const char *cmd,
                                                              const char *fmt, ...) {
@@ -232,6 +240,7 @@ static int parse_args(const char *cmd, int argc, char **argv, int allow_case,
     a->out = DEFAULT_OUT;
     a->points = DEFAULT_POINTS;
     a->resume = 0;
+    a->results = 0;
     a->help = 0;
     a->sets = malloc(sizeof *a->sets * (size_t)(argc > 0 ? argc : 1));
     if (!a->sets) {
@@ -259,6 +268,8 @@ static int parse_args(const char *cmd, int argc, char **argv, int allow_case,
                 a->out = v;
             } else if ((opts & OPT_RESUME) && !strcmp(arg, "--resume")) {
                 a->resume = 1;
+            } else if ((opts & OPT_RESULTS) && !strcmp(arg, "--results")) {
+                a->results = 1;
             } else if ((opts & OPT_POINTS) &&
                        ((v = option_value("--points", argc, argv, &i, &missing)) ||
                         missing)) {
@@ -672,10 +683,12 @@ done:
 
 static int cmd_keys(int argc, char **argv) {
     cli_args a;
-    int code = parse_args("keys", argc, argv, 0, 0, 0, &a);
+    int code = parse_args("keys", argc, argv, 0, 0, OPT_RESULTS, &a);
     if (!code) {
         if (a.help)
             fputs(usage_keys, stdout);
+        else if (a.results)
+            nf_results_print(stdout);
         else
             nf_case_print_keys(stdout);
     }
