@@ -338,6 +338,51 @@ static void test_weak_saddle_left(void **state) {
     run_weak_saddle(1e-3, 0);
 }
 
+/* ---- converged at the energy's round-off -----------------------------------
+ * The zero-force mechanism of (1), C off the line by y0 = 5e-4, beside a
+ * strand between clamped nodes that holds energy 1 (weak_saddle's third
+ * strand at L0 = 1). The residual k y0^3 = 1.25e-10 is above the tolerance
+ * (1e-11), the step lies in the floppy mode (Rayleigh quotient 3 y0^2 of the
+ * diagonal), and its Newton decrement y0^4 / 3 = 2.1e-14 is below the
+ * energy's round-off (1e-13 of 1): Newton stops there, at once, without the
+ * step; the state's energy is the minimum's to y0^4 / 4 = 1.6e-14. Without
+ * the loaded strand the energy is the quartic alone, the same decrement is
+ * measurable, and Newton goes on until the residual is below tolerance. */
+static void run_roundoff_stop(int loaded) {
+    fixture f;
+    nf_network *net = weak_saddle(1.0);
+    if (!loaded) net->weight[2] = 0.0;
+    setup(&f, linear_law(1.0), net, 1.0);
+    const double y0 = 5e-4;
+    f.x[5] = y0;
+    nf_newton_params p = params();
+    solve(&f, &p);
+    assert_int_equal(f.rep.reason, NF_NEWTON_CONVERGED);
+    if (loaded) {
+        assert_int_equal(f.st.attained, 1);
+        assert_int_equal(f.rep.iterations, 1);
+        assert_true(f.x[5] == y0); /* the step is not taken */
+        assert_true(f.rep.residual > TOL_RESIDUAL);
+        assert_true(f.rep.energy - 1.0 <= 1e-13);
+    } else {
+        assert_int_equal(f.st.attained, 0);
+        assert_true(f.rep.iterations > 1);
+        assert_true(f.rep.residual <= TOL_RESIDUAL);
+        assert_true(fabs(f.x[5]) < y0);
+    }
+    teardown(&f);
+}
+
+static void test_roundoff_stop(void **state) {
+    (void)state;
+    run_roundoff_stop(1);
+}
+
+static void test_roundoff_stop_measurable(void **state) {
+    (void)state;
+    run_roundoff_stop(0);
+}
+
 /* The convexified Hessian (NF_EVAL_CONVEX) of the buckled pair on the line:
  * both strands compressed, f = L - 1.2 = -0.2: the exact H_yy of C is
  * 2 f / L = -0.4, the convexified one leaves the compressive geometric
@@ -445,6 +490,8 @@ int main(void) {
         cmocka_unit_test(test_saddle_no_escape),
         cmocka_unit_test(test_weak_saddle_marginal),
         cmocka_unit_test(test_weak_saddle_left),
+        cmocka_unit_test(test_roundoff_stop),
+        cmocka_unit_test(test_roundoff_stop_measurable),
         cmocka_unit_test(test_convex_hessian),
         cmocka_unit_test(test_stiff_soft),
         cmocka_unit_test(test_unbounded_budget),

@@ -483,6 +483,23 @@ int nf_newton_solve(nf_newton *nw, double *x, const nf_newton_params *p,
         int small_step = dmax <= p->tol_step;
         int no_gain = -slope <= p->tol_residual * p->tol_step ||
                       gmax <= ROUNDOFF_RESIDUAL * p->tol_residual;
+        /* converged at the energy's round-off: a stable state near
+           convergence whose step lies in floppy modes (Rayleigh quotient
+           below FLOPPY_STEP of the mean diagonal) and whose Newton decrement
+           -g.dx (twice the energy the quadratic model still expects to
+           gain) is below the energy's round-off. Nothing measurable is left
+           to gain: the residual left lies along mechanisms of slack strands,
+           whose energy is quartic, where Newton converges only linearly and
+           the energy cannot rank the steps (methods.md §4). The step is not
+           taken. */
+        if (stable && gmax <= NEAR_CONVERGED * p->tol_residual &&
+            -slope <= ENERGY_ROUNDOFF * fabs(U) &&
+            -slope - sigma * dd < FLOPPY_STEP * dscale * dd) {
+            rep->step = 0.0;
+            rep->reason = NF_NEWTON_CONVERGED;
+            st->attained++;
+            break;
+        }
         if (gmax <= p->tol_residual && (small_step || no_gain || !stable)) {
             if (stable) {
                 if (small_step)
