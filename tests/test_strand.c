@@ -17,6 +17,8 @@
 #include "netfrac/status.h"
 #include "netfrac/strand.h"
 
+#include "law/mfjc.h"
+
 /* Tolerances (relative unless said otherwise). */
 #define TOL_REF        1e-12 /* f, k, u vs mpmath: required accuracy (measured ~2e-14) */
 #define TOL_ROUNDTRIP  1e-12 /* f -> q -> f: condition number of q(f) is <= ~160 */

@@ -3,10 +3,7 @@
  * and the folder fsync'd when committed. A reader (or a crash) sees either
  * the old DIR/NAME or the complete new one.
  *
- * nf__io_fail_at (tests only): when > 0, the k-th fallible file step
- * (create, close, rename, and those of io.c's output sets, which count with
- * the same counter) fails with EIO as if the disk did, so tests can drive
- * every cleanup path. */
+ * Its failure injection for tests: base/fault.h. */
 #ifndef NETFRAC_ATOMIC_FILE_H
 #define NETFRAC_ATOMIC_FILE_H
 
@@ -35,10 +32,5 @@ void nf_atomic_discard(nf_atomic_file *f);
 /* fsync the folder that holds path (its renames and removals persist); a
  * folder that cannot be synced (EINVAL, EROFS) is fine. */
 int nf_sync_parent(const char *path);
-
-/* Tests only (above). nf__io_injected_failure() counts one fallible step:
- * 1 (errno = EIO) when it is the one to fail. */
-extern int nf__io_fail_at;
-int nf__io_injected_failure(void);
 
 #endif

@@ -40,10 +40,10 @@ int nf_case_validate(const nf_case *c);
 int nf_case_write_ini(const nf_case *c, FILE *fp);
 /* The same with paths as stored (the sweep's case ids hash this text: ids
  * stay as they were, whatever the links on the way to a table). */
-int nf__case_write_ini_stored(const nf_case *c, FILE *fp);
+int nf_case_write_ini_stored(const nf_case *c, FILE *fp);
 
 /* FNV-1a 64 of every key that can change a result, as
- * nf__case_write_ini_stored writes it (section.key = value lines; not
+ * nf_case_write_ini_stored writes it (section.key = value lines; not
  * case.name, solver.threads, solver.checkpoint_every, [output]): a sweep's
  * case id, and the case a checkpoint belongs to. NF_ENOMEM. */
 int nf_case_hash(const nf_case *c, uint64_t *out);

@@ -96,7 +96,7 @@ int nf_newton_solve(nf_newton *nw, double *x, const nf_newton_params *p,
 /* The memory a solve leaves for the next (the shift ladder's last climb,
  * newton.c): saved and restored by a checkpoint so a resumed run follows the
  * same path. */
-double nf__newton_memory_get(const nf_newton *nw);
-void nf__newton_memory_set(nf_newton *nw, double memory);
+double nf_newton_memory_get(const nf_newton *nw);
+void nf_newton_memory_set(nf_newton *nw, double memory);
 
 #endif

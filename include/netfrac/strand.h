@@ -90,12 +90,4 @@ double nf_mfjc_extension(double f, double K1, double K2, double Lx);
 void nf_mfjc_force(double q, double K1, double K2, double Lx, double *f, double *k,
                    double *u);
 
-/* Internals exposed for tests. nf__mfjc_x: the x = f/K1 at which
- * Lang(x)(1 + kappa x) = Q (Q > 0, kappa = K1/K2), and the Newton steps taken.
- * nf__mfjc_terms: at x >= 0, by the series (closed = 0) or the closed forms
- * (closed = 1): out = {Lang, Lang', ln(sinh x/x), G, A = x Lang - ln(sinh x/x),
- * B = x^2 Lang - G}, G(x) = int_0^x (t coth t - 1) dt. */
-double nf__mfjc_x(double Q, double kappa, int *iters);
-void nf__mfjc_terms(double x, int closed, double out[6]);
-
 #endif

@@ -15,7 +15,7 @@
  *
  * The cases are the cartesian product of the axes (the first axis varies
  * slowest). Each case has a stable id: 16 hex digits of the FNV-1a hash of
- * its full key set as nf__case_write_ini_stored() writes it (paths as
+ * its full key set as nf_case_write_ini_stored() writes it (paths as
  * stored, not canonicalised as in the echo), without the keys that
  * cannot change a result (case.name, solver.threads, output.*), so an id
  * names the physics, not how the file spelled it.

@@ -1074,7 +1074,7 @@ int nf_case_write_ini(const nf_case *c, FILE *fp) {
     return write_ini(c, fp, 1);
 }
 
-int nf__case_write_ini_stored(const nf_case *c, FILE *fp) {
+int nf_case_write_ini_stored(const nf_case *c, FILE *fp) {
     return write_ini(c, fp, 0);
 }
 
@@ -1169,7 +1169,7 @@ int nf_case_hash(const nf_case *c, uint64_t *out) {
     size_t size = 0;
     FILE *fp = open_memstream(&text, &size);
     if (!fp) return nf_error(NF_ENOMEM, "case hash: out of memory");
-    int rc = nf__case_write_ini_stored(c, fp);
+    int rc = nf_case_write_ini_stored(c, fp);
     if (fclose(fp) != 0 && rc >= 0) rc = nf_error(NF_ENOMEM, "case hash: out of memory");
     if (rc < 0) {
         free(text);

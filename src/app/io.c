@@ -31,6 +31,7 @@
 
 #include "netfrac/atomic_file.h"
 #include "netfrac/results.h"
+#include "base/fault.h"
 #include "netfrac/status.h"
 #include "netfrac/version.h"
 

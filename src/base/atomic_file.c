@@ -9,6 +9,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include "base/fault.h"
 #include "netfrac/status.h"
 
 int nf__io_fail_at = 0;

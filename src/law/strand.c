@@ -31,6 +31,7 @@
 #include "netfrac/strand.h"
 
 #include "netfrac/measured.h"
+#include "law/mfjc.h"
 #include "netfrac/status.h"
 
 #include <errno.h>

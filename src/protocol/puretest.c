@@ -459,7 +459,7 @@ static void w_sample(wbuf *w, const sample *s) {
     w_f64(w, s->U), w_f64(w, s->force), w_f64(w, s->stretch), w_f64(w, s->stretch_prev);
     w_i64(w, s->which), w_f64(w, s->coarse);
     w_stats(w, &s->st);
-    w_f64(w, nf__newton_memory_get(s->nw));
+    w_f64(w, nf_newton_memory_get(s->nw));
     w_arr(w, s->x, n), w_arr(w, s->x_prev, n), w_arr(w, s->x_prev2, n);
 }
 static void r_sample(rbuf *r, sample *s) {
@@ -471,7 +471,7 @@ static void r_sample(rbuf *r, sample *s) {
     s->stretch_prev = r_f64(r);
     s->which = r_i64(r), s->coarse = r_f64(r);
     r_stats(r, &s->st);
-    nf__newton_memory_set(s->nw, r_f64(r));
+    nf_newton_memory_set(s->nw, r_f64(r));
     r_arr(r, s->x, n), r_arr(r, s->x_prev, n), r_arr(r, s->x_prev2, n);
 }
 

@@ -180,11 +180,11 @@ void nf_newton_destroy(nf_newton **p) {
     *p = NULL;
 }
 
-double nf__newton_memory_get(const nf_newton *nw) {
+double nf_newton_memory_get(const nf_newton *nw) {
     return nw->climb_shift;
 }
 
-void nf__newton_memory_set(nf_newton *nw, double memory) {
+void nf_newton_memory_set(nf_newton *nw, double memory) {
     nw->climb_shift = memory;
 }
 
