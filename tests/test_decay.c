@@ -25,10 +25,10 @@
 #include "netfrac/lattice.h"
 #include "netfrac/newton.h"
 #include "netfrac/puretest.h"
+#include "base/fault.h"
 #include "netfrac/status.h"
 #include "netfrac/strand.h"
 
-extern int nf__io_fail_at; /* io.c: make the k-th file step fail */
 
 /* Stiffness over a decade: the curve F(D) is the network's, the spring only
  * moves D; what differs is the discretisation (trapezoid error ~1e-5) and

@@ -26,10 +26,10 @@
 #include "netfrac/config.h"
 #include "netfrac/io.h"
 #include "netfrac/puretest.h"
+#include "base/fault.h"
 #include "netfrac/status.h"
 #include "netfrac/strand.h"
 
-extern int nf__io_fail_at; /* io.c: make the k-th file step fail */
 
 /* ---- helpers ------------------------------------------------------------------- */
 

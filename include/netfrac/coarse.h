@@ -27,8 +27,8 @@
  * sublattice shift) is an equilibrium at every transition. Its crack faces
  * behind the tip are kept fine, like the sides.
  *
- * 3D (nf_coarse3d_build, coarse3d.c): the periodic one-cell slab of bcc or
- * simple cubic, bcc or diamond, coarse-grained in x and y.
+ * 3D (coarse3d.c, reached through nf_coarse_build): the periodic one-cell
+ * slab of simple cubic, bcc or diamond, coarse-grained in x and y.
  *
  * Limits: angle 0. */
 #ifndef NETFRAC_COARSE_H

@@ -33,7 +33,9 @@ typedef struct nf_solver_stats {
     int64_t attained;       /* converged at Newton's attainable accuracy: a stable
                                state with a small residual from which the step
                                lowered neither the residual nor, beyond round-off,
-                               the energy (newton.c) */
+                               the energy, or a stable floppy step whose Newton
+                               decrement is below the energy's round-off with
+                               max|g| <= 1e3 tol (newton.c) */
     int64_t marginal;       /* converged at a stationary state with negative
                                curvature so weak that following its mode lowers
                                the energy by no more than round-off (newton.c) */

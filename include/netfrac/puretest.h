@@ -105,7 +105,9 @@ int nf_puretest_run(const nf_case *c, const nf_strand *s, nf_puretest_result *r,
 typedef struct nf_checkpoint {
     const char *dir;             /* DIR of DIR/checkpoint.bin (must exist) */
     uint64_t case_hash;          /* nf_case_hash (config.h) of the case: every key
-                                    that can change the result */
+                                    that can change the result (0: none, then
+                                    only the version, the strand table and the
+                                    sample size are checked) */
     double every_s;              /* wall time between checkpoints [s]; 0: only
                                     on *stop */
     int resume;                  /* continue from DIR/checkpoint.bin if it exists

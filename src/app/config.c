@@ -203,7 +203,7 @@ static const key_def keys[] = {
     KD("solver", "newton_tol", solver.newton_tol, "1e-10", "-", GT(0),
        "Newton stops when max|dx| < newton_tol * L0"),
     KD("solver", "residual_tol", solver.residual_tol, "1e-9", "-", GT(0),
-       "... and max|F| < residual_tol * f_f"),
+       "... and max|F| < residual_tol * f_f (methods §4 for floppy steps)"),
     KI("solver", "max_newton", solver.max_newton, "100", "-", GE(1),
        "Newton iterations per load step before the step is cut"),
     KD("solver", "dh_initial", solver.dh_initial, "0.01", "-", GT(0),

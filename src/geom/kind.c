@@ -101,8 +101,6 @@ double nf_lattice_row_spacing(nf_lattice_kind kind, double L0) {
     return kind == NF_LATTICE_HEXAGONAL ? SQRT3 * L0 : L0;
 }
 
-/* angle reduced to (-360, 360): angle 360 is exactly angle 0 */
-
 int nf_lattice_about_z(const nf_lattice_params *p) {
     const int *n = p->plane, *t = p->front;
     int plane_y = !n[0] && !n[2], front_z = !t[0] && !t[1];

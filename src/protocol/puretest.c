@@ -553,7 +553,8 @@ static int ckpt_write(ckpt *k, const nf_curve *unnotched_curve, double dh,
         rc = nf_error(NF_EIO, "cannot write '%s': %s", t.final, strerror(e));
     if (rc >= 0) rc = nf_atomic_commit(&t);
     if (rc < 0) {
-        nf_atomic_discard(&t);
+        /* renamed but the folder not flushed: the file is whole, keep it */
+        if (!t.renamed) nf_atomic_discard(&t);
         return rc;
     }
     k->opt->written++;

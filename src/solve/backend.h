@@ -62,6 +62,10 @@ typedef struct nf_backend_ops {
      * if the backend has none. */
     void (*detail)(void *ctx, char *buf, size_t n);
     void (*destroy)(void *ctx);
+    /* 1 if factor's *posdef = 1 proves H + sigma I positive definite (a
+     * Cholesky or an LDL' with its inertia), 0 if it only means "not proven
+     * otherwise" (CG's preconditioner); NULL: proven. */
+    int (*proves_definite)(void *ctx);
 } nf_backend_ops;
 
 typedef struct nf_backend {

@@ -491,10 +491,11 @@ int nf_newton_solve(nf_newton *nw, double *x, const nf_newton_params *p,
            to gain: the residual left lies along mechanisms of slack strands,
            whose energy is quartic, where Newton converges only linearly and
            the energy cannot rank the steps (methods.md §4). The step is not
-           taken. */
+           taken. Only where stability is proven (not with CG). */
         if (stable && gmax <= NEAR_CONVERGED * p->tol_residual &&
             -slope <= ENERGY_ROUNDOFF * fabs(U) &&
-            -slope - sigma * dd < FLOPPY_STEP * dscale * dd) {
+            -slope - sigma * dd < FLOPPY_STEP * dscale * dd &&
+            (!ops->proves_definite || ops->proves_definite(be))) {
             rep->step = 0.0;
             rep->reason = NF_NEWTON_CONVERGED;
             st->attained++;

@@ -485,6 +485,10 @@ static void pb_destroy(void *ctx) {
     petsc_destroy(&ps);
 }
 
+static int pb_proves_definite(void *ctx) {
+    return ((nf_petsc *)ctx)->direct;
+}
+
 static const nf_backend_ops petsc_ops = {
     .name = "petsc",
     .eval = pb_eval,
@@ -495,6 +499,7 @@ static const nf_backend_ops petsc_ops = {
     .strand_step_max = pb_strand_step_max,
     .detail = pb_detail,
     .destroy = pb_destroy,
+    .proves_definite = pb_proves_definite,
 };
 
 /* ---- set-up -------------------------------------------------------------- */
