@@ -546,47 +546,65 @@ static int push_node(double **X, int **level, int64_t *n, double x, double y, in
     return NF_OK;
 }
 
-int nf_coarse2d_build(const nf_lattice_params *p, const nf_coarse_params *cp,
-                      nf_network **out) {
-    *out = NULL;
-    NF_TRY(validate(p, cp));
-    const int hex = p->kind == NF_LATTICE_HEXAGONAL;
-    const int tri = p->kind == NF_LATTICE_TRIANGULAR || hex;
+/* The 2D coarse sample under construction: the leaf layout, its nodes (with
+ * hanging nodes' masters and the honeycomb's star centres), its strands
+ * (accumulated weights), the notch and the node roles. Positions in L0 = 1
+ * until build_network scales them. */
+typedef struct coarse2d {
     geom g;
-    memset(&g, 0, sizeof g);
-    g.square = !tri;
-    g.hex = hex;
-    g.fine_faces = hex;
+    int hex, tri;
+    double s, d_row, y_crack; /* layer spacing, in-row spacing, crack plane */
+    leaves lv;
+    hmap sites, emap;
+    double *X;              /* node positions, size 2 nN */
+    int *node_level;        /* coarsest leaf touching each node */
+    int64_t nN, nB;         /* nodes; nodes before the star centres */
+    uint8_t *centre;        /* honeycomb: 1 for the centre of a star */
+    int64_t *master;        /* hanging nodes' two masters, -1 if none */
+    edge_acc *E;            /* strands */
+    int64_t nE, capE;
+    uint8_t *broken, *crossing, *role;
+    int64_t *keep, *deg;    /* pruning: kept flag, then new index; degrees */
+} coarse2d;
+
+static void coarse2d_free(coarse2d *b) {
+    free(b->lv.c), free(b->lv.alive);
+    hmap_free(&b->lv.map);
+    hmap_free(&b->sites);
+    hmap_free(&b->emap);
+    free(b->E), free(b->master), free(b->keep), free(b->deg), free(b->X);
+    free(b->node_level), free(b->centre);
+    free(b->broken), free(b->crossing), free(b->role);
+}
+
+/* The geometry of the sample and its crack plane, and the leaf layout (1, 2). */
+static int coarse2d_layout(coarse2d *b, const nf_lattice_params *p,
+                           const nf_coarse_params *cp) {
+    geom *g = &b->g;
+    b->hex = p->kind == NF_LATTICE_HEXAGONAL;
+    b->tri = p->kind == NF_LATTICE_TRIANGULAR || b->hex;
+    const int hex = b->hex, tri = b->tri;
+    g->square = !tri;
+    g->hex = hex;
+    g->fine_faces = hex;
     /* the honeycomb's cells are triangles of its B sublattice, a triangular
        lattice of spacing sqrt3 L0 with rows at the B rows y = 1.5 J */
     const double sp = hex ? SQRT3 : 1.0;
-    g.b1[0] = sp, g.b1[1] = 0;
-    g.b2[0] = tri ? 0.5 * sp : 0.0, g.b2[1] = tri ? 0.5 * SQRT3 * sp : 1.0;
-    const double s = g.b2[1]; /* layer spacing (L0 = 1) */
-    const double d_row = sp;  /* in-row spacing of the level-0 nodes */
-    g.H = (double)p->layers * s;
-    g.W = p->width_ratio * g.H;
-    double y_crack = ((double)(p->layers / 2) + 0.5) * s;
+    g->b1[0] = sp, g->b1[1] = 0;
+    g->b2[0] = tri ? 0.5 * sp : 0.0, g->b2[1] = tri ? 0.5 * SQRT3 * sp : 1.0;
+    b->s = g->b2[1]; /* layer spacing (L0 = 1) */
+    b->d_row = sp;   /* in-row spacing of the level-0 nodes */
+    g->H = (double)p->layers * b->s;
+    g->W = p->width_ratio * g->H;
+    b->y_crack = ((double)(p->layers / 2) + 0.5) * b->s;
     if (hex) { /* the vertical-bond midplane nearest h0/2, as lattice2d.c */
         int64_t mid = p->layers % 2 ? (p->layers - 1) / 2 : p->layers / 2 - 1;
-        y_crack = 1.5 * (double)mid + 1.0;
+        b->y_crack = 1.5 * (double)mid + 1.0;
     }
-    g.tipx = cp->tip_fraction * g.W, g.tipy = y_crack;
+    g->tipx = cp->tip_fraction * g->W, g->tipy = b->y_crack;
     /* R_l: the distance from the tip beyond which level l is allowed */
-    layout_levels(&g, cp);
-
-    leaves lv = {0};
-    hmap sites = {0}, emap = {0};
-    edge_acc *E = NULL;
-    int64_t *master = NULL, *keep = NULL, *deg = NULL;
-    double *X = NULL;
-    int *node_level = NULL; /* coarsest leaf touching each node */
-    uint8_t *centre = NULL; /* honeycomb: 1 for the centre of a star */
-    nf_network *net = NULL;
-    int64_t nE = 0, capE = 0, nN = 0;
-    int rc = hmap_init(&lv.map, 1024);
-    if (rc < 0) goto oom;
-
+    layout_levels(g, cp);
+    if (hmap_init(&b->lv.map, 1024) < 0) return NF_ENOMEM;
     /* the memory it will take: triangles share a vertex among 6, squares
        among 4; the honeycomb's leaves hold a star centre each */
     char keys[300];
@@ -604,194 +622,216 @@ int nf_coarse2d_build(const nf_lattice_params *p, const nf_coarse_params *cp,
                                      : tri ? 3.0
                                            : 2.0,
                                      0.0, keys};
-    if ((rc = grow_tree(&g, &lv, tri, s, &budget)) < 0) {
-        if (rc == NF_EINVAL) goto fail;
-        goto oom;
-    }
+    return grow_tree(g, &b->lv, tri, b->s, &budget);
+}
 
-    /* (3) nodes: vertices of live leaves inside the sample */
-    if ((rc = hmap_init(&sites, (size_t)lv.n * 2)) < 0) goto oom;
-    for (int64_t k = 0; k < lv.n; k++) {
-        if (!lv.alive[k]) continue;
+/* (3) Nodes: the vertices of live leaves inside the sample; the honeycomb's
+ * star centres; the masters of hanging nodes (midpoints of a leaf's edges
+ * that are nodes). */
+static int coarse2d_nodes(coarse2d *b, const nf_lattice_params *p) {
+    const geom *g = &b->g;
+    leaves *lv = &b->lv;
+    if (hmap_init(&b->sites, (size_t)lv->n * 2) < 0) return NF_ENOMEM;
+    for (int64_t k = 0; k < lv->n; k++) {
+        if (!lv->alive[k]) continue;
         int64_t I[4], J[4];
-        int nv = cell_vertices(&g, &lv.c[k], I, J);
+        int nv = cell_vertices(g, &lv->c[k], I, J);
         for (int v = 0; v < nv; v++) {
             double x, y;
-            site_pos(&g, I[v], J[v], &x, &y);
-            if (x < -TOL || x > g.W + TOL || y < -TOL || y > g.H + TOL) continue;
+            site_pos(g, I[v], J[v], &x, &y);
+            if (x < -TOL || x > g->W + TOL || y < -TOL || y > g->H + TOL) continue;
             uint64_t key = site_key(I[v], J[v]);
-            int64_t *have = hmap_get(&sites, key);
+            int64_t *have = hmap_get(&b->sites, key);
             if (have) {
-                if (lv.c[k].level > node_level[*have]) node_level[*have] = lv.c[k].level;
+                if (lv->c[k].level > b->node_level[*have])
+                    b->node_level[*have] = lv->c[k].level;
                 continue;
             }
-            if ((rc = hmap_put(&sites, key, nN)) < 0) goto oom;
-            if (push_node(&X, &node_level, &nN, x, y, lv.c[k].level) < 0) goto oom;
+            if (hmap_put(&b->sites, key, b->nN) < 0) return NF_ENOMEM;
+            if (push_node(&b->X, &b->node_level, &b->nN, x, y, lv->c[k].level) < 0)
+                return NF_ENOMEM;
         }
     }
     /* honeycomb: the centre of every star (methods.md §5): a level-0 up cell's
        is the A atom of the full lattice; a coarse cell's is its centroid, a
        node of that cell alone. Only centres inside the sample. */
-    int64_t nB = nN;
-    if (hex) {
-        for (int64_t k = 0; k < lv.n; k++) {
+    b->nB = b->nN;
+    if (b->hex) {
+        for (int64_t k = 0; k < lv->n; k++) {
             double x, y;
-            if (!lv.alive[k] || !star_centre(&g, &lv.c[k], &x, &y)) continue;
-            if (push_node(&X, &node_level, &nN, x, y, lv.c[k].level) < 0) goto oom;
+            if (!lv->alive[k] || !star_centre(g, &lv->c[k], &x, &y)) continue;
+            if (push_node(&b->X, &b->node_level, &b->nN, x, y, lv->c[k].level) < 0)
+                return NF_ENOMEM;
         }
     }
-    centre = calloc((size_t)nN + 1, 1);
-    if (!centre) goto oom;
-    for (int64_t i = nB; i < nN; i++)
-        centre[i] = 1;
-    master = malloc(2 * ((size_t)nN + 1) * sizeof *master);
-    if (!master) goto oom;
+    const int64_t nN = b->nN;
+    b->centre = calloc((size_t)nN + 1, 1);
+    if (!b->centre) return NF_ENOMEM;
+    for (int64_t i = b->nB; i < nN; i++)
+        b->centre[i] = 1;
+    b->master = malloc(2 * ((size_t)nN + 1) * sizeof *b->master);
+    if (!b->master) return NF_ENOMEM;
     for (int64_t i = 0; i < 2 * nN; i++)
-        master[i] = -1;
-    /* hanging nodes: midpoints of a leaf's edges that are nodes */
-    for (int64_t k = 0; k < lv.n; k++) {
-        if (!lv.alive[k] || lv.c[k].level == 0) continue;
+        b->master[i] = -1;
+    for (int64_t k = 0; k < lv->n; k++) {
+        if (!lv->alive[k] || lv->c[k].level == 0) continue;
         int64_t I[4], J[4];
-        int nv = cell_vertices(&g, &lv.c[k], I, J);
+        int nv = cell_vertices(g, &lv->c[k], I, J);
         for (int e = 0; e < nv; e++) {
             int e2 = (e + 1) % nv;
             int64_t *mid =
-                hmap_get(&sites, site_key((I[e] + I[e2]) / 2, (J[e] + J[e2]) / 2));
-            int64_t *a = hmap_get(&sites, site_key(I[e], J[e]));
-            int64_t *b = hmap_get(&sites, site_key(I[e2], J[e2]));
-            if (!(mid && a && b)) continue;
+                hmap_get(&b->sites, site_key((I[e] + I[e2]) / 2, (J[e] + J[e2]) / 2));
+            int64_t *a = hmap_get(&b->sites, site_key(I[e], J[e]));
+            int64_t *c = hmap_get(&b->sites, site_key(I[e2], J[e2]));
+            if (!(mid && a && c)) continue;
             /* an edge cut by the notch ties nothing: its midpoint is on a
                crack face and stays free */
-            const double *pa = X + 2 * *a, *pb = X + 2 * *b;
-            if ((pa[1] - y_crack) * (pb[1] - y_crack) < 0) {
-                double t = (y_crack - pa[1]) / (pb[1] - pa[1]);
-                if (pa[0] + t * (pb[0] - pa[0]) < p->notch * g.W) continue;
+            const double *pa = b->X + 2 * *a, *pb = b->X + 2 * *c;
+            if ((pa[1] - b->y_crack) * (pb[1] - b->y_crack) < 0) {
+                double t = (b->y_crack - pa[1]) / (pb[1] - pa[1]);
+                if (pa[0] + t * (pb[0] - pa[0]) < p->notch * g->W) continue;
             }
-            master[2 * *mid] = *a, master[2 * *mid + 1] = *b;
+            b->master[2 * *mid] = *a, b->master[2 * *mid + 1] = *c;
         }
     }
+    return NF_OK;
+}
 
-    /* (4) strands: every leaf gives m/2 to each of its edges; honeycomb: every
-       leaf holds a star of span m whose weight counts the fine stars in it */
-    if ((rc = hmap_init(&emap, (size_t)lv.n * 3)) < 0) goto oom;
-    for (int64_t k = 0, q = nB; hex && k < lv.n; k++) {
+/* Room for one more strand in b->E. */
+static int edge_room(coarse2d *b) {
+    if (b->nE < b->capE) return NF_OK;
+    int64_t cap = b->capE ? 2 * b->capE : 4096;
+    edge_acc *ne = realloc(b->E, (size_t)cap * sizeof *ne);
+    if (!ne) return NF_ENOMEM;
+    b->E = ne, b->capE = cap;
+    return NF_OK;
+}
+
+/* (4) Strands: every leaf gives m/2 to each of its edges; honeycomb: every
+ * leaf holds a star of span m whose weight counts the fine stars in it. */
+static int coarse2d_strands(coarse2d *b) {
+    const geom *g = &b->g;
+    const leaves *lv = &b->lv;
+    if (hmap_init(&b->emap, (size_t)lv->n * 3) < 0) return NF_ENOMEM;
+    for (int64_t k = 0, q = b->nB; b->hex && k < lv->n; k++) {
         double x, y;
-        if (!lv.alive[k] || !star_centre(&g, &lv.c[k], &x, &y)) continue;
-        const cell *c = &lv.c[k];
+        if (!lv->alive[k] || !star_centre(g, &lv->c[k], &x, &y)) continue;
+        const cell *c = &lv->c[k];
         int64_t I[4], J[4];
-        cell_vertices(&g, c, I, J);
+        cell_vertices(g, c, I, J);
         int64_t ctr = q++; /* centres were numbered in this same order */
         double m = ldexp(1.0, c->level);
         /* m(m+1)/2 fine stars in an up cell, m(m-1)/2 in a down cell: each
            one's energy is m w W(F) */
         double w = c->up ? 0.5 * (m + 1) : 0.5 * (m - 1);
         for (int v = 0; v < 3; v++) {
-            int64_t *pv = hmap_get(&sites, site_key(I[v], J[v]));
+            int64_t *pv = hmap_get(&b->sites, site_key(I[v], J[v]));
             if (!pv) continue;
-            if (nE == capE) {
-                capE = capE ? 2 * capE : 4096;
-                edge_acc *ne = realloc(E, (size_t)capE * sizeof *ne);
-                if (!ne) goto oom;
-                E = ne;
-            }
-            E[nE++] =
+            if (edge_room(b) < 0) return NF_ENOMEM;
+            b->E[b->nE++] =
                 (edge_acc){*pv < ctr ? *pv : ctr, *pv < ctr ? ctr : *pv, c->level, w, 0};
         }
     }
-    for (int64_t k = 0; !hex && k < lv.n; k++) {
-        if (!lv.alive[k]) continue;
-        const cell *c = &lv.c[k];
+    for (int64_t k = 0; !b->hex && k < lv->n; k++) {
+        if (!lv->alive[k]) continue;
+        const cell *c = &lv->c[k];
         int64_t I[4], J[4];
-        int nv = cell_vertices(&g, c, I, J);
+        int nv = cell_vertices(g, c, I, J);
         for (int e = 0; e < nv; e++) {
             int e2 = (e + 1) % nv;
-            int64_t *pa = hmap_get(&sites, site_key(I[e], J[e]));
-            int64_t *pb = hmap_get(&sites, site_key(I[e2], J[e2]));
+            int64_t *pa = hmap_get(&b->sites, site_key(I[e], J[e]));
+            int64_t *pb = hmap_get(&b->sites, site_key(I[e2], J[e2]));
             if (!pa || !pb) continue;
-            int64_t a = *pa < *pb ? *pa : *pb, b = *pa < *pb ? *pb : *pa;
-            uint64_t key = ((uint64_t)a << 32) | (uint64_t)b;
-            int64_t *idx = hmap_get(&emap, key);
+            int64_t a = *pa < *pb ? *pa : *pb, z = *pa < *pb ? *pb : *pa;
+            uint64_t key = ((uint64_t)a << 32) | (uint64_t)z;
+            int64_t *idx = hmap_get(&b->emap, key);
             if (!idx) {
-                if (nE == capE) {
-                    capE = capE ? 2 * capE : 4096;
-                    edge_acc *ne = realloc(E, (size_t)capE * sizeof *ne);
-                    if (!ne) goto oom;
-                    E = ne;
-                }
-                E[nE] = (edge_acc){a, b, c->level, 0.0, 0};
-                if ((rc = hmap_put(&emap, key, nE)) < 0) goto oom;
-                idx = hmap_get(&emap, key);
-                nE++;
+                if (edge_room(b) < 0) return NF_ENOMEM;
+                b->E[b->nE] = (edge_acc){a, z, c->level, 0.0, 0};
+                if (hmap_put(&b->emap, key, b->nE) < 0) return NF_ENOMEM;
+                idx = hmap_get(&b->emap, key);
+                b->nE++;
             }
-            E[*idx].w += 0.5 * ldexp(1.0, c->level);
-            E[*idx].cells++;
+            b->E[*idx].w += 0.5 * ldexp(1.0, c->level);
+            b->E[*idx].cells++;
         }
     }
     /* edges on the sample boundary with one cell: + the fine boundary row's half */
-    for (int64_t e = 0; e < nE; e++) {
-        if (E[e].cells != 1) continue;
-        const double *pa = X + 2 * E[e].a, *pb = X + 2 * E[e].b;
+    for (int64_t e = 0; e < b->nE; e++) {
+        if (b->E[e].cells != 1) continue;
+        const double *pa = b->X + 2 * b->E[e].a, *pb = b->X + 2 * b->E[e].b;
         int on = (fabs(pa[0]) < TOL && fabs(pb[0]) < TOL) ||
-                 (fabs(pa[0] - g.W) < TOL && fabs(pb[0] - g.W) < TOL) ||
+                 (fabs(pa[0] - g->W) < TOL && fabs(pb[0] - g->W) < TOL) ||
                  (fabs(pa[1]) < TOL && fabs(pb[1]) < TOL) ||
-                 (fabs(pa[1] - g.H) < TOL && fabs(pb[1] - g.H) < TOL);
-        if (on) E[e].w += 0.5;
+                 (fabs(pa[1] - g->H) < TOL && fabs(pb[1] - g->H) < TOL);
+        if (on) b->E[e].w += 0.5;
     }
+    return NF_OK;
+}
 
-    /* (5) notch, then pruning of free nodes with fewer than 2 intact strands */
-    uint8_t *broken = calloc((size_t)nE + 1, 1), *crossing = calloc((size_t)nE + 1, 1);
-    keep = malloc(((size_t)nN + 1) * sizeof *keep);
-    deg = calloc((size_t)nN + 1, sizeof *deg);
-    uint8_t *role = calloc((size_t)nN + 1, 1);
-    if (!broken || !crossing || !keep || !deg || !role) {
-        free(broken), free(crossing), free(role);
-        goto oom;
-    }
-    int64_t n_notched = 0;
+/* (5) The notch (strands crossing the crack plane, broken behind the tip)
+ * and the roles: bottom and top rows; the first and last free node of every
+ * row, if it is within one cell (of the coarsest level touching it) of the
+ * side: a row that exists only inside a finer region does not reach a side. */
+static int coarse2d_notch_roles(coarse2d *b, const nf_lattice_params *p) {
+    const geom *g = &b->g;
+    const int64_t nN = b->nN, nE = b->nE;
+    const double *X = b->X;
+    b->broken = calloc((size_t)nE + 1, 1), b->crossing = calloc((size_t)nE + 1, 1);
+    b->role = calloc((size_t)nN + 1, 1);
+    if (!b->broken || !b->crossing || !b->role) return NF_ENOMEM;
     for (int64_t e = 0; e < nE; e++) {
-        const double *pa = X + 2 * E[e].a, *pb = X + 2 * E[e].b;
-        if ((pa[1] - y_crack) * (pb[1] - y_crack) < 0) {
-            crossing[e] = 1;
-            double t = (y_crack - pa[1]) / (pb[1] - pa[1]);
-            if (pa[0] + t * (pb[0] - pa[0]) < p->notch * g.W) broken[e] = 1, n_notched++;
+        const double *pa = X + 2 * b->E[e].a, *pb = X + 2 * b->E[e].b;
+        if ((pa[1] - b->y_crack) * (pb[1] - b->y_crack) < 0) {
+            b->crossing[e] = 1;
+            double t = (b->y_crack - pa[1]) / (pb[1] - pa[1]);
+            if (pa[0] + t * (pb[0] - pa[0]) < p->notch * g->W) b->broken[e] = 1;
         }
     }
-    /* roles: bottom/top rows; the first and last free node of every row, if
-       it is within one cell (of the coarsest level touching it) of the side:
-       a row that exists only inside a finer region does not reach a side */
-    {
-        /* rows of equal y; the honeycomb's B and A rows are 1 and 1/2 L0 apart */
-        const double row_unit = hex ? 0.5 : s;
-        int64_t rows = (int64_t)llround(g.H / row_unit) + 1;
-        int64_t *first = malloc((size_t)rows * sizeof *first),
-                *last = malloc((size_t)rows * sizeof *last);
-        if (!first || !last) {
-            free(first), free(last), free(broken), free(crossing), free(role);
-            goto oom;
-        }
-        for (int64_t r = 0; r < rows; r++)
-            first[r] = last[r] = -1;
-        for (int64_t i = 0; i < nN; i++) {
-            if (master[2 * i] >= 0 || (centre[i] && node_level[i] > 0)) continue;
-            int64_t r = (int64_t)llround(X[2 * i + 1] / row_unit);
-            if (r < 0 || r >= rows) continue;
-            if (first[r] < 0 || X[2 * i] < X[2 * first[r]]) first[r] = i;
-            if (last[r] < 0 || X[2 * i] > X[2 * last[r]]) last[r] = i;
-            if (X[2 * i + 1] < TOL) role[i] |= NF_NODE_BOTTOM;
-            if (X[2 * i + 1] > g.H - TOL) role[i] |= NF_NODE_TOP;
-        }
-        for (int64_t r = 0; r < rows; r++) {
-            int64_t a = first[r], b = last[r];
-            if (a >= 0 && X[2 * a] < d_row * ldexp(1.0, node_level[a]) - TOL)
-                role[a] |= NF_NODE_LEFT;
-            if (b >= 0 && X[2 * b] > g.W - d_row * ldexp(1.0, node_level[b]) + TOL)
-                role[b] |= NF_NODE_RIGHT;
-        }
+    /* rows of equal y; the honeycomb's B and A rows are 1 and 1/2 L0 apart */
+    const double row_unit = b->hex ? 0.5 : b->s;
+    int64_t rows = (int64_t)llround(g->H / row_unit) + 1;
+    int64_t *first = malloc((size_t)rows * sizeof *first),
+            *last = malloc((size_t)rows * sizeof *last);
+    if (!first || !last) {
         free(first), free(last);
+        return NF_ENOMEM;
     }
+    for (int64_t r = 0; r < rows; r++)
+        first[r] = last[r] = -1;
+    for (int64_t i = 0; i < nN; i++) {
+        if (b->master[2 * i] >= 0 || (b->centre[i] && b->node_level[i] > 0)) continue;
+        int64_t r = (int64_t)llround(X[2 * i + 1] / row_unit);
+        if (r < 0 || r >= rows) continue;
+        if (first[r] < 0 || X[2 * i] < X[2 * first[r]]) first[r] = i;
+        if (last[r] < 0 || X[2 * i] > X[2 * last[r]]) last[r] = i;
+        if (X[2 * i + 1] < TOL) b->role[i] |= NF_NODE_BOTTOM;
+        if (X[2 * i + 1] > g->H - TOL) b->role[i] |= NF_NODE_TOP;
+    }
+    for (int64_t r = 0; r < rows; r++) {
+        int64_t a = first[r], z = last[r];
+        if (a >= 0 && X[2 * a] < b->d_row * ldexp(1.0, b->node_level[a]) - TOL)
+            b->role[a] |= NF_NODE_LEFT;
+        if (z >= 0 && X[2 * z] > g->W - b->d_row * ldexp(1.0, b->node_level[z]) + TOL)
+            b->role[z] |= NF_NODE_RIGHT;
+    }
+    free(first), free(last);
+    return NF_OK;
+}
+
+/* Pruning: free nodes with fewer than 2 intact strands go (repeatedly); the
+ * masters of hanging nodes carry the hanging nodes' strands and stay. Then
+ * b->keep holds each node's new index, -1 if pruned. */
+static int coarse2d_prune(coarse2d *b) {
+    const int64_t nN = b->nN, nE = b->nE;
+    const int64_t *master = b->master;
+    uint8_t *role = b->role;
+    b->keep = malloc(((size_t)nN + 1) * sizeof *b->keep);
+    b->deg = calloc((size_t)nN + 1, sizeof *b->deg);
+    if (!b->keep || !b->deg) return NF_ENOMEM;
+    int64_t *keep = b->keep, *deg = b->deg;
     for (int64_t i = 0; i < nN; i++)
         keep[i] = 1;
-    /* masters of hanging nodes carry the hanging nodes' strands: never pruned */
     for (int64_t i = 0; i < nN; i++)
         if (master[2 * i] >= 0)
             role[master[2 * i]] |= 0x80, role[master[2 * i + 1]] |= 0x80;
@@ -799,7 +839,8 @@ int nf_coarse2d_build(const nf_lattice_params *p, const nf_coarse_params *cp,
         changed = 0;
         memset(deg, 0, (size_t)nN * sizeof *deg);
         for (int64_t e = 0; e < nE; e++)
-            if (!broken[e] && keep[E[e].a] && keep[E[e].b]) deg[E[e].a]++, deg[E[e].b]++;
+            if (!b->broken[e] && keep[b->E[e].a] && keep[b->E[e].b])
+                deg[b->E[e].a]++, deg[b->E[e].b]++;
         for (int64_t i = 0; i < nN; i++) {
             if (!keep[i]) continue;
             int hanging = master[2 * i] >= 0;
@@ -816,57 +857,68 @@ int nf_coarse2d_build(const nf_lattice_params *p, const nf_coarse_params *cp,
             keep[master[2 * i]] = keep[master[2 * i + 1]] = 1;
     for (int64_t i = 0; i < nN; i++)
         role[i] &= 0x7f; /* drop the master mark */
-    /* renumber */
-    int64_t nk = 0, sk = 0;
+    int64_t nk = 0;
     for (int64_t i = 0; i < nN; i++)
         keep[i] = keep[i] ? nk++ : -1;
-    for (int64_t e = 0; e < nE; e++)
-        sk += keep[E[e].a] >= 0 && keep[E[e].b] >= 0;
-    rc = nf_network_create(2, nk, sk, &net);
-    if (rc < 0) {
-        free(broken), free(crossing), free(role);
-        goto fail;
-    }
-    for (int64_t i = 0; i < nN; i++) {
+    return NF_OK;
+}
+
+/* The network of the kept nodes and strands, positions scaled by L0. */
+static int coarse2d_network(const coarse2d *b, const nf_lattice_params *p,
+                            nf_network **out) {
+    const int64_t *keep = b->keep;
+    int64_t nk = 0, sk = 0;
+    for (int64_t i = 0; i < b->nN; i++)
+        nk += keep[i] >= 0;
+    for (int64_t e = 0; e < b->nE; e++)
+        sk += keep[b->E[e].a] >= 0 && keep[b->E[e].b] >= 0;
+    nf_network *net = NULL;
+    NF_TRY(nf_network_create(2, nk, sk, &net));
+    for (int64_t i = 0; i < b->nN; i++) {
         int64_t q = keep[i];
         if (q < 0) continue;
-        net->X[2 * q] = X[2 * i] * p->L0, net->X[2 * q + 1] = X[2 * i + 1] * p->L0;
-        net->role[q] = master[2 * i] >= 0 ? 0 : role[i];
-        if (master[2 * i] >= 0)
-            net->master[2 * q] = keep[master[2 * i]],
-                            net->master[2 * q + 1] = keep[master[2 * i + 1]];
+        net->X[2 * q] = b->X[2 * i] * p->L0, net->X[2 * q + 1] = b->X[2 * i + 1] * p->L0;
+        net->role[q] = b->master[2 * i] >= 0 ? 0 : b->role[i];
+        if (b->master[2 * i] >= 0)
+            net->master[2 * q] = keep[b->master[2 * i]],
+                            net->master[2 * q + 1] = keep[b->master[2 * i + 1]];
     }
     int64_t q = 0;
     net->n_notched = 0;
-    for (int64_t e = 0; e < nE; e++) {
-        if (keep[E[e].a] < 0 || keep[E[e].b] < 0) continue;
-        net->ends[2 * q] = keep[E[e].a], net->ends[2 * q + 1] = keep[E[e].b];
-        net->level[q] = E[e].level;
-        net->span[q] = ldexp(1.0, E[e].level);
-        net->weight[q] = E[e].w;
-        net->broken[q] = broken[e];
-        net->crossing[q] = crossing[e];
-        net->n_notched += broken[e];
+    for (int64_t e = 0; e < b->nE; e++) {
+        const edge_acc *E = &b->E[e];
+        if (keep[E->a] < 0 || keep[E->b] < 0) continue;
+        net->ends[2 * q] = keep[E->a], net->ends[2 * q + 1] = keep[E->b];
+        net->level[q] = E->level;
+        net->span[q] = ldexp(1.0, E->level);
+        net->weight[q] = E->w;
+        net->broken[q] = b->broken[e];
+        net->crossing[q] = b->crossing[e];
+        net->n_notched += b->broken[e];
         q++;
     }
-    (void)n_notched;
-    free(broken), free(crossing), free(role);
     net->L0 = p->L0;
-    net->h0 = g.H * p->L0;
-    net->w0 = g.W * p->L0;
-    net->y_crack = y_crack * p->L0;
+    net->h0 = b->g.H * p->L0;
+    net->w0 = b->g.W * p->L0;
+    net->y_crack = b->y_crack * p->L0;
     *out = net;
-    rc = NF_OK;
-    goto done;
-oom:
-    rc = nf_error(NF_ENOMEM, "out of memory building the coarse-grained sample");
-fail:
-    nf_network_destroy(&net);
-done:
-    free(lv.c), free(lv.alive);
-    hmap_free(&lv.map);
-    hmap_free(&sites);
-    hmap_free(&emap);
-    free(E), free(master), free(keep), free(deg), free(X), free(node_level), free(centre);
+    return NF_OK;
+}
+
+int nf_coarse2d_build(const nf_lattice_params *p, const nf_coarse_params *cp,
+                      nf_network **out) {
+    *out = NULL;
+    NF_TRY(validate(p, cp));
+    coarse2d b;
+    memset(&b, 0, sizeof b);
+    int rc = coarse2d_layout(&b, p, cp);
+    if (rc >= 0) rc = coarse2d_nodes(&b, p);
+    if (rc >= 0) rc = coarse2d_strands(&b);
+    if (rc >= 0) rc = coarse2d_notch_roles(&b, p);
+    if (rc >= 0) rc = coarse2d_prune(&b);
+    if (rc == NF_ENOMEM) /* the budget's NF_EINVAL stands */
+        rc = nf_error(NF_ENOMEM, "out of memory building the coarse-grained sample");
+    if (rc >= 0) rc = coarse2d_network(&b, p, out);
+    coarse2d_free(&b);
     return rc;
 }
