@@ -8,12 +8,7 @@
 set -u
 NF=${1:?usage: decay.sh NETFRAC DATA_DIR}
 EXAMPLES=$(cd "$(dirname "$0")/../../examples" && pwd)
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-pass=0
-failed=0
-ok() { pass=$((pass + 1)); echo "ok    $1"; }
-bad() { failed=$((failed + 1)); echo "FAIL  $1"; }
+. "$(dirname "$0")/lib/check.sh"
 
 if "$NF" decay --set network.layers=6 --set solver.threads=1 --out "$tmp/out" \
     >"$tmp/stdout" 2>"$tmp/stderr"; then
@@ -111,5 +106,4 @@ for ini in "$EXAMPLES"/decay_*.ini; do
         || { bad "$(basename "$ini") does not parse"; sed 's/^/      stderr: /' "$tmp/stderr"; }
 done
 
-echo "$pass passed, $failed failed"
-[ "$failed" -eq 0 ]
+summary

@@ -5,12 +5,7 @@
 # usage: bash figures.sh PATH/TO/netfrac TESTS/DATA/DIR
 set -u
 NF=${1:?usage: figures.sh NETFRAC DATA_DIR}
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-pass=0
-failed=0
-ok() { pass=$((pass + 1)); echo "ok    $1"; }
-bad() { failed=$((failed + 1)); echo "FAIL  $1"; }
+. "$(dirname "$0")/lib/check.sh"
 
 if "$NF" figures --set network.layers=6 --out "$tmp/f" >"$tmp/out" 2>"$tmp/err"; then
     ok "figures exits 0"
@@ -44,5 +39,4 @@ fi
 "$NF" export-lammps --table-points 3 >/dev/null 2>&1; [ $? -eq 2 ] && ok "bad --table-points: exit 2" \
     || bad "bad --table-points"
 
-echo "$pass passed, $failed failed"
-[ "$failed" -eq 0 ]
+summary

@@ -11,12 +11,7 @@ set -u
 NF=${1:?usage: results_schema.sh NETFRAC DATA_DIR}
 DATA=${2:?usage: results_schema.sh NETFRAC DATA_DIR}
 DOC=$(cd "$DATA/../.." && pwd)/doc/usage.md
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-pass=0
-failed=0
-ok() { pass=$((pass + 1)); echo "ok    $1"; }
-bad() { failed=$((failed + 1)); echo "FAIL  $1"; }
+. "$(dirname "$0")/lib/check.sh"
 
 "$NF" keys --results >"$tmp/tables" 2>"$tmp/stderr" && [ -s "$tmp/tables" ] &&
     ok "keys --results" || bad "keys --results: $(cat "$tmp/stderr")"
@@ -52,5 +47,4 @@ else
     bad "results.csv columns: $(head -1 "$tmp/sw/results.csv") vs $(cat "$tmp/columns")"
 fi
 
-echo "$pass passed, $failed failed"
-[ "$failed" -eq 0 ]
+summary

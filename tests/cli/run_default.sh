@@ -5,12 +5,7 @@
 # usage: bash run_default.sh PATH/TO/netfrac TESTS/DATA/DIR
 set -u
 NF=${1:?usage: run_default.sh NETFRAC DATA_DIR}
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-pass=0
-failed=0
-ok() { pass=$((pass + 1)); echo "ok    $1"; }
-bad() { failed=$((failed + 1)); echo "FAIL  $1"; }
+. "$(dirname "$0")/lib/check.sh"
 
 if "$NF" run --set network.layers=8 --out "$tmp/out" >"$tmp/stdout" 2>"$tmp/stderr"; then
     ok "run exits 0"
@@ -75,5 +70,4 @@ else
     grep "table" "$tmp/w/o/case.ini" | sed 's/^/      case.ini: /'
 fi
 
-echo "$pass passed, $failed failed"
-[ "$failed" -eq 0 ]
+summary

@@ -10,12 +10,7 @@
 set -u
 NF=${1:?usage: sweep.sh NETFRAC DATA_DIR}
 case $NF in /*) ;; *) NF=$PWD/$NF ;; esac # the --out -dash case runs elsewhere
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-pass=0
-failed=0
-ok() { pass=$((pass + 1)); echo "ok    $1"; }
-bad() { failed=$((failed + 1)); echo "FAIL  $1"; }
+. "$(dirname "$0")/lib/check.sh"
 
 # bad sweep files: "sweep body|text the message must contain"
 while IFS='|' read -r body want; do
@@ -200,5 +195,4 @@ code=$?
     && ok "a sweep of PETSc cases: both ok (workers get --resume only with a checkpoint)" \
     || bad "PETSc sweep: exit $code; $(tail -2 "$tmp/p.out")"
 
-echo "$pass passed, $failed failed"
-[ "$failed" -eq 0 ]
+summary

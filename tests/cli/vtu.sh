@@ -5,12 +5,7 @@
 # usage: bash vtu.sh PATH/TO/netfrac TESTS/DATA/DIR
 set -u
 NF=${1:?usage: vtu.sh NETFRAC DATA_DIR}
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-pass=0
-failed=0
-ok() { pass=$((pass + 1)); echo "ok    $1"; }
-bad() { failed=$((failed + 1)); echo "FAIL  $1"; }
+. "$(dirname "$0")/lib/check.sh"
 
 if "$NF" run --set network.layers=8 --set output.vtk=true --out "$tmp/out" >"$tmp/stdout" 2>"$tmp/stderr"; then
     ok "run with output.vtk exits 0"
@@ -56,5 +51,4 @@ if "$NF" run --set network.layers=6 --set output.curves=false --out "$tmp/out" \
 else
     bad "rerun exits $?"
 fi
-echo "$pass passed, $failed failed"
-[ "$failed" -eq 0 ]
+summary
