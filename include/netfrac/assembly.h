@@ -77,6 +77,9 @@ typedef struct nf_system {
 int nf_system_create(const nf_network *net, const nf_strand *law, int threads,
                      nf_system **out);
 void nf_system_destroy(nf_system **sys);
+/* The threads nf_system_create should use for solver.threads = requested:
+ * that number, or with 0 every processor (1 without OpenMP). */
+int nf_system_threads(int64_t requested);
 
 /* Put the grip at height h: prescribed coordinates of x (size n_full) set to
  * their reference values, top y moved by h - h0; hanging nodes placed at

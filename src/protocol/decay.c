@@ -34,9 +34,6 @@
 #include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
-#ifdef _OPENMP
-#include <omp.h>
-#endif
 
 #include "netfrac/assembly.h"
 #include "netfrac/lattice.h"
@@ -93,15 +90,6 @@ static int curve_push(nf_decay_curve *c, double D, double F, double U_net, doubl
     c->work[c->n] = work, c->spread[c->n] = spread;
     c->n++;
     return NF_OK;
-}
-
-static int resolve_threads(int64_t threads) {
-    if (threads > 0) return (int)threads;
-#ifdef _OPENMP
-    return omp_get_num_procs();
-#else
-    return 1;
-#endif
 }
 
 /* Check the [decay] controls (also when set directly in C). */
@@ -277,7 +265,7 @@ int nf_decay_run(const nf_state *critical, int64_t strand, const nf_strand *law,
     const double L_f = in.L_f, f_f = in.f_f;
 
     if ((rc = nf_network_copy(critical->net, &w.net)) < 0) goto done;
-    if ((rc = nf_system_create(w.net, law, resolve_threads(c->solver.threads), &w.sys)) <
+    if ((rc = nf_system_create(w.net, law, nf_system_threads(c->solver.threads), &w.sys)) <
         0)
         goto done;
     if ((rc = nf_newton_create(w.sys, &w.nw)) < 0) goto done;

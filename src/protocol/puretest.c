@@ -20,9 +20,6 @@
 #include <string.h>
 #include <sys/stat.h>
 #include <unistd.h>
-#ifdef _OPENMP
-#include <omp.h>
-#endif
 
 #include "netfrac/assembly.h"
 #include "netfrac/coarse.h"
@@ -888,15 +885,6 @@ static int settle_at_h0(sample *s, double h0, int *outcome, char *msg, size_t ms
     return 1;
 }
 
-static int resolve_threads(int64_t threads) {
-    if (threads > 0) return (int)threads;
-#ifdef _OPENMP
-    return omp_get_num_procs();
-#else
-    return 1;
-#endif
-}
-
 static double trapezoid(const nf_curve *c, double h0, double s0) {
     double sum = 0.0, hp = h0, sp = s0;
     for (int64_t k = 0; k < c->n; k++) {
@@ -928,7 +916,7 @@ static int run_once(const nf_case *c, const nf_strand *law, nf_puretest_result *
     memset(r, 0, sizeof *r);
     nf_strand_info info;
     nf_strand_get_info(law, &info);
-    const int threads = resolve_threads(c->solver.threads);
+    const int threads = nf_system_threads(c->solver.threads);
     sample N, U;
     memset(&U, 0, sizeof U);
     refine_state rs = {0};
@@ -1205,7 +1193,7 @@ static int unnotched_at_rest(const nf_case *c, const nf_strand *law, sample *U,
     *outcome = NF_OUTCOME_NONE;
     msg[0] = '\0';
     int rc =
-        sample_create(c, law, 0.0, resolve_threads(c->solver.threads), "un-notched", U);
+        sample_create(c, law, 0.0, nf_system_threads(c->solver.threads), "un-notched", U);
     if (rc < 0) return rc;
     rc = settle_at_h0(U, U->net->h0, outcome, msg, msg_len);
     return rc < 0 ? rc : NF_OK;

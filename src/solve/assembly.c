@@ -13,6 +13,18 @@
 #include <string.h>
 
 #include "netfrac/status.h"
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+int nf_system_threads(int64_t requested) {
+    if (requested > 0) return (int)requested;
+#ifdef _OPENMP
+    return omp_get_num_procs();
+#else
+    return 1;
+#endif
+}
 
 /* Below this many strands a parallel region costs more than it saves. */
 #define PARALLEL_MIN_STRANDS 20000
