@@ -96,7 +96,14 @@ else()
   message(STATUS "netfrac: PETSc not found, backend off (solver.backend = cholmod only)")
 endif()
 
-add_executable(netfrac src/cli/main.c src/cli/lab.c)
+add_executable(netfrac
+  src/cli/main.c
+  src/cli/args.c
+  src/cli/lab.c
+  src/cli/cmd_fit_strand.c
+  src/cli/cmd_identify.c
+  src/cli/cmd_predict.c
+)
 target_link_libraries(netfrac PRIVATE netfrac_core)
 set_target_properties(netfrac PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 

@@ -34,7 +34,7 @@
 #include "netfrac/sweep.h"
 #include "netfrac/version.h"
 
-#include "lab.h"
+#include "commands.h"
 
 enum {
     EXIT_RESULT = 0,
@@ -1299,11 +1299,11 @@ int main(int argc, char **argv) {
     } else if (!strcmp(cmd, "export-lammps")) {
         code = cmd_export_lammps(argc - 2, argv + 2);
     } else if (!strcmp(cmd, "fit-strand")) {
-        code = nf_cli_fit_strand(argc - 2, argv + 2);
+        code = cmd_fit_strand(argc - 2, argv + 2);
     } else if (!strcmp(cmd, "identify")) {
-        code = nf_cli_identify(argc - 2, argv + 2);
+        code = cmd_identify(argc - 2, argv + 2);
     } else if (!strcmp(cmd, "predict")) {
-        code = nf_cli_predict(argc - 2, argv + 2);
+        code = cmd_predict(argc - 2, argv + 2);
     } else if (!strcmp(cmd, "keys")) {
         code = cmd_keys(argc - 2, argv + 2);
     } else {

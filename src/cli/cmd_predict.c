@@ -1,0 +1,244 @@
+/* cmd_predict.c - netfrac predict: gamma0 by the scaling law (measured alpha)
+ * and by Lake-Thomas, optionally with the simulation (predict.h). */
+#include <cjson/cJSON.h>
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "netfrac/config.h"
+#include "netfrac/io.h"
+#include "netfrac/lattice.h"
+#include "netfrac/predict.h"
+#include "netfrac/puretest.h"
+#include "netfrac/results.h"
+#include "netfrac/status.h"
+#include "netfrac/strand.h"
+#include "netfrac/version.h"
+
+#include "args.h"
+#include "commands.h"
+#include "lab.h"
+
+static const char usage_predict[] =
+    "usage: netfrac predict [CASE.ini] [--set section.key=value ...] [--M M]\n"
+    "                       [--simulate] [--out DIR] [--table]\n"
+    "\n"
+    "Predicts the intrinsic fracture energy of the case's network from its strand\n"
+    "and lattice, side by side:\n"
+    "  scaling law   gamma0 = alpha M f_f L_f, alpha of the lattice at the strand's\n"
+    "                K2/K1 from netfrac's measured runs (interpolated in\n"
+    "                log10 K2/K1; with its spread over sample sizes);\n"
+    "  Lake-Thomas   gamma0_LT = M U_strand, U_strand = int_L0^L_f f dL.\n"
+    "M is the lattice's closed form (spacing strand.L0) unless --M gives it (e.g.\n"
+    "a measured areal density of chains). alpha was measured with\n"
+    "L_f/L0 = 6 and Lx/L_f = 0.5; the output says where the strand differs.\n"
+    "With --simulate the case's pure-shear test is also run (as netfrac run).\n"
+    "Writes DIR/predict.json (every input, both predictions, the alpha used and\n"
+    "its provenance, the simulation) and DIR/case.ini.\n"
+    "\n"
+    "  --set section.key=value   override one key (repeatable)\n"
+    "  --M M                     strands crossing the crack plane per unit length\n"
+    "                            (default: the lattice's closed form)\n"
+    "  --simulate                also run the full pure-shear simulation\n"
+    "  --table                   print the table of alpha with its provenance\n"
+    "  --out DIR                 output directory (default: out; created)\n"
+    "  -h, --help                this help\n"
+    "\n"
+    "Exit codes: 0 result, 1 error, 2 invalid input, 3 the simulation gave no answer.\n";
+
+static void print_alpha_table(void) {
+    int n;
+    const nf_alpha_row *t = nf_predict_alpha_table(&n);
+    printf("alpha = gamma0/(M f_f L_f) measured by netfrac (m-FJC, stress-free, L_f/L0 = "
+           "%g, Lx/L_f = %g, angle 0)\n",
+           NF_PREDICT_TABLE_STRETCH_F, NF_PREDICT_TABLE_LX_OVER_LF);
+    printf("%-11s %8s %9s %9s %7s  %s\n", "lattice", "K2/K1", "alpha", "spread", "layers",
+           "source");
+    for (int i = 0; i < n; i++)
+        printf("%-11s %8g %9.5f %9.5f %7lld  %s\n", nf_lattice_name(t[i].kind),
+               t[i].K2_over_K1, t[i].alpha, t[i].spread, (long long)t[i].layers,
+               t[i].source);
+}
+
+/* A prediction: the case, its strand, the two estimates, how the strand
+ * differs from the conditions alpha was measured at, the simulation. */
+typedef struct predict_job {
+    nf_case c;
+    nf_strand *law;
+    nf_strand_info in;
+    nf_prediction pr;
+    double stretch_f, lx_ratio; /* L_f/L0, Lx/L_f (NAN: not m-FJC) */
+    int differs;                /* outside the table's conditions */
+    int simulate;               /* --simulate: res holds the run */
+    nf_puretest_result res;
+} predict_job;
+
+/* The strand's L_f/L0 and Lx/L_f, and whether they, the reference state or
+ * the angle differ from the conditions alpha was measured at. */
+static void table_conditions(predict_job *p) {
+    const nf_strand_info *in = &p->in;
+    p->stretch_f = in->L_f / in->L0;
+    p->lx_ratio = in->law == NF_LAW_MFJC ? in->Lx / in->L_f : NAN;
+    p->differs = fabs(p->stretch_f / NF_PREDICT_TABLE_STRETCH_F - 1) > 0.05 ||
+                 (in->law == NF_LAW_MFJC &&
+                  fabs(p->lx_ratio / NF_PREDICT_TABLE_LX_OVER_LF - 1) > 0.05) ||
+                 in->reference != NF_REF_STRESS_FREE ||
+                 fmod(p->c.lattice.angle, 360) != 0;
+}
+
+/* predict.json: the case, derived quantities, the prediction, the
+ * simulation; NULL on out of memory. */
+static cJSON *predict_json(const predict_job *p) {
+    const nf_prediction *pr = &p->pr;
+    int oom = 0;
+    cJSON *root = cJSON_CreateObject();
+    nf_io_json_str(root, "netfrac", NF_VERSION, &oom);
+    nf_io_json_str(root, "command", "predict", &oom);
+    cJSON *cj = nf_case_to_json(&p->c);
+    if (!cj || !cJSON_AddItemToObject(root, "case", cj)) oom = 1;
+    nf_io_json_derived(root, p->law, &oom);
+    cJSON *jp = cJSON_AddObjectToObject(root, "prediction");
+    nf_io_json_str(jp, "lattice", nf_lattice_name(p->c.lattice.kind), &oom);
+    nf_io_json_num(jp, "M", pr->M, &oom);
+    nf_io_json_str(jp, "M_source", pr->M_given ? "--M" : "lattice closed form", &oom);
+    nf_io_json_num(jp, "K2_over_K1", pr->K2_over_K1, &oom);
+    nf_io_json_num(jp, "alpha", pr->alpha, &oom);
+    nf_io_json_num(jp, "alpha_spread", pr->alpha_spread, &oom);
+    nf_io_json_str(jp, "alpha_basis", nf_predict_basis_name(pr->basis), &oom);
+    nf_io_json_str(jp, "alpha_source", "src/study/predict.c table; methods.md §8", &oom);
+    nf_io_json_num(jp, "table_stretch_f", NF_PREDICT_TABLE_STRETCH_F, &oom);
+    nf_io_json_num(jp, "table_Lx_over_Lf", NF_PREDICT_TABLE_LX_OVER_LF, &oom);
+    nf_io_json_num(jp, "strand_stretch_f", p->stretch_f, &oom);
+    nf_io_json_num(jp, "strand_Lx_over_Lf", p->lx_ratio, &oom);
+    nf_io_json_str(jp, "outside_table_conditions", p->differs ? "true" : "false", &oom);
+    nf_io_json_num(jp, "gamma0", pr->gamma0, &oom);
+    nf_io_json_num(jp, "gamma0_lo", pr->gamma0_lo, &oom);
+    nf_io_json_num(jp, "gamma0_hi", pr->gamma0_hi, &oom);
+    nf_io_json_num(jp, "gamma0_lake_thomas", pr->gamma0_LT, &oom);
+    nf_io_json_num(jp, "ratio_to_lake_thomas", pr->ratio_to_LT, &oom);
+    if (p->simulate) {
+        /* the run's results (results.h), with the sample's layers */
+        static const nf_result_id before[] = {NF_RESULT_GAMMA0, NF_RESULT_ALPHA,
+                                              NF_RESULT_H_C_OVER_H0,
+                                              NF_RESULT_LAKE_THOMAS_RATIO};
+        static const nf_result_id after[] = {NF_RESULT_NODES, NF_RESULT_WALL_TIME_S,
+                                             NF_RESULT_OUTCOME};
+        cJSON *js = cJSON_AddObjectToObject(root, "simulation");
+        for (size_t k = 0; k < sizeof before / sizeof *before; k++)
+            nf_results_add(js, before[k], &p->c, &p->res, &oom);
+        nf_io_json_int(js, "layers", p->c.lattice.layers, &oom);
+        for (size_t k = 0; k < sizeof after / sizeof *after; k++)
+            nf_results_add(js, after[k], &p->c, &p->res, &oom);
+        nf_io_json_num(js, "gamma0_over_predicted", p->res.gamma0 / pr->gamma0, &oom);
+    }
+    if (oom) {
+        cJSON_Delete(root);
+        return NULL;
+    }
+    return root;
+}
+
+/* predict's summary on stdout; its files are in dir. */
+static void print_predict(const predict_job *p, const char *dir) {
+    const nf_prediction *pr = &p->pr;
+    printf("netfrac %s predict: case '%s' (%s lattice, %s strand)\n", NF_VERSION,
+           p->c.name, nf_lattice_name(p->c.lattice.kind), nf_case_law_name(p->in.law));
+    printf("  f_f, L_f, L0       %.6g [force], %.6g, %.6g [length]\n", pr->f_f, pr->L_f,
+           pr->L0);
+    printf("  M                  %.6g  [1/length%s] (%s)\n", pr->M,
+           nf_lattice_dim(p->c.lattice.kind) == 3 ? "^2" : "",
+           pr->M_given ? "given by --M" : "the lattice's closed form at L0");
+    printf("  U_strand           %.6g  [force*length]\n", pr->U_strand);
+    if (isnan(pr->K2_over_K1))
+        printf("  alpha              %.4g +- %.2g  (no K2/K1 for law = %s: the middle of "
+               "the lattice's range over K2/K1 = 1..1e4)\n",
+               pr->alpha, pr->alpha_spread, nf_case_law_name(p->in.law));
+    else
+        printf("  alpha              %.4g +- %.2g  (K2/K1 = %.4g, %s)\n", pr->alpha,
+               pr->alpha_spread, pr->K2_over_K1,
+               pr->basis == NF_ALPHA_NEAREST ? "outside 1..1e4: the nearest tabulated"
+                                             : "interpolated in log10 K2/K1");
+    printf(
+        "  gamma0 scaling     %.6g  (%.6g .. %.6g)  = alpha M f_f L_f [force/length]\n",
+        pr->gamma0, pr->gamma0_lo, pr->gamma0_hi);
+    printf("  gamma0 Lake-Thomas %.6g  = M U_strand  [force/length]\n", pr->gamma0_LT);
+    printf("  scaling / LT       %.4g\n", pr->ratio_to_LT);
+    if (p->differs)
+        printf("  note               alpha was measured at L_f/L0 = %g, Lx/L_f = %g, "
+               "stress-free, angle 0; this strand has L_f/L0 = %.4g, Lx/L_f = %.4g, %s, "
+               "angle %g: run --simulate to check\n",
+               NF_PREDICT_TABLE_STRETCH_F, NF_PREDICT_TABLE_LX_OVER_LF, p->stretch_f,
+               p->lx_ratio, nf_case_reference_name(p->in.reference), p->c.lattice.angle);
+    if (p->simulate)
+        printf(
+            "  gamma0 simulated   %.6g  (alpha %.4g, h_c/h0 %.6g, %lld layers, %.3g s): "
+            "%.4g x the scaling law\n",
+            p->res.gamma0, p->res.alpha, p->res.h_c_over_h0,
+            (long long)p->c.lattice.layers, p->res.wall_time_s,
+            p->res.gamma0 / pr->gamma0);
+    printf("outputs: %s/predict.json, %s/case.ini\n", dir, dir);
+}
+
+int cmd_predict(int argc, char **argv) {
+    predict_job p = {0};
+    int table = 0;
+    const char *M_text = NULL, *dir = "out";
+    const cli_opt opts[] = {CLI_OPT_SET,
+                            CLI_OPT_TEXT("--out", &dir, NULL),
+                            CLI_OPT_FLAG("--simulate", &p.simulate),
+                            CLI_OPT_TEXT("--M", &M_text, NULL),
+                            CLI_OPT_FLAG("--table", &table),
+                            CLI_OPT_END};
+    const cli_spec spec = {"predict", usage_predict, opts, 1, CLI_STRICT};
+    cli_args a;
+    cJSON *root = NULL;
+    outset o = {0};
+    nf_io_set out = {0}; /* --out, refused or owned before the prediction */
+    int code = EXIT_RESULT, rc = NF_OK;
+    if (!cli_parse(&spec, argc, argv, &a, &code)) goto done;
+    if (table) {
+        print_alpha_table();
+        goto done;
+    }
+    if ((rc = lab_load_case(a.pos[0], &a, &p.c)) < 0 ||
+        (rc = make_strand(&p.c, &p.law)) < 0 ||
+        (rc = nf_io_set_claim(&out, dir, "predict")) < 0)
+        goto failed;
+    double M = NAN;
+    if ((code = number_opt("predict", "--M", M_text, &M))) goto done;
+    if ((rc = nf_predict_gamma0(p.c.lattice.kind, p.c.lattice.angle, p.law, M, &p.pr)) <
+        0)
+        goto failed;
+    nf_strand_get_info(p.law, &p.in);
+    table_conditions(&p);
+    memset(&p.res, 0, sizeof p.res);
+    if (p.simulate) {
+        rc = nf_puretest_run(&p.c, p.law, &p.res, NULL, NULL, NULL, NULL, NULL);
+        if (rc < 0) goto failed;
+        if (p.res.outcome < 0) {
+            fprintf(stderr, "netfrac: predict --simulate: %s: %s\n",
+                    nf_outcome_name(p.res.outcome), p.res.message);
+            code = EXIT_NO_ANSWER;
+            goto done;
+        }
+    }
+    if (!(root = predict_json(&p))) {
+        rc = nf_error(NF_ENOMEM, "writing predict.json: out of memory");
+        goto failed;
+    }
+    if ((rc = out_begin(&o, dir, "predict")) < 0 ||
+        (rc = out_json(&o, "predict.json", root)) < 0 ||
+        (rc = write_case_ini(&o, &p.c)) < 0 || (rc = out_commit(&o, "predict.json")) < 0)
+        goto failed;
+    print_predict(&p, dir);
+    goto done;
+failed:
+    out_discard(&o);
+    code = fail(rc);
+done:
+    code = end_out(&out, code);
+    cJSON_Delete(root);
+    nf_strand_destroy(&p.law);
+    cli_args_free(&a);
+    return code;
+}
