@@ -99,7 +99,12 @@ endif()
 add_executable(netfrac
   src/cli/main.c
   src/cli/args.c
+  src/cli/runtest.c
   src/cli/lab.c
+  src/cli/cmd_run.c
+  src/cli/cmd_decay.c
+  src/cli/cmd_figures.c
+  src/cli/cmd_export.c
   src/cli/cmd_fit_strand.c
   src/cli/cmd_identify.c
   src/cli/cmd_predict.c

@@ -4,8 +4,12 @@
 #ifndef NETFRAC_CLI_COMMANDS_H
 #define NETFRAC_CLI_COMMANDS_H
 
-int cmd_fit_strand(int argc, char **argv); /* cmd_fit_strand.c */
-int cmd_identify(int argc, char **argv);   /* cmd_identify.c */
-int cmd_predict(int argc, char **argv);    /* cmd_predict.c */
+int cmd_run(int argc, char **argv);           /* cmd_run.c */
+int cmd_decay(int argc, char **argv);         /* cmd_decay.c */
+int cmd_figures(int argc, char **argv);       /* cmd_figures.c */
+int cmd_export_lammps(int argc, char **argv); /* cmd_export.c */
+int cmd_fit_strand(int argc, char **argv);    /* cmd_fit_strand.c */
+int cmd_identify(int argc, char **argv);      /* cmd_identify.c */
+int cmd_predict(int argc, char **argv);       /* cmd_predict.c */
 
 #endif

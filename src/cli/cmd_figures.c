@@ -1,0 +1,88 @@
+/* cmd_figures.c - netfrac figures: a run and its standard figures (PNG, SVG). */
+#include <stdio.h>
+
+#include "netfrac/config.h"
+#include "netfrac/figures.h"
+#include "netfrac/io.h"
+#include "netfrac/puretest.h"
+#include "netfrac/status.h"
+#include "netfrac/strand.h"
+
+#include "args.h"
+#include "commands.h"
+#include "runtest.h"
+
+static const char usage_figures[] =
+    "usage: netfrac figures [CASE.ini] [--set section.key=value ...] [--out DIR]\n"
+    "\n"
+    "Runs the case like `netfrac run` and also draws, as PNG and SVG in DIR:\n"
+    "network_tip (the crack-tip region at h_c coloured by stored strand energy\n"
+    "u/U_strand), network (the whole notched sample at h_c), loading (nominal\n"
+    "stress against h/h0 of both samples) and strand_laws (the m-FJC law at the\n"
+    "case's rupture point for K2/K1 = 1 ... 3e4, and the case's own law).\n"
+    "\n"
+    "  --set section.key=value   override one key (repeatable)\n"
+    "  --out DIR                 output directory (default: out; created)\n"
+    "  -h, --help                this help\n";
+
+int cmd_figures(int argc, char **argv) {
+    const char *dir = "out";
+    const cli_opt opts[] = {CLI_OPT_SET, CLI_OPT_OUT(&dir), CLI_OPT_END};
+    const cli_spec spec = {"figures", usage_figures, opts, 1, CLI_CASE};
+    cli_args a;
+    nf_case c;
+    nf_strand *s = NULL;
+    nf_strand_info info;
+    nf_puretest_result r;
+    nf_curve notched = {0}, unnotched = {0};
+    nf_state critical = {0};
+    nf_io_set out = {0};
+    int code = EXIT_RESULT;
+    if (!cli_parse(&spec, argc, argv, &a, &code)) goto done;
+    int rc = load_case(a.pos[0], &a, &c);
+    if (rc >= 0) rc = make_strand(&c, &s);
+    if (rc >= 0) rc = nf_io_set_claim(&out, dir, "figures");
+    if (rc < 0) {
+        code = fail(rc);
+        goto done;
+    }
+    code = run_critical("figures", &c, s, &r, &notched, &unnotched, &critical);
+    if (code) goto done;
+    /* the run's files and the figures: one set */
+    rc = nf_io_set_stage(&out);
+    if (rc >= 0)
+        rc = nf_io_write_run_files(out.stage, &c, s, &r, c.write_curves ? &notched : NULL,
+                                   c.write_curves ? &unnotched : NULL,
+                                   c.write_vtk ? &critical : NULL);
+    static const char *const names[4] = {"network_tip", "network", "loading",
+                                         "strand_laws"};
+    static const double ratios[6] = {1, 10, 100, 1e3, 1e4, 3e4};
+    char fig[NF_PATH_MAX];
+    for (int k = 0; k < 4 && rc >= 0; k++) {
+        if (snprintf(fig, sizeof fig, "%s/%s", out.stage, names[k]) >= (int)sizeof fig) {
+            rc = nf_error(NF_EINVAL, "--out '%s': path too long", dir);
+            break;
+        }
+        rc = k == 0   ? nf_figure_network(&critical, s, &r, 1, fig)
+             : k == 1 ? nf_figure_network(&critical, s, &r, 0, fig)
+             : k == 2 ? nf_figure_loading(&notched, &unnotched, &r, fig)
+                      : nf_figure_strand_laws(s, ratios, 6, fig);
+    }
+    if (rc >= 0) rc = nf_io_set_commit(&out, "results.json");
+    if (rc < 0) {
+        code = fail(rc);
+        goto done;
+    }
+    nf_strand_get_info(s, &info);
+    print_summary(&c, &info, &r, dir);
+    printf("figures: %s/{network_tip,network,loading,strand_laws}.{png,svg}\n", dir);
+    code = EXIT_RESULT;
+done:
+    code = end_out(&out, code);
+    nf_curve_free(&notched);
+    nf_curve_free(&unnotched);
+    nf_state_free(&critical);
+    nf_strand_destroy(&s);
+    cli_args_free(&a);
+    return code;
+}
