@@ -102,12 +102,16 @@ add_executable(netfrac
   src/cli/runtest.c
   src/cli/lab.c
   src/cli/cmd_run.c
+  src/cli/cmd_strand.c
   src/cli/cmd_decay.c
+  src/cli/cmd_sweep.c
+  src/cli/cmd_fit.c
   src/cli/cmd_figures.c
   src/cli/cmd_export.c
   src/cli/cmd_fit_strand.c
   src/cli/cmd_identify.c
   src/cli/cmd_predict.c
+  src/cli/cmd_keys.c
 )
 target_link_libraries(netfrac PRIVATE netfrac_core)
 set_target_properties(netfrac PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
