@@ -10,11 +10,7 @@ set -u
 NF=${1:?usage: lab.sh NETFRAC DATA_DIR}
 DATA=${2:?usage: lab.sh NETFRAC DATA_DIR}
 DATA=$(cd "$DATA" && pwd)
-tmp=$(mktemp -d)
-[ -n "${KEEP:-}" ] && echo "keeping $tmp" || trap 'rm -rf "$tmp"' EXIT
-pass=0
-failed=0
-ok() { pass=$((pass + 1)); echo "ok    $1"; }
+. "$(dirname "$0")/lib/check.sh"
 bad() { failed=$((failed + 1)); echo "FAIL  $1"; sed 's/^/      /' "$tmp/stderr" 2>/dev/null; }
 
 # json FILE EXPR: a Python expression on the parsed file (d), printed
@@ -157,5 +153,4 @@ expect_bad identify_bad_curve "curve = $tmp/down.csv: line 4" -- \
     identify "$tmp/lab.ini" "$tmp/down.csv" --out "$tmp/none"
 expect_bad identify_bad_w0 "--w0 '-3'" -- identify "$tmp/lab.ini" "$tmp/noisy.csv" --w0 -3
 
-echo "$pass passed, $failed failed"
-[ "$failed" -eq 0 ]
+summary

@@ -12,11 +12,7 @@ NF=${1:?usage: outsets.sh NETFRAC DATA_DIR}
 DATA=${2:?usage: outsets.sh NETFRAC DATA_DIR}
 DATA=$(cd "$DATA" && pwd)
 EX=$(cd "$DATA/../../examples" && pwd)
-tmp=$(mktemp -d)
-[ -n "${KEEP:-}" ] && echo "keeping $tmp" || trap 'rm -rf "$tmp"' EXIT
-pass=0
-failed=0
-ok() { pass=$((pass + 1)); echo "ok    $1"; }
+. "$(dirname "$0")/lib/check.sh"
 bad() { failed=$((failed + 1)); echo "FAIL  $1"; sed 's/^/      /' "$tmp/stderr" 2>/dev/null; }
 small=(--set network.layers=4)
 
@@ -150,5 +146,4 @@ rc=$?
     && ok "an earlier netfrac's sweep folder (no manifest): taken over and resumed" \
     || bad "legacy sweep folder: exit $rc"
 
-echo "$pass passed, $failed failed"
-[ "$failed" -eq 0 ]
+summary

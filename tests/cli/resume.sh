@@ -16,17 +16,13 @@
 set -u
 NF=${1:?usage: resume.sh NETFRAC DATA_DIR}
 DATA=${2:?usage: resume.sh NETFRAC DATA_DIR}
-tmp=$(mktemp -d)
+. "$(dirname "$0")/lib/check.sh"
 bg=
 cleanup() {
     [ -n "$bg" ] && kill -KILL "$bg" 2>/dev/null
     rm -rf "$tmp"
 }
 trap cleanup EXIT
-pass=0
-failed=0
-ok() { pass=$((pass + 1)); echo "ok    $1"; }
-bad() { failed=$((failed + 1)); echo "FAIL  $1"; }
 show() { sed 's/^/      /' "$1"; }
 
 CASE=(--set network.layers=12 --set network.lattice=hexagonal
@@ -238,5 +234,4 @@ if signalled sigterm TERM 143; then
 fi
 signalled sigint INT 130
 
-echo "$pass passed, $failed failed"
-[ "$failed" -eq 0 ]
+summary

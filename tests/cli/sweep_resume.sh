@@ -10,17 +10,13 @@
 # usage: bash sweep_resume.sh PATH/TO/netfrac TESTS/DATA/DIR
 set -u
 NF=${1:?usage: sweep_resume.sh NETFRAC DATA_DIR}
-tmp=$(mktemp -d)
+. "$(dirname "$0")/lib/check.sh"
 sweep_pid=
 cleanup() {
     [ -n "$sweep_pid" ] && kill -KILL "$sweep_pid" 2>/dev/null
     rm -rf "$tmp"
 }
 trap cleanup EXIT
-pass=0
-failed=0
-ok() { pass=$((pass + 1)); echo "ok    $1"; }
-bad() { failed=$((failed + 1)); echo "FAIL  $1"; }
 
 cat >"$tmp/six.ini" <<'INI'
 [network]
@@ -167,5 +163,4 @@ ln -s "$tmp/victim_torn" "$tmp/link_torn/results.jsonl"
 [ $? -eq 1 ] && [ "$(cat "$tmp/victim_torn")" = "precious" ] && [ -L "$tmp/link_torn/results.jsonl" ] \
     && ok "torn linked results.jsonl: refused, untouched" || bad "torn linked results.jsonl"
 
-echo "$pass passed, $failed failed"
-[ "$failed" -eq 0 ]
+summary
