@@ -565,6 +565,7 @@ typedef struct coarse2d {
     int64_t nE, capE;
     uint8_t *broken, *crossing, *role;
     int64_t *keep, *deg;    /* pruning: kept flag, then new index; degrees */
+    int64_t n_kept;         /* nodes kept */
 } coarse2d;
 
 static void coarse2d_free(coarse2d *b) {
@@ -860,6 +861,7 @@ static int coarse2d_prune(coarse2d *b) {
     int64_t nk = 0;
     for (int64_t i = 0; i < nN; i++)
         keep[i] = keep[i] ? nk++ : -1;
+    b->n_kept = nk;
     return NF_OK;
 }
 
@@ -867,9 +869,7 @@ static int coarse2d_prune(coarse2d *b) {
 static int coarse2d_network(const coarse2d *b, const nf_lattice_params *p,
                             nf_network **out) {
     const int64_t *keep = b->keep;
-    int64_t nk = 0, sk = 0;
-    for (int64_t i = 0; i < b->nN; i++)
-        nk += keep[i] >= 0;
+    int64_t nk = b->n_kept, sk = 0;
     for (int64_t e = 0; e < b->nE; e++)
         sk += keep[b->E[e].a] >= 0 && keep[b->E[e].b] >= 0;
     nf_network *net = NULL;
