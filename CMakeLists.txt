@@ -130,6 +130,8 @@ foreach(src ${NF_BENCHES})
   target_link_libraries(${name} PRIVATE netfrac_core)
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
 endforeach()
+# bench_factor measures DGEMM beside the factorisation: the BLAS CHOLMOD calls
+target_link_libraries(bench_factor PRIVATE blas)
 
 # Fuzz targets (libFuzzer; clang only): fuzz/fuzz_*.c, one parser each. `make fuzz`
 # configures build-fuzz with clang, -DNETFRAC_FUZZ=ON and the sanitizers.

@@ -3,18 +3,47 @@
  * and the factorisation with CHOLMOD's own OpenMP teams (the baseline)
  * against the inline regions netfrac uses (linsolve.c), interleaved rep by
  * rep, with the largest difference between the two solutions (0: the same
- * arithmetic). Usage: bench_factor [lattice] [layers] [repeats] */
+ * arithmetic). Then the factorisation's rate (CHOLMOD's flop count of the
+ * analysis over the time) against DGEMM's on n x n matrices measured in the
+ * same process, one thread (OPENBLAS_NUM_THREADS=1 by netfrac's default).
+ * Usage: bench_factor [lattice] [layers] [repeats] [KEY=VALUE ...]: keys as
+ * netfrac's --set (network.coarse=auto builds the coarse sample; the
+ * strand's keys set the stretch). */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "netfrac/assembly.h"
+#include "netfrac/coarse.h"
 #include "netfrac/config.h"
 #include "netfrac/lattice.h"
 #include "solve/linsolve.h"
 #include "netfrac/newton.h"
 #include "netfrac/status.h"
+
+/* Fortran BLAS (the library CHOLMOD calls) */
+void dgemm_(const char *ta, const char *tb, const int *m, const int *n, const int *k,
+            const double *alpha, const double *a, const int *lda, const double *b,
+            const int *ldb, const double *beta, double *c, const int *ldc);
+
+/* The best of three DGEMM rates C = A B on n x n matrices [flop/s]. */
+static double dgemm_rate(int n) {
+    double *a = malloc(sizeof(double) * n * n), *b = malloc(sizeof(double) * n * n),
+           *c = malloc(sizeof(double) * n * n);
+    for (int64_t k = 0; k < (int64_t)n * n; k++)
+        a[k] = 1.0 + 1e-3 * (double)(k % 97), b[k] = 1.0 - 1e-3 * (double)(k % 89), c[k] = 0;
+    const double one = 1.0, zero = 0.0;
+    double best = 0.0;
+    for (int r = 0; r < 3; r++) {
+        double t0 = nf_clock();
+        dgemm_("N", "N", &n, &n, &n, &one, a, &n, b, &n, &zero, c, &n);
+        double t = nf_clock() - t0;
+        if (t > 0) best = fmax(best, 2.0 * n * (double)n * n / t);
+    }
+    free(a), free(b), free(c);
+    return best;
+}
 
 int main(int argc, char **argv) {
     nf_case c;
@@ -26,6 +55,8 @@ int main(int argc, char **argv) {
     }
     c.lattice.layers = argc > 2 ? atoll(argv[2]) : 80;
     int reps = argc > 3 ? atoi(argv[3]) : 10;
+    for (int a = 4; a < argc; a++)
+        if (nf_case_set(&c, argv[a])) return fprintf(stderr, "%s\n", nf_error_message()), 2;
     nf_strand_params sp;
     nf_strand *law = NULL;
     if (nf_case_strand_params(&c, &sp) || nf_strand_create(&sp, &law))
@@ -36,7 +67,16 @@ int main(int argc, char **argv) {
     nf_network *net = NULL;
     nf_system *sys = NULL;
     nf_linsolve *ls = NULL;
-    if (nf_lattice_build(&c.lattice, &net) || nf_system_create(net, law, 1, &sys))
+    int rc;
+    if (c.coarse_mode == NF_COARSE_AUTO) {
+        nf_coarse_params cp = c.coarse;
+        cp.tip_fraction = c.lattice.notch;
+        nf_coarse_auto_layout(c.lattice.kind, law, &cp);
+        rc = nf_coarse_build(&c.lattice, &cp, &net);
+    } else {
+        rc = nf_lattice_build(&c.lattice, &net);
+    }
+    if (rc || nf_system_create(net, law, 1, &sys))
         return fprintf(stderr, "%s\n", nf_error_message()), 1;
     double t0 = nf_clock();
     if (nf_linsolve_create(sys->n_free, sys->Ap, sys->Ai, sys->Ax, &ls))
@@ -85,6 +125,13 @@ int main(int argc, char **argv) {
     printf("factorisation with CHOLMOD's OpenMP teams %.5f s, inline %.5f s: ratio %.2f; "
            "max |x_teams - x_inline| = %.3g\n",
            t_f_teams / reps, t_f / reps, t_f_teams / t_f, diff);
+    const double flops = nf_linsolve_factor_flops(ls), rate = flops * reps / t_f;
+    printf("factorisation: %.4g flop, %.3g Gflop/s", flops, 1e-9 * rate);
+    for (int n = 128; n <= 1024; n *= 2) {
+        const double gemm = dgemm_rate(n);
+        printf("; DGEMM (n = %d) %.3g Gflop/s: %.1f %%", n, 1e-9 * gemm, 100.0 * rate / gemm);
+    }
+    printf("\n");
     nf_linsolve_destroy(&ls);
     nf_system_destroy(&sys);
     nf_network_destroy(&net);

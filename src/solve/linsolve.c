@@ -195,6 +195,10 @@ int64_t nf_linsolve_factor_nnz(const nf_linsolve *ls) {
     return (int64_t)ls->c.lnz;
 }
 
+double nf_linsolve_factor_flops(const nf_linsolve *ls) {
+    return ls->c.fl;
+}
+
 const char *nf_linsolve_ordering(const nf_linsolve *ls) {
     switch (ls->L->ordering) {
     case CHOLMOD_NATURAL:

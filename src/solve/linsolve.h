@@ -37,5 +37,8 @@ int64_t nf__linsolve_inlined_regions(void);
 /* Nonzeros in the factor (fill), and the ordering method CHOLMOD chose. */
 int64_t nf_linsolve_factor_nnz(const nf_linsolve *ls);
 const char *nf_linsolve_ordering(const nf_linsolve *ls);
+/* The flop count of one numeric factorisation, from the analysis (CHOLMOD's
+ * count for LL'). */
+double nf_linsolve_factor_flops(const nf_linsolve *ls);
 
 #endif
