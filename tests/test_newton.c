@@ -445,6 +445,67 @@ static void run_stiff_soft(int64_t max_iter) {
     teardown(&f);
 }
 
+/* ---- (6) the path's tangent dx/dh ------------------------------------------
+ * In series, A (clamped) - C - D (grip), weights 3 and 1: C follows the grip
+ * at a quarter of its speed. Then a tent, C held by A and B below and pulled
+ * by the grip D above (the geometric stiffness of three tensed strands): the
+ * tangent against the difference of two equilibria. */
+static void test_tangent_series(void **state) {
+    (void)state;
+    const double X[] = {0.0, 0.0, 0.0, 1.0, 0.0, 2.0};
+    const uint8_t role[] = {NF_NODE_BOTTOM, 0, NF_NODE_TOP};
+    const int64_t ends[] = {0, 1, 1, 2};
+    nf_network *net = small_network(3, X, role, 2, ends, 1.0);
+    net->h0 = 2.0;
+    net->weight[0] = 3.0;
+    fixture f;
+    setup(&f, linear_law(1.0), net, net->h0 + 0.2);
+    nf_newton_params p = params();
+    solve(&f, &p);
+    assert_int_equal(f.rep.reason, NF_NEWTON_CONVERGED);
+    double t[2];
+    int ok = 0;
+    assert_int_equal(nf_newton_tangent(f.nw, f.x, net->h0 + 0.2, t, &ok), NF_OK);
+    assert_int_equal(ok, 1);
+    assert_true(fabs(t[1] - 0.25) <= 1e-6); /* free coordinates: x_C, y_C */
+    assert_true(fabs(t[0]) <= 1e-12);
+    teardown(&f);
+}
+
+static void test_tangent_tent(void **state) {
+    (void)state;
+    const double X[] = {0.0, 0.0, 2.0, 0.0, 1.0, 0.5, 1.0, 1.5};
+    const uint8_t role[] = {NF_NODE_BOTTOM, NF_NODE_BOTTOM, 0, NF_NODE_TOP};
+    const int64_t ends[] = {0, 2, 1, 2, 2, 3};
+    nf_network *net = small_network(4, X, role, 3, ends, 1.0);
+    net->h0 = 1.5;
+    fixture f;
+    const double h = net->h0 + 0.3, dh = 1e-5;
+    setup(&f, linear_law(1.0), net, h);
+    nf_newton_params p = params();
+    solve(&f, &p);
+    assert_int_equal(f.rep.reason, NF_NEWTON_CONVERGED);
+    const int64_t n = f.sys->n_free;
+    double t[2], x1[2];
+    int ok = 0;
+    assert_int_equal(nf_newton_tangent(f.nw, f.x, h, t, &ok), NF_OK);
+    assert_int_equal(ok, 1);
+    for (int64_t k = 0; k < n; k++)
+        x1[k] = f.x[f.sys->free_coord[k]];
+    nf_system_apply_grip(f.sys, h + dh, f.x);
+    solve(&f, &p);
+    assert_int_equal(f.rep.reason, NF_NEWTON_CONVERGED);
+    double tmax = 0.0;
+    for (int64_t k = 0; k < n; k++)
+        tmax = fmax(tmax, fabs(t[k]));
+    assert_true(tmax > 0.1); /* C rises with the grip */
+    for (int64_t k = 0; k < n; k++) {
+        double fd = (f.x[f.sys->free_coord[k]] - x1[k]) / dh;
+        assert_true(fabs(fd - t[k]) <= 1e-4 * tmax);
+    }
+    teardown(&f);
+}
+
 static void test_stiff_soft(void **state) {
     (void)state;
     run_stiff_soft(200);
@@ -493,6 +554,8 @@ int main(void) {
         cmocka_unit_test(test_roundoff_stop),
         cmocka_unit_test(test_roundoff_stop_measurable),
         cmocka_unit_test(test_convex_hessian),
+        cmocka_unit_test(test_tangent_series),
+        cmocka_unit_test(test_tangent_tent),
         cmocka_unit_test(test_stiff_soft),
         cmocka_unit_test(test_unbounded_budget),
         cmocka_unit_test(test_budget_exhausted),

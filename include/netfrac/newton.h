@@ -95,6 +95,18 @@ void nf_newton_destroy(nf_newton **nw);
 int nf_newton_solve(nf_newton *nw, double *x, const nf_newton_params *p,
                     nf_solver_stats *stats, nf_newton_report *rep);
 
+/* The tangent t = dx/dh (size n_free) of the equilibrium path at x, the state
+ * a solve has just converged to at grip height h: t = -(H + sigma I)^{-1}
+ * dg/dh with the solve's last factorisation (the stable state's, at the
+ * neutral shift, unless it ended otherwise) and dg/dh by a forward
+ * difference of the grip. Leaves sys->g, f_strand, L_strand those of x.
+ * *ok = 0 if the backend's solve failed. */
+int nf_newton_tangent(nf_newton *nw, const double *x, double h, double *t, int *ok);
+
+/* The residual max|g| at x (size n_full, prescribed coordinates set); the
+ * system's g, f_strand and L_strand become those of x. */
+int nf_newton_residual(nf_newton *nw, const double *x, double *gmax);
+
 /* The memory a solve leaves for the next (the shift ladder's last climb,
  * newton.c): saved and restored by a checkpoint so a resumed run follows the
  * same path. */

@@ -101,6 +101,9 @@ typedef struct sample {
     double *x_prev;  /* the one before (for extrapolation) */
     double *x_prev2; /* and the one before that */
     double *x_try;   /* trial state */
+    double *x_alt;   /* the other predictor's guess, size n_full */
+    double *tangent; /* dx/dh of the free coordinates at x, size n_free */
+    int have_tangent; /* tangent is x's */
     double h, h_prev, h_prev2;
     int have_prev, have_prev2;
     int easy, easy_prev; /* the last two solves took at most EASY_ITERATIONS each */
@@ -120,6 +123,7 @@ static void sample_free(sample *s) {
     nf_system_destroy(&s->sys);
     nf_network_destroy(&s->net);
     free(s->x), free(s->x_prev), free(s->x_prev2), free(s->x_try);
+    free(s->x_alt), free(s->tangent);
     memset(s, 0, sizeof *s);
 }
 
@@ -172,7 +176,9 @@ static int sample_create(const nf_case *c, const nf_strand *law, double notch,
     s->x_prev = malloc(n * sizeof *s->x_prev);
     s->x_prev2 = malloc(n * sizeof *s->x_prev2);
     s->x_try = malloc(n * sizeof *s->x_try);
-    if (!s->x || !s->x_prev || !s->x_prev2 || !s->x_try) {
+    s->x_alt = malloc(n * sizeof *s->x_alt);
+    s->tangent = calloc((size_t)s->sys->n_free + 1, sizeof *s->tangent);
+    if (!s->x || !s->x_prev || !s->x_prev2 || !s->x_try || !s->x_alt || !s->tangent) {
         rc = nf_error(NF_ENOMEM, "out of memory for the %s sample state", phase);
         goto fail;
     }
@@ -202,7 +208,7 @@ static int solve_at(sample *s, double h, int *reason) {
     memcpy(s->detail, rep.detail, sizeof s->detail);
     if (rep.reason != NF_NEWTON_CONVERGED) {
         s->easy = 0; /* the retry from the same history takes the line */
-        return NF_OK;
+        return NF_OK; /* x, and its tangent, unchanged */
     }
     double *t = s->x_prev2;
     s->x_prev2 = s->x_prev, s->x_prev = s->x, s->x = s->x_try, s->x_try = t;
@@ -216,6 +222,11 @@ static int solve_at(sample *s, double h, int *reason) {
     /* easy: few iterations to near convergence; the slow tail along floppy
        modes that may follow does not grow with the load step */
     s->easy_prev = s->easy, s->easy = rep.iterations_near <= EASY_ITERATIONS;
+    /* where the next guess will not be the parabola, the path's tangent at
+       the new state, from the solve's last factorisation */
+    s->have_tangent = 0;
+    if (!(s->easy && s->easy_prev && s->have_prev2))
+        NF_TRY(nf_newton_tangent(s->nw, s->x, s->h, s->tangent, &s->have_tangent));
     return s->easy ? 1 : 2; /* 1 easy, 2 hard */
 }
 
@@ -226,7 +237,7 @@ static int solve_at(sample *s, double h, int *reason) {
  * last two (a snap between them makes the parabola a worse guess: the
  * honeycomb took four times the iterations with it ungated); at the first
  * step, the affine increment of the grip added to the current state. */
-static void predict(sample *s, double h) {
+static int predict_history(sample *s, double h) {
     const nf_system *sys = s->sys;
     const double *X = s->net->X;
     memcpy(s->x_try, s->x, (size_t)sys->n_full * sizeof *s->x);
@@ -240,18 +251,42 @@ static void predict(sample *s, double h) {
             int64_t c = sys->free_coord[k];
             s->x_try[c] = l0 * s->x[c] + l1 * s->x_prev[c] + l2 * s->x_prev2[c];
         }
+        return 2;
     } else if (s->have_prev && s->h != s->h_prev) {
         double w = (h - s->h) / (s->h - s->h_prev);
         for (int64_t k = 0; k < sys->n_free; k++) {
             int64_t c = sys->free_coord[k];
             s->x_try[c] += w * (s->x[c] - s->x_prev[c]);
         }
-    } else {
-        for (int64_t k = 0; k < sys->n_free; k++) {
-            int64_t c = sys->free_coord[k];
-            if (c % sys->dim == 1) s->x_try[c] += (h - s->h) * X[c] / s->net->h0;
-        }
+        return 1;
     }
+    for (int64_t k = 0; k < sys->n_free; k++) {
+        int64_t c = sys->free_coord[k];
+        if (c % sys->dim == 1) s->x_try[c] += (h - s->h) * X[c] / s->net->h0;
+    }
+    return 0;
+}
+
+/* Guess for height h: the parabola where predict_history takes it, else the
+ * line's guess or the tangent's, x + (h - s->h) dx/dh, whichever leaves the
+ * smaller residual max|g| at h (methods.md §3: the tangent alone amplified
+ * the honeycomb's soft modes; the lower energy chose worse on the triangular
+ * lattice at K2/K1 = 1e4). */
+static int predict(sample *s, double h) {
+    const nf_system *sys = s->sys;
+    if (predict_history(s, h) == 2 || !s->have_tangent) return NF_OK;
+    double *xh = s->x_alt;
+    memcpy(xh, s->x_try, (size_t)sys->n_full * sizeof *xh);
+    memcpy(s->x_try, s->x, (size_t)sys->n_full * sizeof *s->x);
+    for (int64_t k = 0; k < sys->n_free; k++)
+        s->x_try[sys->free_coord[k]] += (h - s->h) * s->tangent[k];
+    nf_system_apply_grip(sys, h, s->x_try);
+    nf_system_apply_grip(sys, h, xh);
+    double g_tan, g_hist;
+    NF_TRY(nf_newton_residual(s->nw, s->x_try, &g_tan));
+    NF_TRY(nf_newton_residual(s->nw, xh, &g_hist));
+    if (!(g_tan < g_hist)) memcpy(s->x_try, xh, (size_t)sys->n_full * sizeof *xh);
+    return NF_OK;
 }
 
 /* ---- checkpoints (puretest.h; methods.md §3) ------------------------------------
@@ -277,7 +312,7 @@ static void predict(sample *s, double h) {
 
 enum { PHASE_NONE = 0, PHASE_NOTCHED = 1, PHASE_REFINE = 2, PHASE_UNNOTCHED = 3 };
 #define CKPT_MAGIC   "NFCHKPT" /* and its terminating NUL: 8 bytes */
-#define CKPT_VERSION 2
+#define CKPT_VERSION 3
 #define CKPT_HEADER  (10 * 8) /* bytes */
 #define CKPT_BODY_AT (8 * 8)  /* offset of the body size in the header */
 #define FNV_BASIS    14695981039346656037ULL
@@ -458,6 +493,7 @@ static void w_sample(wbuf *w, const sample *s) {
     w_stats(w, &s->st);
     w_f64(w, nf_newton_memory_get(s->nw));
     w_arr(w, s->x, n), w_arr(w, s->x_prev, n), w_arr(w, s->x_prev2, n);
+    w_i64(w, s->have_tangent), w_arr(w, s->tangent, s->sys->n_free);
 }
 static void r_sample(rbuf *r, sample *s) {
     const int64_t n = s->sys->n_full;
@@ -470,6 +506,7 @@ static void r_sample(rbuf *r, sample *s) {
     r_stats(r, &s->st);
     nf_newton_memory_set(s->nw, r_f64(r));
     r_arr(r, s->x, n), r_arr(r, s->x_prev, n), r_arr(r, s->x_prev2, n);
+    s->have_tangent = (int)r_i64(r), r_arr(r, s->tangent, s->sys->n_free);
 }
 
 /* The case a checkpoint belongs to: the caller's hash of every key that can
@@ -762,7 +799,7 @@ static int load(driver *d, sample *s, double h_stop, int stop_at_rupture, int *o
                 "%.17g in double precision (solver.dh_initial, dh_min, dh_max "
                 "must be at least about 1e-15 of h/h0)",
                 s->phase, dh / h0, s->h / h0);
-        predict(s, s->h + dh);
+        NF_TRY(predict(s, s->h + dh));
         int reason;
         int rc = solve_at(s, s->h + dh, &reason);
         if (rc < 0) return rc;
@@ -860,6 +897,7 @@ static int refine(driver *d, sample *s, refine_state *rs, double *h_c, double *r
     /* leave the sample at the state just above h_c (its critical strand) */
     memcpy(s->x, rs->xb, bytes);
     s->h = b;
+    s->have_tangent = 0; /* x is a bracket state, not the last solve's */
     /* forces, lengths, the critical strand and the coarse check of that state */
     nf_system_eval(s->sys, s->x, NF_EVAL_ENERGY | NF_EVAL_GRADIENT, &s->U);
     s->force = nf_system_grip_force(s->sys);
@@ -872,7 +910,7 @@ static int refine(driver *d, sample *s, refine_state *rs, double *h_c, double *r
  * if not; a negative status on an error. */
 static int settle_at_h0(sample *s, double h0, int *outcome, char *msg, size_t msg_len) {
     int reason;
-    predict(s, h0);
+    NF_TRY(predict(s, h0));
     NF_TRY(solve_at(s, h0, &reason));
     if (reason != NF_NEWTON_CONVERGED) {
         *outcome = NF_OUTCOME_DIVERGED;

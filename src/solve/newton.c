@@ -105,6 +105,7 @@ struct nf_newton {
     double *gf;         /* gradient over free coordinates, size n_free */
     double *dx;         /* Newton step, size n_free */
     double *x_kept;     /* a stable state with a small residual, size n_full */
+    double *x_probe;    /* the state with the grip moved, for the tangent, n_full */
     double *v, *w;      /* negative-curvature mode and its inverse iterate, n_free */
     double climb_shift; /* sigma / mean diagonal that ended the last climb from
                            the neutral shift, 0 if none yet */
@@ -142,9 +143,10 @@ static int newton_over(nf_system *sys, nf_backend be, nf_newton **out) {
     nw->gf = malloc(n * sizeof *nw->gf);
     nw->dx = malloc(n * sizeof *nw->dx);
     nw->x_kept = malloc(((size_t)sys->n_full + 1) * sizeof *nw->x_kept);
+    nw->x_probe = malloc(((size_t)sys->n_full + 1) * sizeof *nw->x_probe);
     nw->v = malloc(n * sizeof *nw->v);
     nw->w = malloc(n * sizeof *nw->w);
-    if (!nw->gf || !nw->dx || !nw->x_kept || !nw->v || !nw->w) {
+    if (!nw->gf || !nw->dx || !nw->x_kept || !nw->x_probe || !nw->v || !nw->w) {
         nf_newton_destroy(&nw);
         return nf_error(NF_ENOMEM, "out of memory creating the Newton solver");
     }
@@ -174,10 +176,45 @@ void nf_newton_destroy(nf_newton **p) {
     free(nw->gf);
     free(nw->dx);
     free(nw->x_kept);
+    free(nw->x_probe);
     free(nw->v);
     free(nw->w);
     free(nw);
     *p = NULL;
+}
+
+/* The grip's probe for the tangent's forward difference, relative to L0:
+   its truncation error is ~1e-7 of the tangent, its round-off ~1e-9 */
+#define TANGENT_PROBE 1e-7
+
+int nf_newton_tangent(nf_newton *nw, const double *x, double h, double *t, int *ok) {
+    const nf_backend_ops *ops = nw->be.ops;
+    void *be = nw->be.ctx;
+    nf_system *sys = nw->sys;
+    const int64_t n = sys->n_free;
+    const double dh = TANGENT_PROBE * sys->net->L0;
+    double U;
+    *ok = 0;
+    memcpy(nw->x_probe, x, (size_t)sys->n_full * sizeof *x);
+    nf_system_apply_grip(sys, h + dh, nw->x_probe); /* hanging nodes placed too */
+    NF_TRY(ops->eval(be, nw->x_probe, NF_HESSIAN_NONE, &U, nw->w));
+    NF_TRY(ops->eval(be, x, NF_HESSIAN_NONE, &U, nw->v)); /* sys at x again */
+    for (int64_t k = 0; k < n; k++)
+        t[k] = -(nw->w[k] - nw->v[k]) / dh;
+    int failed = 0;
+    NF_TRY(ops->solve(be, t, t, &failed));
+    *ok = !failed;
+    return NF_OK;
+}
+
+int nf_newton_residual(nf_newton *nw, const double *x, double *gmax) {
+    double U;
+    NF_TRY(nw->be.ops->eval(nw->be.ctx, x, NF_HESSIAN_NONE, &U, nw->v));
+    *gmax = 0.0;
+    for (int64_t k = 0; k < nw->sys->n_free; k++)
+        *gmax = fmax(*gmax, fabs(nw->v[k]));
+    if (!isfinite(U)) *gmax = INFINITY;
+    return NF_OK;
 }
 
 double nf_newton_memory_get(const nf_newton *nw) {
