@@ -157,6 +157,84 @@ static void test_patch_hexagonal(void **st) {
     nf_strand_destroy(&law);
 }
 
+/* Level of the strand whose reference midpoint is nearest (x, y). */
+static int level_near(const nf_network *net, double x, double y) {
+    double best = INFINITY;
+    int lev = -1;
+    for (int64_t s = 0; s < net->n_strands; s++) {
+        const double *a = net->X + 2 * net->ends[2 * s],
+                     *b = net->X + 2 * net->ends[2 * s + 1];
+        double d = hypot(0.5 * (a[0] + b[0]) - x, 0.5 * (a[1] + b[1]) - y);
+        if (d < best) best = d, lev = net->level[s];
+    }
+    return lev;
+}
+
+/* Bands along the tip's rays (methods.md §5): on the bond direction from the
+ * tip that leans back over the crack (triangular 120 degrees, square 90) the
+ * cells are finer than without bands and than at the mirror point ahead
+ * (60 degrees; for the square the point as far ahead along x), which the
+ * tip's box alone treats alike; a banded layout adds nodes and keeps the
+ * patch test (affine energy exact, the affine state an equilibrium); a band
+ * with one factor 0, or on the honeycomb, is refused. */
+static void test_bands(void **st) {
+    (void)st;
+    const nf_lattice_kind kinds[2] = {NF_LATTICE_TRIANGULAR, NF_LATTICE_SQUARE};
+    const double across[2] = {NF_COARSE_BAND_ACROSS_TRI, NF_COARSE_BAND_ACROSS_SQUARE};
+    for (int k = 0; k < 2; k++) {
+        nf_case c;
+        nf_case_default(&c);
+        c.lattice.kind = kinds[k];
+        c.lattice.layers = 192;
+        c.coarse.fine_radius = 8, c.coarse.level_width = 4;
+        nf_strand *law = law_for(&c);
+        nf_network *plain = build(&c, c.lattice.notch, 12);
+        c.coarse.band_along = NF_COARSE_BAND_ALONG, c.coarse.band_across = across[k];
+        nf_network *band = build(&c, c.lattice.notch, 12);
+        assert_true(band->n_nodes > plain->n_nodes);
+        /* the tip: the crack plane at the notch; points 48 L0 away */
+        const double L0 = c.lattice.L0, tx = c.lattice.notch * band->w0,
+                     ty = band->y_crack;
+        const double D = 48 * L0, ax = k == 0 ? -0.5 : 0.0,
+                     ay = k == 0 ? 0.5 * sqrt(3) : 1.0;
+        const double bx = k == 0 ? 0.5 : 1.0, by = k == 0 ? 0.5 * sqrt(3) : 0.0;
+        int on = level_near(band, tx + D * ax, ty + D * ay),
+            off = level_near(band, tx + D * bx, ty + D * by),
+            on_plain = level_near(plain, tx + D * ax, ty + D * ay),
+            below = level_near(band, tx + D * ax, ty - D * ay);
+        print_message("%s bands: %lld nodes (without %lld); level on the ray %d (without "
+                      "%d), mirror ray %d, ahead %d\n",
+                      nf_lattice_name(kinds[k]), (long long)band->n_nodes,
+                      (long long)plain->n_nodes, on, on_plain, below, off);
+        assert_true(on < on_plain && on < off && below == on);
+        nf_network *coarse = build(&c, 0.0, 12), *fine = build(&c, 0.0, 0);
+        double gc, gf;
+        double Uc = affine_energy(coarse, law, 1.7, &gc),
+               Uf = affine_energy(fine, law, 1.7, &gf);
+        assert_true(fabs(Uc - Uf) <= PATCH_TOL * Uf);
+        assert_true(gc <= 1e-12 * Uf && gf <= 1e-12 * Uf);
+        nf_network_destroy(&coarse);
+        nf_network_destroy(&fine);
+        nf_network_destroy(&plain);
+        nf_network_destroy(&band);
+        nf_strand_destroy(&law);
+    }
+    nf_case c;
+    nf_case_default(&c);
+    c.lattice.L0 = 1;
+    c.lattice.layers = 64;
+    nf_coarse_params cp = c.coarse;
+    nf_network *net = NULL;
+    cp.band_along = 8, cp.band_across = 0;
+    assert_int_equal(nf_coarse_build(&c.lattice, &cp, &net), NF_EINVAL);
+    assert_non_null(strstr(nf_error_message(), "network.coarse_band_across"));
+    c.lattice.kind = NF_LATTICE_HEXAGONAL;
+    cp.band_across = 0.25;
+    assert_int_equal(nf_coarse_build(&c.lattice, &cp, &net), NF_EINVAL);
+    assert_non_null(strstr(nf_error_message(), "network.coarse_band_along"));
+    assert_null(net);
+}
+
 static void test_all_fine_is_full(void **st) {
     (void)st;
     const nf_lattice_kind kinds[3] = {NF_LATTICE_TRIANGULAR, NF_LATTICE_SQUARE,
@@ -470,13 +548,15 @@ static void test_coarse_diamond(void **st) {
 }
 
 /* The layout auto takes: the base layout (fine radius 24 L0, 8 cells per
- * level), doubled (48 L0, 16) for a strand stiffening more than 100-fold
- * from L0 to L_f (m-FJC K2/K1 = 1e4, not 100; linear never). The sample
- * built is the chosen one (same nodes and h_c as the doubled layout given by
- * hand, more nodes than the base one; the honeycomb doubles the width
- * only); what the user gives is kept; the
- * results say what was used; the INI echo leaves it not given, so a rerun
- * from case.ini chooses again. */
+ * level, no bands), and for a strand stiffening more than 100-fold from L0
+ * to L_f (m-FJC K2/K1 = 1e4, not 100; linear never) on the triangular and
+ * square lattices the base box with bands along the tip's rays (the
+ * honeycomb doubles the width only, bcc and diamond double the layout,
+ * simple cubic quadruples it). The sample built is the chosen one (same
+ * nodes and h_c as the banded layout given by hand, more nodes than the
+ * base one); what the user gives is kept (a radius or width given: the
+ * quadrupled box, no bands); the results say what was used; the INI echo
+ * leaves it not given, so a rerun from case.ini chooses again. */
 static void test_auto_layout(void **st) {
     (void)st;
     const double K[3] = {1.0, 100.0, 1e4};
@@ -506,17 +586,39 @@ static void test_auto_layout(void **st) {
     assert_true(lay.fine_radius == 48 && lay.level_width == 16);
     lay = c.coarse;
     nf_coarse_auto_layout(NF_LATTICE_SIMPLE_CUBIC, law, &lay); /* the square slab */
-    assert_true(lay.fine_radius == 96 && lay.level_width == 32);
+    assert_true(lay.fine_radius == 96 && lay.level_width == 32 && lay.band_along == 0);
     lay = c.coarse;
-    nf_coarse_auto_layout(NF_LATTICE_SQUARE, law, &lay); /* 2D: quadrupled */
-    assert_true(lay.fine_radius == 96 && lay.level_width == 32);
+    nf_coarse_auto_layout(NF_LATTICE_SQUARE, law, &lay); /* 2D: the base box, bands */
+    assert_true(lay.fine_radius == 24 && lay.level_width == 8);
+    assert_true(lay.band_along == NF_COARSE_BAND_ALONG &&
+                lay.band_across == NF_COARSE_BAND_ACROSS_SQUARE);
     lay = c.coarse;
-    lay.level_width = 12; /* a width the user gave is kept */
+    nf_coarse_auto_layout(NF_LATTICE_TRIANGULAR, law, &lay);
+    assert_true(lay.fine_radius == 24 && lay.level_width == 8);
+    assert_true(lay.band_along == NF_COARSE_BAND_ALONG &&
+                lay.band_across == NF_COARSE_BAND_ACROSS_TRI);
+    lay = c.coarse;
+    lay.level_width = 12; /* a width the user gave is kept: quadrupled box, no bands */
     nf_coarse_auto_layout(NF_LATTICE_SQUARE, law, &lay);
     assert_true(lay.fine_radius == 96 && lay.level_width == 12);
+    assert_true(lay.band_along == 0 && lay.band_across == 0);
     nf_strand_destroy(&law);
-    /* auto's choice reaches the run and equals the same layout given; at 100
-       layers the 96 L0 box holds the whole sample, the 24 L0 one does not */
+    /* K2/K1 <= 100: the base layout without bands, as before bands existed */
+    nf_case_default(&c);
+    law = law_for(&c);
+    const nf_lattice_kind two_d[3] = {NF_LATTICE_TRIANGULAR, NF_LATTICE_SQUARE,
+                                      NF_LATTICE_HEXAGONAL};
+    for (int k = 0; k < 3; k++) {
+        lay = c.coarse;
+        nf_coarse_auto_layout(two_d[k], law, &lay);
+        assert_true(lay.fine_radius == 24 && lay.level_width == 8);
+        assert_true(lay.band_along == 0 && lay.band_across == 0);
+    }
+    nf_strand_destroy(&law);
+    nf_case_default(&c);
+    c.strand.nonlinearity = 1e4;
+    /* auto's choice reaches the run and equals the same layout given; the
+       bands add nodes to the base box at 100 layers */
     c.lattice.layers = 100;
     c.solver.threads = 1;
     c.coarse_mode = NF_COARSE_AUTO;
@@ -524,17 +626,22 @@ static void test_auto_layout(void **st) {
     nf_puretest_result r, r2, r1;
     assert_true(isnan(c.coarse.level_width) && isnan(c.coarse.fine_radius));
     assert_int_equal(nf_puretest_run(&c, law, &r, NULL, NULL, NULL, NULL, NULL), NF_OK);
-    assert_true(r.coarse_level_width == 32 && r.coarse_fine_radius == 96);
+    assert_true(r.coarse_level_width == 8 && r.coarse_fine_radius == 24);
+    assert_true(r.coarse_band_along == NF_COARSE_BAND_ALONG &&
+                r.coarse_band_across == NF_COARSE_BAND_ACROSS_TRI);
     nf_case given = c;
-    assert_int_equal(nf_case_set(&given, "network.coarse_level_width=32"), NF_OK);
-    assert_int_equal(nf_case_set(&given, "network.coarse_fine_radius=96"), NF_OK);
-    assert_int_equal(nf_puretest_run(&given, law, &r2, NULL, NULL, NULL, NULL, NULL),
-                     NF_OK);
     assert_int_equal(nf_case_set(&given, "network.coarse_level_width=8"), NF_OK);
     assert_int_equal(nf_case_set(&given, "network.coarse_fine_radius=24"), NF_OK);
+    assert_int_equal(nf_case_set(&given, "network.coarse_band_along=8"), NF_OK);
+    assert_int_equal(nf_case_set(&given, "network.coarse_band_across=0.25"), NF_OK);
+    assert_int_equal(nf_puretest_run(&given, law, &r2, NULL, NULL, NULL, NULL, NULL),
+                     NF_OK);
+    assert_int_equal(nf_case_set(&given, "network.coarse_band_along=0"), NF_OK);
+    assert_int_equal(nf_case_set(&given, "network.coarse_band_across=0"), NF_OK);
     assert_int_equal(nf_puretest_run(&given, law, &r1, NULL, NULL, NULL, NULL, NULL),
                      NF_OK);
     assert_true(r1.coarse_level_width == 8 && r1.coarse_fine_radius == 24);
+    assert_true(r1.coarse_band_along == 0);
     assert_int_equal(r.nodes, r2.nodes);
     assert_true(r.h_c == r2.h_c);
     assert_true(r1.nodes < r2.nodes);
@@ -551,10 +658,15 @@ static void test_auto_layout(void **st) {
 
 int main(void) {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_all_fine_is_full), cmocka_unit_test(test_patch),
-        cmocka_unit_test(test_patch_hexagonal),  cmocka_unit_test(test_coarse_vs_full),
-        cmocka_unit_test(test_bad_layouts),      cmocka_unit_test(test_coarse_3d),
-        cmocka_unit_test(test_coarse_diamond),   cmocka_unit_test(test_auto_layout),
+        cmocka_unit_test(test_all_fine_is_full),
+        cmocka_unit_test(test_patch),
+        cmocka_unit_test(test_patch_hexagonal),
+        cmocka_unit_test(test_coarse_vs_full),
+        cmocka_unit_test(test_bad_layouts),
+        cmocka_unit_test(test_coarse_3d),
+        cmocka_unit_test(test_coarse_diamond),
+        cmocka_unit_test(test_auto_layout),
+        cmocka_unit_test(test_bands),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

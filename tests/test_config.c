@@ -436,6 +436,8 @@ static const char *const every_key[] = {
     "network.coarse",
     "network.coarse_fine_radius",
     "network.coarse_level_width",
+    "network.coarse_band_along",
+    "network.coarse_band_across",
     "network.coarse_max_level",
     "solver.newton_tol",
     "solver.residual_tol",

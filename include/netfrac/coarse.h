@@ -9,7 +9,11 @@
  * lattice and of the honeycomb's B sublattice, squares of the square
  * lattice), each split into 4 children of half
  * the size. A cell of level l is kept whole when its distance from the tip is
- * at least R_l (R_1 = fine_radius, R_{l+1} = R_l + level_width 2^l L0), when
+ * at least R_l (R_1 = fine_radius, R_{l+1} = R_l + level_width 2^l L0) and,
+ * with bands, when it is not within band_along R_l along and band_across R_l
+ * across one of the tip's rays (the bond directions from the tip that lean
+ * back over the crack: 120 and 240 degrees on the triangular lattice, 90 and
+ * 270 on the square one; methods.md §5), when
  * it does not cross the top or bottom edge, and when no neighbour is more
  * than one level finer (2:1 balance). Every cell contributes half of each of
  * its edges, at its own level, so every bulk strand has weight 1 of its level
@@ -45,6 +49,10 @@ typedef struct nf_coarse_params {
     double level_width;  /* cells of each coarse level between transitions */
                          /* either NAN: not chosen (the builders take the base
                             layout, the pure-shear test nf_coarse_auto_layout) */
+    double band_along;   /* 2D triangular and square: the bands along the crack tip's */
+    double band_across;  /* rays (below), in units of R_l: reach along a ray and */
+                         /* half-width across it; 0 = no bands (either NAN: not */
+                         /* chosen, nf_coarse_auto_layout; the builders take 0) */
     int64_t max_level;   /* coarsest level (spacing 2^max_level L0); 0 = no coarsening */
     double tip_fraction; /* the layout's crack tip at x = tip_fraction * w0 (the
                             notched sample's notch; the un-notched twin keeps it) */
@@ -57,18 +65,24 @@ typedef struct nf_coarse_params {
 int nf_coarse_build(const nf_lattice_params *p, const nf_coarse_params *c,
                     nf_network **out);
 
-/* The layout `auto` takes where network.coarse_fine_radius or
- * coarse_level_width is not given (NAN; methods.md §5): the base layout,
- * fine radius 24 L0 and 8 cells per level, or for a strand that stiffens
- * more than NF_COARSE_AUTO_STIFFENING-fold from L0 to L_f (k(L_f)/k(L0),
- * nf_coarse_stiffening; the m-FJC with K2/K1 = 100 stiffens 33-fold, with
- * 1e4 3,333-fold) a larger one, as measured at K2/K1 = 1e4 (benchmarks §2):
- * - triangular, square and simple cubic (whose coarse slab is the square
- *   one): 4x (96 L0, 32). The base layout leaves gamma0
- *   1-1.8 % off at 160-640 layers, the doubled one 0.15 % (triangular 640)
- *   and 0.3 % (square 320) but +1 % at square 640 and +0.5-0.7 % at
- *   triangular 1600-4000 against the 4x layout, whose own error at 640
- *   layers is 1.7e-4;
+/* The layout `auto` takes where network.coarse_fine_radius,
+ * coarse_level_width or the bands are not given (NAN; methods.md §5): the
+ * base layout, fine radius 24 L0 and 8 cells per level, no bands, or for a
+ * strand that stiffens more than NF_COARSE_AUTO_STIFFENING-fold from L0 to
+ * L_f (k(L_f)/k(L0), nf_coarse_stiffening; the m-FJC with K2/K1 = 100
+ * stiffens 33-fold, with 1e4 3,333-fold) more, as measured at K2/K1 = 1e4
+ * (benchmarks §2):
+ * - triangular and square, neither the radius nor the width given: the base
+ *   box and bands along the tip's rays, NF_COARSE_BAND_ALONG R_l along and
+ *   NF_COARSE_BAND_ACROSS_{TRI,SQUARE} R_l across. The strand stretch jumps
+ *   across the bond chain that runs from the tip back over the crack (loaded
+ *   chains ahead of it, the cut, relaxed flank behind), a line as long as
+ *   the sample is high; the base box alone leaves gamma0 +3 % off at 4,000
+ *   layers, the same nodes as bands along other directions +3-4 %, the
+ *   bands -3e-5 (43,188 nodes, 96 L0 / 32 cells: 143,892);
+ * - triangular and square with a radius or width given, and simple cubic
+ *   (whose coarse slab is the square one, not measured with bands): 4x
+ *   (96 L0, 32), no bands unless given;
  * - the honeycomb: the width doubled only (24 L0, 16): with a larger fine box
  *   its floppy fine region (z = 3, central forces) needs more than the
  *   default 100 Newton iterations per load step (160 layers: no equilibrium
@@ -77,9 +91,12 @@ int nf_coarse_build(const nf_lattice_params *p, const nf_coarse_params *c,
  * - bcc and diamond: 2x (48 L0, 16): a 4x fine box there costs ~1e5 nodes
  *   of a slow, floppy slab; at 256 bcc layers 2x moved alpha by +0.4 % from
  *   the base. */
-#define NF_COARSE_AUTO_STIFFENING 100.0
-#define NF_COARSE_BASE_RADIUS     24.0
-#define NF_COARSE_BASE_WIDTH      8.0
+#define NF_COARSE_AUTO_STIFFENING    100.0
+#define NF_COARSE_BASE_RADIUS        24.0
+#define NF_COARSE_BASE_WIDTH         8.0
+#define NF_COARSE_BAND_ALONG         8.0
+#define NF_COARSE_BAND_ACROSS_TRI    0.25
+#define NF_COARSE_BAND_ACROSS_SQUARE 0.5
 /* the coarsest level of every layout checked (benchmarks §2); a case may not
  * choose a layout finer-graded than the base one or coarser than this
  * (nf_case_validate) */

@@ -55,6 +55,8 @@ typedef struct nf_puretest_result {
     double coarse_stretch_max;     /* longest coarse strand (L/m)/L_f at h_c [-] */
     double coarse_fine_radius;     /* fine region used (coarse = auto) [L0]; NAN if off */
     double coarse_level_width;     /* level width used (coarse = auto); NAN if off */
+    double coarse_band_along;      /* bands used, along / across (coarse = auto; 0: */
+    double coarse_band_across;     /* none) [R_l]; NAN if off */
     /* un-notched sample */
     double gamma0;            /* (U(h_c) - U(h0))/section [force/length^(d-2)] */
     double gamma0_integrated; /* trapezoid of s dh, a check [force/length] */

@@ -192,11 +192,20 @@ static const key_def keys[] = {
        "coarse-grain far from the crack tip (angle 0; 3D: one periodic cell thick)"),
     KDA("network", "coarse_fine_radius", coarse.fine_radius, "L0", GE(1),
         "coarse: half-size of the fully resolved box around the crack tip, >= 24 "
-        "(validated; not given: 24; strands stiffening over 100-fold: 96, bcc/diamond "
-        "48, honeycomb 24)"),
+        "(validated; not given: 24; strands stiffening over 100-fold: triangular and "
+        "square 24 with bands, simple cubic 96, bcc/diamond 48, honeycomb 24)"),
     KDA("network", "coarse_level_width", coarse.level_width, "-", GE(2),
         "coarse: cells of each level between transitions, >= 8 (validated; not "
-        "given: 8; strands stiffening over 100-fold: 32, bcc/diamond and honeycomb 16)"),
+        "given: 8; strands stiffening over 100-fold: triangular and square 8 with "
+        "bands, simple cubic 32, bcc/diamond and honeycomb 16)"),
+    KDA("network", "coarse_band_along", coarse.band_along, "-", GE(0),
+        "coarse, triangular and square: reach of the bands along the tip's rays, "
+        "in units of R_l (0: no bands; not given: 8 for strands stiffening over "
+        "100-fold when neither the fine radius nor the level width is given, else 0)"),
+    KDA("network", "coarse_band_across", coarse.band_across, "-", GE(0),
+        "coarse, triangular and square: half-width of the bands across the tip's "
+        "rays, in units of R_l (0: no bands; not given: as coarse_band_along, with "
+        "0.25 triangular, 0.5 square)"),
     KI("network", "coarse_max_level", coarse.max_level, "12", "-", CC(0, 24),
        "coarse: coarsest level (strand spacing 2^level L0), <= 12 (validated)"),
 
@@ -900,7 +909,8 @@ int nf_case_validate(const nf_case *c) {
      * 64 layers (fine radius 1, width 2, level 24), +11 % and exit 0. The
      * builders take any layout (tests of the coarse-graining itself). */
     if (c->coarse_mode == NF_COARSE_AUTO) {
-        if (!isnan(c->coarse.fine_radius) && c->coarse.fine_radius < NF_COARSE_BASE_RADIUS)
+        if (!isnan(c->coarse.fine_radius) &&
+            c->coarse.fine_radius < NF_COARSE_BASE_RADIUS)
             return nf_error(NF_EINVAL,
                             "network.coarse_fine_radius = '%g': below the layouts "
                             "validated against full networks; allowed >= %g [L0] "
@@ -912,6 +922,15 @@ int nf_case_validate(const nf_case *c) {
                             "validated against full networks; allowed >= %g cells "
                             "(doc/benchmarks.md §2)",
                             c->coarse.level_width, NF_COARSE_BASE_WIDTH);
+        int band = (!isnan(c->coarse.band_along) && c->coarse.band_along > 0) ||
+                   (!isnan(c->coarse.band_across) && c->coarse.band_across > 0);
+        if (band && c->lattice.kind != NF_LATTICE_TRIANGULAR &&
+            c->lattice.kind != NF_LATTICE_SQUARE)
+            return nf_error(NF_EINVAL,
+                            "network.coarse_band_along, coarse_band_across: bands only "
+                            "on the triangular and square lattices (network.lattice = "
+                            "%s: remove the keys or set them to 0)",
+                            nf_lattice_name(c->lattice.kind));
         if (c->coarse.max_level > NF_COARSE_VALIDATED_LEVEL)
             return nf_error(NF_EINVAL,
                             "network.coarse_max_level = '%lld': above the layouts "

@@ -127,6 +127,15 @@ const nf_result_field nf_result_fields[NF_RESULT_COUNT] = {
                                       "network.coarse = auto: cells per level used "
                                       "(null: off)",
                                       NF_RESULT_OPTIONAL},
+    [NF_RESULT_COARSE_BAND_ALONG] = {"coarse_band_along", R_NUM(coarse_band_along), "-",
+                                     "network.coarse = auto: reach of the bands along "
+                                     "the tip's rays used [R_l] (0: none; null: off)",
+                                     NF_RESULT_OPTIONAL},
+    [NF_RESULT_COARSE_BAND_ACROSS] = {"coarse_band_across", R_NUM(coarse_band_across),
+                                      "-",
+                                      "network.coarse = auto: half-width of the bands "
+                                      "used [R_l] (0: none; null: off)",
+                                      NF_RESULT_OPTIONAL},
     [NF_RESULT_SOLVER] = {"solver",
                           CALC(NF_RESULT_OBJECT, NF_FROM_STATS,
                                "nf_puretest_result.notched_stats, unnotched_stats"),

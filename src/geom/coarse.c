@@ -133,7 +133,10 @@ typedef struct geom {
     double W, H;         /* sample width, height (L0 = 1) */
     double tipx, tipy;   /* layout centre */
     double R[MAX_LEVEL + 2];
-    int L; /* coarsest level */
+    int n_ray;            /* bands: rays from the tip (0: none) */
+    double ray[2][2];     /* their unit directions */
+    double along, across; /* a band's reach along and across its ray / R_l */
+    int L;                /* coarsest level */
 } geom;
 
 static uint64_t cell_key(const cell *c) {
@@ -225,6 +228,67 @@ static double box_distance(const geom *g, const double box[4]) {
     return fmax(dx, dy);
 }
 
+/* The band gauge of a point (s along the ray from the tip, t across it):
+ * max(s / along, |t| / across) ahead on the ray (s > 0), max(|s|, |t|) /
+ * across behind the tip. Convex and piecewise linear. */
+static double band_gauge(const geom *g, double s, double t) {
+    double a = s > 0 ? s / g->along : -s / g->across;
+    return fmax(a, fabs(t) / g->across);
+}
+
+/* The least band gauge over cell c (a convex polygon) for ray r: 0 if the
+ * tip is inside, else the least over its vertices and the points of its
+ * edges where the gauge bends (s = 0, t = 0, and where the two terms of the
+ * max are equal), which is where a convex piecewise-linear function has its
+ * least on a segment. */
+static double band_distance(const geom *g, const cell *c, int r) {
+    int64_t I[4], J[4];
+    int nv = cell_vertices(g, c, I, J);
+    double s[4], t[4];
+    for (int k = 0; k < nv; k++) {
+        double x, y;
+        site_pos(g, I[k], J[k], &x, &y);
+        x -= g->tipx, y -= g->tipy;
+        s[k] = x * g->ray[r][0] + y * g->ray[r][1];
+        t[k] = -x * g->ray[r][1] + y * g->ray[r][0];
+    }
+    int pos = 0, neg = 0; /* the tip inside: every edge turns the same way */
+    for (int k = 0; k < nv; k++) {
+        int k2 = (k + 1) % nv;
+        double cr = s[k] * t[k2] - s[k2] * t[k];
+        pos |= cr > 0, neg |= cr < 0;
+    }
+    if (!(pos && neg)) return 0.0;
+    double best = INFINITY;
+    for (int k = 0; k < nv; k++) {
+        int k2 = (k + 1) % nv;
+        double ds = s[k2] - s[k], dt = t[k2] - t[k], u[6];
+        int nu = 0;
+        best = fmin(best, band_gauge(g, s[k], t[k]));
+        if (ds != 0) u[nu++] = -s[k] / ds;                          /* s = 0 */
+        if (dt != 0) u[nu++] = -t[k] / dt;                          /* t = 0 */
+        const double scale[2] = {1.0 / g->along, -1.0 / g->across}; /* s > 0, s < 0 */
+        for (int q = 0; q < 2; q++)
+            for (int sg = -1; sg <= 1; sg += 2) { /* scale s = sg t / across */
+                double den = scale[q] * ds - sg * dt / g->across;
+                if (den != 0) u[nu++] = -(scale[q] * s[k] - sg * t[k] / g->across) / den;
+            }
+        for (int q = 0; q < nu; q++)
+            if (u[q] > 0 && u[q] < 1)
+                best = fmin(best, band_gauge(g, s[k] + u[q] * ds, t[k] + u[q] * dt));
+    }
+    return best;
+}
+
+/* The distance that sets a cell's level: to the tip (its box), or, nearer,
+ * a band's gauge. */
+static double layout_distance(const geom *g, const cell *c, const double box[4]) {
+    double d = box_distance(g, box);
+    for (int r = 0; r < g->n_ray; r++)
+        d = fmin(d, band_distance(g, c, r));
+    return d;
+}
+
 typedef struct leaves {
     cell *c;
     uint8_t *alive;
@@ -262,7 +326,7 @@ static int split_rule(const geom *g, const cell *c) {
     int face = g->fine_faces && box[2] < g->tipy && box[3] > g->tipy && box[0] < g->tipx;
     return c->level > 0 &&
            ((f & CUT_Y) || face || ((f & CUT_X) && c->level > SIDE_MAX_LEVEL) ||
-            box_distance(g, box) < g->R[c->level]);
+            layout_distance(g, c, box) < g->R[c->level]);
 }
 
 /* Insert c as leaves, refined by the layout rules. */
@@ -373,6 +437,18 @@ static int validate(const nf_lattice_params *p, const nf_coarse_params *c) {
     if (!(c->level_width >= 2))
         return nf_error(NF_EINVAL, "network.coarse_level_width = %g: must be >= 2 cells",
                         c->level_width);
+    int band = c->band_along > 0 || c->band_across > 0;
+    if (band && !(c->band_along > 0 && c->band_across > 0))
+        return nf_error(
+            NF_EINVAL,
+            "network.coarse_band_along = %g, network.coarse_band_across = %g: "
+            "both > 0 (bands) or both 0 (none)",
+            c->band_along, c->band_across);
+    if (band && p->kind == NF_LATTICE_HEXAGONAL)
+        return nf_error(NF_EINVAL,
+                        "network.coarse_band_along = %g: bands only on the "
+                        "triangular and square lattices",
+                        c->band_along);
     if (c->max_level < 0 || c->max_level > MAX_LEVEL)
         return nf_error(NF_EINVAL, "network.coarse_max_level = %lld: must be in [0, %d]",
                         (long long)c->max_level, MAX_LEVEL);
@@ -472,6 +548,8 @@ nf_coarse_params nf_coarse_base_filled(const nf_coarse_params *c) {
     nf_coarse_params b = *c;
     if (isnan(b.fine_radius)) b.fine_radius = NF_COARSE_BASE_RADIUS;
     if (isnan(b.level_width)) b.level_width = NF_COARSE_BASE_WIDTH;
+    if (isnan(b.band_along)) b.band_along = 0.0;
+    if (isnan(b.band_across)) b.band_across = 0.0;
     return b;
 }
 
@@ -519,7 +597,19 @@ int nf_coarse_stiffening(const nf_strand *law) {
 void nf_coarse_auto_layout(nf_lattice_kind kind, const nf_strand *law,
                            nf_coarse_params *c) {
     double r_scale = 1.0, w_scale = 1.0; /* on the base layout (see coarse.h) */
-    if (nf_coarse_stiffening(law)) {
+    int stiff = nf_coarse_stiffening(law);
+    if (stiff && (kind == NF_LATTICE_TRIANGULAR || kind == NF_LATTICE_SQUARE) &&
+        isnan(c->fine_radius) && isnan(c->level_width)) {
+        /* the base box and bands along the tip's rays */
+        if (isnan(c->band_along)) c->band_along = NF_COARSE_BAND_ALONG;
+        if (isnan(c->band_across))
+            c->band_across = kind == NF_LATTICE_TRIANGULAR ? NF_COARSE_BAND_ACROSS_TRI
+                                                           : NF_COARSE_BAND_ACROSS_SQUARE;
+        stiff = 0;
+    }
+    if (isnan(c->band_along)) c->band_along = 0.0;
+    if (isnan(c->band_across)) c->band_across = 0.0;
+    if (stiff) {
         if (kind == NF_LATTICE_HEXAGONAL)
             w_scale = 2.0;
         else if (nf_lattice_dim(kind) == 3 && kind != NF_LATTICE_SIMPLE_CUBIC)
@@ -603,6 +693,17 @@ static int coarse2d_layout(coarse2d *b, const nf_lattice_params *p,
         b->y_crack = 1.5 * (double)mid + 1.0;
     }
     g->tipx = cp->tip_fraction * g->W, g->tipy = b->y_crack;
+    /* bands: the bond directions from the tip that lean back over the crack,
+       b2 - b1 (120 degrees) on the triangular lattice, b2 (90) on the square
+       one, and their mirror images below the crack plane */
+    if (cp->band_along > 0 && cp->band_across > 0 && !hex) {
+        double dx = tri ? g->b2[0] - g->b1[0] : g->b2[0], dy = g->b2[1];
+        double n = hypot(dx, dy);
+        g->n_ray = 2;
+        g->ray[0][0] = dx / n, g->ray[0][1] = dy / n;
+        g->ray[1][0] = dx / n, g->ray[1][1] = -dy / n;
+        g->along = cp->band_along, g->across = cp->band_across;
+    }
     /* R_l: the distance from the tip beyond which level l is allowed */
     layout_levels(g, cp);
     if (hmap_init(&b->lv.map, 1024) < 0) return NF_ENOMEM;

@@ -1168,6 +1168,10 @@ int nf_puretest_run_checkpointed(const nf_case *c, const nf_strand *law,
             cc.coarse_mode == NF_COARSE_AUTO ? cc.coarse.fine_radius : NAN;
         r->coarse_level_width =
             cc.coarse_mode == NF_COARSE_AUTO ? cc.coarse.level_width : NAN;
+        r->coarse_band_along =
+            cc.coarse_mode == NF_COARSE_AUTO ? cc.coarse.band_along : NAN;
+        r->coarse_band_across =
+            cc.coarse_mode == NF_COARSE_AUTO ? cc.coarse.band_across : NAN;
         if (rc < 0 || r->outcome != NF_OUTCOME_FINE_REGION_TOO_SMALL ||
             attempt == COARSE_GROWTHS)
             break;
