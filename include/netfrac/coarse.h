@@ -79,7 +79,9 @@ int nf_coarse_build(const nf_lattice_params *p, const nf_coarse_params *c,
  *   chains ahead of it, the cut, relaxed flank behind), a line as long as
  *   the sample is high; the base box alone leaves gamma0 +3 % off at 4,000
  *   layers, the same nodes as bands along other directions +3-4 %, the
- *   bands -3e-5 (43,188 nodes, 96 L0 / 32 cells: 143,892);
+ *   bands -3e-5 (43,188 nodes, 96 L0 / 32 cells: 143,892). Validated to
+ *   8,000 triangular and 640 square layers; at 16,000 the crack faces
+ *   matter too (+1.4 %, no face band found that holds at every size);
  * - triangular and square with a radius or width given, and simple cubic
  *   (whose coarse slab is the square one, not measured with bands): 4x
  *   (96 L0, 32), no bands unless given;
