@@ -68,14 +68,9 @@ int main(int argc, char **argv) {
     nf_system *sys = NULL;
     nf_linsolve *ls = NULL;
     int rc;
-    if (c.coarse_mode == NF_COARSE_AUTO) {
-        nf_coarse_params cp = c.coarse;
-        cp.tip_fraction = c.lattice.notch;
-        nf_coarse_auto_layout(c.lattice.kind, law, &cp);
-        rc = nf_coarse_build(&c.lattice, &cp, &net);
-    } else {
-        rc = nf_lattice_build(&c.lattice, &net);
-    }
+    nf_coarse_params cp = c.coarse;
+    cp.tip_fraction = c.lattice.notch;
+    rc = nf_sample_build(&c.lattice, c.coarse_mode == NF_COARSE_AUTO ? &cp : NULL, law, &net);
     if (rc || nf_system_create(net, law, 1, &sys))
         return fprintf(stderr, "%s\n", nf_error_message()), 1;
     double t0 = nf_clock();

@@ -33,8 +33,8 @@ int main(int argc, char **argv) {
     nf_network *net = NULL;
     nf_coarse_params cp = c.coarse;
     cp.tip_fraction = c.lattice.notch;
-    int rc = c.coarse_mode == NF_COARSE_AUTO ? nf_coarse_build(&c.lattice, &cp, &net)
-                                             : nf_lattice_build(&c.lattice, &net);
+    int rc = nf_sample_build(&c.lattice, c.coarse_mode == NF_COARSE_AUTO ? &cp : NULL, law,
+                             &net);
     if (rc < 0) return fprintf(stderr, "%s\n", nf_error_message()), 1;
     nf_system *sys[2] = {NULL, NULL};
     double *x = NULL, t[2] = {0, 0};

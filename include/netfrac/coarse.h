@@ -65,6 +65,14 @@ typedef struct nf_coarse_params {
 int nf_coarse_build(const nf_lattice_params *p, const nf_coarse_params *c,
                     nf_network **out);
 
+/* The sample of a case: with cp NULL the full network (nf_lattice_build),
+ * else the coarse one (nf_coarse_build) with the layout `auto` takes for
+ * law where cp leaves it open (NAN; nf_coarse_auto_layout); cp->tip_fraction
+ * places the layout's tip (the notched sample's notch, which its un-notched
+ * twin keeps). */
+int nf_sample_build(const nf_lattice_params *p, const nf_coarse_params *cp,
+                    const nf_strand *law, nf_network **out);
+
 /* The layout `auto` takes where network.coarse_fine_radius,
  * coarse_level_width or the bands are not given (NAN; methods.md §5): the
  * base layout, fine radius 24 L0 and 8 cells per level, no bands, or for a

@@ -20,3 +20,12 @@ int nf_coarse_build(const nf_lattice_params *p, const nf_coarse_params *cp,
     if (nf_lattice_dim(p->kind) == 3) return nf_coarse3d_build(p, &filled, out);
     return nf_coarse2d_build(p, &filled, out);
 }
+
+int nf_sample_build(const nf_lattice_params *p, const nf_coarse_params *cp,
+                    const nf_strand *law, nf_network **out) {
+    *out = NULL;
+    if (!cp) return nf_lattice_build(p, out);
+    nf_coarse_params c = *cp;
+    nf_coarse_auto_layout(p->kind, law, &c);
+    return nf_coarse_build(p, &c, out);
+}

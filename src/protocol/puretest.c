@@ -152,17 +152,13 @@ static int sample_create(const nf_case *c, const nf_strand *law, double notch,
     nf_lattice_params lp = c->lattice;
     lp.L0 = info.L0;
     lp.notch = notch;
-    int rc;
-    if (c->coarse_mode == NF_COARSE_AUTO) {
-        nf_coarse_params cp = c->coarse;
-        cp.tip_fraction = c->lattice.notch; /* the un-notched twin keeps the layout */
-        /* what the user did not choose (nf_puretest_run has resolved it already;
-           identify's un-notched runs come here directly) */
-        nf_coarse_auto_layout(c->lattice.kind, law, &cp);
-        rc = nf_coarse_build(&lp, &cp, &s->net);
-    } else {
-        rc = nf_lattice_build(&lp, &s->net);
-    }
+    /* the un-notched twin keeps the notched sample's layout; what the user did
+       not choose is auto's (nf_puretest_run has resolved it already; identify's
+       un-notched runs come here directly) */
+    nf_coarse_params cp = c->coarse;
+    cp.tip_fraction = c->lattice.notch;
+    int rc = nf_sample_build(&lp, c->coarse_mode == NF_COARSE_AUTO ? &cp : NULL, law,
+                             &s->net);
     if (rc < 0) return rc;
     double t0 = nf_clock();
     rc = nf_system_create(s->net, law, threads, &s->sys);
