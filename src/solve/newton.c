@@ -424,6 +424,174 @@ static int kept_stands(double g, double g_kept, double U, double U_kept) {
     return !(g < g_kept) && !(U_kept - U > ENERGY_ROUNDOFF * fabs(U_kept));
 }
 
+/* One iteration's numbers: at x, the energy, the residual and the mean
+ * diagonal of H; the step's shift, whether H was convexified and whether the
+ * step proves stability; the step's max|dx|, slope g.dx and |dx|^2. */
+typedef struct iterate {
+    double U, gmax, dscale;
+    double sigma;
+    int convex, stable;
+    double dmax, slope, dd;
+} iterate;
+
+/* The step lies in floppy modes: its Rayleigh quotient dx'H dx / |dx|^2 is
+ * below FLOPPY_STEP of the mean diagonal. */
+static int floppy_step(const iterate *s) {
+    return -s->slope - s->sigma * s->dd < FLOPPY_STEP * s->dscale * s->dd;
+}
+
+/* Energy, gradient and Hessian at x: the convexified Hessian if convex is
+ * asked and the residual is still above NEAR_CONVERGED x tol, else the exact
+ * one (near convergence it proves stability and finds saddles). */
+static int evaluate(nf_newton *nw, const double *x, int convex, const nf_newton_params *p,
+                    nf_solver_stats *st, iterate *s) {
+    const nf_backend_ops *ops = nw->be.ops;
+    const int64_t n = nw->sys->n_free;
+    double t0 = nf_clock();
+    NF_TRY(ops->eval(nw->be.ctx, x, convex ? NF_HESSIAN_CONVEX : NF_HESSIAN_EXACT, &s->U,
+                     nw->gf));
+    s->gmax = 0.0;
+    for (int64_t k = 0; k < n; k++)
+        s->gmax = fmax(s->gmax, fabs(nw->gf[k]));
+    if (convex && !(s->gmax > NEAR_CONVERGED * p->tol_residual)) {
+        convex = 0;
+        NF_TRY(ops->eval(nw->be.ctx, x, NF_HESSIAN_EXACT, &s->U, nw->gf));
+    }
+    s->convex = convex;
+    st->t_assembly += nf_clock() - t0;
+    return NF_OK;
+}
+
+/* The iteration budget: max_iter, and as many more as iterations have had an
+ * indefinite Hessian (a snap-through, shifted steps along negative curvature,
+ * may take many while the energy keeps falling), at most 9 x max_iter more. */
+static int64_t iteration_budget(const nf_newton_params *p, int64_t escaping) {
+    const int64_t cap = INT64_MAX / 10;
+    const int64_t base = p->max_iter > cap ? cap : p->max_iter;
+    const int64_t extra = p->max_iter > cap ? cap : 9 * p->max_iter;
+    return base + (escaping < extra ? escaping : extra);
+}
+
+/* Converged at the energy's round-off: a stable state near convergence whose
+ * step lies in floppy modes and whose Newton decrement -g.dx (twice the
+ * energy the quadratic model still expects to gain) is below the energy's
+ * round-off. Nothing measurable is left to gain: the residual left lies
+ * along mechanisms of slack strands, whose energy is quartic, where Newton
+ * converges only linearly and the energy cannot rank the steps (methods.md
+ * §4). Only where stability is proven (not with CG). */
+static int converged_at_roundoff(const nf_newton *nw, const nf_newton_params *p,
+                                 const iterate *s) {
+    const nf_backend_ops *ops = nw->be.ops;
+    return s->stable && s->gmax <= NEAR_CONVERGED * p->tol_residual &&
+           -s->slope <= ENERGY_ROUNDOFF * fabs(s->U) && floppy_step(s) &&
+           (!ops->proves_definite || ops->proves_definite(nw->be.ctx));
+}
+
+/* A stationary point that is not a minimum (shifted steps from it crawl
+ * along the weak negative curvature: 800 iterations of 1e-15 |U| each on a
+ * simple cubic slab): leave it along its mode of negative curvature; if that
+ * cannot lower the energy beyond round-off, the state is a marginally stable
+ * minimum; if no negative mode was found, by a small perturbation, at most
+ * max_escapes times. Sets rep->reason when the solve ends here; else x has
+ * moved and Newton goes on. */
+static int leave_saddle(nf_newton *nw, double *x, const nf_newton_params *p,
+                        const iterate *s, int64_t *perturbations, nf_solver_stats *st,
+                        nf_newton_report *rep) {
+    if (p->max_escapes <= 0) {
+        rep->reason = NF_NEWTON_UNSTABLE;
+        return NF_OK;
+    }
+    double lambda = 0.0;
+    int moved = 0;
+    NF_TRY(curvature_escape(nw, x, s->U, s->dscale, nw->failed_shift, s->sigma / s->dscale,
+                            st, &lambda, &moved));
+    if (!moved && lambda < 0.0) {
+        rep->step = 0.0;
+        rep->reason = NF_NEWTON_CONVERGED;
+        st->marginal++;
+        return NF_OK;
+    }
+    if (!moved && *perturbations >= p->max_escapes) {
+        rep->reason = NF_NEWTON_UNSTABLE;
+        return NF_OK;
+    }
+    rep->escapes++;
+    st->saddle_escapes++;
+    if (!moved) perturb(nw->sys, x, p->escape_size, ++*perturbations);
+    return NF_OK;
+}
+
+/* The step length t along nw->dx from x: Armijo backtracking on the energy
+ * from the longest step the trust region allows; a whole shifted step (near a
+ * saddle: a short step along negative curvature) expanded while the energy
+ * keeps falling, which leaves the saddle in a few iterations instead of
+ * creeping away geometrically; a whole stable floppy step (strands at rest
+ * length rotating, energy quartic, the Newton step a third of the way)
+ * tried at 3 and 2 times. *accepted = 0 if no step lowered the energy. */
+static void line_search(nf_newton *nw, const double *x, const nf_newton_params *p,
+                        const iterate *s, nf_solver_stats *st, double *t_out,
+                        int *accepted) {
+    const nf_backend_ops *ops = nw->be.ops;
+    void *be = nw->be.ctx;
+    double t0 = nf_clock();
+    const double strand_step = ops->strand_step_max(be, nw->dx);
+    double t = strand_step > STRAND_STEP_MAX ? STRAND_STEP_MAX / strand_step : 1.0;
+    *accepted = 0;
+    for (int b = 0; b < MAX_BACKTRACK; b++, t *= 0.5) {
+        double Ut = ops->energy_along(be, x, nw->dx, t);
+        if (!isfinite(Ut)) continue;
+        if (Ut <= s->U + ARMIJO * t * s->slope ||
+            fabs(Ut - s->U) <= ENERGY_ROUNDOFF * fabs(s->U) + 1e-300) {
+            *accepted = 1;
+            break;
+        }
+    }
+    if (*accepted && t == 1.0 && !s->stable) {
+        double Ubest = ops->energy_along(be, x, nw->dx, 1.0);
+        for (double tt = 2.0; tt * s->dmax <= p->max_expand; tt *= 2.0) {
+            double Ut = ops->energy_along(be, x, nw->dx, tt);
+            if (!(Ut < Ubest)) break;
+            Ubest = Ut, t = tt;
+        }
+    }
+    if (*accepted && t == 1.0 && s->stable && floppy_step(s)) {
+        double Ubest = ops->energy_along(be, x, nw->dx, 1.0);
+        for (double tt = 3.0; tt >= 2.0; tt -= 1.0) {
+            if (tt * strand_step > STRAND_STEP_MAX || tt * s->dmax > p->max_expand)
+                continue;
+            double Ut = ops->energy_along(be, x, nw->dx, tt);
+            if (Ut < Ubest) Ubest = Ut, t = tt;
+        }
+    }
+    st->t_linesearch += nf_clock() - t0;
+    *t_out = t;
+}
+
+/* max|dx|, g.dx and |dx|^2 of the step nw->dx. */
+static void measure_step(const nf_newton *nw, iterate *s) {
+    s->dmax = 0.0, s->slope = 0.0, s->dd = 0.0;
+    for (int64_t k = 0; k < nw->sys->n_free; k++) {
+        s->dmax = fmax(s->dmax, fabs(nw->dx[k]));
+        s->slope += nw->gf[k] * nw->dx[k];
+        s->dd += nw->dx[k] * nw->dx[k];
+    }
+}
+
+/* After the solve: the backend's words on a failure; hanging nodes at their
+ * masters' midpoints; on convergence g, f, L consistent with x (on every
+ * rank: the protocol reads them). */
+static void finish(nf_newton *nw, double *x, nf_solver_stats *st, nf_newton_report *rep) {
+    const nf_backend_ops *ops = nw->be.ops;
+    if (rep->reason < 0 && ops->detail)
+        ops->detail(nw->be.ctx, rep->detail, sizeof rep->detail);
+    nf_system_place_hanging(nw->sys, x);
+    if (rep->reason == NF_NEWTON_CONVERGED) {
+        double t0 = nf_clock();
+        nf_system_eval(nw->sys, x, NF_EVAL_ENERGY | NF_EVAL_GRADIENT, &rep->energy);
+        st->t_assembly += nf_clock() - t0;
+    }
+}
+
 int nf_newton_solve(nf_newton *nw, double *x, const nf_newton_params *p,
                     nf_solver_stats *st, nf_newton_report *rep) {
     nf_system *sys = nw->sys;
@@ -432,36 +600,25 @@ int nf_newton_solve(nf_newton *nw, double *x, const nf_newton_params *p,
     const int64_t n = sys->n_free;
     memset(rep, 0, sizeof *rep);
     double t_start = nf_clock();
-    double U = 0.0, sigma = 0.0;
-    int64_t escaping = 0; /* iterations so far with an indefinite Hessian */
+    double sigma = 0.0;        /* the last step's shift */
+    int64_t escaping = 0;      /* iterations so far with an indefinite Hessian */
     int64_t perturbations = 0; /* escapes by a random perturbation */
-    int convex = 0;            /* this iteration's Hessian is convexified */
     int indefinite_far = 0;    /* the last iteration's Hessian was indefinite while
                                   max|g| > NEAR_CONVERGED * tol_residual */
     double g_kept = -1.0; /* residual of x_kept, or < 0: none kept */
     double U_kept = 0.0;  /* energy of x_kept */
+    iterate s;
     for (int64_t it = 0;; it++) {
         /* far from convergence after an indefinite Hessian, the convexified
            one (methods.md §4): no shift ladder, no crawl at a large shift */
-        convex = indefinite_far;
-        double t0 = nf_clock();
-        NF_TRY(ops->eval(be, x, convex ? NF_HESSIAN_CONVEX : NF_HESSIAN_EXACT, &U, nw->gf));
-        double gmax = 0.0;
-        for (int64_t k = 0; k < n; k++)
-            gmax = fmax(gmax, fabs(nw->gf[k]));
-        if (convex && !(gmax > NEAR_CONVERGED * p->tol_residual)) {
-            /* near convergence: the exact Hessian (stability, saddles) */
-            convex = 0;
-            NF_TRY(ops->eval(be, x, NF_HESSIAN_EXACT, &U, nw->gf));
-        }
-        st->t_assembly += nf_clock() - t0;
-        rep->residual = gmax;
-        rep->energy = U;
-        if (gmax > NEAR_CONVERGED * p->tol_residual) rep->iterations_near = it + 1;
+        NF_TRY(evaluate(nw, x, indefinite_far, p, st, &s));
+        rep->residual = s.gmax;
+        rep->energy = s.U;
+        if (s.gmax > NEAR_CONVERGED * p->tol_residual) rep->iterations_near = it + 1;
         /* the step from the kept state lowered neither the residual nor,
            beyond round-off, the energy: that state is as converged as Newton
            can make it */
-        if (g_kept >= 0.0 && kept_stands(gmax, g_kept, U, U_kept)) {
+        if (g_kept >= 0.0 && kept_stands(s.gmax, g_kept, s.U, U_kept)) {
             memcpy(x, nw->x_kept, (size_t)sys->n_full * sizeof *x);
             rep->residual = g_kept;
             rep->step = 0.0;
@@ -470,45 +627,35 @@ int nf_newton_solve(nf_newton *nw, double *x, const nf_newton_params *p,
             break;
         }
         g_kept = -1.0;
-        if (!isfinite(U) || !isfinite(gmax)) {
+        if (!isfinite(s.U) || !isfinite(s.gmax)) {
             rep->reason = NF_NEWTON_NO_DESCENT;
             break;
         }
-        /* a snap-through (shifted steps along negative curvature) may take
-           many iterations while the energy keeps falling: those get a budget
-           of their own, 9 x max_iter, before the load step is cut */
-        const int64_t extra =
-            p->max_iter > INT64_MAX / 10 ? INT64_MAX / 10 : 9 * p->max_iter;
-        if (it >= (p->max_iter > INT64_MAX / 10 ? INT64_MAX / 10 : p->max_iter) +
-                      (escaping < extra ? escaping : extra)) {
+        if (it >= iteration_budget(p, escaping)) {
             rep->reason = NF_NEWTON_MAX_ITER;
             break;
         }
         /* far from convergence after a shifted step, start the ladder near
            the last shift; close to it, always try the neutral shift first,
            since only that proves a stable minimum */
-        double dscale = ops->diagonal_mean(be);
-        if (!(isfinite(dscale) && dscale > 0)) dscale = 1.0; /* unloaded floppy */
-        double start = (!convex && sigma > NEUTRAL_SHIFT * dscale &&
-                        gmax > NEAR_CONVERGED * p->tol_residual)
+        s.dscale = ops->diagonal_mean(be);
+        if (!(isfinite(s.dscale) && s.dscale > 0)) s.dscale = 1.0; /* unloaded floppy */
+        double start = (!s.convex && sigma > NEUTRAL_SHIFT * s.dscale &&
+                        s.gmax > NEAR_CONVERGED * p->tol_residual)
                            ? 0.1 * sigma
                            : 0.0;
         int solved = 0;
-        NF_TRY(shifted_step(nw, dscale, start, &sigma, st, &solved));
+        NF_TRY(shifted_step(nw, s.dscale, start, &sigma, st, &solved));
         if (!solved) { /* the backend's linear solver failed at every shift */
             rep->reason = NF_NEWTON_NO_DESCENT;
             break;
         }
+        s.sigma = sigma;
         /* stable: the exact Hessian factorised at the neutral shift */
-        int stable = sigma <= NEUTRAL_SHIFT * dscale && !convex;
-        if (!stable) escaping++;
-        indefinite_far = !stable && gmax > NEAR_CONVERGED * p->tol_residual;
-        double dmax = 0.0, slope = 0.0, dd = 0.0;
-        for (int64_t k = 0; k < n; k++) {
-            dmax = fmax(dmax, fabs(nw->dx[k]));
-            slope += nw->gf[k] * nw->dx[k];
-            dd += nw->dx[k] * nw->dx[k];
-        }
+        s.stable = sigma <= NEUTRAL_SHIFT * s.dscale && !s.convex;
+        if (!s.stable) escaping++;
+        indefinite_far = !s.stable && s.gmax > NEAR_CONVERGED * p->tol_residual;
+        measure_step(nw, &s);
         st->newton_iterations++;
         rep->iterations++;
         /* converged: a small residual and either a small step or no energy
@@ -516,114 +663,37 @@ int nf_newton_solve(nf_newton *nw, double *x, const nf_newton_params *p,
            nearly singular, so the round-off left in g is divided by the
            neutral shift), the Newton decrement -g.dx is below tol_residual *
            tol_step, or the residual is at round-off level. Such a step is
-           not taken (it moves along the floppy modes). */
-        int small_step = dmax <= p->tol_step;
-        int no_gain = -slope <= p->tol_residual * p->tol_step ||
-                      gmax <= ROUNDOFF_RESIDUAL * p->tol_residual;
-        /* converged at the energy's round-off: a stable state near
-           convergence whose step lies in floppy modes (Rayleigh quotient
-           below FLOPPY_STEP of the mean diagonal) and whose Newton decrement
-           -g.dx (twice the energy the quadratic model still expects to
-           gain) is below the energy's round-off. Nothing measurable is left
-           to gain: the residual left lies along mechanisms of slack strands,
-           whose energy is quartic, where Newton converges only linearly and
-           the energy cannot rank the steps (methods.md §4). The step is not
-           taken. Only where stability is proven (not with CG). */
-        if (stable && gmax <= NEAR_CONVERGED * p->tol_residual &&
-            -slope <= ENERGY_ROUNDOFF * fabs(U) &&
-            -slope - sigma * dd < FLOPPY_STEP * dscale * dd &&
-            (!ops->proves_definite || ops->proves_definite(be))) {
+           not taken (it moves along the floppy modes), nor is the step of a
+           state converged at the energy's round-off. */
+        int small_step = s.dmax <= p->tol_step;
+        int no_gain = -s.slope <= p->tol_residual * p->tol_step ||
+                      s.gmax <= ROUNDOFF_RESIDUAL * p->tol_residual;
+        if (converged_at_roundoff(nw, p, &s)) {
             rep->step = 0.0;
             rep->reason = NF_NEWTON_CONVERGED;
             st->attained++;
             break;
         }
-        if (gmax <= p->tol_residual && (small_step || no_gain || !stable)) {
-            if (stable) {
+        if (s.gmax <= p->tol_residual && (small_step || no_gain || !s.stable)) {
+            if (s.stable) {
                 if (small_step)
                     for (int64_t k = 0; k < n; k++)
                         x[sys->free_coord[k]] += nw->dx[k];
-                rep->step = small_step ? dmax : 0.0;
+                rep->step = small_step ? s.dmax : 0.0;
                 rep->reason = NF_NEWTON_CONVERGED;
                 break;
             }
-            /* a stationary point that is not a minimum (shifted steps from
-               it crawl along the weak negative curvature: 800 iterations of
-               1e-15 |U| each on a simple cubic slab): leave it along its mode
-               of negative curvature; if that cannot lower the energy beyond
-               round-off, the state is a marginally stable minimum; if no
-               negative mode was found, by a small perturbation, at most
-               max_escapes times */
-            if (p->max_escapes <= 0) {
-                rep->reason = NF_NEWTON_UNSTABLE;
-                break;
-            }
-            double lambda = 0.0;
-            int moved = 0;
-            NF_TRY(curvature_escape(nw, x, U, dscale, nw->failed_shift, sigma / dscale, st,
-                                    &lambda, &moved));
-            if (!moved && lambda < 0.0) {
-                rep->step = 0.0;
-                rep->reason = NF_NEWTON_CONVERGED;
-                st->marginal++;
-                break;
-            }
-            if (!moved && perturbations >= p->max_escapes) {
-                rep->reason = NF_NEWTON_UNSTABLE;
-                break;
-            }
-            rep->escapes++;
-            st->saddle_escapes++;
-            if (!moved) perturb(sys, x, p->escape_size, ++perturbations);
+            NF_TRY(leave_saddle(nw, x, p, &s, &perturbations, st, rep));
+            if (rep->reason) break;
             continue;
         }
-        if (gmax <= p->tol_residual && stable) {
+        if (s.gmax <= p->tol_residual && s.stable) {
             memcpy(nw->x_kept, x, (size_t)sys->n_full * sizeof *x);
-            g_kept = gmax, U_kept = U;
+            g_kept = s.gmax, U_kept = s.U;
         }
-        /* Armijo backtracking on the energy, from the longest step the trust
-           region allows */
-        t0 = nf_clock();
-        const double strand_step = ops->strand_step_max(be, nw->dx);
-        double t = strand_step > STRAND_STEP_MAX ? STRAND_STEP_MAX / strand_step : 1.0;
-        int accepted = 0;
-        for (int b = 0; b < MAX_BACKTRACK; b++, t *= 0.5) {
-            double Ut = ops->energy_along(be, x, nw->dx, t);
-            if (!isfinite(Ut)) continue;
-            if (Ut <= U + ARMIJO * t * slope ||
-                fabs(Ut - U) <= ENERGY_ROUNDOFF * fabs(U) + 1e-300) {
-                accepted = 1;
-                break;
-            }
-        }
-        /* A shifted step near a saddle is a short step along the direction of
-           negative curvature; expanding it while the energy keeps falling
-           leaves the saddle in a few iterations instead of creeping away
-           geometrically. */
-        if (accepted && t == 1.0 && !stable) {
-            double Ubest = ops->energy_along(be, x, nw->dx, 1.0);
-            for (double tt = 2.0; tt * dmax <= p->max_expand; tt *= 2.0) {
-                double Ut = ops->energy_along(be, x, nw->dx, tt);
-                if (!(Ut < Ubest)) break;
-                Ubest = Ut, t = tt;
-            }
-        }
-        /* A stable step that lies in modes far softer than the mean stiffness
-           (dx'H dx < FLOPPY_STEP d |dx|^2) moves along a mechanism whose energy
-           is quartic (strands at rest length rotating: the length changes at
-           second order), where the Newton step is a third of the way to the
-           minimum: try 3 and 2 times the step. */
-        if (accepted && t == 1.0 && stable &&
-            -slope - sigma * dd < FLOPPY_STEP * dscale * dd) {
-            double Ubest = ops->energy_along(be, x, nw->dx, 1.0);
-            for (double tt = 3.0; tt >= 2.0; tt -= 1.0) {
-                if (tt * strand_step > STRAND_STEP_MAX || tt * dmax > p->max_expand)
-                    continue;
-                double Ut = ops->energy_along(be, x, nw->dx, tt);
-                if (Ut < Ubest) Ubest = Ut, t = tt;
-            }
-        }
-        st->t_linesearch += nf_clock() - t0;
+        double t;
+        int accepted;
+        line_search(nw, x, p, &s, st, &t, &accepted);
         if (!accepted) {
             /* no lower energy along the step from a kept state: it stands */
             rep->reason = g_kept >= 0.0 ? NF_NEWTON_CONVERGED : NF_NEWTON_NO_DESCENT;
@@ -632,17 +702,9 @@ int nf_newton_solve(nf_newton *nw, double *x, const nf_newton_params *p,
         }
         for (int64_t k = 0; k < n; k++)
             x[sys->free_coord[k]] += t * nw->dx[k];
-        rep->step = t * dmax;
+        rep->step = t * s.dmax;
     }
-    if (rep->reason < 0 && ops->detail) ops->detail(be, rep->detail, sizeof rep->detail);
-    /* hanging nodes at their masters' midpoints; g, f, L consistent with x
-       (on every rank: the protocol reads them) */
-    nf_system_place_hanging(sys, x);
-    if (rep->reason == NF_NEWTON_CONVERGED) {
-        double t0 = nf_clock();
-        nf_system_eval(sys, x, NF_EVAL_ENERGY | NF_EVAL_GRADIENT, &rep->energy);
-        st->t_assembly += nf_clock() - t0;
-    }
+    finish(nw, x, st, rep);
     st->t_total += nf_clock() - t_start;
     return NF_OK;
 }
