@@ -602,6 +602,14 @@ static void test_auto_layout(void **st) {
     nf_coarse_auto_layout(NF_LATTICE_SQUARE, law, &lay);
     assert_true(lay.fine_radius == 96 && lay.level_width == 12);
     assert_true(lay.band_along == 0 && lay.band_across == 0);
+    for (int k = 0; k < 2; k++) { /* one band key given as 0: no bands, quadrupled box */
+        lay = c.coarse;
+        if (k == 0) lay.band_along = 0;
+        else lay.band_across = 0;
+        nf_coarse_auto_layout(NF_LATTICE_TRIANGULAR, law, &lay);
+        assert_true(lay.fine_radius == 96 && lay.level_width == 32);
+        assert_true(lay.band_along == 0 && lay.band_across == 0);
+    }
     nf_strand_destroy(&law);
     /* K2/K1 <= 100: the base layout without bands, as before bands existed */
     nf_case_default(&c);

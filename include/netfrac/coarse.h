@@ -90,7 +90,8 @@ int nf_sample_build(const nf_lattice_params *p, const nf_coarse_params *cp,
  *   bands -3e-5 (43,188 nodes, 96 L0 / 32 cells: 143,892). Validated to
  *   8,000 triangular and 640 square layers; at 16,000 the crack faces
  *   matter too (+1.4 %, no face band found that holds at every size);
- * - triangular and square with a radius or width given, and simple cubic
+ * - triangular and square with a radius or width given, or a band key given
+ *   as 0 (no bands), and simple cubic
  *   (whose coarse slab is the square one, not measured with bands): 4x
  *   (96 L0, 32), no bands unless given;
  * - the honeycomb: the width doubled only (24 L0, 16): with a larger fine box

@@ -200,8 +200,9 @@ static const key_def keys[] = {
         "bands, simple cubic 32, bcc/diamond and honeycomb 16)"),
     KDA("network", "coarse_band_along", coarse.band_along, "-", GE(0),
         "coarse, triangular and square: reach of the bands along the tip's rays, "
-        "in units of R_l (0: no bands; not given: 8 for strands stiffening over "
-        "100-fold when neither the fine radius nor the level width is given, else 0)"),
+        "in units of R_l (0: no bands, either key, and the box quadrupled for strands "
+        "stiffening over 100-fold; not given: 8 for such strands when neither the "
+        "fine radius nor the level width is given, else 0)"),
     KDA("network", "coarse_band_across", coarse.band_across, "-", GE(0),
         "coarse, triangular and square: half-width of the bands across the tip's "
         "rays, in units of R_l (0: no bands; not given: as coarse_band_along, with "

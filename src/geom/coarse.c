@@ -598,8 +598,12 @@ void nf_coarse_auto_layout(nf_lattice_kind kind, const nf_strand *law,
                            nf_coarse_params *c) {
     double r_scale = 1.0, w_scale = 1.0; /* on the base layout (see coarse.h) */
     int stiff = nf_coarse_stiffening(law);
+    /* a band key given as 0 turns the bands off (the other one too): then
+       the box alone, quadrupled for such strands */
+    const int bands_off = c->band_along == 0.0 || c->band_across == 0.0;
+    if (bands_off) c->band_along = c->band_across = 0.0;
     if (stiff && (kind == NF_LATTICE_TRIANGULAR || kind == NF_LATTICE_SQUARE) &&
-        isnan(c->fine_radius) && isnan(c->level_width)) {
+        isnan(c->fine_radius) && isnan(c->level_width) && !bands_off) {
         /* the base box and bands along the tip's rays */
         if (isnan(c->band_along)) c->band_along = NF_COARSE_BAND_ALONG;
         if (isnan(c->band_across))
