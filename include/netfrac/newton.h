@@ -99,8 +99,12 @@ int nf_newton_solve(nf_newton *nw, double *x, const nf_newton_params *p,
  * a solve has just converged to at grip height h: t = -(H + sigma I)^{-1}
  * dg/dh with the solve's last factorisation (the stable state's, at the
  * neutral shift, unless it ended otherwise) and dg/dh by a forward
- * difference of the grip. Leaves sys->g, f_strand, L_strand those of x.
- * *ok = 0 if the backend's solve failed. */
+ * difference of the grip. With CHOLMOD it leaves sys->g, f_strand and
+ * L_strand those of x. The solve uses the backend's current operator: after
+ * a solve that ended on a kept state (newton.c) PETSc's is the rejected
+ * iterate's Hessian, so the tangent is only a worse guess there (the
+ * protocol compares it with the line's). *ok = 0 if the backend's solve
+ * failed. */
 int nf_newton_tangent(nf_newton *nw, const double *x, double h, double *t, int *ok);
 
 /* The residual max|g| at x (size n_full, prescribed coordinates set); the

@@ -196,7 +196,7 @@ fail:
 
 /* Equilibrium at grip height h from the guess in s->x_try (its free part);
  * on convergence it becomes the current state. *reason: Newton's. */
-static int solve_at(sample *s, double h, int *reason) {
+static int solve_at(sample *s, double h, int want_tangent, int *reason) {
     nf_newton_report rep;
     nf_system_apply_grip(s->sys, h, s->x_try);
     NF_TRY(nf_newton_solve(s->nw, s->x_try, &s->np, &s->st, &rep));
@@ -221,7 +221,7 @@ static int solve_at(sample *s, double h, int *reason) {
     /* where the next guess will not be the parabola, the path's tangent at
        the new state, from the solve's last factorisation */
     s->have_tangent = 0;
-    if (!(s->easy && s->easy_prev && s->have_prev2))
+    if (want_tangent && !(s->easy && s->easy_prev && s->have_prev2))
         NF_TRY(nf_newton_tangent(s->nw, s->x, s->h, s->tangent, &s->have_tangent));
     return s->easy ? 1 : 2; /* 1 easy, 2 hard */
 }
@@ -301,7 +301,7 @@ static int predict(sample *s, double h) {
  *     n values of h, force, s, stretch_max each), and the loading sample (h,
  *     h_prev, h_prev2, have_prev, have_prev2, easy, easy_prev, U, force,
  *     stretch, stretch_prev, which, coarse, the counters, Newton's memory, x,
- *     x_prev, x_prev2);
+ *     x_prev, x_prev2, have_tangent, the tangent over the free coordinates);
  *   trailer: FNV-1a 64 of header and body.
  * Checkpoints are polled between load steps and between the iterations that
  * locate h_c, where these are the whole state of the protocol. */
@@ -797,7 +797,7 @@ static int load(driver *d, sample *s, double h_stop, int stop_at_rupture, int *o
                 s->phase, dh / h0, s->h / h0);
         NF_TRY(predict(s, s->h + dh));
         int reason;
-        int rc = solve_at(s, s->h + dh, &reason);
+        int rc = solve_at(s, s->h + dh, 1, &reason);
         if (rc < 0) return rc;
         if (reason != NF_NEWTON_CONVERGED) {
             s->st.step_cuts++;
@@ -864,7 +864,7 @@ static int refine(driver *d, sample *s, refine_state *rs, double *h_c, double *r
         for (int64_t k = 0; k < s->sys->n_full; k++)
             s->x_try[k] = rs->xa[k] + w * (rs->xb[k] - rs->xa[k]);
         int reason;
-        NF_TRY(solve_at(s, hm, &reason));
+        NF_TRY(solve_at(s, hm, 0, &reason)); /* the bracket's guesses take no tangent */
         if (reason != NF_NEWTON_CONVERGED) {
             *outcome = NF_OUTCOME_DIVERGED;
             snprintf(msg, msg_len,
@@ -907,7 +907,7 @@ static int refine(driver *d, sample *s, refine_state *rs, double *h_c, double *r
 static int settle_at_h0(sample *s, double h0, int *outcome, char *msg, size_t msg_len) {
     int reason;
     NF_TRY(predict(s, h0));
-    NF_TRY(solve_at(s, h0, &reason));
+    NF_TRY(solve_at(s, h0, 1, &reason));
     if (reason != NF_NEWTON_CONVERGED) {
         *outcome = NF_OUTCOME_DIVERGED;
         snprintf(msg, msg_len, "%s sample: no equilibrium at h0 (Newton: %s%s%s)",

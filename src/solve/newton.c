@@ -184,7 +184,9 @@ void nf_newton_destroy(nf_newton **p) {
 }
 
 /* The grip's probe for the tangent's forward difference, relative to L0:
-   its truncation error is ~1e-7 of the tangent, its round-off ~1e-9 */
+   its truncation error is ~1e-7 of the tangent; the probe itself is rounded
+   to the grip height's ulp (h ~ 1e4 L0 at 4,000 layers: ~2e-5 of the probe),
+   harmless in a predictor */
 #define TANGENT_PROBE 1e-7
 
 int nf_newton_tangent(nf_newton *nw, const double *x, double h, double *t, int *ok) {
