@@ -120,6 +120,10 @@ int main(int argc, char **argv) {
     printf("factorisation with CHOLMOD's OpenMP teams %.5f s, inline %.5f s: ratio %.2f; "
            "max |x_teams - x_inline| = %.3g\n",
            t_f_teams / reps, t_f / reps, t_f_teams / t_f, diff);
+    if (!posdef) { /* a factorisation stopped early: no rate */
+        fprintf(stderr, "bench_factor: the Hessian is not positive definite\n");
+        return 1;
+    }
     const double flops = nf_linsolve_factor_flops(ls), rate = flops * reps / t_f;
     printf("factorisation: %.4g flop, %.3g Gflop/s", flops, 1e-9 * rate);
     for (int n = 128; n <= 1024; n *= 2) {
