@@ -1054,8 +1054,13 @@ static int run_once(const nf_case *c, const nf_strand *law, nf_puretest_result *
                 r->message, sizeof r->message,
                 "a coarse strand reached %.4g L_f at h_c (more than 1 - %.2g): the "
                 "fully resolved region is too small; raise network.coarse_fine_radius "
-                "(now %g L0)",
-                N.coarse, COARSE_MARGIN, c->coarse.fine_radius);
+                "(now %g L0%s)",
+                N.coarse, COARSE_MARGIN, c->coarse.fine_radius,
+                c->coarse.band_along > 0
+                    ? "; once it is given, auto's bands give way to the quadrupled "
+                      "layout unless network.coarse_level_width, coarse_band_along "
+                      "and coarse_band_across are given too"
+                    : "");
             goto done;
         }
         r->critical_strand = N.which;
