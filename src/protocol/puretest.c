@@ -271,17 +271,16 @@ static int predict_history(sample *s, double h) {
 static int predict(sample *s, double h) {
     const nf_system *sys = s->sys;
     if (predict_history(s, h) == 2 || !s->have_tangent) return NF_OK;
-    double *xh = s->x_alt;
-    memcpy(xh, s->x_try, (size_t)sys->n_full * sizeof *xh);
-    memcpy(s->x_try, s->x, (size_t)sys->n_full * sizeof *s->x);
+    double *xt = s->x_alt; /* the tangent's guess */
+    memcpy(xt, s->x, (size_t)sys->n_full * sizeof *xt);
     for (int64_t k = 0; k < sys->n_free; k++)
-        s->x_try[sys->free_coord[k]] += (h - s->h) * s->tangent[k];
+        xt[sys->free_coord[k]] += (h - s->h) * s->tangent[k];
+    nf_system_apply_grip(sys, h, xt);
     nf_system_apply_grip(sys, h, s->x_try);
-    nf_system_apply_grip(sys, h, xh);
     double g_tan, g_hist;
-    NF_TRY(nf_newton_residual(s->nw, s->x_try, &g_tan));
-    NF_TRY(nf_newton_residual(s->nw, xh, &g_hist));
-    if (!(g_tan < g_hist)) memcpy(s->x_try, xh, (size_t)sys->n_full * sizeof *xh);
+    NF_TRY(nf_newton_residual(s->nw, xt, &g_tan));
+    NF_TRY(nf_newton_residual(s->nw, s->x_try, &g_hist));
+    if (g_tan < g_hist) s->x_alt = s->x_try, s->x_try = xt; /* both scratch: swapped */
     return NF_OK;
 }
 
