@@ -1,7 +1,9 @@
 /* test_newton.c - nf_newton_solve on small networks of linear strands with
  * known answers: a zero-force mechanism, a von Mises truss snapping
  * through, a buckled pair from an indefinite start and from its saddle, a
- * saddle too weak to lower the energy beyond round-off, a stiff/soft pair 1e12 apart, and an unbounded iteration budget.
+ * weak saddle the convexified Hessian converges onto, a saddle too weak to
+ * lower the energy beyond round-off, a stiff/soft pair 1e12 apart, and an
+ * unbounded iteration budget.
  *
  * The strands are linear (k = 1 unless weighted: F(L) = w k (L - L0)),
  * in compression too, so every equilibrium is a root of a scalar equation. */
@@ -407,6 +409,50 @@ static void test_convex_hessian(void **state) {
     teardown(&f);
 }
 
+/* A weak saddle that the convexified Hessian cannot see: the buckled pair
+ * with C also held from below by D = (0, -1.2), a strand at rest of
+ * weight W_HOLD. On the line H_yy = W_HOLD - 0.4 = -0.01 (exact) but
+ * W_HOLD (convexified), so the convex model converges onto the saddle and
+ * leaves it only by a factor 1 + 0.01 / W_HOLD a step. A and B are also
+ * joined by a strand of weight W_LOADED stretched from 1.2 to 2, which
+ * moves nothing but holds most of the energy, as the loaded part of a
+ * large sample does: the energy the saddle's neighbourhood releases per
+ * step is then below 1e3 round-offs. Started off centre, far from
+ * convergence (so the convexified Hessian is used), the solve must find
+ * the convex model stalled and go on with the exact Hessian, whose shifted
+ * step leaves the saddle, to the minimum (0, sqrt(L^2 - 1)), L = 2.4 / (2 +
+ * W_HOLD): there the compressed pair's push 2 (L - 1.2) y / L balances D's
+ * pull W_HOLD y. Without that the convex model creeps off the saddle: 63
+ * iterations. */
+#define W_HOLD   0.39
+#define W_LOADED 1e4
+
+static void test_convex_stall(void **state) {
+    (void)state;
+    const double X[] = {-1.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, -BUCKLE_L0};
+    const uint8_t role[] = {NF_NODE_BOTTOM, NF_NODE_BOTTOM, 0, NF_NODE_BOTTOM};
+    const int64_t ends[] = {0, 2, 2, 1, 2, 3, 0, 1};
+    nf_network *net = small_network(4, X, role, 4, ends, BUCKLE_L0);
+    net->weight[2] = W_HOLD;
+    net->weight[3] = W_LOADED;
+    fixture f;
+    setup(&f, linear_law(BUCKLE_L0), net, 1.0);
+    f.x[4] = 0.3, f.x[5] = 1e-6;
+    nf_newton_params p = params();
+    solve(&f, &p);
+    assert_int_equal(f.rep.reason, NF_NEWTON_CONVERGED);
+    const double L = 2.0 * BUCKLE_L0 / (2.0 + W_HOLD);
+    const double y_min = sqrt(L * L - 1.0);
+    assert_true(fabs(f.x[4]) <= POS_TOL);
+    assert_true(fabs(f.x[5] - y_min) <= POS_TOL);
+    const double U = (L - BUCKLE_L0) * (L - BUCKLE_L0) + 0.5 * W_HOLD * y_min * y_min +
+                     0.5 * W_LOADED * (2.0 - BUCKLE_L0) * (2.0 - BUCKLE_L0);
+    assert_true(fabs(f.rep.energy - U) <= 1e-12 * U);
+    assert_true(f.rep.iterations <= 20);
+    assert_stable(&f);
+    teardown(&f);
+}
+
 /* ---- (5) stiff and soft in series, 1e12 apart -------------------------------
  * A (clamped) - C - D (grip) vertically, rest 1: A-C of weight STIFF, C-D of
  * weight 1. Moving the grip up by PULL_SOFT: C rises by PULL_SOFT/(1 +
@@ -554,6 +600,7 @@ int main(void) {
         cmocka_unit_test(test_roundoff_stop),
         cmocka_unit_test(test_roundoff_stop_measurable),
         cmocka_unit_test(test_convex_hessian),
+        cmocka_unit_test(test_convex_stall),
         cmocka_unit_test(test_tangent_series),
         cmocka_unit_test(test_tangent_tent),
         cmocka_unit_test(test_stiff_soft),

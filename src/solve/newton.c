@@ -98,6 +98,15 @@
 #define MODE_BISECTIONS 6
 #define MODE_ITERATIONS 30
 #define MODE_FIRST_FALL 1e3
+/* The convex model has stalled when two iterations in a row lower the
+   energy by less than STALL_FALL (relative: 1e3 round-offs) and the
+   residual by less than half; its saddle is left along its mode if the shift
+   ladder brackets a curvature above STALL_ESCAPE of the mean diagonal
+   (measured: the honeycomb's buckling flanks, 2e-3 - 5e-3; a simple cubic
+   slab's slack columns, 1e-10 - 3e-7, whose escapes cost more than they
+   save; methods.md §4). */
+#define STALL_FALL   (1e3 * ENERGY_ROUNDOFF)
+#define STALL_ESCAPE 1e-4
 
 struct nf_newton {
     nf_system *sys;
@@ -523,6 +532,50 @@ static int leave_saddle(nf_newton *nw, double *x, const nf_newton_params *p,
     return NF_OK;
 }
 
+/* Watching the convexified iterations for a stall: the convex model has
+ * converged onto a stationary point when two iterations in a row lowered
+ * the energy by less than STALL_FALL and the residual by less than half. If
+ * that point is a saddle the convex model cannot see its mode (it leaves it
+ * by a factor 1 + |lambda| / c a step, c the convexified curvature: 30 - 60
+ * iterations on a buckling honeycomb flank); the exact Hessian decides. If
+ * it is positive definite the convex model hid nothing and goes on (the
+ * exact step is taken and counted as a convexified one: without that, the
+ * slack tails of a coarse diamond slab ran out of their budget, 4,390 ->
+ * 29,236 factorisations). */
+typedef struct stall_watch {
+    double g, U; /* the last iteration's residual and energy */
+    int convex;  /* ... whether its Hessian was convexified */
+    int slow;    /* ... and whether it was slow */
+} stall_watch;
+
+static int convex_stalled(stall_watch *w, const iterate *s) {
+    int slow = s->convex && w->convex && w->U - s->U <= STALL_FALL * fabs(s->U) &&
+               s->gmax >= 0.5 * w->g;
+    int stalled = slow && w->slow;
+    w->slow = slow, w->g = s->gmax, w->U = s->U, w->convex = s->convex;
+    return stalled;
+}
+
+/* At a stall whose exact Hessian is indefinite: if the shift ladder has
+ * bracketed a curvature of at least STALL_ESCAPE of the mean diagonal, the
+ * saddle is left along its mode (*moved = 1, counted as an iteration and an
+ * escape); a weaker or unbracketed one is left by the shifted step. */
+static int leave_stall(nf_newton *nw, double *x, const iterate *s, nf_solver_stats *st,
+                       nf_newton_report *rep, int *moved) {
+    *moved = 0;
+    if (nw->failed_shift < STALL_ESCAPE) return NF_OK;
+    double lambda = 0.0;
+    NF_TRY(curvature_escape(nw, x, s->U, s->dscale, nw->failed_shift, s->sigma / s->dscale,
+                            st, &lambda, moved));
+    if (*moved) {
+        st->newton_iterations++;
+        rep->iterations++;
+        rep->escapes++;
+        st->saddle_escapes++;
+    }
+    return NF_OK;
+}
+
 /* The step length t along nw->dx from x: Armijo backtracking on the energy
  * from the longest step the trust region allows; a whole shifted step (near a
  * saddle: a short step along negative curvature) expanded while the energy
@@ -607,6 +660,7 @@ int nf_newton_solve(nf_newton *nw, double *x, const nf_newton_params *p,
     int64_t perturbations = 0; /* escapes by a random perturbation */
     int indefinite_far = 0;    /* the last iteration's Hessian was indefinite while
                                   max|g| > NEAR_CONVERGED * tol_residual */
+    stall_watch watch = {.g = -1.0};
     double g_kept = -1.0; /* residual of x_kept, or < 0: none kept */
     double U_kept = 0.0;  /* energy of x_kept */
     iterate s;
@@ -614,6 +668,8 @@ int nf_newton_solve(nf_newton *nw, double *x, const nf_newton_params *p,
         /* far from convergence after an indefinite Hessian, the convexified
            one (methods.md §4): no shift ladder, no crawl at a large shift */
         NF_TRY(evaluate(nw, x, indefinite_far, p, st, &s));
+        const int stalled = convex_stalled(&watch, &s);
+        if (stalled) NF_TRY(evaluate(nw, x, 0, p, st, &s)); /* the exact one decides */
         rep->residual = s.gmax;
         rep->energy = s.U;
         if (s.gmax > NEAR_CONVERGED * p->tol_residual) rep->iterations_near = it + 1;
@@ -642,7 +698,7 @@ int nf_newton_solve(nf_newton *nw, double *x, const nf_newton_params *p,
            since only that proves a stable minimum */
         s.dscale = ops->diagonal_mean(be);
         if (!(isfinite(s.dscale) && s.dscale > 0)) s.dscale = 1.0; /* unloaded floppy */
-        double start = (!s.convex && sigma > NEUTRAL_SHIFT * s.dscale &&
+        double start = (!s.convex && !stalled && sigma > NEUTRAL_SHIFT * s.dscale &&
                         s.gmax > NEAR_CONVERGED * p->tol_residual)
                            ? 0.1 * sigma
                            : 0.0;
@@ -656,7 +712,21 @@ int nf_newton_solve(nf_newton *nw, double *x, const nf_newton_params *p,
         /* stable: the exact Hessian factorised at the neutral shift */
         s.stable = sigma <= NEUTRAL_SHIFT * s.dscale && !s.convex;
         if (!s.stable) escaping++;
+        if (stalled && !s.stable) {
+            int moved = 0;
+            NF_TRY(leave_stall(nw, x, &s, st, rep, &moved));
+            if (moved) {
+                indefinite_far = 1;
+                continue;
+            }
+        }
         indefinite_far = !s.stable && s.gmax > NEAR_CONVERGED * p->tol_residual;
+        if (stalled && s.stable) {
+            /* no saddle: the convex model goes on, and this iteration
+               counts as one of its own (the budget) */
+            escaping++;
+            indefinite_far = s.gmax > NEAR_CONVERGED * p->tol_residual;
+        }
         measure_step(nw, &s);
         st->newton_iterations++;
         rep->iterations++;
