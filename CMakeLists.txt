@@ -76,7 +76,9 @@ add_library(netfrac_core STATIC
   src/study/identify.c
   src/study/predict.c
   src/study/fit.c
-  src/study/sweep.c
+  src/study/sweep_spec.c
+  src/study/sweep_store.c
+  src/study/sweep_pool.c
   src/study/figures.c
 )
 target_include_directories(netfrac_core PUBLIC include PRIVATE src ${CHOLMOD_INCLUDE_DIR})

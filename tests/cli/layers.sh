@@ -17,7 +17,7 @@ for l in order:
         if f.endswith('.c') or f.endswith('.h'):
             layer_of[('src',l,f)]=l
             if f.endswith('.c'): layer_of[('pub',f[:-2]+'.h')]=l
-extra={'solver.h':'solve','case.h':'protocol','version.h':'base','path.h':'base','clock.h':'base','atomic_file.h':'base','status.h':'base'}
+extra={'solver.h':'solve','sweep.h':'study','case.h':'protocol','version.h':'base','path.h':'base','clock.h':'base','atomic_file.h':'base','status.h':'base'}
 for h,l in extra.items(): layer_of[('pub',h)]=l
 bad=0
 def hdr_layer(inc):
