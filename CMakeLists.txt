@@ -64,7 +64,10 @@ add_library(netfrac_core STATIC
   src/protocol/puretest.c
   src/protocol/decay.c
   # app
+  src/app/config_keys.c
   src/app/config.c
+  src/app/config_validate.c
+  src/app/config_echo.c
   src/app/io.c
   src/app/results.c
   src/app/decay_output.c
