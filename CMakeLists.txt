@@ -49,6 +49,7 @@ add_library(netfrac_core STATIC
   src/geom/lattice3d.c
   src/geom/lattice.c
   src/geom/lattice2d.c
+  src/geom/coarse_tree.c
   src/geom/coarse.c
   src/geom/coarse3d.c
   src/geom/sample.c

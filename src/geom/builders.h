@@ -8,7 +8,8 @@
  *   lattice3d.c     3D crystal frames and cells, tilted cracks, the 3D sample
  *   lattice.c       cells and M at any orientation (lattice.h)
  *   lattice2d.c     the 2D sample
- *   coarse.c        the coarse layout (quadtree, auto) and the 2D coarse sample
+ *   coarse_tree.c   the tree of cells of a 2D coarse layout (coarse_tree.h)
+ *   coarse.c        the coarse layouts (auto, square leaves), the 2D coarse sample
  *   coarse3d.c      the coarse 3D slab
  *   sample.c        nf_lattice_build, nf_coarse_build */
 #ifndef NETFRAC_GEOM_BUILDERS_H
