@@ -70,6 +70,7 @@ add_library(netfrac_core STATIC
   src/app/config_validate.c
   src/app/config_echo.c
   src/app/io.c
+  src/app/outset.c
   src/app/results.c
   src/app/decay_output.c
   src/app/plot.c
