@@ -59,6 +59,7 @@ add_library(netfrac_core STATIC
   src/solve/linsolve.c
   src/solve/backend_cholmod.c
   src/solve/petsc_options.c
+  src/solve/petsc_runtime.c
   src/solve/petsc_backend.c
   src/solve/newton.c
   # protocol

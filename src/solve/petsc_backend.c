@@ -1,7 +1,8 @@
 /* petsc_backend.c - Newton's backend over MPI (backend.h; petsc_backend.h;
  * doc/cluster.md). The nonlinear method is newton.c's; this file holds
- * PETSc's data layout, the partition, the options, the Mat/KSP/PC set-up
- * and MUMPS's inertia.
+ * PETSc's data layout, the partition, the default options, the Mat/KSP/PC
+ * set-up and MUMPS's inertia; PETSc's runtime (the command line's options,
+ * the ranks, initialisation) is petsc_runtime.c.
  *
  * Layout. Every rank holds the network, the nf_system (dof map, strand
  * terms) and, from newton.c, the whole coordinate array x. The node graph
@@ -40,40 +41,12 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "netfrac/status.h"
 #include "solve/backend.h"
 #include "solve/petsc_options.h"
-#include "netfrac/status.h"
-
-static char cli_options[4096]; /* PETSc options taken from the command line */
-static int cli_overflow;       /* 1: they did not fit cli_options (refused) */
-
-static int env_int(const char *const *names, int fallback) {
-    for (int i = 0; names[i]; i++) {
-        const char *v = getenv(names[i]);
-        if (v && v[0]) return atoi(v);
-    }
-    return fallback;
-}
-static const char *const rank_env[] = {"OMPI_COMM_WORLD_RANK", "PMIX_RANK", "PMI_RANK",
-                                       "SLURM_PROCID", NULL};
-static const char *const size_env[] = {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "SLURM_NTASKS",
-                                       NULL};
 
 #ifndef NF_HAVE_PETSC
 
-int nf_petsc_available(void) {
-    return 0;
-}
-void nf_petsc_take_options(int *argc, char **argv) {
-    (void)argc, (void)argv, (void)cli_options;
-}
-int nf_petsc_rank(void) {
-    return env_int(rank_env, 0);
-}
-int nf_petsc_size(void) {
-    return env_int(size_env, 1);
-}
-void nf_petsc_finalize(void) {}
 int nf_backend_petsc(nf_system *sys, const nf_solver_params *sp, nf_backend *out) {
     out->ops = NULL, out->ctx = NULL;
     return nf_error(NF_EINVAL,
@@ -84,8 +57,6 @@ int nf_backend_petsc(nf_system *sys, const nf_solver_params *sp, nf_backend *out
 #else /* NF_HAVE_PETSC */
 
 #include <petscksp.h>
-
-static int we_initialised; /* this process called PetscInitialize */
 
 typedef struct nf_petsc {
     nf_system *sys;
@@ -123,116 +94,6 @@ static void petsc_destroy(nf_petsc **ps);
             goto done;                                                                   \
         }                                                                                \
     } while (0)
-
-int nf_petsc_available(void) {
-    return 1;
-}
-
-/* PETSc option families a user may pass on the command line. */
-static int is_petsc_option(const char *a) {
-    static const char *const prefix[] = {"-ksp_",   "-pc_",     "-mat_", "-mg_",
-                                         "-sub_",   "-log_",    "-info", "-options_",
-                                         "-malloc", "-memory_", NULL};
-    if (a[0] != '-' || a[1] == '-') return 0;
-    for (int i = 0; prefix[i]; i++)
-        if (!strncmp(a, prefix[i], strlen(prefix[i]))) return 1;
-    return 0;
-}
-
-/* A value follows unless the next word is another option (numbers count as
- * values: -ksp_rtol -1 is not a thing, but 1e-12 is). */
-static int is_value(const char *a) {
-    if (!a) return 0;
-    size_t n = strlen(a);
-    if (n > 4 && !strcmp(a + n - 4, ".ini")) return 0; /* the case file */
-    if (a[0] != '-') return 1;
-    return (a[1] >= '0' && a[1] <= '9') || a[1] == '.';
-}
-
-void nf_petsc_take_options(int *argc, char **argv) {
-    int w = 0;
-    size_t used = strlen(cli_options);
-    for (int i = 0; i < *argc; i++) {
-        if (!is_petsc_option(argv[i])) {
-            argv[w++] = argv[i];
-            continue;
-        }
-        int take = 1 + (i + 1 < *argc && is_value(argv[i + 1]));
-        for (int k = 0; k < take; k++) {
-            size_t len = strlen(argv[i + k]) + 1; /* " word" */
-            if (cli_overflow || used + len >= sizeof cli_options) {
-                cli_overflow = 1; /* refused when PETSc starts, never cut */
-                continue;
-            }
-            snprintf(cli_options + used, sizeof cli_options - used, " %s", argv[i + k]);
-            used += len;
-        }
-        i += take - 1;
-    }
-    *argc = w;
-}
-
-int nf_petsc_rank(void) {
-    PetscBool init = PETSC_FALSE;
-    PetscInitialized(&init);
-    if (init) {
-        int r;
-        MPI_Comm_rank(PETSC_COMM_WORLD, &r);
-        return r;
-    }
-    return env_int(rank_env, 0);
-}
-
-int nf_petsc_size(void) {
-    PetscBool init = PETSC_FALSE;
-    PetscInitialized(&init);
-    if (init) {
-        int s;
-        MPI_Comm_size(PETSC_COMM_WORLD, &s);
-        return s;
-    }
-    return env_int(size_env, 1);
-}
-
-void nf_petsc_finalize(void) {
-    if (we_initialised) PetscFinalize();
-    we_initialised = 0;
-}
-
-/* PetscInitialize with an argv made of the case's petsc_options and the
- * command line's (later words win; -log_view and friends must be there at
- * initialisation). PETSC_OPTIONS is read by PETSc itself. */
-static int initialise(const nf_solver_params *sp) {
-    PetscBool init = PETSC_FALSE;
-    PetscInitialized(&init);
-    if (init) return NF_OK;
-    char why[2560]; /* the case's options were checked at parsing: again, in case */
-    if (nf_petsc_options_check(sp->petsc_options, why, sizeof why) < 0)
-        return nf_error(NF_EINVAL, "solver.petsc_options = '%s': %s", sp->petsc_options,
-                        why);
-    static char words[sizeof cli_options + sizeof sp->petsc_options + 2];
-    static char *args[512];
-    int n = 0;
-    snprintf(words, sizeof words, "%s %s", sp->petsc_options, cli_options);
-    if (cli_overflow)
-        return nf_error(NF_EINVAL, "the PETSc options on the command line are longer than "
-                                   "%zu characters (allowed at most that)",
-                        sizeof cli_options - 1);
-    args[n++] = "netfrac";
-    char *w = strtok(words, " \t");
-    for (; w && n < 511; w = strtok(NULL, " \t"))
-        args[n++] = w;
-    if (w)
-        return nf_error(NF_EINVAL, "solver.petsc_options and the command line's PETSc "
-                                   "options: more than 510 words (allowed at most 510)");
-    args[n] = NULL;
-    int argc = n;
-    char **argv = args;
-    if (PetscInitialize(&argc, &argv, NULL, NULL))
-        return nf_error(NF_ESOLVER, "PETSc could not be initialised (MPI)");
-    we_initialised = 1;
-    return NF_OK;
-}
 
 /* Same value on every rank: rank 0's. */
 static double agree(double v) {
@@ -620,39 +481,11 @@ static void default_options(void) {
     }
 }
 
-int nf_backend_petsc(nf_system *sys, const nf_solver_params *sp, nf_backend *out) {
-    out->ops = NULL, out->ctx = NULL;
-    int rc = initialise(sp);
-    if (rc < 0) return rc;
-    if (sys->n_springs > 0)
-        return nf_error(NF_EINVAL, "solver.backend = petsc does not carry the force "
-                                   "decay's springs (run `netfrac decay` with cholmod)");
-    nf_petsc *ps = calloc(1, sizeof *ps);
-    int *owner = NULL;
-    PetscInt *nnz_d = NULL, *nnz_o = NULL;
-    if (!ps) return nf_error(NF_ENOMEM, "out of memory creating the PETSc backend");
-    ps->sys = sys;
-    MPI_Comm_rank(PETSC_COMM_WORLD, &ps->rank);
-    MPI_Comm_size(PETSC_COMM_WORLD, &ps->size);
+/* Global numbering: rank by rank, nodes in order, free components. */
+static void number_globally(nf_petsc *ps, const int *owner) {
+    const nf_system *sys = ps->sys;
     const nf_network *net = sys->net;
     const int d = sys->dim;
-    const int64_t nF = sys->n_free;
-    if (nF >= PETSC_MAX_INT / 2) {
-        rc = nf_error(NF_EINVAL,
-                      "%lld unknowns: more than this PETSc's 32-bit indices "
-                      "hold (build PETSc with --with-64-bit-indices)",
-                      (long long)nF);
-        goto done;
-    }
-    default_options();
-    owner = malloc(((size_t)net->n_nodes + 1) * sizeof *owner);
-    ps->gidx = malloc(((size_t)nF + 1) * sizeof *ps->gidx);
-    ps->xw = calloc((size_t)sys->n_full + 1, sizeof *ps->xw);
-    if (!owner || !ps->gidx || !ps->xw) goto oom;
-    char method[64];
-    if ((rc = partition_nodes(ps, owner, method, sizeof method)) < 0) goto done;
-
-    /* global numbering: rank by rank, nodes in order, free components */
     PetscInt g = 0;
     for (int r = 0; r < ps->size; r++) {
         if (r == ps->rank) ps->rstart = g;
@@ -665,7 +498,15 @@ int nf_backend_petsc(nf_system *sys, const nf_solver_params *sp, nf_backend *out
         }
         if (r == ps->rank) ps->n_own = g - ps->rstart;
     }
-    /* this rank's strands and the free coordinates they touch */
+}
+
+/* This rank's strands and the free coordinates they touch; the buffers of
+ * one strand's entries. */
+static int own_strands(nf_petsc *ps, const int *owner) {
+    const nf_system *sys = ps->sys;
+    const nf_network *net = sys->net;
+    const int d = sys->dim;
+    const int64_t nF = sys->n_free;
     int64_t n_mine = 0;
     for (int64_t s = 0; s < net->n_strands; s++) {
         int64_t T = sys->term_ptr[s + 1] - sys->term_ptr[s];
@@ -676,7 +517,7 @@ int nf_backend_petsc(nf_system *sys, const nf_solver_params *sp, nf_backend *out
     unsigned char *need = calloc((size_t)nF + 1, 1);
     if (!ps->mine || !need) {
         free(need);
-        goto oom;
+        return nf_error(NF_ENOMEM, "out of memory creating the PETSc backend");
     }
     for (int64_t s = 0; s < net->n_strands; s++) {
         if (owner[sys->term_node[sys->term_ptr[s]]] != ps->rank) continue;
@@ -692,7 +533,7 @@ int nf_backend_petsc(nf_system *sys, const nf_solver_params *sp, nf_backend *out
     ps->need_k = malloc(((size_t)ps->n_need + 1) * sizeof *ps->need_k);
     if (!ps->need_k) {
         free(need);
-        goto oom;
+        return nf_error(NF_ENOMEM, "out of memory creating the PETSc backend");
     }
     for (int64_t k = 0, j = 0; k < nF; k++)
         if (need[k]) ps->need_k[j++] = (PetscInt)k;
@@ -700,18 +541,35 @@ int nf_backend_petsc(nf_system *sys, const nf_solver_params *sp, nf_backend *out
     size_t bw = (size_t)(d * ps->max_terms);
     ps->idx = malloc((bw + 1) * sizeof *ps->idx);
     ps->val = malloc((bw * bw + 1) * sizeof *ps->val);
-    if (!ps->idx || !ps->val) goto oom;
+    if (!ps->idx || !ps->val)
+        return nf_error(NF_ENOMEM, "out of memory creating the PETSc backend");
+    return NF_OK;
+}
 
-    /* vectors and the gather to every rank */
+/* The vectors and the gather to every rank. */
+static int create_vectors(nf_petsc *ps) {
+    const int64_t nF = ps->sys->n_free;
+    int rc = NF_OK;
     PCHK(VecCreateMPI(PETSC_COMM_WORLD, ps->n_own, (PetscInt)nF, &ps->R));
     PCHK(VecDuplicate(ps->R, &ps->Y));
     PCHK(VecSetOption(ps->R, VEC_IGNORE_NEGATIVE_INDICES, PETSC_TRUE)); /* prescribed */
     PCHK(VecScatterCreateToAll(ps->R, &ps->to_all, &ps->xall));
+done:
+    return rc;
+}
 
-    /* the Hessian: preallocated from the serial pattern (upper CSC) */
+/* The Hessian: preallocated from the serial pattern (upper CSC). */
+static int create_hessian(nf_petsc *ps) {
+    const nf_system *sys = ps->sys;
+    const int64_t nF = sys->n_free;
+    PetscInt *nnz_d = NULL, *nnz_o = NULL;
+    int rc = NF_OK;
     nnz_d = calloc((size_t)ps->n_own + 1, sizeof *nnz_d);
     nnz_o = calloc((size_t)ps->n_own + 1, sizeof *nnz_o);
-    if (!nnz_d || !nnz_o) goto oom;
+    if (!nnz_d || !nnz_o) {
+        rc = nf_error(NF_ENOMEM, "out of memory creating the PETSc backend");
+        goto done;
+    }
     const PetscInt r0 = ps->rstart, r1 = ps->rstart + ps->n_own;
     for (int64_t c = 0; c < nF; c++)
         for (int64_t e = sys->Ap[c]; e < sys->Ap[c + 1]; e++) {
@@ -735,8 +593,15 @@ int nf_backend_petsc(nf_system *sys, const nf_solver_params *sp, nf_backend *out
     PCHK(MatSetOption(ps->J, MAT_SYMMETRIC, PETSC_TRUE));
     PCHK(MatSetOption(ps->J, MAT_SYMMETRY_ETERNAL, PETSC_TRUE));
     PCHK(MatSetOption(ps->J, MAT_NEW_NONZERO_ALLOCATION_ERR, PETSC_TRUE));
+done:
+    free(nnz_d);
+    free(nnz_o);
+    return rc;
+}
 
-    /* KSP, PC: the preset, then the options */
+/* KSP, PC: the preset of sp->petsc_solver, then the options. */
+static int create_solver(nf_petsc *ps, const nf_solver_params *sp) {
+    int rc = NF_OK;
     PC pc;
     PCHK(KSPCreate(PETSC_COMM_WORLD, &ps->ksp));
     PCHK(KSPSetOperators(ps->ksp, ps->J, ps->J));
@@ -763,15 +628,50 @@ int nf_backend_petsc(nf_system *sys, const nf_solver_params *sp, nf_backend *out
     PCHK(PetscObjectTypeCompareAny((PetscObject)pc, &isfactor, PCCHOLESKY, PCLU, ""));
     if (isfactor) PCHK(PCFactorGetMatSolverType(pc, &mst));
     ps->direct = isfactor && mst && !strcmp(mst, MATSOLVERMUMPS);
+done:
+    return rc;
+}
+
+int nf_backend_petsc(nf_system *sys, const nf_solver_params *sp, nf_backend *out) {
+    out->ops = NULL, out->ctx = NULL;
+    int rc = nf__petsc_initialise(sp);
+    if (rc < 0) return rc;
+    if (sys->n_springs > 0)
+        return nf_error(NF_EINVAL, "solver.backend = petsc does not carry the force "
+                                   "decay's springs (run `netfrac decay` with cholmod)");
+    nf_petsc *ps = calloc(1, sizeof *ps);
+    int *owner = NULL;
+    if (!ps) return nf_error(NF_ENOMEM, "out of memory creating the PETSc backend");
+    ps->sys = sys;
+    MPI_Comm_rank(PETSC_COMM_WORLD, &ps->rank);
+    MPI_Comm_size(PETSC_COMM_WORLD, &ps->size);
+    const nf_network *net = sys->net;
+    const int64_t nF = sys->n_free;
+    if (nF >= PETSC_MAX_INT / 2) {
+        rc = nf_error(NF_EINVAL,
+                      "%lld unknowns: more than this PETSc's 32-bit indices "
+                      "hold (build PETSc with --with-64-bit-indices)",
+                      (long long)nF);
+        goto done;
+    }
+    default_options();
+    owner = malloc(((size_t)net->n_nodes + 1) * sizeof *owner);
+    ps->gidx = malloc(((size_t)nF + 1) * sizeof *ps->gidx);
+    ps->xw = calloc((size_t)sys->n_full + 1, sizeof *ps->xw);
+    if (!owner || !ps->gidx || !ps->xw) {
+        rc = nf_error(NF_ENOMEM, "out of memory creating the PETSc backend");
+        goto done;
+    }
+    char method[64];
+    if ((rc = partition_nodes(ps, owner, method, sizeof method)) < 0) goto done;
+    number_globally(ps, owner);
+    if ((rc = own_strands(ps, owner)) < 0 || (rc = create_vectors(ps)) < 0 ||
+        (rc = create_hessian(ps)) < 0 || (rc = create_solver(ps, sp)) < 0)
+        goto done;
     out->ops = &petsc_ops, out->ctx = ps;
     ps = NULL;
-    goto done;
-oom:
-    rc = nf_error(NF_ENOMEM, "out of memory creating the PETSc backend");
 done:
     free(owner);
-    free(nnz_d);
-    free(nnz_o);
     petsc_destroy(&ps);
     return rc;
 }

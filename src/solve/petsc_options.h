@@ -16,6 +16,8 @@
 
 #include <stddef.h>
 
+#include "netfrac/solver.h"
+
 /* 0 if every word of text (options separated by blanks, each followed by at most
  * one value) is allowed; otherwise -1 with why (size n) naming the first refused
  * word and what is allowed. */
@@ -24,5 +26,10 @@ int nf_petsc_options_check(const char *text, char *why, size_t n);
 /* The allowed option names as one line ("-ksp_type, -ksp_rtol, ..., -mat_mumps_icntl_N"),
  * for messages and documentation. */
 const char *nf_petsc_options_allowed(void);
+
+/* PetscInitialize once, with the case's petsc_options (sp) and the command
+ * line's (petsc_runtime.c; later words win); NF_OK if PETSc runs already.
+ * Only in a build with PETSc. */
+int nf__petsc_initialise(const nf_solver_params *sp);
 
 #endif
