@@ -40,6 +40,7 @@ add_library(netfrac_core STATIC
   src/base/atomic_file.c
   src/base/memory.c
   # law
+  src/law/mfjc.c
   src/law/strand.c
   src/law/measured.c
   # geom

@@ -1,4 +1,4 @@
-/* mfjc.h - the m-FJC's inner functions (strand.c), private to src/ and its
+/* mfjc.h - the m-FJC's inner functions (mfjc.c), private to src/ and its
  * tests. */
 #ifndef NETFRAC_LAW_MFJC_H
 #define NETFRAC_LAW_MFJC_H
