@@ -447,40 +447,32 @@ static void decade_label(PLINT axis, PLFLT value, char *label, PLINT length,
     snprintf(label, (size_t)length, "10#u%ld#d", lround(value));
 }
 
-static void draw_plot(const void *ctx) {
-    const nf_plot *p = ctx;
+/* The axes of a plot: ranges, tick spacing and subticks, PLplot's box
+ * options for the axes (xopt, yopt) and the grid (gx, gy). */
+typedef struct frame {
     double xr[2], yr[2], xt, yt;
     int xs, ys;
-    axis_range(p, 0, xr);
-    axis_range(p, 1, yr);
-    ticks(p->xscale, xr, &xt, &xs);
-    ticks(p->yscale, yr, &yt, &ys);
-    int64_t nmax = 2;
-    for (int i = 0; i < p->n; i++)
-        if (2 * p->s[i].n + 2 > nmax) nmax = 2 * p->s[i].n + 2;
-    PLFLT *bx = malloc((size_t)nmax * sizeof *bx),
-          *by = malloc((size_t)nmax * sizeof *by);
-    if (!bx || !by) {
-        free(bx), free(by);
-        return; /* nothing drawn: render() reports an empty file or a blank figure */
-    }
     char xopt[16], yopt[16], gx[8], gy[8];
+} frame;
+
+static void frame_of(const nf_plot *p, frame *f) {
+    axis_range(p, 0, f->xr);
+    axis_range(p, 1, f->yr);
+    ticks(p->xscale, f->xr, &f->xt, &f->xs);
+    ticks(p->yscale, f->yr, &f->yt, &f->ys);
     /* log axes: PLplot's "l" labels every decade; over many decades ticks()
      * spaces them and decade_label() writes them ("o": custom labels) */
-    const char *lx = p->xscale != NF_PLOT_LOG ? "" : xt > 0 ? "o" : "l";
-    const char *ly = p->yscale != NF_PLOT_LOG ? "" : yt > 0 ? "o" : "l";
-    snprintf(xopt, sizeof xopt, "bcnst%s", lx);
-    snprintf(yopt, sizeof yopt, "bcnstv%s", ly);
-    snprintf(gx, sizeof gx, "g%s", xt > 0 ? "" : lx);
-    snprintf(gy, sizeof gy, "g%s", yt > 0 ? "" : ly);
-    plslabelfunc(decade_label, NULL);
-    plvpor(0.15, 0.96, 0.13, 0.91);
-    plwind(xr[0], xr[1], yr[0], yr[1]);
-    /* grid */
-    plcol0(C_GRID);
-    plwidth(1.0);
-    plbox(gx, xt, xs, gy, yt, ys);
-    /* areas under everything */
+    const char *lx = p->xscale != NF_PLOT_LOG ? "" : f->xt > 0 ? "o" : "l";
+    const char *ly = p->yscale != NF_PLOT_LOG ? "" : f->yt > 0 ? "o" : "l";
+    snprintf(f->xopt, sizeof f->xopt, "bcnst%s", lx);
+    snprintf(f->yopt, sizeof f->yopt, "bcnstv%s", ly);
+    snprintf(f->gx, sizeof f->gx, "g%s", f->xt > 0 ? "" : lx);
+    snprintf(f->gy, sizeof f->gy, "g%s", f->yt > 0 ? "" : ly);
+}
+
+/* The areas between y and y2, under everything (bx, by: room for 2 n + 2
+ * points of the longest series). */
+static void draw_areas(const nf_plot *p, PLFLT *bx, PLFLT *by) {
     for (int i = 0; i < p->n; i++) {
         const series *s = &p->s[i];
         if (!s->y2) continue;
@@ -499,7 +491,10 @@ static void draw_plot(const void *ctx) {
             plfill((PLINT)m, bx, by);
         }
     }
-    /* series */
+}
+
+/* The lines and markers. */
+static void draw_series(const nf_plot *p, PLFLT *bx, PLFLT *by) {
     for (int i = 0; i < p->n; i++) {
         const series *s = &p->s[i];
         if (s->y2) continue;
@@ -518,10 +513,13 @@ static void draw_plot(const void *ctx) {
             pllsty(1);
         }
     }
-    /* axes, labels */
+}
+
+/* The axes, their labels, the title and the notes. */
+static void draw_labels(const nf_plot *p, const frame *f) {
     plcol0(C_FG);
     plwidth(AXIS_W);
-    plbox(xopt, xt, xs, yopt, yt, ys);
+    plbox(f->xopt, f->xt, f->xs, f->yopt, f->yt, f->ys);
     plmtex("b", 3.0, 0.5, 0.5, p->xlabel);
     plmtex("l", 5.0, 0.5, 0.5, p->ylabel);
     plschr(0.0, CHAR_SCALE * 1.15);
@@ -530,11 +528,14 @@ static void draw_plot(const void *ctx) {
     plschr(0.0, CHAR_SCALE * 0.85);
     for (int i = 0; i < p->n_notes; i++) {
         const note *nt = &p->notes[i];
-        plptex(xr[0] + nt->fx * (xr[1] - xr[0]), yr[0] + nt->fy * (yr[1] - yr[0]), 1.0,
-               0.0, 0.0, nt->text);
+        plptex(f->xr[0] + nt->fx * (f->xr[1] - f->xr[0]),
+               f->yr[0] + nt->fy * (f->yr[1] - f->yr[0]), 1.0, 0.0, 0.0, nt->text);
     }
     plschr(0.0, CHAR_SCALE);
-    /* legend */
+}
+
+/* The legend of the labelled series, top left. */
+static void draw_legend(const nf_plot *p) {
     int nl = 0;
     for (int i = 0; i < p->n; i++)
         if (p->s[i].label) nl++;
@@ -580,6 +581,32 @@ static void draw_plot(const void *ctx) {
         free(opt), free(tcol), free(lcol), free(lsty), free(bcol), free(bpat), free(snum);
         free(scol), free(lw), free(ss), free(bsc), free(blw), free(text), free(sym);
     }
+}
+
+static void draw_plot(const void *ctx) {
+    const nf_plot *p = ctx;
+    frame f;
+    frame_of(p, &f);
+    int64_t nmax = 2;
+    for (int i = 0; i < p->n; i++)
+        if (2 * p->s[i].n + 2 > nmax) nmax = 2 * p->s[i].n + 2;
+    PLFLT *bx = malloc((size_t)nmax * sizeof *bx),
+          *by = malloc((size_t)nmax * sizeof *by);
+    if (!bx || !by) {
+        free(bx), free(by);
+        return; /* nothing drawn: render() reports an empty file or a blank figure */
+    }
+    plslabelfunc(decade_label, NULL);
+    plvpor(0.15, 0.96, 0.13, 0.91);
+    plwind(f.xr[0], f.xr[1], f.yr[0], f.yr[1]);
+    /* grid */
+    plcol0(C_GRID);
+    plwidth(1.0);
+    plbox(f.gx, f.xt, f.xs, f.gy, f.yt, f.ys);
+    draw_areas(p, bx, by);
+    draw_series(p, bx, by);
+    draw_labels(p, &f);
+    draw_legend(p);
     free(bx), free(by);
 }
 

@@ -29,10 +29,10 @@
  *   coarse honeycomb), each joined to its four fcc neighbours in the leaf
  *   (z components +-m a/4). Coarse nodes are fine lattice sites in x-y (the
  *   inner atoms of a coarse leaf, m >= 2, stand on fine fcc columns); bcc
- *   nodes sit at their site's z, diamond nodes all at z = 0 (site_z). A node of a finer leaf at the midpoint of a coarser
- *   leaf's boundary segment (bcc: an edge; diamond: half an edge, between
- *   a corner and the edge midpoint) is a hanging node tied to that segment's
- *   ends. The cells on the crack plane behind the tip are fine
+ *   nodes sit at their site's z, diamond nodes all at z = 0 (site_z). A node of a finer
+ * leaf at the midpoint of a coarser leaf's boundary segment (bcc: an edge; diamond: half
+ * an edge, between a corner and the edge midpoint) is a hanging node tied to that
+ * segment's ends. The cells on the crack plane behind the tip are fine
  *   (nf_coarse_square_leaves), so no coarse cell is cut by the notch: a tie
  *   across it would bridge the crack, and a skipped tie would leave a loose,
  *   floppy node.
@@ -45,9 +45,9 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "base/memory.h"
 #include "geom/builders.h"
 #include "netfrac/coarse.h"
-#include "base/memory.h"
 #include "netfrac/status.h"
 
 #define TOL 1e-9 /* position tolerance / a */
@@ -224,24 +224,32 @@ static int strand_add(strands *T, int64_t a, int64_t b, int level, double dz) {
     return NF_OK;
 }
 
-static int build_cells(const nf_lattice_params *p, const nf_coarse_params *cp,
-                       nf_network **out) {
+/* The slab in units of the cube edge a: its cell fill, height, width and
+ * crack plane (between two atom layers). */
+typedef struct slab {
     cell_fill F;
-    fill_of(p->kind, &F);
-    const int q = F.q;
-    const double a = nf_lattice_cube_edge(p->kind, p->L0);
-    /* units of a: height, width, crack plane between two atom layers */
-    const double s = nf_lattice_layer_spacing(p->kind, p->L0) / a;
-    const double H = s * (double)p->layers, W = p->width_ratio * H;
-    const double y_crack = s * ((double)(p->layers / 2) + 0.5);
+    int q;
+    double a, H, W, y_crack;
+} slab;
+
+static void slab_of(const nf_lattice_params *p, slab *g) {
+    fill_of(p->kind, &g->F);
+    g->q = g->F.q;
+    g->a = nf_lattice_cube_edge(p->kind, p->L0);
+    const double s = nf_lattice_layer_spacing(p->kind, p->L0) / g->a;
+    g->H = s * (double)p->layers, g->W = p->width_ratio * g->H;
+    g->y_crack = s * ((double)(p->layers / 2) + 0.5);
+}
+
+/* The leaves of the square layout over the slab, once the memory they will
+ * take is known to fit: per leaf, bcc 2 nodes (4 shared corners, the centre)
+ * and 8 strands, diamond 8 nodes (corners, edge midpoints, the face centre, 4
+ * inner atoms) and 16 strands; the site grid, 8 bytes a point of the box the
+ * leaves span (the sample and its level-0 sides). */
+static int grow_leaves(const nf_lattice_params *p, const nf_coarse_params *cp,
+                       const slab *g, nf_coarse_leaf **L, int64_t *nL) {
     nf_coarse_params tree = *cp; /* the tree's unit is a; fine_radius is in L0 */
-    tree.fine_radius = cp->fine_radius * p->L0 / a;
-    nf_coarse_leaf *L = NULL;
-    int64_t nL = 0;
-    /* the memory it will take: per leaf, bcc 2 nodes (4 shared corners, the
-       centre) and 8 strands, diamond 8 nodes (corners, edge midpoints, the face
-       centre, 4 inner atoms) and 16 strands; the site grid below, 8 bytes a
-       point of the box the leaves span (the sample and its level-0 sides) */
+    tree.fine_radius = cp->fine_radius * p->L0 / g->a;
     char keys[300];
     snprintf(keys, sizeof keys,
              "network.layers = %lld, network.width_ratio = %g with network.coarse = auto "
@@ -250,7 +258,7 @@ static int build_cells(const nf_lattice_params *p, const nf_coarse_params *cp,
              (long long)p->layers, p->width_ratio, nf_lattice_name(p->kind),
              cp->fine_radius, cp->level_width, (long long)cp->max_level);
     const int bcc = p->kind == NF_LATTICE_BCC;
-    const double grid = 8.0 * ((W + 2) * q + 1) * ((H + 2) * q + 1);
+    const double grid = 8.0 * ((g->W + 2) * g->q + 1) * ((g->H + 2) * g->q + 1);
     const char *what;
     double lim = nf_memory_limit(&what);
     if (grid > lim)
@@ -261,15 +269,13 @@ static int build_cells(const nf_lattice_params *p, const nf_coarse_params *cp,
                         "smaller)",
                         keys, grid / 1e9, lim / 1e9, what);
     const nf_coarse_budget budget = {3, bcc ? 2.0 : 8.0, bcc ? 4.0 : 2.0, grid, keys};
-    NF_TRY(nf_coarse_square_leaves(W, H, cp->tip_fraction * W, y_crack, &tree, &budget,
-                                   &L, &nL));
-    sites S = {0};
-    strands T = {0};
-    nf_network *net = NULL;
-    double *X = NULL;
-    int64_t *master = NULL;
-    int rc = NF_OK;
-    /* the site box */
+    return nf_coarse_square_leaves(g->W, g->H, cp->tip_fraction * g->W, g->y_crack, &tree,
+                                   &budget, L, nL);
+}
+
+/* The site box the leaves span, every site without a node (-1); 0 when out
+ * of memory. */
+static int site_box(sites *S, const nf_coarse_leaf *L, int64_t nL, int q) {
     int64_t Pmin = INT64_MAX, Pmax = INT64_MIN, Qmin = INT64_MAX, Qmax = INT64_MIN;
     for (int64_t k = 0; k < nL; k++) {
         int64_t e = q * (INT64_C(1) << L[k].level); /* leaf edge in grid units */
@@ -278,81 +284,116 @@ static int build_cells(const nf_lattice_params *p, const nf_coarse_params *cp,
         Qmin = L[k].j * e < Qmin ? L[k].j * e : Qmin;
         Qmax = (L[k].j + 1) * e > Qmax ? (L[k].j + 1) * e : Qmax;
     }
-    S.P0 = Pmin, S.Q0 = Qmin, S.nP = Pmax - Pmin + 1, S.nQ = Qmax - Qmin + 1;
-    S.node = malloc((size_t)(S.nP * S.nQ) * sizeof *S.node);
-    if (!S.node) goto oom;
-    for (int64_t k = 0; k < S.nP * S.nQ; k++)
-        S.node[k] = -1;
-    /* nodes: the atoms of the leaves inside the sample */
+    S->P0 = Pmin, S->Q0 = Qmin, S->nP = Pmax - Pmin + 1, S->nQ = Qmax - Qmin + 1;
+    S->node = malloc((size_t)(S->nP * S->nQ) * sizeof *S->node);
+    if (!S->node) return 0;
+    for (int64_t k = 0; k < S->nP * S->nQ; k++)
+        S->node[k] = -1;
+    return 1;
+}
+
+/* Nodes: the atoms of the leaves inside the sample, numbered in a first
+ * pass, placed (*X, size 3 nN) in a second; *master (size 2 nN) all -1. 0 when
+ * out of memory. */
+static int place_nodes(const slab *g, sites *S, const nf_coarse_leaf *L, int64_t nL,
+                       double **X, int64_t **master, int64_t *n_nodes) {
+    const cell_fill *F = &g->F;
+    const int q = g->q;
+    const double a = g->a;
     int64_t nN = 0;
     for (int pass = 0; pass < 2; pass++) {
         for (int64_t k = 0; k < nL; k++) {
             int64_t m = INT64_C(1) << L[k].level, P = q * m * L[k].i, Q = q * m * L[k].j;
-            for (int v = 0; v < F.n_nodes; v++) {
-                int64_t cP = P + m * F.node[v][0], cQ = Q + m * F.node[v][1];
+            for (int v = 0; v < F->n_nodes; v++) {
+                int64_t cP = P + m * F->node[v][0], cQ = Q + m * F->node[v][1];
                 double x = (double)cP / q, y = (double)cQ / q;
-                if (x < -TOL || x > W + TOL || y < -TOL || y > H + TOL) continue;
-                int64_t *n = site(&S, cP, cQ);
+                if (x < -TOL || x > g->W + TOL || y < -TOL || y > g->H + TOL) continue;
+                int64_t *n = site(S, cP, cQ);
                 if (pass == 0) {
                     if (*n < 0) *n = nN++;
                 } else {
-                    X[3 * *n] = x * a, X[3 * *n + 1] = y * a;
-                    X[3 * *n + 2] = site_z(q, cP) * a;
+                    (*X)[3 * *n] = x * a, (*X)[3 * *n + 1] = y * a;
+                    (*X)[3 * *n + 2] = site_z(q, cP) * a;
                 }
             }
         }
         if (pass == 0) {
-            X = calloc(3 * ((size_t)nN + 1), sizeof *X);
-            master = malloc(2 * ((size_t)nN + 1) * sizeof *master);
-            if (!X || !master) goto oom;
+            *X = calloc(3 * ((size_t)nN + 1), sizeof **X);
+            *master = malloc(2 * ((size_t)nN + 1) * sizeof **master);
+            if (!*X || !*master) return 0;
             for (int64_t i = 0; i < 2 * nN; i++)
-                master[i] = -1;
+                (*master)[i] = -1;
         }
     }
-    /* strands of each leaf, and the ties of its boundary segments */
+    *n_nodes = nN;
+    return 1;
+}
+
+/* The strands of each leaf, and the ties of its boundary segments: a
+ * hanging midpoint follows the segment's ends (master), but not across the
+ * notch. 0 when out of memory. */
+static int leaf_strands(const slab *g, const nf_lattice_params *p, sites *S,
+                        const nf_coarse_leaf *L, int64_t nL, strands *T,
+                        int64_t *master) {
+    const cell_fill *F = &g->F;
+    const int q = g->q;
     for (int64_t k = 0; k < nL; k++) {
         int64_t m = INT64_C(1) << L[k].level, P = q * m * L[k].i, Q = q * m * L[k].j;
         int64_t *nd[CELL_MAX_NODES];
-        for (int v = 0; v < F.n_nodes; v++) {
-            nd[v] = site(&S, P + m * F.node[v][0], Q + m * F.node[v][1]);
+        for (int v = 0; v < F->n_nodes; v++) {
+            nd[v] = site(S, P + m * F->node[v][0], Q + m * F->node[v][1]);
             if (nd[v] && *nd[v] < 0) nd[v] = NULL;
         }
-        for (int b = 0; b < F.n_bonds; b++) {
-            int64_t *u = nd[F.bond[b][0]], *w = nd[F.bond[b][1]];
-            if (u && w && strand_add(&T, *u, *w, L[k].level, F.bond_dz[b] * (double)m) < 0)
-                goto oom;
+        for (int b = 0; b < F->n_bonds; b++) {
+            int64_t *u = nd[F->bond[b][0]], *w = nd[F->bond[b][1]];
+            if (u && w &&
+                strand_add(T, *u, *w, L[k].level, F->bond_dz[b] * (double)m) < 0)
+                return 0;
         }
         if (L[k].level == 0) continue;
-        for (int g = 0; g < F.n_segs; g++) {
-            const int *A = F.node[F.seg[g][0]], *B = F.node[F.seg[g][1]];
-            int64_t *ea = nd[F.seg[g][0]], *eb = nd[F.seg[g][1]];
-            int64_t *mid = site(&S, P + m * (A[0] + B[0]) / 2, Q + m * (A[1] + B[1]) / 2);
+        for (int s = 0; s < F->n_segs; s++) {
+            const int *A = F->node[F->seg[s][0]], *B = F->node[F->seg[s][1]];
+            int64_t *ea = nd[F->seg[s][0]], *eb = nd[F->seg[s][1]];
+            int64_t *mid = site(S, P + m * (A[0] + B[0]) / 2, Q + m * (A[1] + B[1]) / 2);
             if (!ea || !eb || !mid || *mid < 0) continue;
             double ya = (double)(Q + m * A[1]) / q, yb = (double)(Q + m * B[1]) / q;
             double xa = (double)(P + m * A[0]) / q;
-            if ((ya - y_crack) * (yb - y_crack) < 0 && xa < p->notch * W)
+            if ((ya - g->y_crack) * (yb - g->y_crack) < 0 && xa < p->notch * g->W)
                 continue; /* across the notch: the midpoint is on a crack face */
             master[2 * *mid] = *ea, master[2 * *mid + 1] = *eb;
         }
     }
-    rc = nf_network_create(3, nN, T.n, &net);
+    return 1;
+}
+
+/* The network of nodes X (with their masters) and strands T: spans and
+ * weights of their level, z offsets, roles, the crack, pruned. */
+static int fill_network(const slab *g, const nf_lattice_params *p, const double *X,
+                        const int64_t *master, int64_t nN, const strands *T,
+                        nf_network **out) {
+    const double a = g->a, W = g->W, H = g->H;
+    nf_network *net = NULL;
+    int rc = nf_network_create(3, nN, T->n, &net);
     if (rc >= 0) rc = nf_network_offsets_alloc(net);
-    if (rc < 0) goto fail;
+    if (rc < 0) {
+        nf_network_destroy(&net);
+        return rc;
+    }
     memcpy(net->X, X, 3 * (size_t)nN * sizeof *X);
     memcpy(net->master, master, 2 * (size_t)nN * sizeof *master);
-    for (int64_t t = 0; t < T.n; t++) {
-        int64_t i = T.ends[2 * t], j = T.ends[2 * t + 1];
-        double m = ldexp(1.0, T.level[t]);
+    for (int64_t t = 0; t < T->n; t++) {
+        int64_t i = T->ends[2 * t], j = T->ends[2 * t + 1];
+        double m = ldexp(1.0, T->level[t]);
         net->ends[2 * t] = i, net->ends[2 * t + 1] = j;
-        net->level[t] = T.level[t];
+        net->level[t] = T->level[t];
         net->span[t] = m, net->weight[t] = m;
         /* the strand vector's z is dz a: offset = dz a - (z_j - z_i) */
-        net->offset[3 * t + 2] = T.dz[t] * a - (X[3 * j + 2] - X[3 * i + 2]);
+        net->offset[3 * t + 2] = T->dz[t] * a - (X[3 * j + 2] - X[3 * i + 2]);
     }
     net->L0 = p->L0;
     net->h0 = H * a, net->w0 = W * a, net->t0 = a;
     net->z_periodic = 1;
-    net->y_crack = y_crack * a;
+    net->y_crack = g->y_crack * a;
     for (int64_t v = 0; v < nN; v++) {
         if (master[2 * v] >= 0) continue; /* hanging nodes follow their masters */
         double x = X[3 * v] / a, y = X[3 * v + 1] / a;
@@ -365,16 +406,32 @@ static int build_cells(const nf_lattice_params *p, const nf_coarse_params *cp,
     }
     nf_lattice_mark_crack(net, p->notch * W * a);
     rc = nf_network_prune(&net);
-    if (rc < 0) goto fail;
+    if (rc < 0) {
+        nf_network_destroy(&net);
+        return rc;
+    }
     *out = net;
-    net = NULL;
-    goto done;
-oom:
-    rc = nf_error(NF_ENOMEM, "out of memory building the coarse-grained %s sample",
-                  nf_lattice_name(p->kind));
-fail:
-    nf_network_destroy(&net);
-done:
+    return rc; /* nf_network_prune's */
+}
+
+static int build_cells(const nf_lattice_params *p, const nf_coarse_params *cp,
+                       nf_network **out) {
+    slab g;
+    slab_of(p, &g);
+    nf_coarse_leaf *L = NULL;
+    int64_t nL = 0;
+    NF_TRY(grow_leaves(p, cp, &g, &L, &nL));
+    sites S = {0};
+    strands T = {0};
+    double *X = NULL;
+    int64_t *master = NULL, nN = 0;
+    int rc;
+    if (!site_box(&S, L, nL, g.q) || !place_nodes(&g, &S, L, nL, &X, &master, &nN) ||
+        !leaf_strands(&g, p, &S, L, nL, &T, master))
+        rc = nf_error(NF_ENOMEM, "out of memory building the coarse-grained %s sample",
+                      nf_lattice_name(p->kind));
+    else
+        rc = fill_network(&g, p, X, master, nN, &T, out);
     free(L), free(S.node), free(T.ends), free(T.level), free(T.dz), free(X), free(master);
     return rc;
 }

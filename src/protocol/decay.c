@@ -39,14 +39,14 @@
 #include "netfrac/lattice.h"
 #include "netfrac/status.h"
 
-#define FIRST_STEP    1e-4   /* first rest-length step / L_f; adapts from there */
-#define FORCE_FLOOR   0.05   /* below this F/f_f the force change is absolute */
-#define REJECT        1.5    /* retry a step whose |dF| exceeds this x the target */
-#define SAFETY        0.8    /* aim the next step at this fraction of the target */
-#define GROW_MAX      2.0    /* largest growth of the step from one step to the next */
-#define SHRINK_MIN    0.1    /* largest shrink of a retried step */
-#define MAX_STEPS     200000 /* a runaway guard, never reached by a sane case */
-#define POSITION_TOL  1e-6   /* / L0: reference positions of images agree to round-off */
+#define FIRST_STEP   1e-4   /* first rest-length step / L_f; adapts from there */
+#define FORCE_FLOOR  0.05   /* below this F/f_f the force change is absolute */
+#define REJECT       1.5    /* retry a step whose |dF| exceeds this x the target */
+#define SAFETY       0.8    /* aim the next step at this fraction of the target */
+#define GROW_MAX     2.0    /* largest growth of the step from one step to the next */
+#define SHRINK_MIN   0.1    /* largest shrink of a retried step */
+#define MAX_STEPS    200000 /* a runaway guard, never reached by a sane case */
+#define POSITION_TOL 1e-6   /* / L0: reference positions of images agree to round-off */
 
 const char *nf_decay_end_name(int end) {
     switch (end) {
@@ -236,6 +236,227 @@ static double spring_energy(const nf_system *sys) {
     return e;
 }
 
+/* The walk along the decay: the springs' state at the last accepted step and
+ * the step of their rest lengths. */
+typedef struct walk {
+    double F, D, F_max;    /* the springs' mean force, mean distance, largest force */
+    double rest;           /* the bridging strand's spring rest length */
+    double dr, dr_prev;    /* the next step of the rest lengths, the last accepted */
+    double dr_min, dr_max; /* the step's bounds [length] */
+    double work_sum;       /* the springs' work per strand so far */
+    double L_f, f_f;       /* the strand's rupture length and force */
+    nf_newton_params np;   /* Newton's tolerances for every state */
+} walk;
+
+/* The working copy of the critical state: its network, system, Newton and
+ * coordinates, the grips at h_c. */
+static int set_up(work *w, const nf_state *critical, const nf_strand *law,
+                  const nf_case *c, nf_decay_result *r) {
+    NF_TRY(nf_network_copy(critical->net, &w->net));
+    NF_TRY(nf_system_create(w->net, law, nf_system_threads(c->solver.threads), &w->sys));
+    NF_TRY(nf_newton_create(w->sys, &w->nw));
+    const size_t bytes = (size_t)w->sys->n_full * sizeof(double);
+    w->x = malloc(bytes), w->x_prev = malloc(bytes), w->x_try = malloc(bytes);
+    if (!w->x || !w->x_prev || !w->x_try)
+        return nf_error(NF_ENOMEM, "out of memory for the force-decay state");
+    memcpy(w->x, critical->x, bytes);
+    r->h = critical->h;
+    nf_system_apply_grip(w->sys, r->h, w->x);
+    return NF_OK;
+}
+
+/* The intact state at h_c (its energy, the bridging strand), then a spring
+ * in place of the bridging strand and of every strand equivalent to it, all
+ * lengthened together (methods.md §6); *u_sum: the stored energy of the
+ * strands replaced. */
+static int attach_springs(work *w, int64_t strand, const nf_strand *law,
+                          const nf_decay_params *p, walk *k, nf_decay_result *r,
+                          double *u_sum) {
+    nf_system *sys = w->sys;
+    nf_system_eval(sys, w->x, NF_EVAL_ENERGY | NF_EVAL_GRADIENT, &r->U_intact);
+    r->node_i = w->net->ends[2 * strand], r->node_j = w->net->ends[2 * strand + 1];
+    r->L_start = sys->L_strand[strand];
+    strand_law_at(w->net, law, strand, r->L_start, &r->f_start, &r->k_strand,
+                  &r->u_start);
+    r->k_spring = p->stiffness * (r->k_strand > 0 ? r->k_strand : k->f_f / k->L_f);
+    k->rest = r->L_start - r->f_start / r->k_spring; /* spring force = f_start */
+    if (!(k->rest > 0))
+        return nf_error(NF_EINVAL,
+                        "decay.stiffness = %g: the spring would need a negative rest "
+                        "length to carry the strand's force (use a stiffer spring, e.g. "
+                        ">= 10)",
+                        p->stiffness);
+    NF_TRY(find_equivalents(w, strand, k->L_f));
+    const int64_t n_eq = w->n_eq;
+    r->n_springs = n_eq;
+    *u_sum = 0.0;
+    for (int64_t q = 0; q < n_eq; q++) {
+        const int64_t s = w->eq[q];
+        double Fq, uq;
+        strand_law_at(w->net, law, s, sys->L_strand[s], &Fq, NULL, &uq);
+        w->k[q] = r->k_spring;
+        w->rest[q] = q == 0 ? k->rest : sys->L_strand[s] - Fq / r->k_spring;
+        *u_sum += uq;
+        w->net->broken[s] = 1;
+    }
+    return nf_system_springs_on(sys, n_eq, w->eq, w->k, w->rest);
+}
+
+/* The first state: the critical one, with the springs; its point of the
+ * curve. r->end is set when it has no equilibrium. */
+static int first_state(work *w, walk *k, nf_decay_result *r, nf_decay_curve *cv) {
+    nf_system *sys = w->sys;
+    const size_t bytes = (size_t)sys->n_full * sizeof(double);
+    nf_newton_report rep;
+    memcpy(w->x_try, w->x, bytes);
+    NF_TRY(nf_newton_solve(w->nw, w->x_try, &k->np, &r->stats, &rep));
+    if (rep.reason != NF_NEWTON_CONVERGED) {
+        r->end = rep.reason == NF_NEWTON_UNSTABLE ? NF_DECAY_NO_STABLE_MINIMUM
+                                                  : NF_DECAY_DIVERGED;
+        snprintf(r->message, sizeof r->message,
+                 "no equilibrium with the spring at the critical state (Newton: %s)",
+                 nf_newton_reason_name(rep.reason));
+        return NF_OK;
+    }
+    double *t = w->x;
+    w->x = w->x_try, w->x_try = t;
+    double spread;
+    spring_state(sys, &k->F, &k->D, &k->F_max, &spread);
+    for (int64_t q = 0; q < w->n_eq; q++)
+        w->F[q] = sys->springs[q].f, w->D[q] = sys->springs[q].L;
+    double stretch = nf_system_stretch_max(sys, NULL, NULL);
+    k->work_sum = 0.0;
+    r->stretch_max_other = stretch;
+    r->D_spread = spread;
+    return curve_push(cv, k->D, k->F, rep.energy - spring_energy(sys), rep.energy,
+                      k->rest, stretch, 0.0, spread);
+}
+
+/* One step of the springs' rest lengths by k->dr: accepted (a point of the
+ * curve, the next step grown or shrunk by the force change), retried
+ * smaller, or the end of the decay (r->end). */
+static int take_step(work *w, walk *k, const nf_decay_params *p, nf_decay_result *r,
+                     nf_decay_curve *cv) {
+    nf_system *sys = w->sys;
+    const size_t bytes = (size_t)sys->n_full * sizeof(double);
+    const int64_t n_eq = w->n_eq;
+    const double L_f = k->L_f, f_f = k->f_f;
+    nf_newton_report rep;
+    if (r->steps >= MAX_STEPS) {
+        r->end = NF_DECAY_DIVERGED;
+        snprintf(r->message, sizeof r->message,
+                 "%d steps without reaching the force tolerance (D = %.6g L_f, F = "
+                 "%.3g f_f)",
+                 MAX_STEPS, k->D / L_f, k->F / f_f);
+        return NF_OK;
+    }
+    /* guess: extrapolate the last two states */
+    memcpy(w->x_try, w->x, bytes);
+    if (k->dr_prev > 0) {
+        double a = k->dr / k->dr_prev;
+        for (int64_t i = 0; i < sys->n_free; i++) {
+            int64_t q = sys->free_coord[i];
+            w->x_try[q] += a * (w->x[q] - w->x_prev[q]);
+        }
+    }
+    for (int64_t q = 0; q < n_eq; q++)
+        nf_system_spring_rest(sys, q, w->rest[q] + k->dr);
+    nf_system_apply_grip(sys, r->h, w->x_try);
+    NF_TRY(nf_newton_solve(w->nw, w->x_try, &k->np, &r->stats, &rep));
+    if (rep.reason != NF_NEWTON_CONVERGED) {
+        r->rejected++;
+        r->stats.step_cuts++;
+        if (k->dr <= k->dr_min) {
+            r->end = rep.reason == NF_NEWTON_UNSTABLE ? NF_DECAY_NO_STABLE_MINIMUM
+                                                      : NF_DECAY_DIVERGED;
+            snprintf(r->message, sizeof r->message,
+                     "no equilibrium at D = %.9g L_f (Newton: %s) with the step cut "
+                     "to decay.step_min = %.3g L_f",
+                     k->D / L_f, nf_newton_reason_name(rep.reason), p->step_min);
+            return NF_OK;
+        }
+        k->dr = fmax(0.5 * k->dr, k->dr_min);
+        return NF_OK;
+    }
+    double F_new, D_new, F_max_new, spread_new, dF = 0.0;
+    spring_state(sys, &F_new, &D_new, &F_max_new, &spread_new);
+    for (int64_t q = 0; q < n_eq; q++)
+        dF = fmax(dF, fabs(sys->springs[q].f - w->F[q]));
+    double target = p->df_max * fmax(fabs(k->F), FORCE_FLOOR * f_f);
+    if (dF > REJECT * target && k->dr > k->dr_min) {
+        r->rejected++;
+        k->dr = fmax(k->dr * fmax(SHRINK_MIN, SAFETY * target / dF), k->dr_min);
+        return NF_OK;
+    }
+    /* accept */
+    double *t = w->x_prev;
+    w->x_prev = w->x, w->x = w->x_try, w->x_try = t;
+    double dW = 0.0; /* the springs' work over the step, trapezoid each */
+    for (int64_t q = 0; q < n_eq; q++) {
+        const nf_spring *sp = sys->springs + q;
+        dW += 0.5 * (sp->f + w->F[q]) * (sp->L - w->D[q]);
+        w->F[q] = sp->f, w->D[q] = sp->L;
+        w->rest[q] += k->dr;
+    }
+    k->work_sum += dW / (double)n_eq; /* per strand */
+    k->rest += k->dr, k->dr_prev = k->dr;
+    k->F = F_new, k->D = D_new, k->F_max = F_max_new;
+    double stretch = nf_system_stretch_max(sys, NULL, NULL);
+    r->stretch_max_other = fmax(r->stretch_max_other, stretch);
+    r->D_spread = fmax(r->D_spread, spread_new);
+    r->steps++;
+    r->stats.load_steps++;
+    NF_TRY(curve_push(cv, k->D, k->F, rep.energy - spring_energy(sys), rep.energy,
+                      k->rest, stretch, k->work_sum, spread_new));
+    if (k->F_max < p->force_tol * f_f) {
+        r->end = NF_DECAY_FORCE_TOL;
+    } else if (k->D >= p->max_distance * L_f) {
+        r->end = NF_DECAY_MAX_DISTANCE;
+        snprintf(r->message, sizeof r->message,
+                 "the ends reached decay.max_distance = %g L_f with F = %.3g f_f > "
+                 "decay.force_tol = %g",
+                 p->max_distance, k->F / f_f, p->force_tol);
+    }
+    double grow = dF > 0 ? SAFETY * target / dF : GROW_MAX;
+    k->dr = fmin(fmax(k->dr * fmin(grow, GROW_MAX), k->dr_min), k->dr_max);
+    return NF_OK;
+}
+
+/* A decay that ended (r->end > 0): the non-local energy and the balance, the
+ * end distance where the force crossed the tolerance, and the cut network
+ * fully relaxed from the last state (U_cut, the direct release). */
+static int summarise(work *w, const walk *k, const nf_decay_params *p, double u_sum,
+                     nf_decay_result *r, const nf_decay_curve *cv) {
+    const int64_t n = cv->n, n_eq = w->n_eq;
+    const double area = k->work_sum, L_f = k->L_f, f_f = k->f_f;
+    r->U_nonlocal = area;
+    r->U_net_drop = (cv->U_net[0] - cv->U_net[n - 1]) / (double)n_eq;
+    r->balance_error = area != 0 ? fabs(r->U_net_drop - area) / fabs(area) : NAN;
+    r->D_last = cv->D[n - 1], r->F_last = cv->F[n - 1];
+    if (r->end == NF_DECAY_FORCE_TOL) {
+        double tol = p->force_tol * f_f, Da = cv->D[n - 1];
+        if (n >= 2) {
+            double Fa = cv->F[n - 2], Fb = cv->F[n - 1];
+            Da = cv->D[n - 2] + (Fa - tol) / (Fa - Fb) * (cv->D[n - 1] - cv->D[n - 2]);
+        }
+        r->end_distance = Da;
+        r->relaxation_length = Da - L_f;
+        snprintf(r->message, sizeof r->message,
+                 "the force fell below %g f_f at D = %.6g L_f after %lld steps",
+                 p->force_tol, Da / L_f, (long long)r->steps);
+    }
+    /* the cut network, fully relaxed from the last state */
+    nf_newton_report rep;
+    nf_system_springs_off(w->sys);
+    memcpy(w->x_try, w->x, (size_t)w->sys->n_full * sizeof(double));
+    NF_TRY(nf_newton_solve(w->nw, w->x_try, &k->np, &r->stats, &rep));
+    if (rep.reason == NF_NEWTON_CONVERGED) {
+        r->U_cut = rep.energy;
+        r->U_release_direct = (r->U_intact - u_sum - r->U_cut) / (double)n_eq;
+    }
+    return NF_OK;
+}
+
 int nf_decay_run(const nf_state *critical, int64_t strand, const nf_strand *law,
                  const nf_case *c, nf_decay_result *r, nf_decay_curve *curve) {
     double t_start = nf_clock();
@@ -243,6 +464,7 @@ int nf_decay_run(const nf_state *critical, int64_t strand, const nf_strand *law,
     nf_decay_curve *cv = curve ? curve : &local;
     cv->n = 0; /* a reused curve keeps its capacity */
     work w = {0};
+    walk k = {0};
     nf_strand_info in;
     int rc;
     memset(r, 0, sizeof *r);
@@ -262,201 +484,23 @@ int nf_decay_run(const nf_state *critical, int64_t strand, const nf_strand *law,
             (long long)strand, (long long)critical->net->n_strands);
     NF_TRY(check_params(&c->decay));
     const nf_decay_params *p = &c->decay;
-    const double L_f = in.L_f, f_f = in.f_f;
-
-    if ((rc = nf_network_copy(critical->net, &w.net)) < 0) goto done;
-    if ((rc = nf_system_create(w.net, law, nf_system_threads(c->solver.threads), &w.sys)) <
-        0)
+    k.L_f = in.L_f, k.f_f = in.f_f;
+    k.np.tol_step = c->solver.newton_tol * in.L0;
+    k.np.tol_residual = c->solver.residual_tol * in.f_f;
+    k.np.max_iter = c->solver.max_newton;
+    k.np.max_escapes = 5;
+    k.np.escape_size = 1e-3 * in.L0;
+    k.np.max_expand = 0.1 * in.L0;
+    double u_sum = 0.0;
+    if ((rc = set_up(&w, critical, law, c, r)) < 0 ||
+        (rc = attach_springs(&w, strand, law, p, &k, r, &u_sum)) < 0 ||
+        (rc = first_state(&w, &k, r, cv)) < 0)
         goto done;
-    if ((rc = nf_newton_create(w.sys, &w.nw)) < 0) goto done;
-    const size_t bytes = (size_t)w.sys->n_full * sizeof(double);
-    w.x = malloc(bytes), w.x_prev = malloc(bytes), w.x_try = malloc(bytes);
-    if (!w.x || !w.x_prev || !w.x_try) {
-        rc = nf_error(NF_ENOMEM, "out of memory for the force-decay state");
-        goto done;
-    }
-    memcpy(w.x, critical->x, bytes);
-    r->h = critical->h;
-    nf_system_apply_grip(w.sys, r->h, w.x);
-
-    /* the intact state at h_c: its energy and the bridging strand */
-    nf_system *sys = w.sys;
-    nf_system_eval(sys, w.x, NF_EVAL_ENERGY | NF_EVAL_GRADIENT, &r->U_intact);
-    r->node_i = w.net->ends[2 * strand], r->node_j = w.net->ends[2 * strand + 1];
-    r->L_start = sys->L_strand[strand];
-    strand_law_at(w.net, law, strand, r->L_start, &r->f_start, &r->k_strand, &r->u_start);
-    r->k_spring = p->stiffness * (r->k_strand > 0 ? r->k_strand : f_f / L_f);
-    double rest = r->L_start - r->f_start / r->k_spring; /* spring force = f_start */
-    if (!(rest > 0)) {
-        rc =
-            nf_error(NF_EINVAL,
-                     "decay.stiffness = %g: the spring would need a negative rest length "
-                     "to carry the strand's force (use a stiffer spring, e.g. >= 10)",
-                     p->stiffness);
-        goto done;
-    }
-    /* every strand equivalent to it gets its own spring, all lengthened
-       together (methods.md §6) */
-    if ((rc = find_equivalents(&w, strand, L_f)) < 0) goto done;
-    const int64_t n_eq = w.n_eq;
-    r->n_springs = n_eq;
-    double u_sum = 0.0; /* the stored energy of the strands replaced */
-    for (int64_t q = 0; q < n_eq; q++) {
-        const int64_t s = w.eq[q];
-        double Fq, uq;
-        strand_law_at(w.net, law, s, sys->L_strand[s], &Fq, NULL, &uq);
-        w.k[q] = r->k_spring;
-        w.rest[q] = q == 0 ? rest : sys->L_strand[s] - Fq / r->k_spring;
-        u_sum += uq;
-        w.net->broken[s] = 1;
-    }
-    if ((rc = nf_system_springs_on(sys, n_eq, w.eq, w.k, w.rest)) < 0) goto done;
-
-    nf_newton_params np;
-    np.tol_step = c->solver.newton_tol * in.L0;
-    np.tol_residual = c->solver.residual_tol * f_f;
-    np.max_iter = c->solver.max_newton;
-    np.max_escapes = 5;
-    np.escape_size = 1e-3 * in.L0;
-    np.max_expand = 0.1 * in.L0;
-    nf_newton_report rep;
-
-    /* the first state: the critical one, with the spring for the strand */
-    memcpy(w.x_try, w.x, bytes);
-    if ((rc = nf_newton_solve(w.nw, w.x_try, &np, &r->stats, &rep)) < 0) goto done;
-    if (rep.reason != NF_NEWTON_CONVERGED) {
-        r->end = rep.reason == NF_NEWTON_UNSTABLE ? NF_DECAY_NO_STABLE_MINIMUM
-                                                  : NF_DECAY_DIVERGED;
-        snprintf(r->message, sizeof r->message,
-                 "no equilibrium with the spring at the critical state (Newton: %s)",
-                 nf_newton_reason_name(rep.reason));
-        goto done;
-    }
-    double *t = w.x;
-    w.x = w.x_try, w.x_try = t;
-    double F, D, F_max, spread;
-    spring_state(sys, &F, &D, &F_max, &spread);
-    for (int64_t q = 0; q < n_eq; q++)
-        w.F[q] = sys->springs[q].f, w.D[q] = sys->springs[q].L;
-    double stretch = nf_system_stretch_max(sys, NULL, NULL), work_sum = 0.0;
-    r->stretch_max_other = stretch;
-    r->D_spread = spread;
-    if ((rc = curve_push(cv, D, F, rep.energy - spring_energy(sys), rep.energy, rest,
-                         stretch, 0.0, spread)) < 0)
-        goto done;
-
-    double dr = FIRST_STEP * L_f, dr_prev = 0.0;
-    const double dr_min = p->step_min * L_f, dr_max = p->step_max * L_f;
-    dr = fmin(fmax(dr, dr_min), dr_max);
-    while (r->end == NF_DECAY_NONE) {
-        if (r->steps >= MAX_STEPS) {
-            r->end = NF_DECAY_DIVERGED;
-            snprintf(r->message, sizeof r->message,
-                     "%d steps without reaching the force tolerance (D = %.6g L_f, F = "
-                     "%.3g f_f)",
-                     MAX_STEPS, D / L_f, F / f_f);
-            break;
-        }
-        /* guess: extrapolate the last two states */
-        memcpy(w.x_try, w.x, bytes);
-        if (dr_prev > 0) {
-            double a = dr / dr_prev;
-            for (int64_t k = 0; k < sys->n_free; k++) {
-                int64_t q = sys->free_coord[k];
-                w.x_try[q] += a * (w.x[q] - w.x_prev[q]);
-            }
-        }
-        for (int64_t q = 0; q < n_eq; q++)
-            nf_system_spring_rest(sys, q, w.rest[q] + dr);
-        nf_system_apply_grip(sys, r->h, w.x_try);
-        if ((rc = nf_newton_solve(w.nw, w.x_try, &np, &r->stats, &rep)) < 0) goto done;
-        if (rep.reason != NF_NEWTON_CONVERGED) {
-            r->rejected++;
-            r->stats.step_cuts++;
-            if (dr <= dr_min) {
-                r->end = rep.reason == NF_NEWTON_UNSTABLE ? NF_DECAY_NO_STABLE_MINIMUM
-                                                          : NF_DECAY_DIVERGED;
-                snprintf(r->message, sizeof r->message,
-                         "no equilibrium at D = %.9g L_f (Newton: %s) with the step cut "
-                         "to decay.step_min = %.3g L_f",
-                         D / L_f, nf_newton_reason_name(rep.reason), p->step_min);
-                break;
-            }
-            dr = fmax(0.5 * dr, dr_min);
-            continue;
-        }
-        double F_new, D_new, F_max_new, spread_new, dF = 0.0;
-        spring_state(sys, &F_new, &D_new, &F_max_new, &spread_new);
-        for (int64_t q = 0; q < n_eq; q++)
-            dF = fmax(dF, fabs(sys->springs[q].f - w.F[q]));
-        double target = p->df_max * fmax(fabs(F), FORCE_FLOOR * f_f);
-        if (dF > REJECT * target && dr > dr_min) {
-            r->rejected++;
-            dr = fmax(dr * fmax(SHRINK_MIN, SAFETY * target / dF), dr_min);
-            continue;
-        }
-        /* accept */
-        t = w.x_prev, w.x_prev = w.x, w.x = w.x_try, w.x_try = t;
-        double dW = 0.0; /* the springs' work over the step, trapezoid each */
-        for (int64_t q = 0; q < n_eq; q++) {
-            const nf_spring *sp = sys->springs + q;
-            dW += 0.5 * (sp->f + w.F[q]) * (sp->L - w.D[q]);
-            w.F[q] = sp->f, w.D[q] = sp->L;
-            w.rest[q] += dr;
-        }
-        work_sum += dW / (double)n_eq; /* per strand */
-        rest += dr, dr_prev = dr;
-        F = F_new, D = D_new, F_max = F_max_new;
-        stretch = nf_system_stretch_max(sys, NULL, NULL);
-        r->stretch_max_other = fmax(r->stretch_max_other, stretch);
-        r->D_spread = fmax(r->D_spread, spread_new);
-        r->steps++;
-        r->stats.load_steps++;
-        if ((rc = curve_push(cv, D, F, rep.energy - spring_energy(sys), rep.energy, rest,
-                             stretch, work_sum, spread_new)) < 0)
-            goto done;
-        if (F_max < p->force_tol * f_f) {
-            r->end = NF_DECAY_FORCE_TOL;
-        } else if (D >= p->max_distance * L_f) {
-            r->end = NF_DECAY_MAX_DISTANCE;
-            snprintf(r->message, sizeof r->message,
-                     "the ends reached decay.max_distance = %g L_f with F = %.3g f_f > "
-                     "decay.force_tol = %g",
-                     p->max_distance, F / f_f, p->force_tol);
-        }
-        double grow = dF > 0 ? SAFETY * target / dF : GROW_MAX;
-        dr = fmin(fmax(dr * fmin(grow, GROW_MAX), dr_min), dr_max);
-    }
-
-    if (r->end > 0) {
-        const int64_t n = cv->n;
-        const double area = work_sum;
-        r->U_nonlocal = area;
-        r->U_net_drop = (cv->U_net[0] - cv->U_net[n - 1]) / (double)n_eq;
-        r->balance_error = area != 0 ? fabs(r->U_net_drop - area) / fabs(area) : NAN;
-        r->D_last = cv->D[n - 1], r->F_last = cv->F[n - 1];
-        if (r->end == NF_DECAY_FORCE_TOL) {
-            double tol = p->force_tol * f_f, Da = cv->D[n - 1];
-            if (n >= 2) {
-                double Fa = cv->F[n - 2], Fb = cv->F[n - 1];
-                Da =
-                    cv->D[n - 2] + (Fa - tol) / (Fa - Fb) * (cv->D[n - 1] - cv->D[n - 2]);
-            }
-            r->end_distance = Da;
-            r->relaxation_length = Da - L_f;
-            snprintf(r->message, sizeof r->message,
-                     "the force fell below %g f_f at D = %.6g L_f after %lld steps",
-                     p->force_tol, Da / L_f, (long long)r->steps);
-        }
-        /* the cut network, fully relaxed from the last state */
-        nf_system_springs_off(sys);
-        memcpy(w.x_try, w.x, bytes);
-        if ((rc = nf_newton_solve(w.nw, w.x_try, &np, &r->stats, &rep)) < 0) goto done;
-        if (rep.reason == NF_NEWTON_CONVERGED) {
-            r->U_cut = rep.energy;
-            r->U_release_direct = (r->U_intact - u_sum - r->U_cut) / (double)n_eq;
-        }
-    }
+    k.dr_min = p->step_min * k.L_f, k.dr_max = p->step_max * k.L_f;
+    k.dr = fmin(fmax(FIRST_STEP * k.L_f, k.dr_min), k.dr_max);
+    while (r->end == NF_DECAY_NONE)
+        if ((rc = take_step(&w, &k, p, r, cv)) < 0) goto done;
+    if (r->end > 0 && (rc = summarise(&w, &k, p, u_sum, r, cv)) < 0) goto done;
     rc = NF_OK;
 done:
     work_free(&w);

@@ -215,15 +215,205 @@ static int regular_or_absent(const char *path) {
     return NF_OK;
 }
 
-int nf_sweep_run(const nf_sweep *sw, const nf_sweep_options *opt, nf_sweep_summary *sum) {
-    char jsonl[NF_PATH_MAX], csv[NF_PATH_MAX], lock[NF_PATH_MAX], cases[NF_PATH_MAX];
+/* The state of a running sweep: its files, its queue and its workers. */
+typedef struct pool {
+    const nf_sweep *sw;
+    const nf_sweep_options *opt;
+    char jsonl[NF_PATH_MAX], csv[NF_PATH_MAX], lock[NF_PATH_MAX];
+    int fd_lock, fd_jsonl, fd_csv; /* -1: not open */
+    nf__sweep_recorded rec;        /* the ids recorded ok: skipped */
+    int64_t *queue, n_queue;       /* case indices to run */
+    worker *w;                     /* size opt->jobs */
+    int running;
+    int handlers; /* 1: on_stop is installed, old_int and old_term kept */
+    struct sigaction old_int, old_term;
+} pool;
+
+/* The output folder claimed for the sweep, its cases folder made, and its
+ * lock taken. On failure nothing is held. */
+static int take_folder(pool *p) {
+    const nf_sweep_options *opt = p->opt;
+    char cases[NF_PATH_MAX];
+    int rc;
+    if (snprintf(cases, sizeof cases, "%s/cases", opt->out_dir) >= (int)sizeof cases)
+        return nf_error(NF_EIO, "output path '%s' too long", opt->out_dir);
+    if (!nf__sweep_join(p->jsonl, sizeof p->jsonl, opt->out_dir, "/results.jsonl") ||
+        !nf__sweep_join(p->csv, sizeof p->csv, opt->out_dir, "/results.csv") ||
+        !nf__sweep_join(p->lock, sizeof p->lock, opt->out_dir, "/.sweep.lock"))
+        return nf_error(NF_EIO, "output path '%s' too long", opt->out_dir);
+    nf_io_set own; /* a folder of other files is refused; the manifest stays */
+    NF_TRY(nf_io_set_claim(&own, opt->out_dir, "sweep"));
+    NF_TRY(nf_io_mkdir_p(cases));
+    if ((rc = regular_or_absent(p->lock)) < 0) return rc;
+    p->fd_lock = open(p->lock, O_RDWR | O_CREAT | O_NOFOLLOW | O_CLOEXEC, 0644);
+    if (p->fd_lock < 0)
+        return nf_error(NF_EIO, "cannot create '%s': %s", p->lock, strerror(errno));
+    if (flock(p->fd_lock, LOCK_EX | LOCK_NB) != 0) {
+        close(p->fd_lock);
+        p->fd_lock = -1;
+        return nf_error(NF_EIO, "another sweep is running in '%s' (lock '%s' is held)",
+                        opt->out_dir, p->lock);
+    }
+    return NF_OK;
+}
+
+/* The records read back (results.csv rebuilt) and both files opened for
+ * appending; the results are written only to regular files, never through a
+ * link. */
+static int open_records(pool *p, nf_sweep_summary *sum) {
+    int rc;
+    if ((rc = regular_or_absent(p->jsonl)) < 0 || (rc = regular_or_absent(p->csv)) < 0)
+        return rc;
+    rc = nf__sweep_load_records(p->sw, p->jsonl, p->csv, &p->rec, &sum->ignored_lines,
+                                &sum->retried);
+    if (rc < 0) return rc;
+    p->fd_jsonl =
+        open(p->jsonl, O_WRONLY | O_APPEND | O_CREAT | O_NOFOLLOW | O_CLOEXEC, 0644);
+    p->fd_csv =
+        open(p->csv, O_WRONLY | O_APPEND | O_CREAT | O_NOFOLLOW | O_CLOEXEC, 0644);
+    if (p->fd_jsonl < 0 || p->fd_csv < 0)
+        return nf_error(NF_EIO, "cannot open '%s' for appending: %s",
+                        p->fd_jsonl < 0 ? p->jsonl : p->csv, strerror(errno));
+    return NF_OK;
+}
+
+/* The queue: the first occurrence of every id not yet recorded; the counts
+ * of duplicates and skipped cases; the worker slots. */
+static int make_queue(pool *p, nf_sweep_summary *sum) {
+    const nf_sweep *sw = p->sw;
+    p->queue = malloc((size_t)sw->n_cases * sizeof *p->queue);
+    p->w = calloc((size_t)p->opt->jobs, sizeof *p->w);
+    int64_t *order = malloc((size_t)sw->n_cases * sizeof *order);
+    unsigned char *first = calloc((size_t)sw->n_cases, 1);
+    if (!p->queue || !p->w || !order || !first) {
+        free(order), free(first);
+        return nf_error(NF_ENOMEM, "sweep: out of memory");
+    }
+    for (int64_t i = 0; i < sw->n_cases; i++)
+        order[i] = i;
+    qsort_r(order, (size_t)sw->n_cases, sizeof *order, cmp_index_by_id, (void *)sw);
+    for (int64_t j = 0; j < sw->n_cases; j++) /* sorted by (id, index) */
+        if (j == 0 || strcmp(sw->ids[order[j]], sw->ids[order[j - 1]]))
+            first[order[j]] = 1;
+    sum->total = sw->n_unique;
+    for (int64_t i = 0; i < sw->n_cases; i++) {
+        if (!first[i])
+            sum->duplicates++;
+        else if (nf__sweep_is_recorded(&p->rec, sw->ids[i]))
+            sum->skipped++;
+        else
+            p->queue[p->n_queue++] = i;
+    }
+    free(order), free(first);
+    return NF_OK;
+}
+
+/* Stop on SIGINT / SIGTERM: no SA_RESTART, so waitpid() returns EINTR. */
+static void catch_stop(pool *p) {
+    struct sigaction sa;
+    stop_signal = 0;
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = on_stop;
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGINT, &sa, &p->old_int);
+    sigaction(SIGTERM, &sa, &p->old_term);
+    p->handlers = 1;
+}
+
+/* Keep up to jobs workers busy until the queue is done or a stop signal
+ * came; record each finished case and report progress. */
+static int run_queue(pool *p, nf_sweep_summary *sum, double t0) {
+    const nf_sweep *sw = p->sw;
+    const nf_sweep_options *opt = p->opt;
     char outcome[64];
-    nf__sweep_recorded rec = {0};
-    int64_t *queue = NULL, n_queue = 0, next = 0;
-    worker *w = NULL;
-    int fd_lock = -1, fd_jsonl = -1, fd_csv = -1, rc = NF_OK, running = 0;
-    struct sigaction sa, old_int, old_term;
-    int handlers = 0;
+    int64_t next = 0;
+    int rc = NF_OK;
+    nf_sweep_progress pr = {sum->total, sum->skipped, 0, 0, 0.0, -1.0, NULL, NULL};
+    if (opt->progress) opt->progress(opt->ctx, &pr);
+    while ((next < p->n_queue || p->running > 0) && !stop_signal) {
+        while (next < p->n_queue && p->running < opt->jobs && !stop_signal) {
+            int slot = 0;
+            while (p->w[slot].pid)
+                slot++;
+            rc = launch(sw, opt, p->queue[next], &p->w[slot]);
+            if (rc < 0) return rc;
+            next++, p->running++;
+        }
+        int status;
+        pid_t pid = waitpid(-1, &status, 0);
+        if (pid < 0) {
+            if (errno == EINTR) continue;
+            return nf_error(NF_EINTERNAL, "sweep: waitpid: %s", strerror(errno));
+        }
+        int slot = -1;
+        for (int j = 0; j < opt->jobs; j++)
+            if (p->w[j].pid == pid) slot = j;
+        if (slot < 0) continue; /* not ours */
+        if (stop_signal) {      /* a Ctrl-C reaches the workers too: not a result */
+            p->w[slot].pid = 0;
+            p->running--;
+            break;
+        }
+        int failed = 0;
+        rc = finish(sw, opt, &p->w[slot], status, p->fd_jsonl, p->fd_csv, p->jsonl,
+                    p->csv, &failed, outcome, sizeof outcome);
+        p->w[slot].pid = 0;
+        p->running--;
+        if (rc < 0) return rc;
+        sum->run++;
+        if (failed)
+            sum->failed++;
+        else
+            sum->ok++;
+        pr.recorded = sum->skipped + sum->run;
+        pr.failed = sum->failed;
+        pr.running = p->running;
+        pr.elapsed_s = nf_clock() - t0;
+        pr.eta_s = pr.elapsed_s / (double)sum->run * (double)(p->n_queue - sum->run);
+        pr.id = sw->ids[p->w[slot].index];
+        pr.outcome = outcome;
+        if (opt->progress) opt->progress(opt->ctx, &pr);
+    }
+    if (stop_signal) sum->interrupted = 1;
+    return rc;
+}
+
+/* The end of a sweep, whatever stopped it: the workers still running are
+ * stopped (interrupt or error; nothing recorded), the handlers restored, the
+ * files closed; a sweep that ended drops the failure lines its reruns
+ * superseded (each case one final line), under the lock, which then goes. */
+static int close_pool(pool *p, nf_sweep_summary *sum, int rc) {
+    const int jobs = p->opt->jobs;
+    if (p->w)
+        for (int j = 0; j < jobs; j++)
+            if (p->w[j].pid) kill(p->w[j].pid, SIGTERM);
+    if (p->w)
+        for (int j = 0; j < jobs; j++)
+            if (p->w[j].pid) {
+                while (waitpid(p->w[j].pid, NULL, 0) < 0 && errno == EINTR) {
+                }
+                p->w[j].pid = 0;
+            }
+    if (p->handlers) {
+        sigaction(SIGINT, &p->old_int, NULL);
+        sigaction(SIGTERM, &p->old_term, NULL);
+    }
+    if (p->fd_jsonl >= 0) close(p->fd_jsonl);
+    if (p->fd_csv >= 0) close(p->fd_csv);
+    if (rc >= 0 && !sum->interrupted && sum->retried > 0) {
+        nf__sweep_recorded again = {0};
+        int64_t ign = 0, re = 0;
+        rc = nf__sweep_load_records(p->sw, p->jsonl, p->csv, &again, &ign, &re);
+        free(again.ids);
+    }
+    if (p->fd_lock >= 0) close(p->fd_lock); /* releases the lock */
+    free(p->rec.ids);
+    free(p->queue);
+    free(p->w);
+    return rc;
+}
+
+int nf_sweep_run(const nf_sweep *sw, const nf_sweep_options *opt, nf_sweep_summary *sum) {
     double t0 = nf_clock();
     memset(sum, 0, sizeof *sum);
     if (opt->jobs < 1)
@@ -239,148 +429,15 @@ int nf_sweep_run(const nf_sweep *sw, const nf_sweep_options *opt, nf_sweep_summa
         safe_opt.out_dir = safe_out;
         opt = &safe_opt;
     }
-    if (snprintf(cases, sizeof cases, "%s/cases", opt->out_dir) >= (int)sizeof cases)
-        return nf_error(NF_EIO, "output path '%s' too long", opt->out_dir);
-    if (!nf__sweep_join(jsonl, sizeof jsonl, opt->out_dir, "/results.jsonl") ||
-        !nf__sweep_join(csv, sizeof csv, opt->out_dir, "/results.csv") ||
-        !nf__sweep_join(lock, sizeof lock, opt->out_dir, "/.sweep.lock"))
-        return nf_error(NF_EIO, "output path '%s' too long", opt->out_dir);
-    nf_io_set own; /* a folder of other files is refused; the manifest stays */
-    NF_TRY(nf_io_set_claim(&own, opt->out_dir, "sweep"));
-    NF_TRY(nf_io_mkdir_p(cases));
-    if ((rc = regular_or_absent(lock)) < 0) return rc;
-    fd_lock = open(lock, O_RDWR | O_CREAT | O_NOFOLLOW | O_CLOEXEC, 0644);
-    if (fd_lock < 0)
-        return nf_error(NF_EIO, "cannot create '%s': %s", lock, strerror(errno));
-    if (flock(fd_lock, LOCK_EX | LOCK_NB) != 0) {
-        close(fd_lock);
-        return nf_error(NF_EIO, "another sweep is running in '%s' (lock '%s' is held)",
-                        opt->out_dir, lock);
+    pool p = {.sw = sw, .opt = opt, .fd_lock = -1, .fd_jsonl = -1, .fd_csv = -1};
+    NF_TRY(take_folder(&p));
+    int rc = open_records(&p, sum);
+    if (rc >= 0) rc = make_queue(&p, sum);
+    if (rc >= 0) {
+        catch_stop(&p);
+        rc = run_queue(&p, sum, t0);
     }
-    /* the results are written only to regular files, never through a link */
-    if ((rc = regular_or_absent(jsonl)) < 0 || (rc = regular_or_absent(csv)) < 0)
-        goto done;
-    rc = nf__sweep_load_records(sw, jsonl, csv, &rec, &sum->ignored_lines, &sum->retried);
-    if (rc < 0) goto done;
-    fd_jsonl = open(jsonl, O_WRONLY | O_APPEND | O_CREAT | O_NOFOLLOW | O_CLOEXEC, 0644);
-    fd_csv = open(csv, O_WRONLY | O_APPEND | O_CREAT | O_NOFOLLOW | O_CLOEXEC, 0644);
-    if (fd_jsonl < 0 || fd_csv < 0) {
-        rc = nf_error(NF_EIO, "cannot open '%s' for appending: %s",
-                      fd_jsonl < 0 ? jsonl : csv, strerror(errno));
-        goto done;
-    }
-    /* the queue: the first occurrence of every id not yet recorded */
-    queue = malloc((size_t)sw->n_cases * sizeof *queue);
-    w = calloc((size_t)opt->jobs, sizeof *w);
-    int64_t *order = malloc((size_t)sw->n_cases * sizeof *order);
-    unsigned char *first = calloc((size_t)sw->n_cases, 1);
-    if (!queue || !w || !order || !first) {
-        free(order), free(first);
-        rc = nf_error(NF_ENOMEM, "sweep: out of memory");
-        goto done;
-    }
-    for (int64_t i = 0; i < sw->n_cases; i++)
-        order[i] = i;
-    qsort_r(order, (size_t)sw->n_cases, sizeof *order, cmp_index_by_id, (void *)sw);
-    for (int64_t j = 0; j < sw->n_cases; j++) /* sorted by (id, index) */
-        if (j == 0 || strcmp(sw->ids[order[j]], sw->ids[order[j - 1]]))
-            first[order[j]] = 1;
-    sum->total = sw->n_unique;
-    for (int64_t i = 0; i < sw->n_cases; i++) {
-        if (!first[i])
-            sum->duplicates++;
-        else if (nf__sweep_is_recorded(&rec, sw->ids[i]))
-            sum->skipped++;
-        else
-            queue[n_queue++] = i;
-    }
-    free(order), free(first);
-    /* stop on SIGINT / SIGTERM: no SA_RESTART, so waitpid() returns EINTR */
-    stop_signal = 0;
-    memset(&sa, 0, sizeof sa);
-    sa.sa_handler = on_stop;
-    sigemptyset(&sa.sa_mask);
-    sigaction(SIGINT, &sa, &old_int);
-    sigaction(SIGTERM, &sa, &old_term);
-    handlers = 1;
-    nf_sweep_progress pr = {sum->total, sum->skipped, 0, 0, 0.0, -1.0, NULL, NULL};
-    if (opt->progress) opt->progress(opt->ctx, &pr);
-    while ((next < n_queue || running > 0) && !stop_signal) {
-        while (next < n_queue && running < opt->jobs && !stop_signal) {
-            int slot = 0;
-            while (w[slot].pid)
-                slot++;
-            rc = launch(sw, opt, queue[next], &w[slot]);
-            if (rc < 0) goto done;
-            next++, running++;
-        }
-        int status;
-        pid_t pid = waitpid(-1, &status, 0);
-        if (pid < 0) {
-            if (errno == EINTR) continue;
-            rc = nf_error(NF_EINTERNAL, "sweep: waitpid: %s", strerror(errno));
-            goto done;
-        }
-        int slot = -1;
-        for (int j = 0; j < opt->jobs; j++)
-            if (w[j].pid == pid) slot = j;
-        if (slot < 0) continue; /* not ours */
-        if (stop_signal) {      /* a Ctrl-C reaches the workers too: not a result */
-            w[slot].pid = 0;
-            running--;
-            break;
-        }
-        int failed = 0;
-        rc = finish(sw, opt, &w[slot], status, fd_jsonl, fd_csv, jsonl, csv, &failed,
-                    outcome, sizeof outcome);
-        w[slot].pid = 0;
-        running--;
-        if (rc < 0) goto done;
-        sum->run++;
-        if (failed)
-            sum->failed++;
-        else
-            sum->ok++;
-        pr.recorded = sum->skipped + sum->run;
-        pr.failed = sum->failed;
-        pr.running = running;
-        pr.elapsed_s = nf_clock() - t0;
-        pr.eta_s = pr.elapsed_s / (double)sum->run * (double)(n_queue - sum->run);
-        pr.id = sw->ids[w[slot].index];
-        pr.outcome = outcome;
-        if (opt->progress) opt->progress(opt->ctx, &pr);
-    }
-    if (stop_signal) sum->interrupted = 1;
-done:
-    /* stop the workers still running (interrupt or error); nothing recorded */
-    if (w)
-        for (int j = 0; j < opt->jobs; j++)
-            if (w[j].pid) kill(w[j].pid, SIGTERM);
-    if (w)
-        for (int j = 0; j < opt->jobs; j++)
-            if (w[j].pid) {
-                while (waitpid(w[j].pid, NULL, 0) < 0 && errno == EINTR) {
-                }
-                w[j].pid = 0;
-            }
-    if (handlers) {
-        sigaction(SIGINT, &old_int, NULL);
-        sigaction(SIGTERM, &old_term, NULL);
-    }
-    if (fd_jsonl >= 0) close(fd_jsonl);
-    if (fd_csv >= 0) close(fd_csv);
-    /* a sweep that ended: the failure lines its reruns superseded go (each
-       case one final line), under the lock */
-    if (rc >= 0 && !sum->interrupted && sum->retried > 0) {
-        nf__sweep_recorded again = {0};
-        int64_t ign = 0, re = 0;
-        rc = nf__sweep_load_records(sw, jsonl, csv, &again, &ign, &re);
-        free(again.ids);
-    }
-    if (fd_lock >= 0) close(fd_lock); /* releases the lock */
-    free(rec.ids);
-    free(queue);
-    free(w);
+    rc = close_pool(&p, sum, rc);
     sum->wall_time_s = nf_clock() - t0;
     return rc;
 }

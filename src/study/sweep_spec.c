@@ -353,58 +353,38 @@ int nf__sweep_cmp_id(const void *a, const void *b) {
     return strcmp((const char *)a, (const char *)b);
 }
 
-int nf_sweep_read(const char *path, nf_sweep **out) {
-    char dir[NF_PATH_MAX], absdir[PATH_MAX], msg[2048], label[1024];
-    char *buf = NULL;
-    int rc = NF_OK;
-    *out = NULL;
-    nf_sweep *sw = calloc(1, sizeof *sw);
-    FILE *fp = fopen(path, "rb");
-    if (!sw) {
-        if (fp) fclose(fp);
-        return nf_error(NF_ENOMEM, "reading sweep file '%s': out of memory", path);
-    }
-    if (!fp) {
-        free(sw);
-        return nf_error(NF_EIO, "cannot open sweep file '%s': %s", path, strerror(errno));
-    }
-    snprintf(sw->path, sizeof sw->path, "%s", path);
-    buf = malloc(SWEEP_FILE_MAX + 1);
-    if (!buf) {
-        rc = nf_error(NF_ENOMEM, "reading sweep file '%s': out of memory", path);
-        goto done;
-    }
-    size_t n = fread(buf, 1, SWEEP_FILE_MAX + 1, fp);
-    if (ferror(fp)) {
-        rc = nf_error(NF_EIO, "cannot read sweep file '%s': %s", path, strerror(errno));
-        goto done;
-    }
-    if (n > SWEEP_FILE_MAX) {
-        rc = nf_error(NF_EINVAL, "sweep file '%s': larger than %d bytes", path,
-                      SWEEP_FILE_MAX);
-        goto done;
-    }
-    buf[n] = '\0'; /* terminate first, then look for an embedded NUL */
-    size_t len = strlen(buf);
-    if (len != n) {
-        rc = nf_error(NF_EINVAL,
-                      "sweep file '%s': NUL byte at offset %zu (not a text file)", path,
-                      len);
-        goto done;
-    }
-    if ((rc = nf_ini_check_lines(buf, path,
-                                 "use lin()/log() ranges or split the sweep")) < 0)
-        goto done;
+/* The sweep file read whole into *buf (NUL-terminated, malloc'd): a text file
+ * of at most SWEEP_FILE_MAX bytes, its lines within inih's limit. */
+static int read_text(const char *path, FILE *fp, char **buf) {
+    *buf = malloc(SWEEP_FILE_MAX + 1);
+    if (!*buf) return nf_error(NF_ENOMEM, "reading sweep file '%s': out of memory", path);
+    size_t n = fread(*buf, 1, SWEEP_FILE_MAX + 1, fp);
+    if (ferror(fp))
+        return nf_error(NF_EIO, "cannot read sweep file '%s': %s", path, strerror(errno));
+    if (n > SWEEP_FILE_MAX)
+        return nf_error(NF_EINVAL, "sweep file '%s': larger than %d bytes", path,
+                        SWEEP_FILE_MAX);
+    (*buf)[n] = '\0'; /* terminate first, then look for an embedded NUL */
+    size_t len = strlen(*buf);
+    if (len != n)
+        return nf_error(NF_EINVAL,
+                        "sweep file '%s': NUL byte at offset %zu (not a text file)", path,
+                        len);
+    return nf_ini_check_lines(*buf, path, "use lin()/log() ranges or split the sweep");
+}
+
+/* The axes and the base assignments of the file's text: INI syntax first,
+ * then every pair (paths relative to the file's folder). */
+static int read_pairs(nf_sweep *sw, const char *path, const char *buf) {
+    char dir[NF_PATH_MAX], absdir[PATH_MAX], msg[2048];
     int err = ini_parse_string(buf, accept_all, NULL);
-    if (err != 0) {
-        rc = err > 0
-                 ? nf_error(NF_EINVAL,
-                            "%s:%d: INI syntax error (expected [section], key = value "
-                            "or a ; comment)",
-                            path, err)
-                 : nf_error(NF_ENOMEM, "reading sweep file '%s': out of memory", path);
-        goto done;
-    }
+    if (err != 0)
+        return err > 0
+                   ? nf_error(NF_EINVAL,
+                              "%s:%d: INI syntax error (expected [section], key = "
+                              "value or a ; comment)",
+                              path, err)
+                   : nf_error(NF_ENOMEM, "reading sweep file '%s': out of memory", path);
     snprintf(dir, sizeof dir, "%s", path);
     char *slash = strrchr(dir, '/');
     if (slash)
@@ -415,41 +395,46 @@ int nf_sweep_read(const char *path, nf_sweep **out) {
     ini_parse_string(buf, on_pair, &x);
     if (x.rc < 0) {
         snprintf(msg, sizeof msg, "%s", nf_error_message());
-        rc = nf_error(x.rc, "sweep file '%s': %s", path, msg);
-        goto done;
+        return nf_error(x.rc, "sweep file '%s': %s", path, msg);
     }
-    if (sw->n_axes == 0) {
-        rc = nf_error(NF_EINVAL,
-                      "sweep file '%s': no [sweep] section with keys to vary (e.g. "
-                      "[sweep] strand.f_f = log(1e-9, 1, 10)); for one case use "
-                      "'netfrac run'",
-                      path);
-        goto done;
-    }
+    if (sw->n_axes == 0)
+        return nf_error(NF_EINVAL,
+                        "sweep file '%s': no [sweep] section with keys to vary (e.g. "
+                        "[sweep] strand.f_f = log(1e-9, 1, 10)); for one case use "
+                        "'netfrac run'",
+                        path);
+    return NF_OK;
+}
+
+/* The base case: the defaults, then the base assignments in file order. */
+static int build_base(nf_sweep *sw, const char *path) {
+    char msg[2048];
     nf_case_default(&sw->base);
     for (int i = 0; i < sw->n_base; i++) {
-        rc = nf_case_set(&sw->base, sw->base_sets[i]);
+        int rc = nf_case_set(&sw->base, sw->base_sets[i]);
         if (rc < 0) {
             snprintf(msg, sizeof msg, "%s", nf_error_message());
-            rc = nf_error(rc, "sweep file '%s': %s", path, msg);
-            goto done;
+            return nf_error(rc, "sweep file '%s': %s", path, msg);
         }
     }
+    return NF_OK;
+}
+
+/* Every case of the product, up front: built, validated, its strand made,
+ * its id computed (sw->ids); sw->n_unique counts the distinct ids. */
+static int check_cases(nf_sweep *sw, const char *path) {
+    char msg[2048], label[1024];
+    int rc = NF_OK;
     sw->n_cases = 1;
     for (int a = 0; a < sw->n_axes; a++) {
-        if (sw->n_cases > NF_SWEEP_MAX_CASES / sw->axes[a].n) {
-            rc = nf_error(NF_EINVAL, "sweep file '%s': more than %d cases", path,
-                          NF_SWEEP_MAX_CASES);
-            goto done;
-        }
+        if (sw->n_cases > NF_SWEEP_MAX_CASES / sw->axes[a].n)
+            return nf_error(NF_EINVAL, "sweep file '%s': more than %d cases", path,
+                            NF_SWEEP_MAX_CASES);
         sw->n_cases *= sw->axes[a].n;
     }
     sw->ids = malloc((size_t)sw->n_cases * sizeof *sw->ids);
-    if (!sw->ids) {
-        rc = nf_error(NF_ENOMEM, "reading sweep file '%s': out of memory", path);
-        goto done;
-    }
-    /* every case, up front */
+    if (!sw->ids)
+        return nf_error(NF_ENOMEM, "reading sweep file '%s': out of memory", path);
     for (int64_t i = 0; i < sw->n_cases; i++) {
         nf_case c;
         nf_strand *s = NULL;
@@ -464,23 +449,40 @@ int nf_sweep_read(const char *path, nf_sweep **out) {
         if (rc < 0) {
             snprintf(msg, sizeof msg, "%s", nf_error_message());
             case_label(sw, i, label, sizeof label);
-            rc = nf_error(rc, "sweep file '%s': case %lld of %lld (%s): %s", path,
-                          (long long)i + 1, (long long)sw->n_cases, label, msg);
-            goto done;
+            return nf_error(rc, "sweep file '%s': case %lld of %lld (%s): %s", path,
+                            (long long)i + 1, (long long)sw->n_cases, label, msg);
         }
     }
     char(*sorted)[NF_SWEEP_ID_LEN + 1] = malloc((size_t)sw->n_cases * sizeof *sorted);
-    if (!sorted) {
-        rc = nf_error(NF_ENOMEM, "reading sweep file '%s': out of memory", path);
-        goto done;
-    }
+    if (!sorted)
+        return nf_error(NF_ENOMEM, "reading sweep file '%s': out of memory", path);
     memcpy(sorted, sw->ids, (size_t)sw->n_cases * sizeof *sorted);
     qsort(sorted, (size_t)sw->n_cases, sizeof *sorted, nf__sweep_cmp_id);
     sw->n_unique = sw->n_cases > 0;
     for (int64_t i = 1; i < sw->n_cases; i++)
         if (strcmp(sorted[i], sorted[i - 1])) sw->n_unique++;
     free(sorted);
-done:
+    return rc;
+}
+
+int nf_sweep_read(const char *path, nf_sweep **out) {
+    char *buf = NULL;
+    int rc = NF_OK;
+    *out = NULL;
+    nf_sweep *sw = calloc(1, sizeof *sw);
+    FILE *fp = fopen(path, "rb");
+    if (!sw) {
+        if (fp) fclose(fp);
+        return nf_error(NF_ENOMEM, "reading sweep file '%s': out of memory", path);
+    }
+    if (!fp) {
+        free(sw);
+        return nf_error(NF_EIO, "cannot open sweep file '%s': %s", path, strerror(errno));
+    }
+    snprintf(sw->path, sizeof sw->path, "%s", path);
+    if ((rc = read_text(path, fp, &buf)) >= 0 && (rc = read_pairs(sw, path, buf)) >= 0 &&
+        (rc = build_base(sw, path)) >= 0)
+        rc = check_cases(sw, path);
     fclose(fp);
     free(buf);
     if (rc < 0)
