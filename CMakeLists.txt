@@ -75,6 +75,7 @@ add_library(netfrac_core STATIC
   src/app/outset.c
   src/app/results.c
   src/app/decay_output.c
+  src/app/plot_device.c
   src/app/plot.c
   src/app/lammps.c
   # study
