@@ -85,33 +85,28 @@ int cmd_decay(int argc, char **argv) {
     const char *dir = "out";
     const cli_opt opts[] = {CLI_OPT_SET, CLI_OPT_OUT(&dir), CLI_OPT_END};
     const cli_spec spec = {"decay", usage_decay, opts, 1, CLI_CASE};
-    cli_args a;
-    nf_case c;
-    nf_strand *s = NULL;
-    nf_puretest_result r;
+    test_run t = {0};
     nf_decay_result dr;
     nf_decay_curve curve = {0};
-    nf_state critical = {0};
-    nf_io_set out = {0};
     progress_ctx pc = progress_start(nf_petsc_rank() != 0);
     int code = EXIT_RESULT;
-    if (!cli_parse(&spec, argc, argv, &a, &code)) goto done;
-    int rc = load_case(a.pos[0], &a, &c);
-    if (rc >= 0) rc = make_strand(&c, &s);
-    if (rc >= 0 && nf_petsc_rank() == 0) rc = nf_io_set_claim(&out, dir, "decay");
-    if (rc >= 0) rc = nf_puretest_run(&c, s, &r, NULL, NULL, &critical, progress, &pc);
+    if (!cli_parse(&spec, argc, argv, &t.a, &code)) goto done;
+    int rc = test_open(&t);
+    if (rc >= 0 && nf_petsc_rank() == 0) rc = nf_io_set_claim(&t.out, dir, "decay");
+    if (rc >= 0)
+        rc = nf_puretest_run(&t.c, t.s, &t.r, NULL, NULL, &t.critical, progress, &pc);
     progress_end(&pc);
     if (rc < 0) {
         code = fail(rc);
         goto done;
     }
-    if (r.outcome != NF_OUTCOME_RUPTURE) {
-        fprintf(stderr, "netfrac: %s: %s%s\n", nf_outcome_name(r.outcome), r.message,
-                r.outcome > 0 ? " (the decay needs a rupture at h_c)" : "");
+    if (t.r.outcome != NF_OUTCOME_RUPTURE) {
+        fprintf(stderr, "netfrac: %s: %s%s\n", nf_outcome_name(t.r.outcome), t.r.message,
+                t.r.outcome > 0 ? " (the decay needs a rupture at h_c)" : "");
         code = EXIT_NO_ANSWER;
         goto done;
     }
-    rc = nf_decay_run(&critical, r.critical_strand, s, &c, &dr, &curve);
+    rc = nf_decay_run(&t.critical, t.r.critical_strand, t.s, &t.c, &dr, &curve);
     if (rc < 0) {
         code = fail(rc);
         goto done;
@@ -121,17 +116,14 @@ int cmd_decay(int argc, char **argv) {
         code = EXIT_NO_ANSWER;
         goto done;
     }
-    if ((rc = nf_decay_write(dir, &c, s, &r, &dr, &curve)) < 0) {
+    if ((rc = nf_decay_write(dir, &t.c, t.s, &t.r, &dr, &curve)) < 0) {
         code = fail(rc);
         goto done;
     }
-    print_decay(&c, s, &r, &dr, dir);
+    print_decay(&t.c, t.s, &t.r, &dr, dir);
     code = EXIT_RESULT;
 done:
-    code = end_out(&out, code);
     nf_decay_curve_free(&curve);
-    nf_state_free(&critical);
-    nf_strand_destroy(&s);
-    cli_args_free(&a);
+    code = test_close(&t, code);
     return code;
 }

@@ -54,42 +54,37 @@ int cmd_export_lammps(int argc, char **argv) {
                                CLI_TAKE};
     const cli_opt opts[] = {CLI_OPT_SET, CLI_OPT_OUT(&dir), CLI_OPT_END};
     const cli_spec spec = {"export-lammps", usage_export_lammps, opts, 1, CLI_CASE};
-    cli_args own, a = {0};
-    nf_case c;
-    nf_strand *s = NULL;
-    nf_puretest_result r;
-    nf_state critical = {0};
-    nf_io_set out = {0};
+    cli_args own;
+    test_run t = {0};
     int code = EXIT_RESULT;
     if (!cli_parse(&own_spec, argc, argv, &own, &code) ||
-        !cli_parse(&spec, own.n_rest, own.rest, &a, &code))
+        !cli_parse(&spec, own.n_rest, own.rest, &t.a, &code))
         goto done;
     o.table_points = table_points;
     int out_given = 0; /* an argument that starts with --out */
     for (int i = 0; i < own.n_rest; i++)
         if (!strncmp(own.rest[i], "--out", 5)) out_given = 1;
     if (!out_given) dir = "lammps";
-    int rc = load_case(a.pos[0], &a, &c);
-    if (rc >= 0) rc = make_strand(&c, &s);
-    if (rc >= 0) rc = nf_io_set_claim(&out, dir, "export-lammps");
+    int rc = test_open(&t);
+    if (rc >= 0) rc = nf_io_set_claim(&t.out, dir, "export-lammps");
     if (rc < 0) {
         code = fail(rc);
         goto done;
     }
-    code = run_critical("export-lammps", &c, s, &r, NULL, NULL, &critical);
+    code = run_critical("export-lammps", &t.c, t.s, &t.r, NULL, NULL, &t.critical);
     if (code) goto done;
-    o.U_ref = nf_lammps_state_energy(&critical, s);
-    rc = nf_lammps_export(dir, &critical, s, &o, c.name);
+    o.U_ref = nf_lammps_state_energy(&t.critical, t.s);
+    rc = nf_lammps_export(dir, &t.critical, t.s, &o, t.c.name);
     if (rc < 0) {
         code = fail(rc);
         goto done;
     }
     int64_t bonds = 0;
-    for (int64_t k = 0; k < critical.net->n_strands; k++)
-        bonds += !critical.net->broken[k];
+    for (int64_t k = 0; k < t.critical.net->n_strands; k++)
+        bonds += !t.critical.net->broken[k];
     printf("netfrac %s: case '%s': the notched sample at h_c = %.8g h0 for LAMMPS\n",
-           NF_VERSION, c.name, r.h_c_over_h0);
-    printf("  atoms, bonds       %lld, %lld\n", (long long)critical.net->n_nodes,
+           NF_VERSION, t.c.name, t.r.h_c_over_h0);
+    printf("  atoms, bonds       %lld, %lld\n", (long long)t.critical.net->n_nodes,
            (long long)bonds);
     printf("  netfrac energy     %.15g  [force*length]\n", o.U_ref);
     printf("  start              %s\n",
@@ -98,10 +93,7 @@ int cmd_export_lammps(int argc, char **argv) {
     printf("run: cd %s && lmp -in in.minimize\n", dir);
     code = EXIT_RESULT;
 done:
-    code = end_out(&out, code);
-    nf_state_free(&critical);
-    nf_strand_destroy(&s);
-    cli_args_free(&a);
+    code = test_close(&t, code);
     cli_args_free(&own);
     return code;
 }

@@ -29,60 +29,50 @@ int cmd_figures(int argc, char **argv) {
     const char *dir = "out";
     const cli_opt opts[] = {CLI_OPT_SET, CLI_OPT_OUT(&dir), CLI_OPT_END};
     const cli_spec spec = {"figures", usage_figures, opts, 1, CLI_CASE};
-    cli_args a;
-    nf_case c;
-    nf_strand *s = NULL;
+    test_run t = {0};
     nf_strand_info info;
-    nf_puretest_result r;
-    nf_curve notched = {0}, unnotched = {0};
-    nf_state critical = {0};
-    nf_io_set out = {0};
     int code = EXIT_RESULT;
-    if (!cli_parse(&spec, argc, argv, &a, &code)) goto done;
-    int rc = load_case(a.pos[0], &a, &c);
-    if (rc >= 0) rc = make_strand(&c, &s);
-    if (rc >= 0) rc = nf_io_set_claim(&out, dir, "figures");
+    if (!cli_parse(&spec, argc, argv, &t.a, &code)) goto done;
+    int rc = test_open(&t);
+    if (rc >= 0) rc = nf_io_set_claim(&t.out, dir, "figures");
     if (rc < 0) {
         code = fail(rc);
         goto done;
     }
-    code = run_critical("figures", &c, s, &r, &notched, &unnotched, &critical);
+    code =
+        run_critical("figures", &t.c, t.s, &t.r, &t.notched, &t.unnotched, &t.critical);
     if (code) goto done;
     /* the run's files and the figures: one set */
-    rc = nf_io_set_stage(&out);
+    rc = nf_io_set_stage(&t.out);
     if (rc >= 0)
-        rc = nf_io_write_run_files(out.stage, &c, s, &r, c.write_curves ? &notched : NULL,
-                                   c.write_curves ? &unnotched : NULL,
-                                   c.write_vtk ? &critical : NULL);
+        rc = nf_io_write_run_files(
+            t.out.stage, &t.c, t.s, &t.r, t.c.write_curves ? &t.notched : NULL,
+            t.c.write_curves ? &t.unnotched : NULL, t.c.write_vtk ? &t.critical : NULL);
     static const char *const names[4] = {"network_tip", "network", "loading",
                                          "strand_laws"};
     static const double ratios[6] = {1, 10, 100, 1e3, 1e4, 3e4};
     char fig[NF_PATH_MAX];
     for (int k = 0; k < 4 && rc >= 0; k++) {
-        if (snprintf(fig, sizeof fig, "%s/%s", out.stage, names[k]) >= (int)sizeof fig) {
+        if (snprintf(fig, sizeof fig, "%s/%s", t.out.stage, names[k]) >=
+            (int)sizeof fig) {
             rc = nf_error(NF_EINVAL, "--out '%s': path too long", dir);
             break;
         }
-        rc = k == 0   ? nf_figure_network(&critical, s, &r, 1, fig)
-             : k == 1 ? nf_figure_network(&critical, s, &r, 0, fig)
-             : k == 2 ? nf_figure_loading(&notched, &unnotched, &r, fig)
-                      : nf_figure_strand_laws(s, ratios, 6, fig);
+        rc = k == 0   ? nf_figure_network(&t.critical, t.s, &t.r, 1, fig)
+             : k == 1 ? nf_figure_network(&t.critical, t.s, &t.r, 0, fig)
+             : k == 2 ? nf_figure_loading(&t.notched, &t.unnotched, &t.r, fig)
+                      : nf_figure_strand_laws(t.s, ratios, 6, fig);
     }
-    if (rc >= 0) rc = nf_io_set_commit(&out, "results.json");
+    if (rc >= 0) rc = nf_io_set_commit(&t.out, "results.json");
     if (rc < 0) {
         code = fail(rc);
         goto done;
     }
-    nf_strand_get_info(s, &info);
-    print_summary(&c, &info, &r, dir);
+    nf_strand_get_info(t.s, &info);
+    print_summary(&t.c, &info, &t.r, dir);
     printf("figures: %s/{network_tip,network,loading,strand_laws}.{png,svg}\n", dir);
     code = EXIT_RESULT;
 done:
-    code = end_out(&out, code);
-    nf_curve_free(&notched);
-    nf_curve_free(&unnotched);
-    nf_state_free(&critical);
-    nf_strand_destroy(&s);
-    cli_args_free(&a);
+    code = test_close(&t, code);
     return code;
 }

@@ -102,39 +102,33 @@ int cmd_run(int argc, char **argv) {
     const cli_opt opts[] = {CLI_OPT_SET, CLI_OPT_OUT(&dir),
                             CLI_OPT_FLAG("--resume", &resume), CLI_OPT_END};
     const cli_spec spec = {"run", usage_run, opts, 1, CLI_CASE};
-    cli_args a;
-    nf_case c;
-    nf_strand *s = NULL;
+    test_run t = {0};
     nf_strand_info info;
-    nf_puretest_result r;
-    nf_curve notched = {0}, unnotched = {0};
-    nf_state critical = {0};
     nf_checkpoint ck = {0};
-    nf_io_set out = {0};
     int checkpoints = 0, code = EXIT_RESULT;
-    if (!cli_parse(&spec, argc, argv, &a, &code)) goto done;
-    int rc = load_case(a.pos[0], &a, &c);
-    if (rc >= 0 && nf_petsc_size() > 1 && c.solver.backend != NF_BACKEND_PETSC)
+    if (!cli_parse(&spec, argc, argv, &t.a, &code)) goto done;
+    int rc = load_case(t.a.pos[0], &t.a, &t.c);
+    if (rc >= 0 && nf_petsc_size() > 1 && t.c.solver.backend != NF_BACKEND_PETSC)
         rc = nf_error(NF_EINVAL,
                       "%d MPI ranks with solver.backend = cholmod: every rank "
                       "would solve the whole case; set solver.backend = petsc",
                       nf_petsc_size());
-    if (rc >= 0 && resume && c.solver.backend != NF_BACKEND_CHOLMOD)
+    if (rc >= 0 && resume && t.c.solver.backend != NF_BACKEND_CHOLMOD)
         rc = nf_error(NF_EINVAL, "--resume: checkpoints need solver.backend = cholmod");
-    if (rc >= 0) rc = make_strand(&c, &s);
+    if (rc >= 0) rc = make_strand(&t.c, &t.s);
     /* checkpoints (CHOLMOD: one process) go to the output directory */
-    checkpoints = rc >= 0 && c.solver.backend == NF_BACKEND_CHOLMOD;
+    checkpoints = rc >= 0 && t.c.solver.backend == NF_BACKEND_CHOLMOD;
     /* the output folder is refused or owned before the run (rank 0 writes) */
-    if (rc >= 0 && nf_petsc_rank() == 0) rc = nf_io_set_claim(&out, dir, "run");
+    if (rc >= 0 && nf_petsc_rank() == 0) rc = nf_io_set_claim(&t.out, dir, "run");
     if (rc < 0) {
         code =
             nf_petsc_rank() == 0 ? fail(rc) : (rc == NF_EINVAL ? EXIT_USAGE : EXIT_ERROR);
         goto done;
     }
-    if (checkpoints && (code = arm_checkpoints(&ck, &c, dir, resume))) goto done;
-    code = run_test(&c, s, &r, c.write_curves ? &notched : NULL,
-                    c.write_curves ? &unnotched : NULL, c.write_vtk ? &critical : NULL,
-                    checkpoints ? &ck : NULL);
+    if (checkpoints && (code = arm_checkpoints(&ck, &t.c, dir, resume))) goto done;
+    code = run_test(&t.c, t.s, &t.r, t.c.write_curves ? &t.notched : NULL,
+                    t.c.write_curves ? &t.unnotched : NULL,
+                    t.c.write_vtk ? &t.critical : NULL, checkpoints ? &ck : NULL);
     if (ck.resumed) {
         fprintf(stderr,
                 "netfrac: resumed from %s/%s (%s at h/h0 = %.9g, written with %lld "
@@ -142,21 +136,21 @@ int cmd_run(int argc, char **argv) {
                 dir, NF_CHECKPOINT_FILE, ck.resumed_phase, ck.resumed_h_over_h0,
                 (long long)ck.resumed_threads);
     }
-    if (code == EXIT_NO_ANSWER && r.outcome == NF_OUTCOME_INTERRUPTED) {
+    if (code == EXIT_NO_ANSWER && t.r.outcome == NF_OUTCOME_INTERRUPTED) {
         /* run_test printed the message; the checkpoint stays */
         code = 128 + (stop_signal == SIGINT ? SIGINT : SIGTERM);
         goto done;
     }
     if (code == EXIT_RESULT && nf_petsc_rank() == 0) { /* rank 0 writes the outputs */
-        rc = nf_io_write_run(dir, &c, s, &r, c.write_curves ? &notched : NULL,
-                             c.write_curves ? &unnotched : NULL,
-                             c.write_vtk ? &critical : NULL);
+        rc = nf_io_write_run(dir, &t.c, t.s, &t.r, t.c.write_curves ? &t.notched : NULL,
+                             t.c.write_curves ? &t.unnotched : NULL,
+                             t.c.write_vtk ? &t.critical : NULL);
         if (rc < 0) {
             code = fail(rc);
             goto done;
         }
-        nf_strand_get_info(s, &info);
-        print_summary(&c, &info, &r, dir);
+        nf_strand_get_info(t.s, &info);
+        print_summary(&t.c, &info, &t.r, dir);
     }
     /* a run that ended (a result or none) leaves no checkpoint; after an error
        the last one stays, to resume from */
@@ -168,11 +162,6 @@ done:
         signal(SIGTERM, SIG_DFL);
         signal(SIGINT, SIG_DFL);
     }
-    code = end_out(&out, code);
-    nf_curve_free(&notched);
-    nf_curve_free(&unnotched);
-    nf_state_free(&critical);
-    nf_strand_destroy(&s);
-    cli_args_free(&a);
+    code = test_close(&t, code);
     return code;
 }

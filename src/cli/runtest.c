@@ -44,6 +44,22 @@ void progress_end(const progress_ctx *p) {
     if (p->shown) fprintf(stderr, "\r\033[K");
 }
 
+int test_open(test_run *t) {
+    int rc = load_case(t->a.pos[0], &t->a, &t->c);
+    if (rc >= 0) rc = make_strand(&t->c, &t->s);
+    return rc;
+}
+
+int test_close(test_run *t, int code) {
+    code = end_out(&t->out, code);
+    nf_curve_free(&t->notched);
+    nf_curve_free(&t->unnotched);
+    nf_state_free(&t->critical);
+    nf_strand_destroy(&t->s);
+    cli_args_free(&t->a);
+    return code;
+}
+
 void print_summary(const nf_case *c, const nf_strand_info *in,
                    const nf_puretest_result *r, const char *out) {
     const nf_solver_stats *a = &r->notched_stats, *b = &r->unnotched_stats;

@@ -5,8 +5,32 @@
 #define NETFRAC_CLI_RUNTEST_H
 
 #include "netfrac/config.h"
+#include "netfrac/io.h"
 #include "netfrac/puretest.h"
 #include "netfrac/strand.h"
+
+#include "args.h"
+
+/* What a command that runs the test holds: its arguments, the case (its file
+ * and --set keys), its strand, the result, the load curves, the critical
+ * state and its output folder; each command fills what it asks for.
+ * Zero-initialise, parse into a, then test_open. */
+typedef struct test_run {
+    cli_args a;
+    nf_case c;
+    nf_strand *s;
+    nf_puretest_result r;
+    nf_curve notched, unnotched;
+    nf_state critical;
+    nf_io_set out; /* claimed by the command */
+} test_run;
+
+/* The case of t->a.pos[0] with t->a's --set keys, then its strand; the
+ * status of the first that fails. */
+int test_open(test_run *t);
+/* The end of the command: its output folder ended by end_out (code: the exit
+ * code so far), then what t holds freed; returns end_out's exit code. */
+int test_close(test_run *t, int code);
 
 /* The progress line: on a terminal one line rewritten in place; into a log
  * file (a batch job, a sweep's run) a plain line at most once a minute, so a
