@@ -19,6 +19,11 @@ void nf_io_json_num(void *obj, const char *name, double v, int *oom);
 void nf_io_json_int(void *obj, const char *name, int64_t v, int *oom);
 void nf_io_json_str(void *obj, const char *name, const char *v, int *oom);
 
+/* A new JSON document opening {"netfrac": version, "command": command (left
+ * out when NULL), "case": every key of c}: a cJSON object, NULL on out of
+ * memory; a failed add of "netfrac" or "command" sets *oom. */
+void *nf_io_json_document(const char *command, const nf_case *c, int *oom);
+
 /* Add "derived" (law, reference, f_f, L_f, L0, K1, K2, Lx, k_lin, k0, f_L0,
  * U_strand, table_points) of strand s to the cJSON object root. */
 void nf_io_json_derived(void *root, const nf_strand *s, int *oom);

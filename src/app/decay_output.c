@@ -30,15 +30,8 @@ static cJSON *results_json(const nf_case *c, const nf_strand *law,
     nf_strand_get_info(law, &in);
     const double fL = in.f_f * in.L_f;
     const int n_loop = nf_lattice_n_loop(c->lattice.kind);
-    cJSON *root = cJSON_CreateObject();
+    cJSON *root = nf_io_json_document("decay", c, &oom);
     if (!root) return NULL;
-    nf_io_json_str(root, "netfrac", NF_VERSION, &oom);
-    nf_io_json_str(root, "command", "decay", &oom);
-    cJSON *cj = nf_case_to_json(c);
-    if (!cj || !cJSON_AddItemToObject(root, "case", cj)) {
-        cJSON_Delete(cj);
-        oom = 1;
-    }
     nf_io_json_derived(root, law, &oom);
 
     cJSON *o = cJSON_AddObjectToObject(root, NF_RESULTS_BLOCK);

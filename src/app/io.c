@@ -62,18 +62,26 @@ void nf_io_json_str(void *obj, const char *name, const char *v, int *oom) {
     if (!cJSON_AddStringToObject((cJSON *)obj, name, v)) *oom = 1;
 }
 
+void *nf_io_json_document(const char *command, const nf_case *c, int *oom) {
+    cJSON *root = cJSON_CreateObject();
+    if (!root) return NULL;
+    nf_io_json_str(root, "netfrac", NF_VERSION, oom);
+    if (command) nf_io_json_str(root, "command", command, oom);
+    cJSON *cj = nf_case_to_json(c);
+    if (!cj || !cJSON_AddItemToObject(root, "case", cj)) {
+        cJSON_Delete(cj);
+        cJSON_Delete(root);
+        return NULL;
+    }
+    return root;
+}
+
 /* The whole results document; NULL on out of memory. */
 static cJSON *results_json(const nf_case *c, const nf_strand *s,
                            const nf_puretest_result *r) {
     int oom = 0;
-    cJSON *root = cJSON_CreateObject();
+    cJSON *root = nf_io_json_document(NULL, c, &oom);
     if (!root) return NULL;
-    nf_io_json_str(root, "netfrac", NF_VERSION, &oom);
-    cJSON *cj = nf_case_to_json(c);
-    if (!cj || !cJSON_AddItemToObject(root, "case", cj)) {
-        cJSON_Delete(cj);
-        oom = 1;
-    }
     int reference = c->strand.reference;
     if (s) {
         nf_strand_info in;

@@ -51,11 +51,8 @@ static cJSON *fit_strand_json(const nf_case *c, const nf_strand *table,
     nf_strand_get_info(table, &ti);
     nf_strand_get_info(fitted, &fi);
     int oom = 0;
-    cJSON *root = cJSON_CreateObject();
-    nf_io_json_str(root, "netfrac", NF_VERSION, &oom);
-    nf_io_json_str(root, "command", "fit-strand", &oom);
-    cJSON *cj = nf_case_to_json(c);
-    if (!cj || !cJSON_AddItemToObject(root, "case", cj)) oom = 1;
+    cJSON *root = nf_io_json_document("fit-strand", c, &oom);
+    if (!root) return NULL;
     cJSON *in = cJSON_AddObjectToObject(root, "input");
     nf_io_json_str(in, "table", c->table_path, &oom);
     nf_io_json_num(in, "table_length_unit", c->strand.table_length_unit, &oom);

@@ -187,11 +187,8 @@ static int check_sample(identify_job *j) {
  * memory. */
 static cJSON *identify_json(const identify_job *j) {
     int oom = 0;
-    cJSON *root = cJSON_CreateObject();
-    nf_io_json_str(root, "netfrac", NF_VERSION, &oom);
-    nf_io_json_str(root, "command", "identify", &oom);
-    cJSON *cj = nf_case_to_json(&j->c);
-    if (!cj || !cJSON_AddItemToObject(root, "case", cj)) oom = 1;
+    cJSON *root = nf_io_json_document("identify", &j->c, &oom);
+    if (!root) return NULL;
     cJSON *ji = cJSON_AddObjectToObject(root, "input");
     nf_io_json_str(ji, "curve", j->curve_path, &oom);
     nf_io_json_int(ji, "rows", j->m.n, &oom);
@@ -359,18 +356,15 @@ int cmd_identify(int argc, char **argv) {
                             CLI_OPT_TEXT("--model", &model, NULL),
                             CLI_OPT_END};
     const cli_spec spec = {"identify", usage_identify, opts, 2, CLI_STRICT};
-    cli_args a;
-    cJSON *root = NULL;
-    outset o = {0};
-    nf_io_set out = {0}; /* --out, refused or owned before the fit */
+    lab_run l = {0};
     int code = EXIT_RESULT, rc = NF_OK;
-    if (!cli_parse(&spec, argc, argv, &a, &code)) goto done;
-    if (a.n_pos < 2) {
+    if (!cli_parse(&spec, argc, argv, &l.a, &code)) goto done;
+    if (l.a.n_pos < 2) {
         code = usage_error("identify", "need the case file and the measured curve: "
                                        "netfrac identify CASE.ini CURVE.csv");
         goto done;
     }
-    j.case_path = a.pos[0], j.curve_path = a.pos[1];
+    j.case_path = l.a.pos[0], j.curve_path = l.a.pos[1];
     j.h0 = NAN, j.w0 = 1, j.lu = 1, j.fu = 1;
     if ((code = number_opt("identify", "--h0", h0_text, &j.h0)) ||
         (code = number_opt("identify", "--w0", w0_text, &j.w0)) ||
@@ -382,8 +376,8 @@ int cmd_identify(int argc, char **argv) {
         code = usage_error("identify", "--model '%s': allowed cell, sample", model);
         goto done;
     }
-    if ((rc = lab_load_case(j.case_path, &a, &j.c)) < 0) goto failed;
-    if ((rc = nf_io_set_claim(&out, dir, "identify")) < 0) goto failed;
+    if ((rc = lab_load_case(j.case_path, &l.a, &j.c)) < 0) goto failed;
+    if ((rc = nf_io_set_claim(&l.out, dir, "identify")) < 0) goto failed;
     if (!nf_case_is_given(&j.c, "strand.L0") || !nf_case_is_given(&j.c, "strand.f_f")) {
         rc = nf_error(NF_EINVAL,
                       "strand.%s = (not given): identify needs strand.L0 (the lattice "
@@ -399,20 +393,17 @@ int cmd_identify(int argc, char **argv) {
     }
     if ((rc = identified_law(&j)) < 0 || (j.check && (rc = check_sample(&j)) < 0))
         goto failed;
-    if (!(root = identify_json(&j))) {
+    if (!(l.root = identify_json(&j))) {
         rc = nf_error(NF_ENOMEM, "writing identify.json: out of memory");
         goto failed;
     }
-    if ((rc = identify_files(&j, &o, dir, root)) < 0) goto failed;
+    if ((rc = identify_files(&j, &l.o, dir, l.root)) < 0) goto failed;
     print_identify(&j, dir);
     goto done;
 failed:
-    out_discard(&o);
-    code = fail(rc);
+    code = lab_fail(&l, rc);
 done:
-    code = end_out(&out, code);
-    cJSON_Delete(root);
+    code = lab_close(&l, code);
     identify_job_free(&j);
-    cli_args_free(&a);
     return code;
 }

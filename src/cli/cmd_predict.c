@@ -91,11 +91,8 @@ static void table_conditions(predict_job *p) {
 static cJSON *predict_json(const predict_job *p) {
     const nf_prediction *pr = &p->pr;
     int oom = 0;
-    cJSON *root = cJSON_CreateObject();
-    nf_io_json_str(root, "netfrac", NF_VERSION, &oom);
-    nf_io_json_str(root, "command", "predict", &oom);
-    cJSON *cj = nf_case_to_json(&p->c);
-    if (!cj || !cJSON_AddItemToObject(root, "case", cj)) oom = 1;
+    cJSON *root = nf_io_json_document("predict", &p->c, &oom);
+    if (!root) return NULL;
     nf_io_json_derived(root, p->law, &oom);
     cJSON *jp = cJSON_AddObjectToObject(root, "prediction");
     nf_io_json_str(jp, "lattice", nf_lattice_name(p->c.lattice.kind), &oom);
@@ -190,19 +187,16 @@ int cmd_predict(int argc, char **argv) {
                             CLI_OPT_FLAG("--table", &table),
                             CLI_OPT_END};
     const cli_spec spec = {"predict", usage_predict, opts, 1, CLI_STRICT};
-    cli_args a;
-    cJSON *root = NULL;
-    outset o = {0};
-    nf_io_set out = {0}; /* --out, refused or owned before the prediction */
+    lab_run l = {0};
     int code = EXIT_RESULT, rc = NF_OK;
-    if (!cli_parse(&spec, argc, argv, &a, &code)) goto done;
+    if (!cli_parse(&spec, argc, argv, &l.a, &code)) goto done;
     if (table) {
         print_alpha_table();
         goto done;
     }
-    if ((rc = lab_load_case(a.pos[0], &a, &p.c)) < 0 ||
+    if ((rc = lab_load_case(l.a.pos[0], &l.a, &p.c)) < 0 ||
         (rc = make_strand(&p.c, &p.law)) < 0 ||
-        (rc = nf_io_set_claim(&out, dir, "predict")) < 0)
+        (rc = nf_io_set_claim(&l.out, dir, "predict")) < 0)
         goto failed;
     double M = NAN;
     if ((code = number_opt("predict", "--M", M_text, &M))) goto done;
@@ -222,23 +216,21 @@ int cmd_predict(int argc, char **argv) {
             goto done;
         }
     }
-    if (!(root = predict_json(&p))) {
+    if (!(l.root = predict_json(&p))) {
         rc = nf_error(NF_ENOMEM, "writing predict.json: out of memory");
         goto failed;
     }
-    if ((rc = out_begin(&o, dir, "predict")) < 0 ||
-        (rc = out_json(&o, "predict.json", root)) < 0 ||
-        (rc = write_case_ini(&o, &p.c)) < 0 || (rc = out_commit(&o, "predict.json")) < 0)
+    if ((rc = out_begin(&l.o, dir, "predict")) < 0 ||
+        (rc = out_json(&l.o, "predict.json", l.root)) < 0 ||
+        (rc = write_case_ini(&l.o, &p.c)) < 0 ||
+        (rc = out_commit(&l.o, "predict.json")) < 0)
         goto failed;
     print_predict(&p, dir);
     goto done;
 failed:
-    out_discard(&o);
-    code = fail(rc);
+    code = lab_fail(&l, rc);
 done:
-    code = end_out(&out, code);
-    cJSON_Delete(root);
+    code = lab_close(&l, code);
     nf_strand_destroy(&p.law);
-    cli_args_free(&a);
     return code;
 }

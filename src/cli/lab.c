@@ -75,6 +75,18 @@ void out_discard(outset *o) {
     nf_io_set_end(&o->set, 1); /* the staging folder goes */
 }
 
+int lab_fail(lab_run *l, int rc) {
+    out_discard(&l->o);
+    return fail(rc);
+}
+
+int lab_close(lab_run *l, int code) {
+    code = end_out(&l->out, code);
+    cJSON_Delete(l->root);
+    cli_args_free(&l->a);
+    return code;
+}
+
 int fitted_case(const nf_case *c, double K1, double K2, double Lx, double L0, double f_f,
                 nf_case *out) {
     char kv[128];

@@ -29,6 +29,21 @@ typedef struct outset {
     nf_io_set set;
 } outset;
 
+/* What a lab-data command holds: its arguments, its output folder (refused
+ * or owned before the work), the staged set of its files and its JSON
+ * document. Zero-initialise; end with lab_close. */
+typedef struct lab_run {
+    cli_args a;
+    nf_io_set out;
+    outset o;
+    cJSON *root;
+} lab_run;
+/* A failed command (rc < 0): its staged files discarded; the exit code of rc. */
+int lab_fail(lab_run *l, int rc);
+/* The end of the command: its output folder ended by end_out (code: the exit
+ * code so far), the document and the arguments freed; end_out's exit code. */
+int lab_close(lab_run *l, int code);
+
 /* Claim out for command and stage its files (o->dir: the staging folder). */
 int out_begin(outset *o, const char *out, const char *command);
 /* Open the file name in the staging folder (its handle: o->t[o->n - 1]). */
