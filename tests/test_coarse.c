@@ -380,6 +380,73 @@ static void test_bad_layouts(void **st) {
     assert_null(net);
 }
 
+/* The all-fine tree of a 3D kind is the full slab: nodes, strands, notch
+ * and affine energy. */
+static void fine_tree_is_full(nf_case *c, const nf_strand *law) {
+    nf_network *tree = build(c, c->lattice.notch, 0), *full = NULL;
+    assert_int_equal(nf_lattice_build(&c->lattice, &full), NF_OK);
+    assert_int_equal(tree->n_nodes, full->n_nodes);
+    assert_int_equal(tree->n_strands, full->n_strands);
+    assert_int_equal(tree->n_notched, full->n_notched);
+    double g1, g2, U1 = affine_energy(tree, law, 1.3, &g1),
+                   U2 = affine_energy(full, law, 1.3, &g2);
+    assert_true(fabs(U1 - U2) <= PATCH_TOL * U2);
+    nf_network_destroy(&tree);
+    nf_network_destroy(&full);
+}
+
+/* The patch test at 96 layers with levels: fewer nodes than the full slab
+ * (by more than `fewer`), hanging nodes, levels up to at least min_level,
+ * the full slab's affine energy and M; `equilibrium`: the affine state is
+ * one (bcc; the diamond's inner atoms relax). */
+static void patch_test_96(nf_case *c, const nf_strand *law, const char *name,
+                          int64_t fewer, int64_t min_level, int equilibrium) {
+    c->lattice.layers = 96;
+    c->coarse.fine_radius = 4;
+    assert_int_equal(nf_case_set(c, "network.coarse_level_width=2"),
+                     NF_OK); /* more levels */
+    nf_network *coarse = build(c, 0.0, 12), *fine = build(c, 0.0, 0);
+    int64_t hanging = 0, maxlevel = 0;
+    for (int64_t i = 0; i < coarse->n_nodes; i++)
+        hanging += coarse->master[2 * i] >= 0;
+    for (int64_t s = 0; s < coarse->n_strands; s++)
+        if (coarse->level[s] > maxlevel) maxlevel = coarse->level[s];
+    assert_true(coarse->n_nodes < fine->n_nodes / fewer && hanging > 0 &&
+                maxlevel >= min_level);
+    double gc, gf, Uc = affine_energy(coarse, law, 1.7, &gc),
+                   Uf = affine_energy(fine, law, 1.7, &gf);
+    print_message("%s slab: %lld nodes (full %lld), levels 0..%lld: U %.15g vs %.15g\n",
+                  name, (long long)coarse->n_nodes, (long long)fine->n_nodes,
+                  (long long)maxlevel, Uc, Uf);
+    assert_true(fabs(Uc - Uf) <= PATCH_TOL * Uf);
+    if (equilibrium) assert_true(gc <= 1e-12 * Uf && gf <= 1e-12 * Uf);
+    assert_true(fabs(nf_lattice_M_counted(coarse) / nf_lattice_M_counted(fine) - 1) <
+                1e-12);
+    nf_network_destroy(&coarse);
+    nf_network_destroy(&fine);
+}
+
+/* The pure-shear test of c, coarse (rc) and full (rf): both rupture, the
+ * coarse one with fewer nodes, h_c and gamma0 within HC_TOL, GAMMA_TOL. */
+static void coarse_follows_full(nf_case *c, const nf_strand *law, const char *name,
+                                nf_puretest_result *rc, nf_puretest_result *rf) {
+    c->solver.threads = 1;
+    c->coarse_mode = NF_COARSE_OFF;
+    assert_int_equal(nf_puretest_run(c, law, rf, NULL, NULL, NULL, NULL, NULL), NF_OK);
+    c->coarse_mode = NF_COARSE_AUTO;
+    assert_int_equal(nf_puretest_run(c, law, rc, NULL, NULL, NULL, NULL, NULL), NF_OK);
+    if (rf->outcome != NF_OUTCOME_RUPTURE) fail_msg("full: %s", rf->message);
+    if (rc->outcome != NF_OUTCOME_RUPTURE) fail_msg("coarse: %s", rc->message);
+    print_message("%s %lld layers: h_c/h0 %.8g (coarse, %lld nodes) vs %.8g (full, "
+                  "%lld); gamma0 %.8g vs %.8g\n",
+                  name, (long long)c->lattice.layers, rc->h_c_over_h0,
+                  (long long)rc->nodes, rf->h_c_over_h0, (long long)rf->nodes, rc->gamma0,
+                  rf->gamma0);
+    assert_true(rc->nodes < rf->nodes);
+    assert_true(fabs(rc->h_c / rf->h_c - 1) < HC_TOL);
+    assert_true(fabs(rc->gamma0 / rf->gamma0 - 1) < GAMMA_TOL);
+}
+
 /* 3D (coarse3d.c): the periodic one-cell slab. The all-fine bcc tree is the
  * full bcc slab (nodes, strands, notch, affine energy); with levels, the
  * patch test holds (affine energy of the full slab, affine state in
@@ -394,58 +461,14 @@ static void test_coarse_3d(void **st) {
     c.lattice.thickness = 1;
     c.lattice.layers = 12;
     nf_strand *law = law_for(&c);
-    nf_network *tree = build(&c, c.lattice.notch, 0), *full = NULL;
-    assert_int_equal(nf_lattice_build(&c.lattice, &full), NF_OK);
-    assert_int_equal(tree->n_nodes, full->n_nodes);
-    assert_int_equal(tree->n_strands, full->n_strands);
-    assert_int_equal(tree->n_notched, full->n_notched);
-    double g1, g2, U1 = affine_energy(tree, law, 1.3, &g1),
-                   U2 = affine_energy(full, law, 1.3, &g2);
-    assert_true(fabs(U1 - U2) <= PATCH_TOL * U2);
-    nf_network_destroy(&tree);
-    nf_network_destroy(&full);
-    /* patch test at 96 layers */
-    c.lattice.layers = 96;
-    c.coarse.fine_radius = 4;
-    assert_int_equal(nf_case_set(&c, "network.coarse_level_width=2"),
-                     NF_OK); /* more levels */
-    nf_network *coarse = build(&c, 0.0, 12), *fine = build(&c, 0.0, 0);
-    int64_t hanging = 0, maxlevel = 0;
-    for (int64_t i = 0; i < coarse->n_nodes; i++)
-        hanging += coarse->master[2 * i] >= 0;
-    for (int64_t s = 0; s < coarse->n_strands; s++)
-        if (coarse->level[s] > maxlevel) maxlevel = coarse->level[s];
-    assert_true(coarse->n_nodes < fine->n_nodes / 4 && hanging > 0 && maxlevel >= 3);
-    double gc, gf, Uc = affine_energy(coarse, law, 1.7, &gc),
-                   Uf = affine_energy(fine, law, 1.7, &gf);
-    print_message("bcc slab: %lld nodes (full %lld), levels 0..%lld: U %.15g vs %.15g\n",
-                  (long long)coarse->n_nodes, (long long)fine->n_nodes,
-                  (long long)maxlevel, Uc, Uf);
-    assert_true(fabs(Uc - Uf) <= PATCH_TOL * Uf);
-    assert_true(gc <= 1e-12 * Uf && gf <= 1e-12 * Uf);
-    assert_true(fabs(nf_lattice_M_counted(coarse) / nf_lattice_M_counted(fine) - 1) <
-                1e-12);
-    nf_network_destroy(&coarse);
-    nf_network_destroy(&fine);
+    fine_tree_is_full(&c, law);
+    patch_test_96(&c, law, "bcc", 4, 3, 1);
     /* the pure-shear test, coarse vs full, 32 layers (a fine box of 8 L0: at
        4 L0, with the crack faces fine, h_c is 0.28 % low and gamma0 1.7 %) */
     c.lattice.layers = 32;
     c.coarse.fine_radius = 8;
-    c.solver.threads = 1;
     nf_puretest_result rf, rc;
-    c.coarse_mode = NF_COARSE_OFF;
-    assert_int_equal(nf_puretest_run(&c, law, &rf, NULL, NULL, NULL, NULL, NULL), NF_OK);
-    c.coarse_mode = NF_COARSE_AUTO;
-    assert_int_equal(nf_puretest_run(&c, law, &rc, NULL, NULL, NULL, NULL, NULL), NF_OK);
-    assert_int_equal(rf.outcome, NF_OUTCOME_RUPTURE);
-    assert_int_equal(rc.outcome, NF_OUTCOME_RUPTURE);
-    print_message("bcc 32 layers: h_c/h0 %.8g (coarse, %lld nodes) vs %.8g (full, %lld); "
-                  "gamma0 %.8g vs %.8g\n",
-                  rc.h_c_over_h0, (long long)rc.nodes, rf.h_c_over_h0,
-                  (long long)rf.nodes, rc.gamma0, rf.gamma0);
-    assert_true(rc.nodes < rf.nodes);
-    assert_true(fabs(rc.h_c / rf.h_c - 1) < HC_TOL);
-    assert_true(fabs(rc.gamma0 / rf.gamma0 - 1) < GAMMA_TOL);
+    coarse_follows_full(&c, law, "bcc", &rc, &rf);
     nf_strand_destroy(&law);
     /* refusals */
     const struct {
@@ -488,62 +511,20 @@ static void test_coarse_diamond(void **st) {
     c.lattice.thickness = 1;
     c.lattice.layers = 13; /* not a whole number of cubic cells */
     nf_strand *law = law_for(&c);
-    nf_network *tree = build(&c, c.lattice.notch, 0), *full = NULL;
-    assert_int_equal(nf_lattice_build(&c.lattice, &full), NF_OK);
-    assert_int_equal(tree->n_nodes, full->n_nodes);
-    assert_int_equal(tree->n_strands, full->n_strands);
-    assert_int_equal(tree->n_notched, full->n_notched);
-    double g1, g2, U1 = affine_energy(tree, law, 1.3, &g1),
-                   U2 = affine_energy(full, law, 1.3, &g2);
-    assert_true(fabs(U1 - U2) <= PATCH_TOL * U2);
-    nf_network_destroy(&tree);
-    nf_network_destroy(&full);
-    c.lattice.layers = 96;
-    c.coarse.fine_radius = 4;
-    assert_int_equal(nf_case_set(&c, "network.coarse_level_width=2"), NF_OK);
-    nf_network *coarse = build(&c, 0.0, 12), *fine = build(&c, 0.0, 0);
-    int64_t hanging = 0, maxlevel = 0;
-    for (int64_t i = 0; i < coarse->n_nodes; i++)
-        hanging += coarse->master[2 * i] >= 0;
-    for (int64_t s = 0; s < coarse->n_strands; s++)
-        if (coarse->level[s] > maxlevel) maxlevel = coarse->level[s];
-    assert_true(coarse->n_nodes < fine->n_nodes / 2 && hanging > 0 && maxlevel >= 2);
-    double gc, gf, Uc = affine_energy(coarse, law, 1.7, &gc),
-                   Uf = affine_energy(fine, law, 1.7, &gf);
-    print_message(
-        "diamond slab: %lld nodes (full %lld), levels 0..%lld: U %.15g vs %.15g\n",
-        (long long)coarse->n_nodes, (long long)fine->n_nodes, (long long)maxlevel, Uc,
-        Uf);
-    assert_true(fabs(Uc - Uf) <= PATCH_TOL * Uf);
-    assert_true(fabs(nf_lattice_M_counted(coarse) / nf_lattice_M_counted(fine) - 1) <
-                1e-12);
-    nf_network_destroy(&coarse);
-    nf_network_destroy(&fine);
+    fine_tree_is_full(&c, law);
+    patch_test_96(&c, law, "diamond", 2, 2, 0);
     c.lattice.layers = 24;
     c.coarse.fine_radius = 6;
-    c.solver.threads = 1;
     /* the default 100 Newton iterations per load step: before Newton's
        attainable-accuracy test (methods §4) the floppy coarse slab stopped at
        h/h0 = 1.34 with them and needed 1000 */
     nf_puretest_result rf, rc;
-    c.coarse_mode = NF_COARSE_OFF;
-    assert_int_equal(nf_puretest_run(&c, law, &rf, NULL, NULL, NULL, NULL, NULL), NF_OK);
-    c.coarse_mode = NF_COARSE_AUTO;
-    assert_int_equal(nf_puretest_run(&c, law, &rc, NULL, NULL, NULL, NULL, NULL), NF_OK);
-    if (rf.outcome != NF_OUTCOME_RUPTURE) fail_msg("full: %s", rf.message);
-    if (rc.outcome != NF_OUTCOME_RUPTURE) fail_msg("coarse: %s", rc.message);
-    print_message("diamond 24 layers: h_c/h0 %.8g (coarse, %lld nodes) vs %.8g (full, "
-                  "%lld); gamma0 %.8g vs %.8g\n",
-                  rc.h_c_over_h0, (long long)rc.nodes, rf.h_c_over_h0,
-                  (long long)rf.nodes, rc.gamma0, rf.gamma0);
-    assert_true(rc.nodes < rf.nodes);
+    coarse_follows_full(&c, law, "diamond", &rc, &rf);
     /* the floppy coarse slab finishes through the attainable-accuracy test */
     print_message("attainable-accuracy stops: coarse %lld, full %lld\n",
                   (long long)rc.notched_stats.attained,
                   (long long)rf.notched_stats.attained);
     assert_true(rc.notched_stats.attained > 0);
-    assert_true(fabs(rc.h_c / rf.h_c - 1) < HC_TOL);
-    assert_true(fabs(rc.gamma0 / rf.gamma0 - 1) < GAMMA_TOL);
     nf_strand_destroy(&law);
 }
 
@@ -604,8 +585,10 @@ static void test_auto_layout(void **st) {
     assert_true(lay.band_along == 0 && lay.band_across == 0);
     for (int k = 0; k < 2; k++) { /* one band key given as 0: no bands, quadrupled box */
         lay = c.coarse;
-        if (k == 0) lay.band_along = 0;
-        else lay.band_across = 0;
+        if (k == 0)
+            lay.band_along = 0;
+        else
+            lay.band_across = 0;
         nf_coarse_auto_layout(NF_LATTICE_TRIANGULAR, law, &lay);
         assert_true(lay.fine_radius == 96 && lay.level_width == 32);
         assert_true(lay.band_along == 0 && lay.band_across == 0);

@@ -29,6 +29,8 @@
 #include "netfrac/status.h"
 #include "netfrac/strand.h"
 
+#include "support.h"
+
 
 /* Stiffness over a decade: the curve F(D) is the network's, the spring only
  * moves D; what differs is the discretisation (trapezoid error ~1e-5) and
@@ -45,26 +47,6 @@
 /* The per-strand energies of thickness 1 and 2 (periodic z): the same state
  * repeated, so equal up to Newton's tolerance and round-off. */
 #define THICKNESS_TOL 1e-6
-
-static void small_case(nf_case *c, nf_lattice_kind kind, int64_t layers, double nonlin) {
-    nf_case_default(c);
-    c->lattice.kind = kind;
-    c->lattice.layers = layers;
-    c->strand.nonlinearity = nonlin;
-    c->solver.threads = 1;
-}
-
-static nf_strand *case_law(nf_case *c) {
-    nf_strand_params p;
-    assert_int_equal(nf_case_strand_params(c, &p), NF_OK);
-    nf_strand *s = NULL;
-    int rc = nf_strand_create(&p, &s);
-    if (rc != NF_OK) fail_msg("%s", nf_error_message());
-    nf_strand_info info;
-    nf_strand_get_info(s, &info);
-    c->lattice.L0 = info.L0;
-    return s;
-}
 
 /* The pure-shear test to h_c with its critical state. */
 static void critical_state(const nf_case *c, const nf_strand *s, nf_puretest_result *r,

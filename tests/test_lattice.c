@@ -15,6 +15,8 @@
 #include "netfrac/network.h"
 #include "netfrac/status.h"
 
+#include "support.h"
+
 #define SQRT3 1.7320508075688772935
 /* Positions are sums of a few lattice vectors: round-off is ~1e-13 L0. */
 #define TOL_POS 1e-9
@@ -25,15 +27,6 @@
  * of the mean as the plane moves through a cell at 17 deg. */
 #define TOL_M_ROTATED     0.02
 #define TOL_M_ROTATED_HEX 0.05
-
-/* |a - b| <= tol, with the values in the failure message (this cmocka has no
- * assert_near). */
-#define assert_near(a, b, tol)                                                           \
-    do {                                                                                 \
-        double a_ = (a), b_ = (b);                                                       \
-        if (!(fabs(a_ - b_) <= (tol)))                                                   \
-            fail_msg("%s = %.17g, expected %.17g (tol %g)", #a, a_, b_, (double)(tol));  \
-    } while (0)
 
 static const nf_lattice_kind KINDS[3] = {NF_LATTICE_TRIANGULAR, NF_LATTICE_SQUARE,
                                          NF_LATTICE_HEXAGONAL};

@@ -16,18 +16,13 @@
 #include "netfrac/network.h"
 #include "netfrac/status.h"
 
+#include "support.h"
+
 #define SQRT3   1.7320508075688772935
 #define TOL_POS 1e-9 /* positions are sums of a few lattice vectors */
 /* A sample rotated about z counts M to a few percent (as in 2D: the count
  * over one plane depends on where it cuts the cells). */
 #define TOL_M_ROTATED 0.05
-
-#define assert_near(a, b, tol)                                                           \
-    do {                                                                                 \
-        double a_ = (a), b_ = (b);                                                       \
-        if (!(fabs(a_ - b_) <= (tol)))                                                   \
-            fail_msg("%s = %.17g, expected %.17g (tol %g)", #a, a_, b_, (double)(tol));  \
-    } while (0)
 
 static const nf_lattice_kind KINDS[3] = {NF_LATTICE_SIMPLE_CUBIC, NF_LATTICE_BCC,
                                          NF_LATTICE_DIAMOND};

@@ -21,28 +21,10 @@
 #include "netfrac/strand.h"
 #include "netfrac/unitcell.h"
 
+#include "support.h"
+
 #define UNIT_TOL   1e-8 /* issue #2: same alpha to 1e-8 relative under unit change */
 #define AFFINE_TOL 1e-9 /* Newton tolerance 1e-10 L0 -> positions to ~1e-10 */
-
-static void small_case(nf_case *c, nf_lattice_kind kind, int64_t layers, double nonlin) {
-    nf_case_default(c);
-    c->lattice.kind = kind;
-    c->lattice.layers = layers;
-    c->strand.nonlinearity = nonlin;
-    c->solver.threads = 1;
-}
-
-static nf_strand *case_law(nf_case *c) {
-    nf_strand_params p;
-    assert_int_equal(nf_case_strand_params(c, &p), NF_OK);
-    nf_strand *s = NULL;
-    int rc = nf_strand_create(&p, &s);
-    if (rc != NF_OK) fail_msg("%s", nf_error_message());
-    nf_strand_info info;
-    nf_strand_get_info(s, &info);
-    c->lattice.L0 = info.L0;
-    return s;
-}
 
 static void run_case(nf_case *c, nf_puretest_result *r) {
     nf_strand *s = case_law(c);
@@ -109,10 +91,9 @@ static void test_affine_patch(void **st) {
     nf_strand_destroy(&law);
 }
 
-/* All lengths x1e-6 and forces x1e-9: alpha and h_c/h0 unchanged. */
-static void test_unit_invariance(void **st) {
-    (void)st;
-    const nf_lattice_kind kinds[] = {NF_LATTICE_TRIANGULAR, NF_LATTICE_HEXAGONAL};
+/* For each of the two kinds, all lengths x1e-6 and forces x1e-9: alpha and
+ * h_c/h0 unchanged, gamma0 scaled by gamma_scale (its unit's factor). */
+static void check_unit_invariance(const nf_lattice_kind kinds[2], double gamma_scale) {
     for (int k = 0; k < 2; k++) {
         nf_case a, b;
         small_case(&a, kinds[k], 8, 100.0);
@@ -124,8 +105,15 @@ static void test_unit_invariance(void **st) {
         run_case(&b, &rb);
         assert_true(fabs(rb.alpha / ra.alpha - 1.0) < UNIT_TOL);
         assert_true(fabs(rb.h_c_over_h0 / ra.h_c_over_h0 - 1.0) < UNIT_TOL);
-        assert_true(fabs(rb.gamma0 / (ra.gamma0 * 1e-9) - 1.0) < UNIT_TOL);
+        assert_true(fabs(rb.gamma0 / (ra.gamma0 * gamma_scale) - 1.0) < UNIT_TOL);
     }
+}
+
+/* All lengths x1e-6 and forces x1e-9: alpha and h_c/h0 unchanged. */
+static void test_unit_invariance(void **st) {
+    (void)st;
+    const nf_lattice_kind kinds[] = {NF_LATTICE_TRIANGULAR, NF_LATTICE_HEXAGONAL};
+    check_unit_invariance(kinds, 1e-9);
 }
 
 /* h_c is located to the stated tolerance, and a tighter tolerance moves it
@@ -271,19 +259,7 @@ static void test_affine_patch_3d(void **st) {
 static void test_unit_invariance_3d(void **st) {
     (void)st;
     const nf_lattice_kind kinds[] = {NF_LATTICE_SIMPLE_CUBIC, NF_LATTICE_DIAMOND};
-    for (int k = 0; k < 2; k++) {
-        nf_case a, b;
-        small_case(&a, kinds[k], 8, 100.0);
-        b = a;
-        b.strand.L_f *= 1e-6;
-        b.strand.f_f *= 1e-9;
-        nf_puretest_result ra, rb;
-        run_case(&a, &ra);
-        run_case(&b, &rb);
-        assert_true(fabs(rb.alpha / ra.alpha - 1.0) < UNIT_TOL);
-        assert_true(fabs(rb.h_c_over_h0 / ra.h_c_over_h0 - 1.0) < UNIT_TOL);
-        assert_true(fabs(rb.gamma0 / (ra.gamma0 * 1e-3) - 1.0) < UNIT_TOL);
-    }
+    check_unit_invariance(kinds, 1e-3);
 }
 
 /* 3D finite periodic slab against the unit cell: bcc and diamond (the

@@ -15,6 +15,8 @@
 #include "netfrac/strand.h"
 #include "netfrac/unitcell.h"
 
+#include "support.h"
+
 #define SQRT3 1.7320508075688772935
 /* Closed forms evaluated with the same linear law: round-off only. */
 #define TOL_EXACT 1e-12
@@ -24,14 +26,6 @@
 /* Small-strain closed forms at strain EPS_SMALL hold to O(EPS_SMALL). */
 #define EPS_SMALL 1e-4
 #define TOL_SMALL 2e-3
-
-/* |a - b| <= tol (this cmocka has no assert_double_equal). */
-#define assert_near(a, b, tol)                                                           \
-    do {                                                                                 \
-        double a_ = (a), b_ = (b);                                                       \
-        if (!(fabs(a_ - b_) <= (tol)))                                                   \
-            fail_msg("%s = %.17g, expected %.17g (tol %g)", #a, a_, b_, (double)(tol));  \
-    } while (0)
 
 static const nf_lattice_kind KINDS[3] = {NF_LATTICE_TRIANGULAR, NF_LATTICE_SQUARE,
                                          NF_LATTICE_HEXAGONAL};
