@@ -18,6 +18,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include "base/fault.h"
 #include "netfrac/assembly.h"
 #include "netfrac/config.h"
 #include "netfrac/decay.h"
@@ -25,12 +26,10 @@
 #include "netfrac/lattice.h"
 #include "netfrac/newton.h"
 #include "netfrac/puretest.h"
-#include "base/fault.h"
 #include "netfrac/status.h"
 #include "netfrac/strand.h"
 
 #include "support.h"
-
 
 /* Stiffness over a decade: the curve F(D) is the network's, the spring only
  * moves D; what differs is the discretisation (trapezoid error ~1e-5) and
@@ -58,11 +57,37 @@ static void critical_state(const nf_case *c, const nf_strand *s, nf_puretest_res
     assert_non_null(crit->net);
 }
 
+/* A case's strand, its pure-shear test to h_c and the critical state. */
+typedef struct at_hc {
+    nf_strand *s;
+    nf_strand_info in;
+    nf_puretest_result r;
+    nf_state crit;
+} at_hc;
+
+static void reach_hc(nf_case *c, at_hc *hc) {
+    memset(hc, 0, sizeof *hc);
+    hc->s = case_law(c);
+    nf_strand_get_info(hc->s, &hc->in);
+    critical_state(c, hc->s, &hc->r, &hc->crit);
+}
+
+static void at_hc_free(at_hc *hc) {
+    nf_state_free(&hc->crit);
+    nf_strand_destroy(&hc->s);
+}
+
 static void decay(const nf_state *crit, int64_t strand, const nf_strand *s,
                   const nf_case *c, nf_decay_result *d, nf_decay_curve *cv) {
     int rc = nf_decay_run(crit, strand, s, c, d, cv);
     if (rc != NF_OK) fail_msg("%s", nf_error_message());
     if (d->end != NF_DECAY_FORCE_TOL) fail_msg("decay end %d: %s", d->end, d->message);
+}
+
+/* decay() of the bridging strand of hc. */
+static void decay_at(const at_hc *hc, const nf_case *c, nf_decay_result *d,
+                     nf_decay_curve *cv) {
+    decay(&hc->crit, hc->r.critical_strand, hc->s, c, d, cv);
 }
 
 static double rel(double a, double b) {
@@ -76,37 +101,32 @@ static void test_energy_balance(void **st) {
     (void)st;
     nf_case c;
     small_case(&c, NF_LATTICE_TRIANGULAR, 8, 100.0);
-    nf_strand *s = case_law(&c);
-    nf_strand_info in;
-    nf_strand_get_info(s, &in);
-    nf_puretest_result r;
-    nf_state crit = {0};
-    critical_state(&c, s, &r, &crit);
+    at_hc hc;
+    reach_hc(&c, &hc);
     nf_decay_result d;
     nf_decay_curve cv = {0};
-    decay(&crit, r.critical_strand, s, &c, &d, &cv);
-    assert_false(crit.net->broken[r.critical_strand]); /* worked on a copy */
+    decay_at(&hc, &c, &d, &cv);
+    assert_false(hc.crit.net->broken[hc.r.critical_strand]); /* worked on a copy */
     assert_true(d.balance_error < NF_DECAY_BALANCE_TOL);
     assert_true(rel(d.U_net_drop, d.U_nonlocal) < NF_DECAY_BALANCE_TOL);
-    assert_true(rel(cv.D[0], in.L_f) < 1e-6); /* h_c located to 1e-8 */
-    assert_true(rel(cv.F[0], in.f_f) < 1e-6);
-    assert_true(cv.F[cv.n - 1] < c.decay.force_tol * in.f_f);
+    assert_true(rel(cv.D[0], hc.in.L_f) < 1e-6); /* h_c located to 1e-8 */
+    assert_true(rel(cv.F[0], hc.in.f_f) < 1e-6);
+    assert_true(cv.F[cv.n - 1] < c.decay.force_tol * hc.in.f_f);
     for (int64_t k = 1; k < cv.n; k++)
         assert_true(cv.D[k] > cv.D[k - 1]);
     /* U_all - U_net is the spring energy F^2/(2k) */
     for (int64_t k = 0; k < cv.n; k++)
         assert_true(
             fabs(cv.U_all[k] - cv.U_net[k] - 0.5 * cv.F[k] * cv.F[k] / d.k_spring) <=
-            1e-9 * in.f_f * in.L_f + 1e-12 * fabs(cv.U_all[k]));
+            1e-9 * hc.in.f_f * hc.in.L_f + 1e-12 * fabs(cv.U_all[k]));
     assert_true(d.U_nonlocal > 0 && d.U_strand > 0);
-    assert_true(rel(d.U_strand, in.U_strand) < 1e-15);
+    assert_true(rel(d.U_strand, hc.in.U_strand) < 1e-15);
     assert_true(d.steps > 20);
     assert_int_equal(d.n_springs, 1); /* 2D: no equivalent strand */
     assert_true(d.D_spread == 0.0);
     assert_true(rel(cv.work[cv.n - 1], d.U_nonlocal) < 1e-15);
     nf_decay_curve_free(&cv);
-    nf_state_free(&crit);
-    nf_strand_destroy(&s);
+    at_hc_free(&hc);
 }
 
 /* A decade of spring stiffness (100 and 1000 x the strand's dF/dL) gives
@@ -118,15 +138,13 @@ static void test_stiffness_insensitive(void **st) {
     for (int q = 0; q < 2; q++) {
         nf_case c;
         small_case(&c, NF_LATTICE_SQUARE, 8, nonlin[q]);
-        nf_strand *s = case_law(&c);
-        nf_puretest_result r;
-        nf_state crit = {0};
-        critical_state(&c, s, &r, &crit);
+        at_hc hc;
+        reach_hc(&c, &hc);
         nf_decay_result d1, d2;
         c.decay.stiffness = 100.0;
-        decay(&crit, r.critical_strand, s, &c, &d1, NULL);
+        decay_at(&hc, &c, &d1, NULL);
         c.decay.stiffness = 1000.0;
-        decay(&crit, r.critical_strand, s, &c, &d2, NULL);
+        decay_at(&hc, &c, &d2, NULL);
         assert_true(fabs(d2.k_spring / d1.k_spring - 10.0) < 1e-12);
         print_message("K2/K1 = %g: U_nonlocal %.9g vs %.9g, end %.9g vs %.9g L_f\n",
                       nonlin[q], d1.U_nonlocal, d2.U_nonlocal, d1.end_distance,
@@ -134,8 +152,7 @@ static void test_stiffness_insensitive(void **st) {
         assert_true(rel(d1.U_nonlocal, d2.U_nonlocal) < STIFFNESS_TOL);
         assert_true(rel(d1.end_distance, d2.end_distance) < STIFFNESS_TOL);
         assert_true(rel(d1.U_release_direct, d2.U_release_direct) < STIFFNESS_TOL);
-        nf_state_free(&crit);
-        nf_strand_destroy(&s);
+        at_hc_free(&hc);
     }
 }
 
@@ -152,27 +169,25 @@ static void test_against_cut_network(void **st) {
         small_case(&c, kinds[q], 8, 100.0);
         c.decay.force_tol = 1e-4; /* a small tail */
         c.decay.df_max = 0.01;    /* a fine curve: trapezoid error ~1e-6 */
-        nf_strand *s = case_law(&c);
-        nf_puretest_result r;
-        nf_state crit = {0};
-        critical_state(&c, s, &r, &crit);
-        const int64_t b = r.critical_strand;
+        at_hc hc;
+        reach_hc(&c, &hc);
+        const int64_t b = hc.r.critical_strand;
         nf_decay_result d;
-        decay(&crit, b, s, &c, &d, NULL);
+        decay(&hc.crit, b, hc.s, &c, &d, NULL);
 
         /* intact at h_c */
         nf_network *net = NULL;
-        assert_int_equal(nf_network_copy(crit.net, &net), NF_OK);
+        assert_int_equal(nf_network_copy(hc.crit.net, &net), NF_OK);
         nf_system *sys = NULL;
         nf_newton *nw = NULL;
-        assert_int_equal(nf_system_create(net, s, 1, &sys), NF_OK);
+        assert_int_equal(nf_system_create(net, hc.s, 1, &sys), NF_OK);
         assert_int_equal(nf_newton_create(sys, &nw), NF_OK);
         double *x = malloc(sizeof(double) * (size_t)sys->n_full);
-        memcpy(x, crit.x, sizeof(double) * (size_t)sys->n_full);
-        nf_system_apply_grip(sys, crit.h, x);
+        memcpy(x, hc.crit.x, sizeof(double) * (size_t)sys->n_full);
+        nf_system_apply_grip(sys, hc.crit.h, x);
         double U_intact, u_strand;
         nf_system_eval(sys, x, NF_EVAL_ENERGY | NF_EVAL_GRADIENT, &U_intact);
-        nf_strand_eval(s, sys->L_strand[b], NULL, NULL, &u_strand);
+        nf_strand_eval(hc.s, sys->L_strand[b], NULL, NULL, &u_strand);
         /* cut, relaxed from the critical positions */
         net->broken[b] = 1;
         nf_newton_params np = {1e-10 * net->L0, 1e-9,         200, 5,
@@ -194,8 +209,7 @@ static void test_against_cut_network(void **st) {
         nf_newton_destroy(&nw);
         nf_system_destroy(&sys);
         nf_network_destroy(&net);
-        nf_state_free(&crit);
-        nf_strand_destroy(&s);
+        at_hc_free(&hc);
     }
 }
 
@@ -210,24 +224,20 @@ static void test_relaxation_length(void **st) {
     for (int q = 0; q < 3; q++) {
         nf_case c;
         small_case(&c, kinds[q], 10, 100.0);
-        nf_strand *s = case_law(&c);
-        nf_strand_info in;
-        nf_strand_get_info(s, &in);
-        nf_puretest_result r;
-        nf_state crit = {0};
-        critical_state(&c, s, &r, &crit);
+        at_hc hc;
+        reach_hc(&c, &hc);
         nf_decay_result d;
-        decay(&crit, r.critical_strand, s, &c, &d, NULL);
+        decay_at(&hc, &c, &d, NULL);
         const double n2 = nf_lattice_n_loop(kinds[q]) - 2.0,
-                     ell = d.relaxation_length / in.L_f;
+                     ell = d.relaxation_length / hc.in.L_f;
         print_message("%s: relaxation length %.4g L_f, n_loop - 2 = %g\n",
                       nf_lattice_name(kinds[q]), ell, n2);
         assert_true(ell > 0.4 * n2 && ell < 1.5 * n2);
-        assert_true(fabs(d.end_distance - in.L_f - d.relaxation_length) < 1e-12 * in.L_f);
+        assert_true(fabs(d.end_distance - hc.in.L_f - d.relaxation_length) <
+                    1e-12 * hc.in.L_f);
         assert_true(ell > prev);
         prev = ell;
-        nf_state_free(&crit);
-        nf_strand_destroy(&s);
+        at_hc_free(&hc);
     }
 }
 
@@ -253,32 +263,29 @@ static void test_3d_equivalents(void **st) {
             c.lattice.z_faces = NF_Z_PERIODIC;
             c.decay.force_tol = 1e-4; /* a small tail */
             c.decay.df_max = 0.01;    /* a fine curve */
-            nf_strand *s = case_law(&c);
-            nf_strand_info in;
-            nf_strand_get_info(s, &in);
-            nf_puretest_result r;
-            nf_state crit = {0};
-            critical_state(&c, s, &r, &crit);
+            at_hc hc;
+            reach_hc(&c, &hc);
             nf_decay_result *e = &d[t - 1];
-            decay(&crit, r.critical_strand, s, &c, e, NULL);
-            g_over_M[t - 1] = r.gamma0_over_M;
+            decay_at(&hc, &c, e, NULL);
+            g_over_M[t - 1] = hc.r.gamma0_over_M;
             const double U = e->U_strand + e->U_nonlocal;
-            print_message(
-                "%s, thickness %lld: %lld springs, U_strand %.6g + U_nonlocal "
-                "%.6g = %.6g f_f L_f vs gamma0/M %.6g (%+.3g); relaxation "
-                "%.4g L_f\n",
-                nf_lattice_name(kinds[q]), (long long)t, (long long)e->n_springs,
-                e->U_strand / (in.f_f * in.L_f), e->U_nonlocal / (in.f_f * in.L_f),
-                U / (in.f_f * in.L_f), r.gamma0_over_M / (in.f_f * in.L_f),
-                (U - r.gamma0_over_M) / r.gamma0_over_M, e->relaxation_length / in.L_f);
+            print_message("%s, thickness %lld: %lld springs, U_strand %.6g + U_nonlocal "
+                          "%.6g = %.6g f_f L_f vs gamma0/M %.6g (%+.3g); relaxation "
+                          "%.4g L_f\n",
+                          nf_lattice_name(kinds[q]), (long long)t,
+                          (long long)e->n_springs, e->U_strand / (hc.in.f_f * hc.in.L_f),
+                          e->U_nonlocal / (hc.in.f_f * hc.in.L_f),
+                          U / (hc.in.f_f * hc.in.L_f),
+                          hc.r.gamma0_over_M / (hc.in.f_f * hc.in.L_f),
+                          (U - hc.r.gamma0_over_M) / hc.r.gamma0_over_M,
+                          e->relaxation_length / hc.in.L_f);
             assert_int_equal(e->n_springs, per_cell[q] * t);
-            assert_true(e->D_spread < 1e-9 * in.L_f);
+            assert_true(e->D_spread < 1e-9 * hc.in.L_f);
             assert_true(e->balance_error < NF_DECAY_BALANCE_TOL);
             assert_true(rel(e->U_release_direct, e->U_nonlocal) < INDEPENDENT_TOL);
-            assert_true(rel(U, r.gamma0_over_M) < SUM_3D_TOL);
+            assert_true(rel(U, hc.r.gamma0_over_M) < SUM_3D_TOL);
             assert_true(e->relaxation_length > 0);
-            nf_state_free(&crit);
-            nf_strand_destroy(&s);
+            at_hc_free(&hc);
         }
         assert_true(rel(g_over_M[1], g_over_M[0]) < THICKNESS_TOL);
         assert_true(rel(d[1].U_nonlocal, d[0].U_nonlocal) < THICKNESS_TOL);
@@ -293,29 +300,28 @@ static void test_bad_input(void **st) {
     (void)st;
     nf_case c;
     small_case(&c, NF_LATTICE_TRIANGULAR, 6, 100.0);
-    nf_strand *s = case_law(&c);
-    nf_puretest_result r;
-    nf_state crit = {0}, none = {0};
-    critical_state(&c, s, &r, &crit);
+    at_hc hc;
+    reach_hc(&c, &hc);
+    nf_state none = {0};
     nf_decay_result d;
-    assert_int_equal(nf_decay_run(&none, 0, s, &c, &d, NULL), NF_EINVAL);
-    assert_int_equal(nf_decay_run(&crit, -1, s, &c, &d, NULL), NF_EINVAL);
-    assert_int_equal(nf_decay_run(&crit, crit.net->n_strands, s, &c, &d, NULL),
+    assert_int_equal(nf_decay_run(&none, 0, hc.s, &c, &d, NULL), NF_EINVAL);
+    assert_int_equal(nf_decay_run(&hc.crit, -1, hc.s, &c, &d, NULL), NF_EINVAL);
+    assert_int_equal(nf_decay_run(&hc.crit, hc.crit.net->n_strands, hc.s, &c, &d, NULL),
                      NF_EINVAL);
     assert_non_null(strstr(nf_error_message(), "bridging strand"));
     int64_t notched = -1;
-    for (int64_t k = 0; k < crit.net->n_strands && notched < 0; k++)
-        if (crit.net->broken[k]) notched = k;
+    for (int64_t k = 0; k < hc.crit.net->n_strands && notched < 0; k++)
+        if (hc.crit.net->broken[k]) notched = k;
     assert_true(notched >= 0);
-    assert_int_equal(nf_decay_run(&crit, notched, s, &c, &d, NULL), NF_EINVAL);
+    assert_int_equal(nf_decay_run(&hc.crit, notched, hc.s, &c, &d, NULL), NF_EINVAL);
     nf_case bad = c;
     bad.decay.stiffness = 0.1;
-    assert_int_equal(nf_decay_run(&crit, r.critical_strand, s, &bad, &d, NULL),
+    assert_int_equal(nf_decay_run(&hc.crit, hc.r.critical_strand, hc.s, &bad, &d, NULL),
                      NF_EINVAL);
     assert_non_null(strstr(nf_error_message(), "decay.stiffness"));
     bad = c;
     bad.decay.df_max = 0.9;
-    assert_int_equal(nf_decay_run(&crit, r.critical_strand, s, &bad, &d, NULL),
+    assert_int_equal(nf_decay_run(&hc.crit, hc.r.critical_strand, hc.s, &bad, &d, NULL),
                      NF_EINVAL);
     assert_non_null(strstr(nf_error_message(), "decay.df_max"));
     assert_non_null(strstr(nf_error_message(), "<= 0.5"));
@@ -328,12 +334,12 @@ static void test_bad_input(void **st) {
     /* terminal distance first: an outcome with a curve */
     bad = c;
     bad.decay.max_distance = 1.2;
-    assert_int_equal(nf_decay_run(&crit, r.critical_strand, s, &bad, &d, NULL), NF_OK);
+    assert_int_equal(nf_decay_run(&hc.crit, hc.r.critical_strand, hc.s, &bad, &d, NULL),
+                     NF_OK);
     assert_int_equal(d.end, NF_DECAY_MAX_DISTANCE);
     assert_true(isnan(d.end_distance) && d.D_last >= 1.2 * c.strand.L_f);
     assert_non_null(strstr(d.message, "max_distance"));
-    nf_state_free(&crit);
-    nf_strand_destroy(&s);
+    at_hc_free(&hc);
 }
 
 /* Count the entries of dir (dot files included, . and .. not). */
@@ -358,20 +364,18 @@ static void test_write_atomic(void **st) {
     (void)st;
     nf_case c;
     small_case(&c, NF_LATTICE_TRIANGULAR, 6, 100.0);
-    nf_strand *s = case_law(&c);
-    nf_puretest_result r;
-    nf_state crit = {0};
-    critical_state(&c, s, &r, &crit);
+    at_hc hc;
+    reach_hc(&c, &hc);
     nf_decay_result d;
     nf_decay_curve cv = {0};
-    decay(&crit, r.critical_strand, s, &c, &d, &cv);
+    decay_at(&hc, &c, &d, &cv);
     char dir[] = "/tmp/nf_test_decay_XXXXXX";
     assert_non_null(mkdtemp(dir));
     char path[512];
     int hidden, n;
     for (int k = 1;; k++) {
         nf__io_fail_at = k;
-        int rc = nf_decay_write(dir, &c, s, &r, &d, &cv);
+        int rc = nf_decay_write(dir, &c, hc.s, &hc.r, &d, &cv);
         int left = nf__io_fail_at;
         nf__io_fail_at = 0;
         n = count_entries(dir, &hidden);
@@ -398,8 +402,7 @@ static void test_write_atomic(void **st) {
     assert_int_equal(unlink(path), 0); /* the set is listed */
     rmdir(dir);
     nf_decay_curve_free(&cv);
-    nf_state_free(&crit);
-    nf_strand_destroy(&s);
+    at_hc_free(&hc);
 }
 
 int main(void) {
