@@ -3,6 +3,7 @@
  * frames, and the steps the builders share (private to src/geom/).
  *
  * Files, each using only those above it in this list:
+ *   network.c       networks (network.h), strands copied between them
  *   kind.c          kinds and orientations as parameters
  *   sample_steps.c  size checks, the rotated crack plane, crossing and notch
  *   lattice3d.c     3D crystal frames and cells, tilted cracks, the 3D sample
@@ -24,6 +25,11 @@
  * NF_EINVAL naming network.crack_plane and crack_front otherwise. */
 int nf_lattice_check_orientation(const nf_lattice_params *p);
 
+/* ---- network.c ---- */
+/* The strands of src (ends, level, span, weight, broken, crossing; not the
+ * offsets) into d, which has as many. */
+void nf__network_copy_strands(nf_network *d, const nf_network *src);
+
 /* ---- sample_steps.c ---- */
 /* The checks every sample shares: L0, layers, width_ratio, angle, notch
  * (NF_EINVAL naming network.<key>, the value and what is allowed). */
@@ -34,6 +40,10 @@ double nf_lattice_crack_plane_rotated(const nf_network *net, double eps);
 /* Mark the strands crossing y = net->y_crack (crossing flags) and break those
  * whose crossing point has x < x_notch (the notch); counts n_notched. */
 void nf_lattice_mark_crack(nf_network *net, double x_notch);
+/* The last step of a builder: the crack marked (nf_lattice_mark_crack),
+ * the nodes no strand holds pruned (nf_network_prune), and *net handed to
+ * *out; on failure *net is destroyed. *net is NULL after. */
+int nf_lattice_finish(nf_network **net, double x_notch, nf_network **out);
 
 /* ---- lattice3d.c ---- */
 /* The rotation R (sample = R crystal) and z period [length] of a 3D

@@ -102,13 +102,7 @@ static int build_simple_cubic(const nf_lattice_params *p, const nf_coarse_params
         net->role[i] = flat->role[i];
     }
     memcpy(net->master, flat->master, 2 * (size_t)flat->n_nodes * sizeof *net->master);
-    size_t ns = (size_t)flat->n_strands;
-    memcpy(net->ends, flat->ends, 2 * ns * sizeof *net->ends);
-    memcpy(net->level, flat->level, ns * sizeof *net->level);
-    memcpy(net->span, flat->span, ns * sizeof *net->span);
-    memcpy(net->weight, flat->weight, ns * sizeof *net->weight);
-    memcpy(net->broken, flat->broken, ns * sizeof *net->broken);
-    memcpy(net->crossing, flat->crossing, ns * sizeof *net->crossing);
+    nf__network_copy_strands(net, flat);
     net->L0 = flat->L0, net->h0 = flat->h0, net->w0 = flat->w0;
     net->y_crack = flat->y_crack, net->n_notched = flat->n_notched;
     net->t0 = p->L0; /* a = L0 */
@@ -404,14 +398,7 @@ static int fill_network(const slab *g, const nf_lattice_params *p, const double 
         if (x > W - 1.0 + TOL) role |= NF_NODE_RIGHT;
         net->role[v] = role;
     }
-    nf_lattice_mark_crack(net, p->notch * W * a);
-    rc = nf_network_prune(&net);
-    if (rc < 0) {
-        nf_network_destroy(&net);
-        return rc;
-    }
-    *out = net;
-    return rc; /* nf_network_prune's */
+    return nf_lattice_finish(&net, p->notch * W * a, out);
 }
 
 static int build_cells(const nf_lattice_params *p, const nf_coarse_params *cp,

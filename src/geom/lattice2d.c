@@ -313,11 +313,7 @@ int nf_lattice2d_build(const nf_lattice_params *p, nf_network **out) {
     } else {
         full->y_crack = ((double)(p->layers / 2) + 0.5) * s; /* between two rows */
     }
-    nf_lattice_mark_crack(full, p->notch * R.w0);
-    rc = nf_network_prune(&full);
-    if (rc < 0) goto done;
-    *out = full;
-    full = NULL;
+    rc = nf_lattice_finish(&full, p->notch * R.w0, out);
 done:
     nf_network_destroy(&full);
     rows_free(&R);

@@ -631,11 +631,7 @@ int nf_lattice3d_build(const nf_lattice_params *p, nf_network **out) {
         double M;
         nf_lattice3d_tilted_crack(p, &net->y_crack, &M);
     }
-    nf_lattice_mark_crack(net, p->notch * S.w0);
-    rc = nf_network_prune(&net);
-    if (rc < 0) goto done;
-    *out = net;
-    net = NULL;
+    rc = nf_lattice_finish(&net, p->notch * S.w0, out);
 done:
     nf_network_destroy(&net);
     free(S.key);

@@ -18,6 +18,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "geom/builders.h"
 #include "netfrac/status.h"
 
 int nf_network_create(int dim, int64_t n_nodes, int64_t n_strands, nf_network **out) {
@@ -76,6 +77,16 @@ void nf_network_destroy(nf_network **net) {
     *net = NULL;
 }
 
+void nf__network_copy_strands(nf_network *d, const nf_network *src) {
+    const size_t ns = (size_t)src->n_strands;
+    memcpy(d->ends, src->ends, 2 * ns * sizeof *d->ends);
+    memcpy(d->level, src->level, ns * sizeof *d->level);
+    memcpy(d->span, src->span, ns * sizeof *d->span);
+    memcpy(d->weight, src->weight, ns * sizeof *d->weight);
+    memcpy(d->broken, src->broken, ns * sizeof *d->broken);
+    memcpy(d->crossing, src->crossing, ns * sizeof *d->crossing);
+}
+
 int nf_network_copy(const nf_network *src, nf_network **out) {
     NF_TRY(nf_network_create(src->dim, src->n_nodes, src->n_strands, out));
     nf_network *d = *out;
@@ -85,14 +96,7 @@ int nf_network_copy(const nf_network *src, nf_network **out) {
         memcpy(d->role, src->role, nn * sizeof *d->role);
         memcpy(d->master, src->master, 2 * nn * sizeof *d->master);
     }
-    if (ns) {
-        memcpy(d->ends, src->ends, 2 * ns * sizeof *d->ends);
-        memcpy(d->level, src->level, ns * sizeof *d->level);
-        memcpy(d->span, src->span, ns * sizeof *d->span);
-        memcpy(d->weight, src->weight, ns * sizeof *d->weight);
-        memcpy(d->broken, src->broken, ns * sizeof *d->broken);
-        memcpy(d->crossing, src->crossing, ns * sizeof *d->crossing);
-    }
+    if (ns) nf__network_copy_strands(d, src);
     if (src->offset) {
         if (nf_network_offsets_alloc(d) < 0) {
             nf_network_destroy(out);

@@ -4,6 +4,7 @@
 #include "geom/builders.h"
 
 #include <math.h>
+#include <stddef.h>
 
 #include "netfrac/status.h"
 
@@ -73,4 +74,16 @@ void nf_lattice_mark_crack(nf_network *net, double x_notch) {
             net->n_notched++;
         }
     }
+}
+
+int nf_lattice_finish(nf_network **net, double x_notch, nf_network **out) {
+    nf_lattice_mark_crack(*net, x_notch);
+    int rc = nf_network_prune(net);
+    if (rc < 0) {
+        nf_network_destroy(net);
+        return rc;
+    }
+    *out = *net;
+    *net = NULL;
+    return rc;
 }
