@@ -7,10 +7,7 @@
 set -u
 NF=${1:?usage: bad_input.sh NETFRAC DATA_DIR}
 DATA=${2:?usage: bad_input.sh NETFRAC DATA_DIR}
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-pass=0
-failed=0
+. "$(dirname "$0")/lib/check.sh"
 WRAP=""   # a command to run netfrac under (limited: a 2 GB address space)
 MAX_MS="" # if set: the refusal must come within this many milliseconds
 EXIT=""   # if set: the exit code expected
@@ -32,14 +29,7 @@ expect() {
     grep -qF -- "$key" "$tmp/stderr" || why="${why:+$why; }stderr lacks '$key'"
     grep -qF -- "$value" "$tmp/stderr" || why="${why:+$why; }stderr lacks '$value'"
     [ ! -e "$out/results.json" ] || why="${why:+$why; }$out/results.json exists"
-    if [ -z "$why" ]; then
-        pass=$((pass + 1))
-        echo "ok    $name (exit $rc)"
-    else
-        failed=$((failed + 1))
-        echo "FAIL  $name: $why"
-        sed 's/^/      stderr: /' "$tmp/stderr"
-    fi
+    verdict "$name (exit $rc)" "$why" "$tmp/stderr"
 }
 
 printf '# decreasing force in row 4\nlength,force\n1,0\n2,0.5\n3,0.4\n4,1\n' >"$tmp/nonmonotone.csv"
@@ -156,14 +146,9 @@ WRAP="" MAX_MS="" EXIT=""
 limited "$NF" run --set network.coarse=auto --set network.layers=4000 \
     --set solver.h_max_over_h0=1.02 --out "$tmp/ref" >/dev/null 2>"$tmp/stderr"
 rc=$?
-if [ "$rc" -eq 3 ] && grep -q "no rupture" "$tmp/stderr"; then
-    pass=$((pass + 1))
-    echo "ok    memory_coarse_reference (exit 3, built)"
-else
-    failed=$((failed + 1))
-    echo "FAIL  memory_coarse_reference: exit $rc"
-    sed 's/^/      stderr: /' "$tmp/stderr"
-fi
+why=""
+[ "$rc" -eq 3 ] && grep -q "no rupture" "$tmp/stderr" || why="exit $rc"
+verdict "memory_coarse_reference (exit 3, built)" "$why" "$tmp/stderr"
 
 # expect_cmd NAME KEY VALUE CMD -- ARGS...: `netfrac CMD ARGS --out DIR`
 # (strand: no --out) must exit with $EXIT (default 2), name KEY and VALUE on
@@ -181,14 +166,7 @@ expect_cmd() {
     grep -qF -- "$value" "$tmp/stderr" || why="${why:+$why; }stderr lacks '$value'"
     [ ! -s "$tmp/stdout" ] || why="${why:+$why; }stdout not empty"
     [ ! -e "$out" ] || why="${why:+$why; }$out written: $(ls -A "$out" | tr '\n' ' ')"
-    if [ -z "$why" ]; then
-        pass=$((pass + 1))
-        echo "ok    $cmd $name (exit $rc)"
-    else
-        failed=$((failed + 1))
-        echo "FAIL  $cmd $name: $why"
-        sed 's/^/      stderr: /' "$tmp/stderr"
-    fi
+    verdict "$cmd $name (exit $rc)" "$why" "$tmp/stderr"
 }
 EX=$(cd "$DATA/../../examples" && pwd)
 CURVE="$EX/data/pure_shear_measured_invented.csv"

@@ -4,10 +4,7 @@
 # usage: bash help.sh PATH/TO/netfrac TESTS/DATA/DIR
 set -u
 NF=${1:?usage: help.sh NETFRAC DATA_DIR}
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-pass=0
-failed=0
+. "$(dirname "$0")/lib/check.sh"
 
 # expect NAME CODE TEXT STREAM -- ARGS...: exit CODE and TEXT in STREAM.
 expect() {
@@ -18,15 +15,7 @@ expect() {
     local rc=${PIPESTATUS[0]} why=""
     [ "$rc" -eq "$code" ] || why="exit $rc, expected $code"
     grep -qF -- "$text" "$tmp/$stream" || why="${why:+$why; }$stream lacks '$text'"
-    if [ -z "$why" ]; then
-        pass=$((pass + 1))
-        echo "ok    $name"
-    else
-        failed=$((failed + 1))
-        echo "FAIL  $name: $why"
-        sed 's/^/      stdout: /' "$tmp/stdout"
-        sed 's/^/      stderr: /' "$tmp/stderr"
-    fi
+    verdict "$name" "$why" "$tmp/stdout" "$tmp/stderr"
 }
 
 expect help            0 "usage: netfrac"        stdout -- --help
@@ -63,22 +52,10 @@ expect table_points_few 2 "--table-points '9': expected an integer in [10, 10000
 
 # the largest --points is accepted: a header and 1000000 rows
 rows=$("$NF" strand --points=1000000 2>/dev/null | wc -l)
-if [ "$rows" -eq 1000001 ]; then
-    pass=$((pass + 1))
-    echo "ok    points_max"
-else
-    failed=$((failed + 1))
-    echo "FAIL  points_max: $rows lines, expected 1000001"
-fi
+[ "$rows" -eq 1000001 ] && ok "points_max" || bad "points_max: $rows lines, expected 1000001"
 
 # version looks like a version
-if "$NF" --version | grep -qE '^netfrac [0-9]+\.[0-9]+\.[0-9]+'; then
-    pass=$((pass + 1))
-    echo "ok    version_format"
-else
-    failed=$((failed + 1))
-    echo "FAIL  version_format"
-fi
+"$NF" --version | grep -qE '^netfrac [0-9]+\.[0-9]+\.[0-9]+' && ok "version_format" ||
+    bad "version_format"
 
-echo "$pass passed, $failed failed"
-[ "$failed" -eq 0 ]
+summary

@@ -1,6 +1,6 @@
 # check.sh - what the CLI test scripts share (sourced): a temporary folder
 # $tmp removed at exit (kept, and named, with KEEP=1), the counters, ok/bad
-# to record a check, and summary to print the counts and exit non-zero if
+# to record a check, verdict to record one with its reasons, and summary to print the counts and exit non-zero if
 # any check failed. A script may redefine bad or the EXIT trap after it.
 tmp=$(mktemp -d)
 [ -n "${KEEP:-}" ] && echo "keeping $tmp" || trap 'rm -rf "$tmp"' EXIT
@@ -8,6 +8,18 @@ pass=0
 failed=0
 ok() { pass=$((pass + 1)); echo "ok    $1"; }
 bad() { failed=$((failed + 1)); echo "FAIL  $1"; }
+# verdict NAME WHY [FILE...]: ok NAME when WHY is empty, else bad "NAME: WHY"
+# with each FILE shown below it, its lines prefixed by the file's name.
+verdict() {
+    local name=$1 why=$2 f
+    shift 2
+    if [ -z "$why" ]; then
+        ok "$name"
+    else
+        bad "$name: $why"
+        for f in "$@"; do sed "s/^/      $(basename "$f"): /" "$f"; done
+    fi
+}
 summary() {
     echo "$pass passed, $failed failed"
     [ "$failed" -eq 0 ]
