@@ -119,6 +119,15 @@ static double cell_state_energy(const nf_network *net, const nf_strand *law,
     return U;
 }
 
+/* The hanging nodes of net and its highest strand level. */
+static void count_levels(const nf_network *net, int64_t *hanging, int64_t *maxlevel) {
+    *hanging = 0, *maxlevel = 0;
+    for (int64_t i = 0; i < net->n_nodes; i++)
+        *hanging += net->master[2 * i] >= 0;
+    for (int64_t s = 0; s < net->n_strands; s++)
+        if (net->level[s] > *maxlevel) *maxlevel = net->level[s];
+}
+
 /* The honeycomb's patch test: its relaxed homogeneous state (corners affine,
  * star centres shifted) has the same energy coarse and fine, and is an
  * equilibrium of the coarse network too: no net force on any corner, at
@@ -133,11 +142,8 @@ static void test_patch_hexagonal(void **st) {
     assert_int_equal(nf_case_set(&c, "network.coarse_level_width=4"), NF_OK);
     nf_strand *law = law_for(&c);
     nf_network *coarse = build(&c, 0.0, 12), *fine = build(&c, 0.0, 0);
-    int64_t hanging = 0, maxlevel = 0;
-    for (int64_t i = 0; i < coarse->n_nodes; i++)
-        hanging += coarse->master[2 * i] >= 0;
-    for (int64_t s = 0; s < coarse->n_strands; s++)
-        if (coarse->level[s] > maxlevel) maxlevel = coarse->level[s];
+    int64_t hanging, maxlevel;
+    count_levels(coarse, &hanging, &maxlevel);
     assert_true(coarse->n_nodes < fine->n_nodes / 4);
     assert_true(hanging > 0 && maxlevel >= 3);
     const double lambdas[2] = {1.3, 2.5};
@@ -279,11 +285,8 @@ static void test_patch(void **st) {
         c.lattice.layers = 192;
         nf_strand *law = law_for(&c);
         nf_network *coarse = build(&c, 0.0, 12), *fine = build(&c, 0.0, 0);
-        int64_t hanging = 0, maxlevel = 0;
-        for (int64_t i = 0; i < coarse->n_nodes; i++)
-            hanging += coarse->master[2 * i] >= 0;
-        for (int64_t s = 0; s < coarse->n_strands; s++)
-            if (coarse->level[s] > maxlevel) maxlevel = coarse->level[s];
+        int64_t hanging, maxlevel;
+        count_levels(coarse, &hanging, &maxlevel);
         assert_true(coarse->n_nodes < fine->n_nodes / 4);
         assert_true(hanging > 0 && maxlevel >= 3);
         double gc, gf;
@@ -406,11 +409,8 @@ static void patch_test_96(nf_case *c, const nf_strand *law, const char *name,
     assert_int_equal(nf_case_set(c, "network.coarse_level_width=2"),
                      NF_OK); /* more levels */
     nf_network *coarse = build(c, 0.0, 12), *fine = build(c, 0.0, 0);
-    int64_t hanging = 0, maxlevel = 0;
-    for (int64_t i = 0; i < coarse->n_nodes; i++)
-        hanging += coarse->master[2 * i] >= 0;
-    for (int64_t s = 0; s < coarse->n_strands; s++)
-        if (coarse->level[s] > maxlevel) maxlevel = coarse->level[s];
+    int64_t hanging, maxlevel;
+    count_levels(coarse, &hanging, &maxlevel);
     assert_true(coarse->n_nodes < fine->n_nodes / fewer && hanging > 0 &&
                 maxlevel >= min_level);
     double gc, gf, Uc = affine_energy(coarse, law, 1.7, &gc),

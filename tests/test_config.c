@@ -39,6 +39,16 @@ static void assert_contains(const char *haystack, const char *needle) {
 
 /* ---- defaults ---------------------------------------------------------------- */
 
+/* Setting assignment is accepted but the case then fails validation with a
+ * message holding want (and want2 unless NULL). */
+static void refused_after(nf_case *c, const char *assignment, const char *want,
+                          const char *want2) {
+    assert_int_equal(nf_case_set(c, assignment), NF_OK);
+    assert_int_equal(nf_case_validate(c), NF_EINVAL);
+    assert_contains(nf_error_message(), want);
+    if (want2) assert_contains(nf_error_message(), want2);
+}
+
 static void test_defaults(void **state) {
     nf_case c;
     nf_solver_params sp;
@@ -400,9 +410,7 @@ static void test_table_path(void **state) {
 
     /* law = table without a table */
     nf_case_default(&c);
-    assert_int_equal(nf_case_set(&c, "strand.law=table"), NF_OK);
-    assert_int_equal(nf_case_validate(&c), NF_EINVAL);
-    assert_contains(nf_error_message(), "strand.table");
+    refused_after(&c, "strand.law=table", "strand.table", NULL);
 }
 
 /* ---- echo
@@ -655,9 +663,7 @@ static void test_resolution_direct_mfjc(void **state) {
 
     /* K1 without K2, Lx */
     nf_case_default(&c);
-    assert_int_equal(nf_case_set(&c, "strand.K1=2"), NF_OK);
-    assert_int_equal(nf_case_validate(&c), NF_EINVAL);
-    assert_contains(nf_error_message(), "strand.K2");
+    refused_after(&c, "strand.K1=2", "strand.K2", NULL);
 }
 
 static void test_resolution_L0(void **state) {
@@ -670,10 +676,7 @@ static void test_resolution_L0(void **state) {
     assert_true(p.L_f == 1.0 && p.nonlinearity == 100.0); /* others untouched */
     assert_int_equal(nf_case_validate(&c), NF_OK);
     /* both given explicitly: refused */
-    assert_int_equal(nf_case_set(&c, "strand.stretch_f=8"), NF_OK);
-    assert_int_equal(nf_case_validate(&c), NF_EINVAL);
-    assert_contains(nf_error_message(), "strand.stretch_f");
-    assert_contains(nf_error_message(), "strand.L0");
+    refused_after(&c, "strand.stretch_f=8", "strand.stretch_f", "strand.L0");
 
     /* code that fills the struct directly is resolved the same way */
     nf_case_default(&c);
@@ -700,9 +703,7 @@ static void test_resolution_table(void **state) {
     assert_true(p.f_f == 0.9);
     assert_int_equal(nf_case_validate(&c), NF_OK);
     /* keys a table law does not use are refused */
-    assert_int_equal(nf_case_set(&c, "strand.nonlinearity=10"), NF_OK);
-    assert_int_equal(nf_case_validate(&c), NF_EINVAL);
-    assert_contains(nf_error_message(), "strand.nonlinearity");
+    refused_after(&c, "strand.nonlinearity=10", "strand.nonlinearity", NULL);
 
     /* order does not matter: back to m-FJC brings the defaults back */
     nf_case_default(&c);
@@ -718,47 +719,35 @@ static void test_resolution_table(void **state) {
     assert_true(isnan(p.nonlinearity) && isnan(p.Lx_over_Lf));
     assert_true(p.f_f == 1.0 && p.L_f == 1.0 && p.stretch_f == 6.0);
     assert_int_equal(nf_case_validate(&c), NF_OK);
-    assert_int_equal(nf_case_set(&c, "strand.K1=1"), NF_OK);
-    assert_int_equal(nf_case_validate(&c), NF_EINVAL);
-    assert_contains(nf_error_message(), "strand.K1");
+    refused_after(&c, "strand.K1=1", "strand.K1", NULL);
 }
 
 static void test_cross_checks(void **state) {
     nf_case c;
     nf_case_default(&c);
-    assert_int_equal(nf_case_set(&c, "solver.dh_initial=0.5"), NF_OK);
-    assert_int_equal(nf_case_validate(&c), NF_EINVAL);
-    assert_contains(nf_error_message(), "solver.dh_initial");
+    refused_after(&c, "solver.dh_initial=0.5", "solver.dh_initial", NULL);
     nf_case_default(&c);
     c.lattice.layers = 2; /* set in code, bypassing the per-key check */
     assert_int_equal(nf_case_validate(&c), NF_EINVAL);
     assert_contains(nf_error_message(), "network.layers");
     /* a tilt needs a 3D lattice; the front must lie in the crack plane */
     nf_case_default(&c);
-    assert_int_equal(nf_case_set(&c, "network.crack_plane=1 1 1"), NF_OK);
-    assert_int_equal(nf_case_validate(&c), NF_EINVAL);
-    assert_contains(nf_error_message(), "network.crack_plane = '1 1 1'");
-    assert_contains(nf_error_message(), "2D lattice");
-    assert_int_equal(nf_case_set(&c, "network.lattice=bcc"), NF_OK);
-    assert_int_equal(nf_case_validate(&c), NF_EINVAL);
-    assert_contains(nf_error_message(), "network.crack_front = '0 0 1'");
-    assert_contains(nf_error_message(), "must be 0");
+    refused_after(&c, "network.crack_plane=1 1 1", "network.crack_plane = '1 1 1'",
+                  "2D lattice");
+    refused_after(&c, "network.lattice=bcc", "network.crack_front = '0 0 1'",
+                  "must be 0");
     assert_int_equal(nf_case_set(&c, "network.crack_front=1 -1 0"), NF_OK);
     assert_int_equal(nf_case_validate(&c), NF_OK);
     /* thickness and z faces are 3D keys: a 2D lattice takes only their
      * defaults (as examples/default.ini and older echoes give them) */
     nf_case_default(&c);
-    assert_int_equal(nf_case_set(&c, "network.thickness=4"), NF_OK);
-    assert_int_equal(nf_case_validate(&c), NF_EINVAL);
-    assert_contains(nf_error_message(), "network.thickness = '4'");
-    assert_contains(nf_error_message(), "network.lattice = triangular is 2D");
+    refused_after(&c, "network.thickness=4", "network.thickness = '4'",
+                  "network.lattice = triangular is 2D");
     assert_int_equal(nf_case_set(&c, "network.lattice=diamond"), NF_OK);
     assert_int_equal(nf_case_validate(&c), NF_OK);
     nf_case_default(&c);
     assert_int_equal(nf_case_set(&c, "network.z_faces=free"), NF_OK);
-    assert_int_equal(nf_case_set(&c, "network.lattice=hexagonal"), NF_OK);
-    assert_int_equal(nf_case_validate(&c), NF_EINVAL);
-    assert_contains(nf_error_message(), "network.z_faces = 'free'");
+    refused_after(&c, "network.lattice=hexagonal", "network.z_faces = 'free'", NULL);
     assert_int_equal(nf_case_set(&c, "network.lattice=simple_cubic"), NF_OK);
     assert_int_equal(nf_case_validate(&c), NF_OK);
     nf_case_default(&c);

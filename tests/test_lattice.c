@@ -75,6 +75,21 @@ static int64_t count_crossing(const nf_network *net) {
     return n;
 }
 
+/* A small sample as counted by hand: nodes, strands, the nodes of each
+ * grip and side, the crack plane and the strands crossing it. */
+static void expect_sample(const nf_network *net, int64_t nodes, int64_t strands,
+                          int64_t bottom, int64_t top, int64_t left, int64_t right,
+                          double y_crack, int64_t crossing) {
+    assert_int_equal(net->n_nodes, nodes);
+    assert_int_equal(net->n_strands, strands);
+    assert_int_equal(count_role(net, NF_NODE_BOTTOM), bottom);
+    assert_int_equal(count_role(net, NF_NODE_TOP), top);
+    assert_int_equal(count_role(net, NF_NODE_LEFT), left);
+    assert_int_equal(count_role(net, NF_NODE_RIGHT), right);
+    assert_near(net->y_crack, y_crack, 1e-15);
+    assert_int_equal(count_crossing(net), crossing);
+}
+
 /* --- network container --------------------------------------------------- */
 
 static void test_network_create_copy_destroy(void **state) {
@@ -141,14 +156,7 @@ static void test_triangular_small(void **state) {
 static void test_square_small(void **state) {
     (void)state;
     nf_network *net = build(NF_LATTICE_SQUARE, 3, 1.5, 0, 0);
-    assert_int_equal(net->n_nodes, 20);
-    assert_int_equal(net->n_strands, 31);
-    assert_int_equal(count_role(net, NF_NODE_BOTTOM), 5);
-    assert_int_equal(count_role(net, NF_NODE_TOP), 5);
-    assert_int_equal(count_role(net, NF_NODE_LEFT), 4);
-    assert_int_equal(count_role(net, NF_NODE_RIGHT), 4);
-    assert_near(net->y_crack, 1.5, 1e-15);
-    assert_int_equal(count_crossing(net), 5);
+    expect_sample(net, 20, 31, 5, 5, 4, 4, 1.5, 5);
     nf_network_destroy(&net);
     net = build(NF_LATTICE_SQUARE, 3, 1.5, 0, 0.5); /* x = 0, 1, 2 < 2.25 */
     assert_int_equal(net->n_notched, 3);
@@ -161,14 +169,7 @@ static void test_square_small(void **state) {
 static void test_hexagonal_small(void **state) {
     (void)state;
     nf_network *net = build(NF_LATTICE_HEXAGONAL, 2, 1.5, 0, 0);
-    assert_int_equal(net->n_nodes, 15);
-    assert_int_equal(net->n_strands, 16);
-    assert_int_equal(count_role(net, NF_NODE_BOTTOM), 3);
-    assert_int_equal(count_role(net, NF_NODE_TOP), 3);
-    assert_int_equal(count_role(net, NF_NODE_LEFT), 5);
-    assert_int_equal(count_role(net, NF_NODE_RIGHT), 5);
-    assert_near(net->y_crack, 1.0, 1e-15);
-    assert_int_equal(count_crossing(net), 3);
+    expect_sample(net, 15, 16, 3, 3, 5, 5, 1.0, 3);
     for (int64_t s = 0; s < net->n_strands; s++)
         if (net->crossing[s]) { /* only vertical strands cross */
             const double *a = &net->X[2 * net->ends[2 * s]];

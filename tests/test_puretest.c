@@ -109,11 +109,14 @@ static void check_unit_invariance(const nf_lattice_kind kinds[2], double gamma_s
     }
 }
 
-/* All lengths x1e-6 and forces x1e-9: alpha and h_c/h0 unchanged. */
+/* All lengths x1e-6 and forces x1e-9: alpha and h_c/h0 unchanged; gamma0
+ * scaled by 1e-9 in 2D (a force), by 1e-9/1e-6 in 3D (force per length). */
 static void test_unit_invariance(void **st) {
     (void)st;
-    const nf_lattice_kind kinds[] = {NF_LATTICE_TRIANGULAR, NF_LATTICE_HEXAGONAL};
-    check_unit_invariance(kinds, 1e-9);
+    const nf_lattice_kind kinds_2d[] = {NF_LATTICE_TRIANGULAR, NF_LATTICE_HEXAGONAL};
+    const nf_lattice_kind kinds_3d[] = {NF_LATTICE_SIMPLE_CUBIC, NF_LATTICE_DIAMOND};
+    check_unit_invariance(kinds_2d, 1e-9);
+    check_unit_invariance(kinds_3d, 1e-3);
 }
 
 /* h_c is located to the stated tolerance, and a tighter tolerance moves it
@@ -254,14 +257,6 @@ static void test_affine_patch_3d(void **st) {
     }
 }
 
-/* 3D, all lengths x1e-6 and forces x1e-9: alpha, h_c/h0 unchanged and
- * gamma0 (force per length) scaled by 1e-9/1e-6. */
-static void test_unit_invariance_3d(void **st) {
-    (void)st;
-    const nf_lattice_kind kinds[] = {NF_LATTICE_SIMPLE_CUBIC, NF_LATTICE_DIAMOND};
-    check_unit_invariance(kinds, 1e-3);
-}
-
 /* 3D finite periodic slab against the unit cell: bcc and diamond (the
  * diamond cell relaxes its 21 internal shifts) agree to round-off, since the
  * un-notched periodic slab deforms homogeneously; simple cubic has one node
@@ -296,7 +291,8 @@ static void set_tilt(nf_case *c, const int pl[3], const int fr[3]) {
  * not matter (diamond, (1 1 1)[1 -1 0]). */
 static void test_tilted_3d(void **st) {
     (void)st;
-    const int p110[3] = {1, 1, 0}, z[3] = {0, 0, 1}, p011[3] = {0, 1, 1}, x[3] = {1, 0, 0};
+    const int p110[3] = {1, 1, 0}, z[3] = {0, 0, 1}, p011[3] = {0, 1, 1},
+              x[3] = {1, 0, 0};
     nf_case a, b;
     nf_puretest_result ra, rb, r24;
     small_case(&a, NF_LATTICE_BCC, 12, 1.0);
@@ -396,7 +392,6 @@ int main(void) {
         cmocka_unit_test(test_prestressed),
         cmocka_unit_test(test_size_convergence),
         cmocka_unit_test(test_affine_patch_3d),
-        cmocka_unit_test(test_unit_invariance_3d),
         cmocka_unit_test(test_sample_vs_cell_3d),
         cmocka_unit_test(test_periodic_vs_free),
         cmocka_unit_test(test_tilted_3d),
