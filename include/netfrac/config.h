@@ -1,7 +1,7 @@
 /* config.h - the case: every input of a run, read from an INI case file
  * and --set overrides, validated, and echoed into results.json.
  *
- * The set of keys is one table (config.c); it drives parsing, validation,
+ * The set of keys is one table (config_keys.c); it drives parsing, validation,
  * defaults, the echo and `netfrac keys` documentation. Unknown sections or
  * keys, malformed numbers and out-of-range values are NF_EINVAL with a message
  * naming section.key, the value and what is allowed.

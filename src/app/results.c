@@ -3,7 +3,7 @@
  * and of a sweep's columns, their writers, and their print for the docs.
  *
  * Method. A row says where its value comes from as an offset into
- * nf_puretest_result or nf_solver_stats (as config.c's key table does into
+ * nf_puretest_result or nf_solver_stats (as config_keys.c's key table does into
  * nf_case), checked against the member's C type when the table is compiled
  * (MEMBER); the few values that are computed are named by their nf_result_from.
  * A sweep's column that is read back from a case's results.json refers to its

@@ -3,7 +3,7 @@
  *
  * Parameters u = (ln K1, ln K2, ln Lx [, L0 / span]), span = L_n - L_1; the
  * residuals r_i = (g(q_i; K1, K2, Lx) - f_i) / f_max use the exact m-FJC
- * inverse of strand.c (nf_mfjc_force), so the fit sees the law netfrac
+ * inverse of mfjc.c (nf_mfjc_force), so the fit sees the law netfrac
  * simulates. Several starts (the rupture-point form through the last point)
  * guard against the flat valleys of K2 when the curve does not reach the
  * stretching regime; the standard errors then say so (large K2_sd).
