@@ -18,9 +18,11 @@
 #include "netfrac/coarse.h"
 #include "netfrac/config.h"
 #include "netfrac/lattice.h"
-#include "solve/linsolve.h"
 #include "netfrac/newton.h"
 #include "netfrac/status.h"
+#include "solve/linsolve.h"
+
+#include "bench_common.h"
 
 /* Fortran BLAS (the library CHOLMOD calls) */
 void dgemm_(const char *ta, const char *tb, const int *m, const int *n, const int *k,
@@ -32,7 +34,8 @@ static double dgemm_rate(int n) {
     double *a = malloc(sizeof(double) * n * n), *b = malloc(sizeof(double) * n * n),
            *c = malloc(sizeof(double) * n * n);
     for (int64_t k = 0; k < (int64_t)n * n; k++)
-        a[k] = 1.0 + 1e-3 * (double)(k % 97), b[k] = 1.0 - 1e-3 * (double)(k % 89), c[k] = 0;
+        a[k] = 1.0 + 1e-3 * (double)(k % 97), b[k] = 1.0 - 1e-3 * (double)(k % 89),
+        c[k] = 0;
     const double one = 1.0, zero = 0.0;
     double best = 0.0;
     for (int r = 0; r < 3; r++) {
@@ -56,23 +59,13 @@ int main(int argc, char **argv) {
     c.lattice.layers = argc > 2 ? atoll(argv[2]) : 80;
     int reps = argc > 3 ? atoi(argv[3]) : 10;
     for (int a = 4; a < argc; a++)
-        if (nf_case_set(&c, argv[a])) return fprintf(stderr, "%s\n", nf_error_message()), 2;
-    nf_strand_params sp;
+        if (nf_case_set(&c, argv[a]))
+            return fprintf(stderr, "%s\n", nf_error_message()), 2;
     nf_strand *law = NULL;
-    if (nf_case_strand_params(&c, &sp) || nf_strand_create(&sp, &law))
-        return fprintf(stderr, "%s\n", nf_error_message()), 1;
-    nf_strand_info info;
-    nf_strand_get_info(law, &info);
-    c.lattice.L0 = info.L0;
     nf_network *net = NULL;
     nf_system *sys = NULL;
     nf_linsolve *ls = NULL;
-    int rc;
-    nf_coarse_params cp = c.coarse;
-    cp.tip_fraction = c.lattice.notch;
-    rc = nf_sample_build(&c.lattice, c.coarse_mode == NF_COARSE_AUTO ? &cp : NULL, law, &net);
-    if (rc || nf_system_create(net, law, 1, &sys))
-        return fprintf(stderr, "%s\n", nf_error_message()), 1;
+    if (bench_system(&c, &law, &net, &sys)) return 1;
     double t0 = nf_clock();
     if (nf_linsolve_create(sys->n_free, sys->Ap, sys->Ai, sys->Ax, &ls))
         return fprintf(stderr, "%s\n", nf_error_message()), 1;
@@ -128,7 +121,8 @@ int main(int argc, char **argv) {
     printf("factorisation: %.4g flop, %.3g Gflop/s", flops, 1e-9 * rate);
     for (int n = 128; n <= 1024; n *= 2) {
         const double gemm = dgemm_rate(n);
-        printf("; DGEMM (n = %d) %.3g Gflop/s: %.1f %%", n, 1e-9 * gemm, 100.0 * rate / gemm);
+        printf("; DGEMM (n = %d) %.3g Gflop/s: %.1f %%", n, 1e-9 * gemm,
+               100.0 * rate / gemm);
     }
     printf("\n");
     nf_linsolve_destroy(&ls);

@@ -11,13 +11,15 @@
 #include <string.h>
 #include <sys/resource.h>
 
+#include "base/memory.h"
 #include "netfrac/assembly.h"
 #include "netfrac/coarse.h"
 #include "netfrac/config.h"
 #include "netfrac/lattice.h"
-#include "solve/linsolve.h"
-#include "base/memory.h"
 #include "netfrac/status.h"
+#include "solve/linsolve.h"
+
+#include "bench_common.h"
 
 int main(int argc, char **argv) {
     nf_case c;
@@ -28,23 +30,12 @@ int main(int argc, char **argv) {
             return fprintf(stderr, "%s\n", nf_error_message()), 2;
     }
     if (nf_case_validate(&c)) return fprintf(stderr, "%s\n", nf_error_message()), 2;
-    nf_strand_params sp;
     nf_strand *law = NULL;
-    if (nf_case_strand_params(&c, &sp) || nf_strand_create(&sp, &law))
-        return fprintf(stderr, "%s\n", nf_error_message()), 1;
-    nf_strand_info info;
-    nf_strand_get_info(law, &info);
-    c.lattice.L0 = info.L0;
     nf_network *net = NULL;
     nf_system *sys = NULL;
     nf_linsolve *ls = NULL;
-    int rc;
     nf_memory_need need;
-    nf_coarse_params cp = c.coarse;
-    cp.tip_fraction = c.lattice.notch;
-    rc = nf_sample_build(&c.lattice, c.coarse_mode == NF_COARSE_AUTO ? &cp : NULL, law, &net);
-    if (rc || nf_system_create(net, law, 1, &sys))
-        return fprintf(stderr, "%s\n", nf_error_message()), 1;
+    if (bench_system(&c, &law, &net, &sys)) return 1;
     if (nf_linsolve_create(sys->n_free, sys->Ap, sys->Ai, sys->Ax, &ls))
         return fprintf(stderr, "%s\n", nf_error_message()), 1;
     double *x = malloc(sizeof(double) * sys->n_full),
@@ -62,7 +53,7 @@ int main(int argc, char **argv) {
     getrusage(RUSAGE_SELF, &ru);
     int dim = nf_lattice_dim(c.lattice.kind);
     double t_nodes = net->t0 + (c.lattice.z_faces == NF_Z_FREE
-                                    ? nf_lattice_cube_edge(c.lattice.kind, info.L0)
+                                    ? nf_lattice_cube_edge(c.lattice.kind, c.lattice.L0)
                                     : 0.0);
     double free_frac = (double)sys->n_free / (dim * (double)net->n_nodes);
     double shape[3] = {net->w0, free_frac * net->h0, dim == 3 ? t_nodes : 0.0};

@@ -20,12 +20,17 @@
             fail_msg("%s = %.17g, expected %.17g (tol %g)", #a, a_, b_, (double)(tol));  \
     } while (0)
 
-/* The default case on a small sample of kind, one thread. */
-static inline void small_case(nf_case *c, nf_lattice_kind kind, int64_t layers,
-                              double nonlin) {
+/* The default case on a sample of kind with layers layers. */
+static inline void kind_case(nf_case *c, nf_lattice_kind kind, int64_t layers) {
     nf_case_default(c);
     c->lattice.kind = kind;
     c->lattice.layers = layers;
+}
+
+/* The default case on a small sample of kind, one thread. */
+static inline void small_case(nf_case *c, nf_lattice_kind kind, int64_t layers,
+                              double nonlin) {
+    kind_case(c, kind, layers);
     c->strand.nonlinearity = nonlin;
     c->solver.threads = 1;
 }

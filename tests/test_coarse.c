@@ -22,6 +22,8 @@
 #include "netfrac/puretest.h"
 #include "netfrac/status.h"
 
+#include "support.h"
+
 #define PATCH_TOL     1e-11 /* affine energy: the same sum in another order */
 #define HC_TOL        5e-3  /* issue #3: coarse vs full h_c within 0.5% */
 #define GAMMA_TOL     1e-2  /* ... and gamma0 within 1% */
@@ -135,9 +137,7 @@ static void count_levels(const nf_network *net, int64_t *hanging, int64_t *maxle
 static void test_patch_hexagonal(void **st) {
     (void)st;
     nf_case c;
-    nf_case_default(&c);
-    c.lattice.kind = NF_LATTICE_HEXAGONAL;
-    c.lattice.layers = 128;
+    kind_case(&c, NF_LATTICE_HEXAGONAL, 128);
     c.coarse.fine_radius = 8;
     assert_int_equal(nf_case_set(&c, "network.coarse_level_width=4"), NF_OK);
     nf_strand *law = law_for(&c);
@@ -189,9 +189,7 @@ static void test_bands(void **st) {
     const double across[2] = {NF_COARSE_BAND_ACROSS_TRI, NF_COARSE_BAND_ACROSS_SQUARE};
     for (int k = 0; k < 2; k++) {
         nf_case c;
-        nf_case_default(&c);
-        c.lattice.kind = kinds[k];
-        c.lattice.layers = 192;
+        kind_case(&c, kinds[k], 192);
         c.coarse.fine_radius = 8, c.coarse.level_width = 4;
         nf_strand *law = law_for(&c);
         nf_network *plain = build(&c, c.lattice.notch, 12);
@@ -247,9 +245,8 @@ static void test_all_fine_is_full(void **st) {
                                       NF_LATTICE_HEXAGONAL};
     for (int k = 0; k < 3; k++) {
         nf_case c;
-        nf_case_default(&c);
-        c.lattice.kind = kinds[k];
-        c.lattice.layers = 12 + (k == 2); /* the honeycomb: both crack-plane parities */
+        kind_case(&c, kinds[k],
+                  12 + (k == 2)); /* the honeycomb: both crack-plane parities */
         nf_strand *law = law_for(&c);
         nf_network *tree = build(&c, c.lattice.notch, 0), *full = NULL;
         assert_int_equal(nf_lattice_build(&c.lattice, &full), NF_OK);
@@ -280,9 +277,7 @@ static void test_patch(void **st) {
     const nf_lattice_kind kinds[2] = {NF_LATTICE_TRIANGULAR, NF_LATTICE_SQUARE};
     for (int k = 0; k < 2; k++) {
         nf_case c;
-        nf_case_default(&c);
-        c.lattice.kind = kinds[k];
-        c.lattice.layers = 192;
+        kind_case(&c, kinds[k], 192);
         nf_strand *law = law_for(&c);
         nf_network *coarse = build(&c, 0.0, 12), *fine = build(&c, 0.0, 0);
         int64_t hanging, maxlevel;
@@ -331,9 +326,7 @@ static void test_coarse_vs_full(void **st) {
     const double width[3] = {6, 6, 4};
     for (int k = 0; k < 3; k++) {
         nf_case c;
-        nf_case_default(&c);
-        c.lattice.kind = kinds[k];
-        c.lattice.layers = layers[k];
+        kind_case(&c, kinds[k], layers[k]);
         c.solver.threads = 1;
         c.coarse.fine_radius = 12;
         char set[64];
@@ -456,10 +449,8 @@ static void coarse_follows_full(nf_case *c, const nf_strand *law, const char *na
 static void test_coarse_3d(void **st) {
     (void)st;
     nf_case c;
-    nf_case_default(&c);
-    c.lattice.kind = NF_LATTICE_BCC;
+    kind_case(&c, NF_LATTICE_BCC, 12);
     c.lattice.thickness = 1;
-    c.lattice.layers = 12;
     nf_strand *law = law_for(&c);
     fine_tree_is_full(&c, law);
     patch_test_96(&c, law, "bcc", 4, 3, 1);
@@ -506,10 +497,8 @@ static void test_coarse_3d(void **st) {
 static void test_coarse_diamond(void **st) {
     (void)st;
     nf_case c;
-    nf_case_default(&c);
-    c.lattice.kind = NF_LATTICE_DIAMOND;
+    kind_case(&c, NF_LATTICE_DIAMOND, 13); /* not a whole number of cubic cells */
     c.lattice.thickness = 1;
-    c.lattice.layers = 13; /* not a whole number of cubic cells */
     nf_strand *law = law_for(&c);
     fine_tree_is_full(&c, law);
     patch_test_96(&c, law, "diamond", 2, 2, 0);

@@ -625,17 +625,23 @@ static void test_echo_table_path(void **state) {
     rmdir(dir);
 }
 
+/* The case file name of tests/data read over the defaults, and its
+ * resolved strand parameters. */
+static void read_case(nf_case *c, const char *name, nf_strand_params *p) {
+    char path[NF_PATH_MAX];
+    nf_case_default(c);
+    data_path(name, path, sizeof path);
+    assert_int_equal(nf_case_read_file(c, path), NF_OK);
+    nf_case_strand_params(c, p);
+}
+
 /* ---- default resolution
  * ------------------------------------------------------------------- */
 
 static void test_resolution_direct_mfjc(void **state) {
-    char path[NF_PATH_MAX];
     nf_case c;
     nf_strand_params p;
-    nf_case_default(&c);
-    data_path("case_direct_mfjc.ini", path, sizeof path);
-    assert_int_equal(nf_case_read_file(&c, path), NF_OK);
-    nf_case_strand_params(&c, &p);
+    read_case(&c, "case_direct_mfjc.ini", &p);
     assert_true(p.K1 == 0.01 && p.K2 == 1.0 && p.Lx == 1.0);
     assert_true(p.f_f == 0.5);                                 /* given */
     assert_true(isnan(p.nonlinearity) && isnan(p.Lx_over_Lf)); /* defaults dropped */
@@ -687,13 +693,9 @@ static void test_resolution_L0(void **state) {
 }
 
 static void test_resolution_table(void **state) {
-    char path[NF_PATH_MAX];
     nf_case c;
     nf_strand_params p;
-    nf_case_default(&c);
-    data_path("case_table.ini", path, sizeof path);
-    assert_int_equal(nf_case_read_file(&c, path), NF_OK);
-    nf_case_strand_params(&c, &p);
+    read_case(&c, "case_table.ini", &p);
     assert_true(isnan(p.f_f) && isnan(p.L_f) && isnan(p.nonlinearity));
     assert_true(isnan(p.Lx_over_Lf) && isnan(p.stretch_f) && isnan(p.L0));
     assert_non_null(p.table);

@@ -23,13 +23,12 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include "base/fault.h"
 #include "netfrac/config.h"
 #include "netfrac/io.h"
 #include "netfrac/puretest.h"
-#include "base/fault.h"
 #include "netfrac/status.h"
 #include "netfrac/strand.h"
-
 
 /* ---- helpers ------------------------------------------------------------------- */
 
@@ -153,6 +152,13 @@ static cJSON *need(cJSON *o, const char *name) {
     return it;
 }
 
+/* An empty regular file at path. */
+static void touch(const char *path) {
+    FILE *fp = fopen(path, "w");
+    assert_non_null(fp);
+    fclose(fp);
+}
+
 /* ---- results.json --------------------------------------------------------------- */
 
 static void test_write_run(void **state) {
@@ -160,7 +166,8 @@ static void test_write_run(void **state) {
     char path[256];
     int hidden;
     assert_int_equal(
-        nf_io_write_run(f->dir, &f->c, f->s, &f->r, &f->notched, &f->unnotched, NULL), NF_OK);
+        nf_io_write_run(f->dir, &f->c, f->s, &f->r, &f->notched, &f->unnotched, NULL),
+        NF_OK);
     assert_int_equal(count_entries(f->dir, &hidden), 4); /* json, ini, 2 csv */
     assert_int_equal(hidden, 0);                         /* no temporaries left */
 
@@ -266,7 +273,8 @@ static void test_write_run(void **state) {
     /* a second run without curves replaces the set: the first run's curves
        go (one run's files in a folder), still no temporaries */
     f->r.gamma0 = 2.5;
-    assert_int_equal(nf_io_write_run(f->dir, &f->c, f->s, &f->r, NULL, NULL, NULL), NF_OK);
+    assert_int_equal(nf_io_write_run(f->dir, &f->c, f->s, &f->r, NULL, NULL, NULL),
+                     NF_OK);
     assert_int_equal(count_entries(f->dir, &hidden), 2);
     assert_int_equal(hidden, 0);
     snprintf(path, sizeof path, "%s/notched.csv", f->dir);
@@ -291,13 +299,12 @@ static void test_unwritable(void **state) {
     fixture *f = *state;
     char file[128], dir[160];
     snprintf(file, sizeof file, "%s/plainfile", f->dir);
-    FILE *fp = fopen(file, "w");
-    assert_non_null(fp);
-    fclose(fp);
+    touch(file);
     snprintf(dir, sizeof dir, "%s/out", file); /* a directory under a file */
     nf_error_clear();
-    assert_int_equal(nf_io_write_run(dir, &f->c, f->s, &f->r, &f->notched, &f->unnotched, NULL),
-                     NF_EIO);
+    assert_int_equal(
+        nf_io_write_run(dir, &f->c, f->s, &f->r, &f->notched, &f->unnotched, NULL),
+        NF_EIO);
     assert_non_null(strstr(nf_error_message(), file));
     assert_int_equal(count_entries(f->dir, NULL), 1); /* only plainfile */
     /* the output directory names an existing file */
@@ -309,7 +316,8 @@ static void test_unwritable(void **state) {
         snprintf(dir, sizeof dir, "%s/ro", f->dir);
         assert_int_equal(mkdir(dir, 0500), 0);
         assert_int_equal(
-            nf_io_write_run(dir, &f->c, f->s, &f->r, &f->notched, &f->unnotched, NULL), NF_EIO);
+            nf_io_write_run(dir, &f->c, f->s, &f->r, &f->notched, &f->unnotched, NULL),
+            NF_EIO);
         assert_non_null(strstr(nf_error_message(), dir));
         assert_int_equal(count_entries(dir, NULL), 0);
         rmdir(dir);
@@ -323,7 +331,8 @@ static void test_injected_failures(void **state) {
     for (k = 1; k < 100; k++) {
         empty_dir(f->dir);
         nf__io_fail_at = k;
-        int rc = nf_io_write_run(f->dir, &f->c, f->s, &f->r, &f->notched, &f->unnotched, NULL);
+        int rc =
+            nf_io_write_run(f->dir, &f->c, f->s, &f->r, &f->notched, &f->unnotched, NULL);
         if (rc == NF_OK) break;
         assert_int_equal(rc, NF_EIO);
         assert_int_equal(count_entries(f->dir, NULL), 0); /* nothing, not even temps */
@@ -380,7 +389,8 @@ static void test_set_foreign(void **state) {
     free(text);
     /* an empty or missing folder is taken */
     unlink(path);
-    assert_int_equal(nf_io_write_run(f->dir, &f->c, f->s, &f->r, NULL, NULL, NULL), NF_OK);
+    assert_int_equal(nf_io_write_run(f->dir, &f->c, f->s, &f->r, NULL, NULL, NULL),
+                     NF_OK);
     assert_true(has_manifest(f->dir));
 }
 
@@ -434,13 +444,12 @@ static void test_set_no_answer(void **state) {
     assert_int_equal(count_entries(f->dir, NULL), 0);
     assert_false(has_manifest(f->dir)); /* nothing else was there */
     /* kept beside a file that is not the set's (a checkpoint) */
-    assert_int_equal(nf_io_write_run(f->dir, &f->c, f->s, &f->r, NULL, NULL, NULL), NF_OK);
+    assert_int_equal(nf_io_write_run(f->dir, &f->c, f->s, &f->r, NULL, NULL, NULL),
+                     NF_OK);
     assert_int_equal(nf_io_set_claim(&set, f->dir, "run"), NF_OK);
     char path[512];
     snprintf(path, sizeof path, "%s/checkpoint.bin", f->dir);
-    FILE *fp = fopen(path, "w");
-    assert_non_null(fp);
-    fclose(fp);
+    touch(path);
     assert_int_equal(nf_io_set_end(&set, 0), NF_OK);
     assert_int_equal(count_entries(f->dir, NULL), 1);
     assert_false(exists_in(f->dir, "results.json"));
@@ -459,12 +468,14 @@ static void test_set_no_answer(void **state) {
 static void test_set_killed(void **state) {
     fixture *f = *state;
     char path[512];
-    assert_int_equal(nf_io_write_run(f->dir, &f->c, f->s, &f->r, NULL, NULL, NULL), NF_OK);
+    assert_int_equal(nf_io_write_run(f->dir, &f->c, f->s, &f->r, NULL, NULL, NULL),
+                     NF_OK);
     snprintf(path, sizeof path, "%s/%s", f->dir, NF_IO_MANIFEST);
     FILE *fp = fopen(path, "w");
     assert_non_null(fp);
-    fprintf(fp, "%s\ncommand run\nstate replacing\nmain results.json\n"
-                "file results.json\nfile case.ini\nfile notched.csv\n",
+    fprintf(fp,
+            "%s\ncommand run\nstate replacing\nmain results.json\n"
+            "file results.json\nfile case.ini\nfile notched.csv\n",
             NF_IO_MANIFEST_HEADER);
     fclose(fp);
     snprintf(path, sizeof path, "%s/notched.csv", f->dir);
@@ -477,7 +488,8 @@ static void test_set_killed(void **state) {
     fclose(fp);
     unlink(strcat(strcpy(path, f->dir), "/results.json")); /* killed before it */
     f->r.gamma0 = 3.0;
-    assert_int_equal(nf_io_write_run(f->dir, &f->c, f->s, &f->r, NULL, NULL, NULL), NF_OK);
+    assert_int_equal(nf_io_write_run(f->dir, &f->c, f->s, &f->r, NULL, NULL, NULL),
+                     NF_OK);
     int hidden;
     assert_int_equal(count_entries(f->dir, &hidden), 2);
     assert_int_equal(hidden, 0);
@@ -494,14 +506,12 @@ static void test_set_bad_manifest(void **state) {
     fixture *f = *state;
     char path[512], victim[512];
     snprintf(victim, sizeof victim, "%s.victim", f->dir);
-    FILE *fp = fopen(victim, "w");
-    assert_non_null(fp);
-    fclose(fp);
+    touch(victim);
     static const char *const bodies[] = {"file ../x.victim\n", "file /etc/passwd\n",
                                          "main .netfrac\n", "rm -rf\n"};
     for (int i = 0; i < 4; i++) {
         snprintf(path, sizeof path, "%s/%s", f->dir, NF_IO_MANIFEST);
-        fp = fopen(path, "w");
+        FILE *fp = fopen(path, "w");
         assert_non_null(fp);
         fprintf(fp, "%s\ncommand run\n%s", NF_IO_MANIFEST_HEADER, bodies[i]);
         fclose(fp);

@@ -31,7 +31,8 @@ static const int BASIS[3] = {1, 2, 8};
 
 static nf_network *build(nf_lattice_kind kind, int64_t layers, double ratio,
                          int64_t thickness, int z_faces, double angle, double notch) {
-    nf_lattice_params p = {kind, 1.0, layers, ratio, angle, notch, thickness, z_faces, {0, 0, 0}, {0, 0, 0}};
+    nf_lattice_params p = {kind,  1.0,       layers,  ratio,     angle,
+                           notch, thickness, z_faces, {0, 0, 0}, {0, 0, 0}};
     nf_network *net = NULL;
     assert_int_equal(nf_lattice_build(&p, &net), NF_OK);
     assert_non_null(net);
@@ -73,6 +74,25 @@ static void test_cells(void **st) {
     assert_int_equal(nf_lattice_n_loop(NF_LATTICE_DIAMOND), 6);
 }
 
+/* Every strand of net is L0 = 1 long with a z offset of 0 or +-t0 (and,
+ * z_only, none along x or y); the strands of each node, counted (calloc'd,
+ * size n_nodes: the caller frees). */
+static int *unit_strands(const nf_network *net, int z_only) {
+    int *deg = calloc((size_t)net->n_nodes, sizeof *deg);
+    assert_non_null(deg);
+    for (int64_t s = 0; s < net->n_strands; s++) {
+        assert_near(nf_network_strand_length0(net, s), 1.0, TOL_POS);
+        deg[net->ends[2 * s]]++, deg[net->ends[2 * s + 1]]++;
+        if (net->offset) {
+            double oz = net->offset[3 * s + 2];
+            assert_true(oz == 0.0 || fabs(fabs(oz) - net->t0) < 1e-12);
+            if (z_only)
+                assert_true(net->offset[3 * s] == 0.0 && net->offset[3 * s + 1] == 0.0);
+        }
+    }
+    return deg;
+}
+
 /* Strand lengths (offsets included) are L0 in every sample; in a periodic
  * un-notched sample every node off the grips and sides has the full
  * coordination, and the offsets are exactly +-t0 along z. */
@@ -81,17 +101,7 @@ static void test_lengths_coordination(void **st) {
     for (int k = 0; k < 3; k++)
         for (int zf = 0; zf < 2; zf++) {
             nf_network *net = build(KINDS[k], 8, 2.0, 3, zf, 0.0, 0.0);
-            int *deg = calloc((size_t)net->n_nodes, sizeof *deg);
-            for (int64_t s = 0; s < net->n_strands; s++) {
-                assert_near(nf_network_strand_length0(net, s), 1.0, TOL_POS);
-                deg[net->ends[2 * s]]++, deg[net->ends[2 * s + 1]]++;
-                if (net->offset) {
-                    double oz = net->offset[3 * s + 2];
-                    assert_true(oz == 0.0 || fabs(fabs(oz) - net->t0) < 1e-12);
-                    assert_true(net->offset[3 * s] == 0.0 &&
-                                net->offset[3 * s + 1] == 0.0);
-                }
-            }
+            int *deg = unit_strands(net, 1);
             assert_true(zf == NF_Z_PERIODIC ? net->offset != NULL : net->offset == NULL);
             for (int64_t v = 0; v < net->n_nodes; v++) {
                 double z = net->X[3 * v + 2];
@@ -147,8 +157,16 @@ static void test_rotated(void **st) {
 static nf_network *build_tilted(nf_lattice_kind kind, int64_t layers, int64_t thickness,
                                 int z_faces, const int plane[3], const int front[3],
                                 double notch) {
-    nf_lattice_params p = {kind, 1.0, layers, 2.0, 0.0, notch, thickness, z_faces,
-                           {plane[0], plane[1], plane[2]}, {front[0], front[1], front[2]}};
+    nf_lattice_params p = {kind,
+                           1.0,
+                           layers,
+                           2.0,
+                           0.0,
+                           notch,
+                           thickness,
+                           z_faces,
+                           {plane[0], plane[1], plane[2]},
+                           {front[0], front[1], front[2]}};
     nf_network *net = NULL;
     if (nf_lattice_build(&p, &net) != NF_OK) fail_msg("%s", nf_error_message());
     return net;
@@ -173,17 +191,10 @@ static void test_tilted(void **st) {
              * bond to the node's own image (no strand) */
             nf_network *net = build_tilted(KINDS[k], 24, 2, NF_Z_PERIODIC, pl, fr, 0.0);
             const double a = nf_lattice_cube_edge(KINDS[k], 1.0);
-            const double period = a * sqrt((double)(fr[0] * fr[0] + fr[1] * fr[1] + fr[2] * fr[2]));
+            const double period =
+                a * sqrt((double)(fr[0] * fr[0] + fr[1] * fr[1] + fr[2] * fr[2]));
             assert_near(net->t0, 2 * period, 1e-12);
-            int *deg = calloc((size_t)net->n_nodes, sizeof *deg);
-            for (int64_t s = 0; s < net->n_strands; s++) {
-                assert_near(nf_network_strand_length0(net, s), 1.0, TOL_POS);
-                deg[net->ends[2 * s]]++, deg[net->ends[2 * s + 1]]++;
-                if (net->offset) {
-                    double oz = net->offset[3 * s + 2];
-                    assert_true(oz == 0.0 || fabs(fabs(oz) - net->t0) < 1e-12);
-                }
-            }
+            int *deg = unit_strands(net, 0);
             for (int64_t v = 0; v < net->n_nodes; v++) {
                 double z = net->X[3 * v + 2];
                 assert_true(z > -TOL_POS && z < net->t0 - TOL_POS);
@@ -191,8 +202,16 @@ static void test_tilted(void **st) {
                 if (x > 1 && x < net->w0 - 1 && y > 1 && y < net->h0 - 1)
                     assert_int_equal(deg[v], COORD[k]);
             }
-            nf_lattice_params p = {KINDS[k], 1.0, 24, 2.0, 0.0, 0.0, 2, NF_Z_PERIODIC,
-                                   {pl[0], pl[1], pl[2]}, {fr[0], fr[1], fr[2]}};
+            nf_lattice_params p = {KINDS[k],
+                                   1.0,
+                                   24,
+                                   2.0,
+                                   0.0,
+                                   0.0,
+                                   2,
+                                   NF_Z_PERIODIC,
+                                   {pl[0], pl[1], pl[2]},
+                                   {fr[0], fr[1], fr[2]}};
             double M = nf_lattice_M_of(&p);
             double r24 = nf_lattice_M_counted(net) / M;
             nf_network *big = build_tilted(KINDS[k], 48, 2, NF_Z_PERIODIC, pl, fr, 0.0);
@@ -216,8 +235,9 @@ static void test_tilted(void **st) {
 static void test_tilted_M(void **st) {
     (void)st;
     const int z[3] = {0, 0, 1}, f111[3] = {1, -1, 0};
-    nf_lattice_params p = {NF_LATTICE_SIMPLE_CUBIC, 1.0, 8, 2.0, 0.0, 0.5, 1, 0,
-                           {1, 1, 0}, {z[0], z[1], z[2]}};
+    nf_lattice_params p = {
+        NF_LATTICE_SIMPLE_CUBIC, 1.0, 8, 2.0, 0.0, 0.5, 1, 0, {1, 1, 0},
+        {z[0], z[1], z[2]}};
     assert_near(nf_lattice_M_of(&p), sqrt(2.0), 1e-12);
     p.kind = NF_LATTICE_BCC;
     double a = 2 / SQRT3;
@@ -299,7 +319,8 @@ static void expect_error(nf_lattice_params p, const char *key) {
 
 static void test_bad_parameters(void **st) {
     (void)st;
-    nf_lattice_params good = {NF_LATTICE_BCC, 1.0, 8, 2.0, 0.0, 0.5, 2, NF_Z_PERIODIC, {0, 0, 0}, {0, 0, 0}};
+    nf_lattice_params good = {NF_LATTICE_BCC, 1.0,       8,        2.0, 0.0, 0.5, 2,
+                              NF_Z_PERIODIC,  {0, 0, 0}, {0, 0, 0}};
     nf_lattice_params p = good;
     p.thickness = 0;
     expect_error(p, "network.thickness");

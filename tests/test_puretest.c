@@ -35,6 +35,17 @@ static void run_case(nf_case *c, nf_puretest_result *r) {
     nf_strand_destroy(&s);
 }
 
+/* Newton from x to a converged equilibrium (tolerances 1e-10 L0, 1e-9;
+ * at most max_iter iterations): its report. */
+static nf_newton_report relax(nf_newton *nw, double *x, double L0, int max_iter) {
+    nf_newton_params np = {1e-10 * L0, 1e-9, max_iter, 5, 1e-3 * L0, 0.1 * L0};
+    nf_solver_stats stats = {0};
+    nf_newton_report rep;
+    assert_int_equal(nf_newton_solve(nw, x, &np, &stats, &rep), NF_OK);
+    assert_int_equal(rep.reason, NF_NEWTON_CONVERGED);
+    return rep;
+}
+
 /* Un-notched triangular sample: the equilibrium at stretch lambda is the
  * affine map, and its energy is the analytic one: horizontal strands keep
  * L0, the inclined ones have L0 sqrt(1/4 + 3/4 lambda^2). */
@@ -59,11 +70,7 @@ static void test_affine_patch(void **st) {
         if (cc % 2) x[cc] *= 1.0 + 0.5 * (lambda - 1.0);
     }
     nf_system_apply_grip(sys, lambda * net->h0, x);
-    nf_newton_params np = {1e-10 * L0, 1e-9, 30, 5, 1e-3 * L0, 0.1 * L0};
-    nf_solver_stats stats = {0};
-    nf_newton_report rep;
-    assert_int_equal(nf_newton_solve(nw, x, &np, &stats, &rep), NF_OK);
-    assert_int_equal(rep.reason, NF_NEWTON_CONVERGED);
+    nf_newton_report rep = relax(nw, x, L0, 30);
     for (int64_t i = 0; i < net->n_nodes; i++) {
         assert_true(fabs(x[2 * i] - net->X[2 * i]) < AFFINE_TOL * L0);
         assert_true(fabs(x[2 * i + 1] - lambda * net->X[2 * i + 1]) < AFFINE_TOL * L0);
@@ -225,11 +232,7 @@ static void test_affine_patch_3d(void **st) {
             if (cc % 3 == 2) x[cc] += 0.01 * L0 * sin((double)cc);
         }
         nf_system_apply_grip(sys, lambda * net->h0, x);
-        nf_newton_params np = {1e-10 * L0, 1e-9, 60, 5, 1e-3 * L0, 0.1 * L0};
-        nf_solver_stats stats = {0};
-        nf_newton_report rep;
-        assert_int_equal(nf_newton_solve(nw, x, &np, &stats, &rep), NF_OK);
-        assert_int_equal(rep.reason, NF_NEWTON_CONVERGED);
+        nf_newton_report rep = relax(nw, x, L0, 60);
         for (int64_t i = 0; i < net->n_nodes; i++) {
             assert_true(fabs(x[3 * i] - net->X[3 * i]) < AFFINE_TOL * L0);
             assert_true(fabs(x[3 * i + 1] - lambda * net->X[3 * i + 1]) <

@@ -173,18 +173,26 @@ int nf_lammps_write_data(const nf_state *st, const nf_strand *s,
     return NF_OK;
 }
 
+/* The bond types of net (span and weight of each), without the type of each
+ * strand; a network without strands still gets one type, m = w = 1 (a table
+ * for an empty network). */
+static int bond_types(const nf_network *net, double *span, double *weight, int *nt) {
+    int *type_of =
+        malloc((size_t)(net->n_strands > 0 ? net->n_strands : 1) * sizeof *type_of);
+    if (!type_of) return nf_error(NF_ENOMEM, "LAMMPS export: out of memory");
+    int rc = nf_lammps_bond_types(net, span, weight, nt, type_of);
+    free(type_of);
+    NF_TRY(rc);
+    if (*nt == 0) span[0] = weight[0] = 1.0, *nt = 1;
+    return NF_OK;
+}
+
 int nf_lammps_write_table(const nf_network *net, const nf_strand *s,
                           const nf_lammps_options *o, FILE *fp) {
     double span[NF_LAMMPS_MAX_TYPES], weight[NF_LAMMPS_MAX_TYPES];
     int nt = 0;
     NF_TRY(check_options(o));
-    int *type_of =
-        malloc((size_t)(net->n_strands > 0 ? net->n_strands : 1) * sizeof *type_of);
-    if (!type_of) return nf_error(NF_ENOMEM, "LAMMPS export: out of memory");
-    int rc = nf_lammps_bond_types(net, span, weight, &nt, type_of);
-    free(type_of);
-    NF_TRY(rc);
-    if (nt == 0) span[0] = weight[0] = 1.0, nt = 1; /* a table for an empty network */
+    NF_TRY(bond_types(net, span, weight, &nt));
     nf_strand_info in;
     nf_strand_get_info(s, &in);
     const int64_t n = o->table_points;
@@ -227,13 +235,7 @@ int nf_lammps_write_input(const nf_state *st, const nf_strand *s,
     double span[NF_LAMMPS_MAX_TYPES], weight[NF_LAMMPS_MAX_TYPES];
     int nt = 0;
     NF_TRY(check_options(o));
-    int *type_of =
-        malloc((size_t)(net->n_strands > 0 ? net->n_strands : 1) * sizeof *type_of);
-    if (!type_of) return nf_error(NF_ENOMEM, "LAMMPS export: out of memory");
-    int rc = nf_lammps_bond_types(net, span, weight, &nt, type_of);
-    free(type_of);
-    NF_TRY(rc);
-    if (nt == 0) span[0] = weight[0] = 1.0, nt = 1;
+    NF_TRY(bond_types(net, span, weight, &nt));
     double mmax = 1.0;
     for (int t = 0; t < nt; t++)
         mmax = fmax(mmax, span[t]);
