@@ -11,59 +11,41 @@
 
 #define SQRT3 1.7320508075688772935
 
+/* Every kind, in enum order: its name (network.lattice), its dimension and
+ * the strands of its smallest closed loop (n_loop). */
+static const struct {
+    const char *name;
+    int dim, n_loop;
+} kinds[] = {
+    [NF_LATTICE_TRIANGULAR] = {"triangular", 2, 3},
+    [NF_LATTICE_SQUARE] = {"square", 2, 4},
+    [NF_LATTICE_HEXAGONAL] = {"hexagonal", 2, 6},
+    [NF_LATTICE_SIMPLE_CUBIC] = {"simple_cubic", 3, 4},
+    [NF_LATTICE_BCC] = {"bcc", 3, 4},
+    [NF_LATTICE_DIAMOND] = {"diamond", 3, 6},
+};
+#define N_KINDS ((int)(sizeof kinds / sizeof kinds[0]))
+
+static int known(nf_lattice_kind kind) {
+    return (int)kind >= 0 && (int)kind < N_KINDS;
+}
+
 const char *nf_lattice_name(nf_lattice_kind kind) {
-    switch (kind) {
-    case NF_LATTICE_TRIANGULAR:
-        return "triangular";
-    case NF_LATTICE_SQUARE:
-        return "square";
-    case NF_LATTICE_HEXAGONAL:
-        return "hexagonal";
-    case NF_LATTICE_SIMPLE_CUBIC:
-        return "simple_cubic";
-    case NF_LATTICE_BCC:
-        return "bcc";
-    case NF_LATTICE_DIAMOND:
-        return "diamond";
-    }
-    return "unknown";
+    return known(kind) ? kinds[kind].name : "unknown";
 }
 
 int nf_lattice_by_name(const char *name) {
-    for (int k = NF_LATTICE_TRIANGULAR; k <= NF_LATTICE_DIAMOND; k++)
-        if (!strcmp(name, nf_lattice_name((nf_lattice_kind)k))) return k;
+    for (int k = 0; k < N_KINDS; k++)
+        if (!strcmp(name, kinds[k].name)) return k;
     return -1;
 }
 
 int nf_lattice_n_loop(nf_lattice_kind kind) {
-    switch (kind) {
-    case NF_LATTICE_TRIANGULAR:
-        return 3;
-    case NF_LATTICE_SQUARE:
-        return 4;
-    case NF_LATTICE_HEXAGONAL:
-        return 6;
-    case NF_LATTICE_SIMPLE_CUBIC:
-    case NF_LATTICE_BCC:
-        return 4;
-    case NF_LATTICE_DIAMOND:
-        return 6;
-    }
-    return 0;
+    return known(kind) ? kinds[kind].n_loop : 0;
 }
 
 int nf_lattice_dim(nf_lattice_kind kind) {
-    switch (kind) {
-    case NF_LATTICE_TRIANGULAR:
-    case NF_LATTICE_SQUARE:
-    case NF_LATTICE_HEXAGONAL:
-        return 2;
-    case NF_LATTICE_SIMPLE_CUBIC:
-    case NF_LATTICE_BCC:
-    case NF_LATTICE_DIAMOND:
-        return 3;
-    }
-    return 0;
+    return known(kind) ? kinds[kind].dim : 0;
 }
 
 double nf_lattice_cube_edge(nf_lattice_kind kind, double L0) {

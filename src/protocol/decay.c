@@ -48,19 +48,19 @@
 #define MAX_STEPS    200000 /* a runaway guard, never reached by a sane case */
 #define POSITION_TOL 1e-6   /* / L0: reference positions of images agree to round-off */
 
+/* The name of each end of a decay (nf_decay_end_name); any other: "none". */
+static const struct {
+    int end;
+    const char *name;
+} end_names[] = {{NF_DECAY_FORCE_TOL, "force tolerance"},
+                 {NF_DECAY_MAX_DISTANCE, "max distance"},
+                 {NF_DECAY_DIVERGED, "diverged"},
+                 {NF_DECAY_NO_STABLE_MINIMUM, "no stable minimum"}};
+
 const char *nf_decay_end_name(int end) {
-    switch (end) {
-    case NF_DECAY_FORCE_TOL:
-        return "force tolerance";
-    case NF_DECAY_MAX_DISTANCE:
-        return "max distance";
-    case NF_DECAY_DIVERGED:
-        return "diverged";
-    case NF_DECAY_NO_STABLE_MINIMUM:
-        return "no stable minimum";
-    default:
-        return "none";
-    }
+    for (size_t i = 0; i < sizeof end_names / sizeof end_names[0]; i++)
+        if (end_names[i].end == end) return end_names[i].name;
+    return "none";
 }
 
 void nf_decay_curve_free(nf_decay_curve *c) {
