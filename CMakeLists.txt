@@ -39,6 +39,7 @@ add_library(netfrac_core STATIC
   src/base/clock.c
   src/base/atomic_file.c
   src/base/memory.c
+  src/base/text.c
   # law
   src/law/mfjc.c
   src/law/strand.c

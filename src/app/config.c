@@ -37,6 +37,7 @@
 #include <unistd.h>
 
 #include "app/config_keys.h"
+#include "base/text.h"
 #include "netfrac/measured.h"
 #include "netfrac/status.h"
 #include "netfrac/version.h"
@@ -286,16 +287,6 @@ static int assign(nf_case *c, const char *section, const char *key, const char *
     return NF_OK;
 }
 
-static void trim(char *s) {
-    size_t n = strlen(s), a = 0;
-    while (n > 0 &&
-           (s[n - 1] == ' ' || s[n - 1] == '\t' || s[n - 1] == '\n' || s[n - 1] == '\r'))
-        s[--n] = '\0';
-    while (s[a] == ' ' || s[a] == '\t')
-        a++;
-    memmove(s, s + a, n - a + 1);
-}
-
 int nf_case_set(nf_case *c, const char *assignment) {
     char sec[64], key[64], value[NF_PATH_MAX];
     const char *eq = strchr(assignment, '=');
@@ -307,11 +298,11 @@ int nf_case_set(nf_case *c, const char *assignment) {
     if ((size_t)(eq - assignment) >= sizeof lhs)
         return nf_error(NF_EINVAL, "override '%.60s...': key too long", assignment);
     snprintf(lhs, sizeof lhs, "%.*s", (int)(eq - assignment), assignment);
-    trim(lhs);
+    nf_text_trim(lhs);
     if (strlen(eq + 1) >= sizeof value)
         return nf_error(NF_EINVAL, "override '%s': value too long", lhs);
     snprintf(value, sizeof value, "%s", eq + 1);
-    trim(value);
+    nf_text_trim(value);
     const char *dot = strchr(lhs, '.');
     if (!dot || dot == lhs || !dot[1])
         return nf_error(NF_EINVAL,

@@ -377,15 +377,8 @@ fail:
     return rc;
 }
 
-typedef struct export_set {
-    const nf_state *st;
-    const nf_strand *s;
-    const nf_lammps_options *o;
-    const char *title;
-} export_set;
-
 static int write_set(const char *stage, void *ctx) {
-    const export_set *x = ctx;
+    const export_ctx *x = ctx;
     return export_files(stage, x->st, x->s, x->o, x->title);
 }
 
@@ -395,6 +388,6 @@ int nf_lammps_export(const char *dir, const nf_state *st, const nf_strand *s,
     if (!st || !st->net || !st->x)
         return nf_error(NF_EINVAL, "LAMMPS export: no network state");
     NF_TRY(check_options(o)); /* before the folder is claimed */
-    export_set x = {st, s, o, title};
+    export_ctx x = {st, s, o, title};
     return nf_io_write_set(dir, "export-lammps", "in.minimize", write_set, &x);
 }

@@ -17,6 +17,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "base/text.h"
 #include "netfrac/io.h"
 #include "netfrac/status.h"
 #include "netfrac/strand.h"
@@ -26,16 +27,6 @@
 #define SWEEP_FILE_MAX (1 << 20)
 
 /* ---- value lists ----------------------------------------------------------- */
-
-static void trim(char *s) {
-    size_t n = strlen(s), a = 0;
-    while (n > 0 &&
-           (s[n - 1] == ' ' || s[n - 1] == '\t' || s[n - 1] == '\r' || s[n - 1] == '\n'))
-        s[--n] = '\0';
-    while (s[a] == ' ' || s[a] == '\t')
-        a++;
-    memmove(s, s + a, n - a + 1);
-}
 
 void nf_sweep_values_free(char ***values, int64_t n) {
     if (!values || !*values) return;
@@ -99,7 +90,7 @@ static int expand_range(const char *key, const char *item, const char *inner, in
                         item, nargs, form);
     double a, b, nd;
     for (int k = 0; k < 3; k++)
-        trim(arg[k]);
+        nf_text_trim(arg[k]);
     if (!nf__sweep_number(arg[0], &a) || !nf__sweep_number(arg[1], &b))
         return nf_error(NF_EINVAL,
                         "[sweep] %s: '%s': '%s' is not a finite number (expected %s)",
@@ -164,7 +155,7 @@ int nf_sweep_parse_values(const char *key, const char *text, char ***values, int
         }
         memcpy(item, start, len);
         item[len] = '\0';
-        trim(item);
+        nf_text_trim(item);
         if (!item[0]) {
             rc = nf_error(NF_EINVAL,
                           "[sweep] %s = '%s': empty item (expected values separated by "
