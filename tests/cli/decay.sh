@@ -10,13 +10,7 @@ NF=${1:?usage: decay.sh NETFRAC DATA_DIR}
 EXAMPLES=$(cd "$(dirname "$0")/../../examples" && pwd)
 . "$(dirname "$0")/lib/check.sh"
 
-if "$NF" decay --set network.layers=6 --set solver.threads=1 --out "$tmp/out" \
-    >"$tmp/stdout" 2>"$tmp/stderr"; then
-    ok "decay exits 0"
-else
-    bad "decay exits $?"
-    sed 's/^/      stderr: /' "$tmp/stderr"
-fi
+exits0 decay decay --set network.layers=6 --set solver.threads=1 --out "$tmp/out"
 grep -q "U_nonlocal" "$tmp/stdout" && ok "summary names U_nonlocal" || bad "summary lacks U_nonlocal"
 for f in decay.csv decay.png decay.svg case.ini results.json; do
     [ -s "$tmp/out/$f" ] && ok "$f written" || bad "$f missing"

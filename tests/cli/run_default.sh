@@ -7,12 +7,7 @@ set -u
 NF=${1:?usage: run_default.sh NETFRAC DATA_DIR}
 . "$(dirname "$0")/lib/check.sh"
 
-if "$NF" run --set network.layers=8 --out "$tmp/out" >"$tmp/stdout" 2>"$tmp/stderr"; then
-    ok "run exits 0"
-else
-    bad "run exits $?"
-    sed 's/^/      stderr: /' "$tmp/stderr"
-fi
+exits0 run run --set network.layers=8 --out "$tmp/out"
 grep -q "gamma0" "$tmp/stdout" && ok "summary names gamma0" || bad "summary lacks gamma0"
 for f in results.json case.ini notched.csv unnotched.csv; do
     [ -s "$tmp/out/$f" ] && ok "$f written" || bad "$f missing"

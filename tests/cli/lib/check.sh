@@ -1,6 +1,6 @@
 # check.sh - what the CLI test scripts share (sourced): a temporary folder
 # $tmp removed at exit (kept, and named, with KEEP=1), the counters, ok/bad
-# to record a check, verdict to record one with its reasons, and summary to print the counts and exit non-zero if
+# to record a check, verdict to record one with its reasons, exits0 to check that a command succeeds, and summary to print the counts and exit non-zero if
 # any check failed. A script may redefine bad or the EXIT trap after it.
 tmp=$(mktemp -d)
 [ -n "${KEEP:-}" ] && echo "keeping $tmp" || trap 'rm -rf "$tmp"' EXIT
@@ -19,6 +19,16 @@ verdict() {
         bad "$name: $why"
         for f in "$@"; do sed "s/^/      $(basename "$f"): /" "$f"; done
     fi
+}
+# exits0 NAME ARGS...: netfrac ($NF) run with ARGS, its stdout in $tmp/stdout
+# and its stderr in $tmp/stderr: ok "NAME exits 0", or bad with the exit
+# code and the stderr.
+exits0() {
+    local name=$1 rc
+    shift
+    "$NF" "$@" >"$tmp/stdout" 2>"$tmp/stderr"
+    rc=$?
+    verdict "$name exits 0" "$([ "$rc" -eq 0 ] || echo "exit $rc")" "$tmp/stderr"
 }
 summary() {
     echo "$pass passed, $failed failed"
