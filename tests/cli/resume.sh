@@ -17,12 +17,6 @@ set -u
 NF=${1:?usage: resume.sh NETFRAC DATA_DIR}
 DATA=${2:?usage: resume.sh NETFRAC DATA_DIR}
 . "$(dirname "$0")/lib/check.sh"
-bg=
-cleanup() {
-    [ -n "$bg" ] && kill -KILL "$bg" 2>/dev/null
-    rm -rf "$tmp"
-}
-trap cleanup EXIT
 show() { sed 's/^/      /' "$1"; }
 
 CASE=(--set network.layers=12 --set network.lattice=hexagonal

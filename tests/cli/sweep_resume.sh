@@ -11,12 +11,6 @@
 set -u
 NF=${1:?usage: sweep_resume.sh NETFRAC DATA_DIR}
 . "$(dirname "$0")/lib/check.sh"
-sweep_pid=
-cleanup() {
-    [ -n "$sweep_pid" ] && kill -KILL "$sweep_pid" 2>/dev/null
-    rm -rf "$tmp"
-}
-trap cleanup EXIT
 
 cat >"$tmp/six.ini" <<'INI'
 [network]
@@ -29,15 +23,15 @@ out="$tmp/out"
 
 # 1. start, wait for the first recorded line, kill -9
 "$NF" sweep "$tmp/six.ini" --out "$out" --jobs 2 >"$tmp/run1.out" 2>"$tmp/run1.err" &
-sweep_pid=$!
+bg=$!
 for _ in $(seq 1 1000); do # up to 10 s
     [ -s "$out/results.jsonl" ] && break
-    kill -0 "$sweep_pid" 2>/dev/null || break
+    kill -0 "$bg" 2>/dev/null || break
     sleep 0.01
 done
-kill -KILL "$sweep_pid" 2>/dev/null
-wait "$sweep_pid" 2>/dev/null
-sweep_pid=
+kill -KILL "$bg" 2>/dev/null
+wait "$bg" 2>/dev/null
+bg=
 n1=$(wc -l <"$out/results.jsonl" 2>/dev/null || echo 0)
 if [ "$n1" -ge 1 ]; then ok "killed after $n1 of 6 cases recorded"; else bad "nothing recorded before the kill"; fi
 [ "$n1" -lt 6 ] || echo "note  the sweep finished before the kill (fast machine): resume still checked"

@@ -1,9 +1,18 @@
 # check.sh - what the CLI test scripts share (sourced): a temporary folder
-# $tmp removed at exit (kept, and named, with KEEP=1), the counters, ok/bad
-# to record a check, verdict to record one with its reasons, exits0 to check that a command succeeds, and summary to print the counts and exit non-zero if
-# any check failed. A script may redefine bad or the EXIT trap after it.
+# $tmp removed at exit (kept, and named, with KEEP=1), $bg (a background
+# process of the script, killed at exit while set), the counters, ok/bad to
+# record a check, verdict to record one with its reasons, exits0 to check that
+# a command succeeds, and summary to print the counts and exit non-zero if any
+# check failed. A script may redefine bad or the EXIT trap after it.
 tmp=$(mktemp -d)
-[ -n "${KEEP:-}" ] && echo "keeping $tmp" || trap 'rm -rf "$tmp"' EXIT
+bg=  # a background process of the script, killed at exit while set
+stop_bg() { [ -n "$bg" ] && kill -KILL "$bg" 2>/dev/null; }
+if [ -n "${KEEP:-}" ]; then
+    echo "keeping $tmp"
+    trap 'stop_bg' EXIT
+else
+    trap 'stop_bg; rm -rf "$tmp"' EXIT
+fi
 pass=0
 failed=0
 ok() { pass=$((pass + 1)); echo "ok    $1"; }
