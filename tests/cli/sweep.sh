@@ -9,6 +9,7 @@
 # usage: bash sweep.sh PATH/TO/netfrac TESTS/DATA/DIR
 set -u
 NF=${1:?usage: sweep.sh NETFRAC DATA_DIR}
+DATA=${2:?usage: sweep.sh NETFRAC DATA_DIR}
 case $NF in /*) ;; *) NF=$PWD/$NF ;; esac # the --out -dash case runs elsewhere
 . "$(dirname "$0")/lib/check.sh"
 
@@ -84,13 +85,7 @@ fi
 
 # --out -dir (relative, beginning with '-'): the workers get a path, not an
 # option; every case runs, exit 0
-cat >"$tmp/dash.ini" <<'INI'
-[network]
-layers = 6
-lattice = square
-[sweep]
-strand.L_f = 1, 2
-INI
+cp "$DATA/sweep_two_cases.ini" "$tmp/dash.ini"
 (cd "$tmp" && "$NF" sweep dash.ini --out -dash --jobs 2 >"$tmp/out" 2>"$tmp/err")
 code=$?
 if [ "$code" -eq 0 ] && grep -q "(2 ok, 0 failed)" "$tmp/out" &&

@@ -10,6 +10,7 @@
 # usage: bash sweep_resume.sh PATH/TO/netfrac TESTS/DATA/DIR
 set -u
 NF=${1:?usage: sweep_resume.sh NETFRAC DATA_DIR}
+DATA=${2:?usage: sweep_resume.sh NETFRAC DATA_DIR}
 . "$(dirname "$0")/lib/check.sh"
 
 cat >"$tmp/six.ini" <<'INI'
@@ -78,13 +79,7 @@ grep -q "6 recorded earlier, 0 run now" "$tmp/run3.out" && ok "third run: nothin
 # 5. failed cases are run again on resume, ok ones are not. The failure is
 # one of the environment, as a full disk would be: the case's results.json
 # cannot be written (a directory is in the way); then it is removed.
-cat >"$tmp/two.ini" <<'INI'
-[network]
-layers = 6
-lattice = square
-[sweep]
-strand.L_f = 1, 2
-INI
+cp "$DATA/sweep_two_cases.ini" "$tmp/two.ini"
 tout="$tmp/two_out"
 id2=$("$NF" sweep "$tmp/two.ini" --list | sed -n 3p | cut -d' ' -f1)
 mkdir -p "$tout/cases/$id2/results.json"
