@@ -121,13 +121,19 @@ static double cell_state_energy(const nf_network *net, const nf_strand *law,
     return U;
 }
 
-/* The hanging nodes of net and its highest strand level. */
-static void count_levels(const nf_network *net, int64_t *hanging, int64_t *maxlevel) {
-    *hanging = 0, *maxlevel = 0;
-    for (int64_t i = 0; i < net->n_nodes; i++)
-        *hanging += net->master[2 * i] >= 0;
-    for (int64_t s = 0; s < net->n_strands; s++)
-        if (net->level[s] > *maxlevel) *maxlevel = net->level[s];
+/* coarse is coarse-grained against fine: fewer nodes (by more than the
+ * factor fewer), hanging nodes, strands up to at least level min_level.
+ * Returns its highest level. */
+static int64_t assert_coarsened(const nf_network *coarse, const nf_network *fine,
+                                int64_t fewer, int64_t min_level) {
+    int64_t hanging = 0, maxlevel = 0;
+    for (int64_t i = 0; i < coarse->n_nodes; i++)
+        hanging += coarse->master[2 * i] >= 0;
+    for (int64_t s = 0; s < coarse->n_strands; s++)
+        if (coarse->level[s] > maxlevel) maxlevel = coarse->level[s];
+    assert_true(coarse->n_nodes < fine->n_nodes / fewer);
+    assert_true(hanging > 0 && maxlevel >= min_level);
+    return maxlevel;
 }
 
 /* The honeycomb's patch test: its relaxed homogeneous state (corners affine,
@@ -142,10 +148,7 @@ static void test_patch_hexagonal(void **st) {
     assert_int_equal(nf_case_set(&c, "network.coarse_level_width=4"), NF_OK);
     nf_strand *law = law_for(&c);
     nf_network *coarse = build(&c, 0.0, 12), *fine = build(&c, 0.0, 0);
-    int64_t hanging, maxlevel;
-    count_levels(coarse, &hanging, &maxlevel);
-    assert_true(coarse->n_nodes < fine->n_nodes / 4);
-    assert_true(hanging > 0 && maxlevel >= 3);
+    int64_t maxlevel = assert_coarsened(coarse, fine, 4, 3);
     const double lambdas[2] = {1.3, 2.5};
     for (int k = 0; k < 2; k++) {
         double fc, ff;
@@ -280,10 +283,7 @@ static void test_patch(void **st) {
         kind_case(&c, kinds[k], 192);
         nf_strand *law = law_for(&c);
         nf_network *coarse = build(&c, 0.0, 12), *fine = build(&c, 0.0, 0);
-        int64_t hanging, maxlevel;
-        count_levels(coarse, &hanging, &maxlevel);
-        assert_true(coarse->n_nodes < fine->n_nodes / 4);
-        assert_true(hanging > 0 && maxlevel >= 3);
+        int64_t maxlevel = assert_coarsened(coarse, fine, 4, 3);
         double gc, gf;
         double Uc = affine_energy(coarse, law, 1.7, &gc),
                Uf = affine_energy(fine, law, 1.7, &gf);
@@ -402,10 +402,7 @@ static void patch_test_96(nf_case *c, const nf_strand *law, const char *name,
     assert_int_equal(nf_case_set(c, "network.coarse_level_width=2"),
                      NF_OK); /* more levels */
     nf_network *coarse = build(c, 0.0, 12), *fine = build(c, 0.0, 0);
-    int64_t hanging, maxlevel;
-    count_levels(coarse, &hanging, &maxlevel);
-    assert_true(coarse->n_nodes < fine->n_nodes / fewer && hanging > 0 &&
-                maxlevel >= min_level);
+    int64_t maxlevel = assert_coarsened(coarse, fine, fewer, min_level);
     double gc, gf, Uc = affine_energy(coarse, law, 1.7, &gc),
                    Uf = affine_energy(fine, law, 1.7, &gf);
     print_message("%s slab: %lld nodes (full %lld), levels 0..%lld: U %.15g vs %.15g\n",
