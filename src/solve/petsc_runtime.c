@@ -35,7 +35,7 @@ int nf_petsc_available(void) {
     return 0;
 }
 void nf_petsc_take_options(int *argc, char **argv) {
-    (void)argc, (void)argv, (void)cli_options;
+    (void)argc, (void)argv, (void)cli_options, (void)cli_overflow;
 }
 int nf_petsc_rank(void) {
     return env_int(rank_env, 0);
