@@ -39,7 +39,9 @@ add_library(netfrac_core STATIC
   src/base/clock.c
   src/base/atomic_file.c
   src/base/memory.c
+  src/base/text.c
   # law
+  src/law/mfjc.c
   src/law/strand.c
   src/law/measured.c
   # geom
@@ -49,6 +51,7 @@ add_library(netfrac_core STATIC
   src/geom/lattice3d.c
   src/geom/lattice.c
   src/geom/lattice2d.c
+  src/geom/coarse_tree.c
   src/geom/coarse.c
   src/geom/coarse3d.c
   src/geom/sample.c
@@ -58,16 +61,22 @@ add_library(netfrac_core STATIC
   src/solve/linsolve.c
   src/solve/backend_cholmod.c
   src/solve/petsc_options.c
+  src/solve/petsc_runtime.c
   src/solve/petsc_backend.c
   src/solve/newton.c
   # protocol
   src/protocol/puretest.c
   src/protocol/decay.c
   # app
+  src/app/config_keys.c
   src/app/config.c
+  src/app/config_validate.c
+  src/app/config_echo.c
   src/app/io.c
+  src/app/outset.c
   src/app/results.c
   src/app/decay_output.c
+  src/app/plot_device.c
   src/app/plot.c
   src/app/lammps.c
   # study
@@ -76,7 +85,9 @@ add_library(netfrac_core STATIC
   src/study/identify.c
   src/study/predict.c
   src/study/fit.c
-  src/study/sweep.c
+  src/study/sweep_spec.c
+  src/study/sweep_store.c
+  src/study/sweep_pool.c
   src/study/figures.c
 )
 target_include_directories(netfrac_core PUBLIC include PRIVATE src ${CHOLMOD_INCLUDE_DIR})

@@ -21,28 +21,10 @@
 #include "netfrac/strand.h"
 #include "netfrac/unitcell.h"
 
+#include "support.h"
+
 #define UNIT_TOL   1e-8 /* issue #2: same alpha to 1e-8 relative under unit change */
 #define AFFINE_TOL 1e-9 /* Newton tolerance 1e-10 L0 -> positions to ~1e-10 */
-
-static void small_case(nf_case *c, nf_lattice_kind kind, int64_t layers, double nonlin) {
-    nf_case_default(c);
-    c->lattice.kind = kind;
-    c->lattice.layers = layers;
-    c->strand.nonlinearity = nonlin;
-    c->solver.threads = 1;
-}
-
-static nf_strand *case_law(nf_case *c) {
-    nf_strand_params p;
-    assert_int_equal(nf_case_strand_params(c, &p), NF_OK);
-    nf_strand *s = NULL;
-    int rc = nf_strand_create(&p, &s);
-    if (rc != NF_OK) fail_msg("%s", nf_error_message());
-    nf_strand_info info;
-    nf_strand_get_info(s, &info);
-    c->lattice.L0 = info.L0;
-    return s;
-}
 
 static void run_case(nf_case *c, nf_puretest_result *r) {
     nf_strand *s = case_law(c);
@@ -51,6 +33,17 @@ static void run_case(nf_case *c, nf_puretest_result *r) {
     if (r->outcome != NF_OUTCOME_RUPTURE)
         fail_msg("outcome %d: %s", r->outcome, r->message);
     nf_strand_destroy(&s);
+}
+
+/* Newton from x to a converged equilibrium (tolerances 1e-10 L0, 1e-9;
+ * at most max_iter iterations): its report. */
+static nf_newton_report relax(nf_newton *nw, double *x, double L0, int max_iter) {
+    nf_newton_params np = {1e-10 * L0, 1e-9, max_iter, 5, 1e-3 * L0, 0.1 * L0};
+    nf_solver_stats stats = {0};
+    nf_newton_report rep;
+    assert_int_equal(nf_newton_solve(nw, x, &np, &stats, &rep), NF_OK);
+    assert_int_equal(rep.reason, NF_NEWTON_CONVERGED);
+    return rep;
 }
 
 /* Un-notched triangular sample: the equilibrium at stretch lambda is the
@@ -77,11 +70,7 @@ static void test_affine_patch(void **st) {
         if (cc % 2) x[cc] *= 1.0 + 0.5 * (lambda - 1.0);
     }
     nf_system_apply_grip(sys, lambda * net->h0, x);
-    nf_newton_params np = {1e-10 * L0, 1e-9, 30, 5, 1e-3 * L0, 0.1 * L0};
-    nf_solver_stats stats = {0};
-    nf_newton_report rep;
-    assert_int_equal(nf_newton_solve(nw, x, &np, &stats, &rep), NF_OK);
-    assert_int_equal(rep.reason, NF_NEWTON_CONVERGED);
+    nf_newton_report rep = relax(nw, x, L0, 30);
     for (int64_t i = 0; i < net->n_nodes; i++) {
         assert_true(fabs(x[2 * i] - net->X[2 * i]) < AFFINE_TOL * L0);
         assert_true(fabs(x[2 * i + 1] - lambda * net->X[2 * i + 1]) < AFFINE_TOL * L0);
@@ -109,10 +98,9 @@ static void test_affine_patch(void **st) {
     nf_strand_destroy(&law);
 }
 
-/* All lengths x1e-6 and forces x1e-9: alpha and h_c/h0 unchanged. */
-static void test_unit_invariance(void **st) {
-    (void)st;
-    const nf_lattice_kind kinds[] = {NF_LATTICE_TRIANGULAR, NF_LATTICE_HEXAGONAL};
+/* For each of the two kinds, all lengths x1e-6 and forces x1e-9: alpha and
+ * h_c/h0 unchanged, gamma0 scaled by gamma_scale (its unit's factor). */
+static void check_unit_invariance(const nf_lattice_kind kinds[2], double gamma_scale) {
     for (int k = 0; k < 2; k++) {
         nf_case a, b;
         small_case(&a, kinds[k], 8, 100.0);
@@ -124,8 +112,18 @@ static void test_unit_invariance(void **st) {
         run_case(&b, &rb);
         assert_true(fabs(rb.alpha / ra.alpha - 1.0) < UNIT_TOL);
         assert_true(fabs(rb.h_c_over_h0 / ra.h_c_over_h0 - 1.0) < UNIT_TOL);
-        assert_true(fabs(rb.gamma0 / (ra.gamma0 * 1e-9) - 1.0) < UNIT_TOL);
+        assert_true(fabs(rb.gamma0 / (ra.gamma0 * gamma_scale) - 1.0) < UNIT_TOL);
     }
+}
+
+/* All lengths x1e-6 and forces x1e-9: alpha and h_c/h0 unchanged; gamma0
+ * scaled by 1e-9 in 2D (a force), by 1e-9/1e-6 in 3D (force per length). */
+static void test_unit_invariance(void **st) {
+    (void)st;
+    const nf_lattice_kind kinds_2d[] = {NF_LATTICE_TRIANGULAR, NF_LATTICE_HEXAGONAL};
+    const nf_lattice_kind kinds_3d[] = {NF_LATTICE_SIMPLE_CUBIC, NF_LATTICE_DIAMOND};
+    check_unit_invariance(kinds_2d, 1e-9);
+    check_unit_invariance(kinds_3d, 1e-3);
 }
 
 /* h_c is located to the stated tolerance, and a tighter tolerance moves it
@@ -234,11 +232,7 @@ static void test_affine_patch_3d(void **st) {
             if (cc % 3 == 2) x[cc] += 0.01 * L0 * sin((double)cc);
         }
         nf_system_apply_grip(sys, lambda * net->h0, x);
-        nf_newton_params np = {1e-10 * L0, 1e-9, 60, 5, 1e-3 * L0, 0.1 * L0};
-        nf_solver_stats stats = {0};
-        nf_newton_report rep;
-        assert_int_equal(nf_newton_solve(nw, x, &np, &stats, &rep), NF_OK);
-        assert_int_equal(rep.reason, NF_NEWTON_CONVERGED);
+        nf_newton_report rep = relax(nw, x, L0, 60);
         for (int64_t i = 0; i < net->n_nodes; i++) {
             assert_true(fabs(x[3 * i] - net->X[3 * i]) < AFFINE_TOL * L0);
             assert_true(fabs(x[3 * i + 1] - lambda * net->X[3 * i + 1]) <
@@ -263,26 +257,6 @@ static void test_affine_patch_3d(void **st) {
         nf_system_destroy(&sys);
         nf_network_destroy(&net);
         nf_strand_destroy(&law);
-    }
-}
-
-/* 3D, all lengths x1e-6 and forces x1e-9: alpha, h_c/h0 unchanged and
- * gamma0 (force per length) scaled by 1e-9/1e-6. */
-static void test_unit_invariance_3d(void **st) {
-    (void)st;
-    const nf_lattice_kind kinds[] = {NF_LATTICE_SIMPLE_CUBIC, NF_LATTICE_DIAMOND};
-    for (int k = 0; k < 2; k++) {
-        nf_case a, b;
-        small_case(&a, kinds[k], 8, 100.0);
-        b = a;
-        b.strand.L_f *= 1e-6;
-        b.strand.f_f *= 1e-9;
-        nf_puretest_result ra, rb;
-        run_case(&a, &ra);
-        run_case(&b, &rb);
-        assert_true(fabs(rb.alpha / ra.alpha - 1.0) < UNIT_TOL);
-        assert_true(fabs(rb.h_c_over_h0 / ra.h_c_over_h0 - 1.0) < UNIT_TOL);
-        assert_true(fabs(rb.gamma0 / (ra.gamma0 * 1e-3) - 1.0) < UNIT_TOL);
     }
 }
 
@@ -320,7 +294,8 @@ static void set_tilt(nf_case *c, const int pl[3], const int fr[3]) {
  * not matter (diamond, (1 1 1)[1 -1 0]). */
 static void test_tilted_3d(void **st) {
     (void)st;
-    const int p110[3] = {1, 1, 0}, z[3] = {0, 0, 1}, p011[3] = {0, 1, 1}, x[3] = {1, 0, 0};
+    const int p110[3] = {1, 1, 0}, z[3] = {0, 0, 1}, p011[3] = {0, 1, 1},
+              x[3] = {1, 0, 0};
     nf_case a, b;
     nf_puretest_result ra, rb, r24;
     small_case(&a, NF_LATTICE_BCC, 12, 1.0);
@@ -420,7 +395,6 @@ int main(void) {
         cmocka_unit_test(test_prestressed),
         cmocka_unit_test(test_size_convergence),
         cmocka_unit_test(test_affine_patch_3d),
-        cmocka_unit_test(test_unit_invariance_3d),
         cmocka_unit_test(test_sample_vs_cell_3d),
         cmocka_unit_test(test_periodic_vs_free),
         cmocka_unit_test(test_tilted_3d),

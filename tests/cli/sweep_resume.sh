@@ -10,13 +10,8 @@
 # usage: bash sweep_resume.sh PATH/TO/netfrac TESTS/DATA/DIR
 set -u
 NF=${1:?usage: sweep_resume.sh NETFRAC DATA_DIR}
+DATA=${2:?usage: sweep_resume.sh NETFRAC DATA_DIR}
 . "$(dirname "$0")/lib/check.sh"
-sweep_pid=
-cleanup() {
-    [ -n "$sweep_pid" ] && kill -KILL "$sweep_pid" 2>/dev/null
-    rm -rf "$tmp"
-}
-trap cleanup EXIT
 
 cat >"$tmp/six.ini" <<'INI'
 [network]
@@ -29,15 +24,15 @@ out="$tmp/out"
 
 # 1. start, wait for the first recorded line, kill -9
 "$NF" sweep "$tmp/six.ini" --out "$out" --jobs 2 >"$tmp/run1.out" 2>"$tmp/run1.err" &
-sweep_pid=$!
+bg=$!
 for _ in $(seq 1 1000); do # up to 10 s
     [ -s "$out/results.jsonl" ] && break
-    kill -0 "$sweep_pid" 2>/dev/null || break
+    kill -0 "$bg" 2>/dev/null || break
     sleep 0.01
 done
-kill -KILL "$sweep_pid" 2>/dev/null
-wait "$sweep_pid" 2>/dev/null
-sweep_pid=
+kill -KILL "$bg" 2>/dev/null
+wait "$bg" 2>/dev/null
+bg=
 n1=$(wc -l <"$out/results.jsonl" 2>/dev/null || echo 0)
 if [ "$n1" -ge 1 ]; then ok "killed after $n1 of 6 cases recorded"; else bad "nothing recorded before the kill"; fi
 [ "$n1" -lt 6 ] || echo "note  the sweep finished before the kill (fast machine): resume still checked"
@@ -84,13 +79,7 @@ grep -q "6 recorded earlier, 0 run now" "$tmp/run3.out" && ok "third run: nothin
 # 5. failed cases are run again on resume, ok ones are not. The failure is
 # one of the environment, as a full disk would be: the case's results.json
 # cannot be written (a directory is in the way); then it is removed.
-cat >"$tmp/two.ini" <<'INI'
-[network]
-layers = 6
-lattice = square
-[sweep]
-strand.L_f = 1, 2
-INI
+cp "$DATA/sweep_two_cases.ini" "$tmp/two.ini"
 tout="$tmp/two_out"
 id2=$("$NF" sweep "$tmp/two.ini" --list | sed -n 3p | cut -d' ' -f1)
 mkdir -p "$tout/cases/$id2/results.json"
