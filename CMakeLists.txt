@@ -85,6 +85,7 @@ add_library(netfrac_core STATIC
   src/study/identify.c
   src/study/predict.c
   src/study/fit.c
+  src/study/converge.c
   src/study/sweep_spec.c
   src/study/sweep_store.c
   src/study/sweep_pool.c
@@ -116,6 +117,7 @@ add_executable(netfrac
   src/cli/cmd_strand.c
   src/cli/cmd_decay.c
   src/cli/cmd_sweep.c
+  src/cli/cmd_converge.c
   src/cli/cmd_fit.c
   src/cli/cmd_figures.c
   src/cli/cmd_export.c

@@ -9,6 +9,7 @@ int cmd_run(int argc, char **argv);           /* cmd_run.c */
 int cmd_strand(int argc, char **argv);        /* cmd_strand.c */
 int cmd_decay(int argc, char **argv);         /* cmd_decay.c */
 int cmd_sweep(int argc, char **argv);         /* cmd_sweep.c */
+int cmd_converge(int argc, char **argv);      /* cmd_converge.c */
 int cmd_fit(int argc, char **argv);           /* cmd_fit.c */
 int cmd_figures(int argc, char **argv);       /* cmd_figures.c */
 int cmd_export_lammps(int argc, char **argv); /* cmd_export.c */

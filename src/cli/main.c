@@ -32,6 +32,8 @@ static const command commands[] = {
      "post-rupture force decay: local vs nonlocal energy", 0},
     {"sweep", cmd_sweep, "SWEEP.ini [--out DIR] [--jobs N]",
      "run many cases in parallel; results.csv/.jsonl; resumable", 0},
+    {"converge", cmd_converge, "[CASE.ini] [--set ...] [--out DIR] [--from N] [--to N]",
+     "alpha at doubling sizes and its large-sample limit +- error", 0},
     {"fit", cmd_fit, "RESULTS [--json] [--plots DIR]",
      "fit alpha of gamma0/M = alpha f_f L_f per lattice", 0},
     {"figures", cmd_figures, "[CASE.ini] [--set ...] [--out DIR]",
