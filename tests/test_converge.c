@@ -35,24 +35,34 @@ static void test_richardson_exact(void **state) {
             assert_int_equal(L.model, NF_CONVERGE_RICHARDSON);
             assert_true(fabs(L.alpha_limit - LIMIT) <= 1e-13);
             assert_true(fabs(L.order - orders[k]) <= 1e-10);
-            /* the error bar is the correction made: it covers the limit */
-            assert_true(fabs(L.alpha_limit_err - fabs(LIMIT - alpha[3])) <= 1e-13);
+            /* the error bar is the larger of the correction made and the last
+               change: it covers the limit */
+            const double err = fmax(fabs(LIMIT - alpha[3]), fabs(alpha[3] - alpha[2]));
+            assert_true(fabs(L.alpha_limit_err - err) <= 1e-13);
+            assert_true(L.alpha_limit_err >= fabs(LIMIT - alpha[3]) - 1e-15);
             assert_true(L.extrapolation_err == L.alpha_limit_err);
         }
 }
 
+/* Converged: each of the last two doublings within tol. */
 static void test_convergence_test(void **state) {
     (void)state;
     double h0[3], alpha[3];
-    power_series(0.3, 1.0, 3, h0, alpha); /* last change 0.3/20 - 0.3/40 */
+    power_series(0.3, 1.0, 3, h0, alpha);
     const double change = (alpha[2] - alpha[1]) / alpha[2];
+    const double before = (alpha[1] - alpha[0]) / alpha[1]; /* the larger one */
     nf_converge_limit L;
-    assert_int_equal(nf_converge_limit_of(h0, alpha, 3, 1.01 * fabs(change), 0.0, &L),
+    assert_int_equal(nf_converge_limit_of(h0, alpha, 3, 1.01 * fabs(before), 0.0, &L),
                      NF_OK);
     assert_int_equal(L.converged, 1);
     assert_true(fabs(L.last_change - change) <= 1e-15);
-    assert_int_equal(nf_converge_limit_of(h0, alpha, 3, 0.99 * fabs(change), 0.0, &L),
+    assert_int_equal(nf_converge_limit_of(h0, alpha, 3, 0.99 * fabs(before), 0.0, &L),
                      NF_OK);
+    assert_int_equal(L.converged, 0); /* the last change alone would pass */
+    assert_true(fabs(change) < 0.99 * fabs(before));
+    /* two sizes are never converged, however small the change */
+    const double flat[] = {0.7, 0.7};
+    assert_int_equal(nf_converge_limit_of(h0, flat, 2, 0.5, 0.0, &L), NF_OK);
     assert_int_equal(L.converged, 0);
 }
 

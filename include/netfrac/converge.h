@@ -6,13 +6,16 @@
  * d1 = a2 - a1, d2 = a3 - a2 and r = d2 / d1:
  *   0 < r < 1 (monotone, contracting): Richardson extrapolation with the
  *     order estimated from the data, p = -ln r / ln q (q = h0_3 / h0_2),
- *     alpha_inf = a3 + d2 r / (1 - r); its error bar is the correction
- *     |alpha_inf - a3| itself (a wrong p moves the limit by about that
- *     much) plus the layout's;
+ *     alpha_inf = a3 + d2 r / (1 - r); its error is the larger of the
+ *     correction |alpha_inf - a3| (a wrong p moves the limit by about that
+ *     much) and the last change |d2| (the sizes also scatter: the coarse
+ *     layout changes with the size, and Richardson amplifies that scatter),
+ *     plus the layout's;
  *   otherwise (oscillating, or not contracting: not in the asymptotic range)
  *     no extrapolation: alpha_inf = a3, error |d2| plus the layout's.
- * With two sizes: the last value, error |a2 - a1|. Converged: the last
- * doubling changed alpha by at most tol |a_last|. */
+ * With two sizes: the last value, error |a2 - a1|. Converged: each of the
+ * last two doublings changed alpha by at most tol of its value (three sizes
+ * at least: one small change can be a crossing of the scatter). */
 #ifndef NETFRAC_CONVERGE_H
 #define NETFRAC_CONVERGE_H
 
@@ -31,7 +34,7 @@ typedef struct nf_converge_limit {
     double extrapolation_err; /* the extrapolation's part of it */
     double order;           /* p (NF_CONVERGE_RICHARDSON), else NAN */
     double last_change;     /* (a_n - a_{n-1}) / a_n, NAN with one size */
-    int converged;          /* |last_change| <= tol */
+    int converged;          /* the last two changes <= tol (n >= 3) */
 } nf_converge_limit;
 
 /* The limit of alpha[0..n) at heights h0[0..n) (increasing, each size's

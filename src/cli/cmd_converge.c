@@ -10,6 +10,7 @@
 #include "netfrac/converge.h"
 #include "netfrac/io.h"
 #include "netfrac/plot.h"
+#include "netfrac/results.h"
 #include "netfrac/status.h"
 #include "netfrac/version.h"
 
@@ -19,20 +20,23 @@
 
 static const char usage_converge[] =
     "usage: netfrac converge [CASE.ini] [--set section.key=value ...] [--out DIR]\n"
-    "                        [--from N] [--to N] [--tol T] [--layout-check]\n"
+    "                        [--from N] [--to N] [--tol T] [--no-layout-check]\n"
     "                        [--resume]\n"
     "\n"
     "Runs the case with network.coarse = auto at network.layers = N, 2N, 4N, ...\n"
-    "(N = --from) until alpha changes by at most T relative over a doubling with\n"
-    "at least three sizes run, or until the next size would pass --to. From the\n"
-    "last three sizes it extrapolates alpha to the large sample: Richardson in\n"
-    "1/h0 with the order fitted to the data when the changes shrink\n"
-    "monotonically, else the largest size's value; the error bar is the\n"
-    "extrapolation's correction (or the last change) plus, with --layout-check,\n"
+    "(N = --from) until each of the last two doublings changed alpha by at most\n"
+    "T of its value, or until the next size would pass --to; then the largest\n"
+    "size once more with its coarse layout twice as wide (fine radius and level\n"
+    "width doubled, the bands as used), whose change of alpha is the layout's\n"
+    "error. From the last three sizes it extrapolates alpha to the large\n"
+    "sample: Richardson in 1/h0 with the order fitted to the data when the\n"
+    "changes shrink monotonically, else the largest size's value. The error bar\n"
+    "is the larger of the extrapolation's correction and the last change, plus\n"
     "the layout's error. Writes DIR/converge.json (every size, the limit\n"
     "alpha_limit +- alpha_limit_err, the model, whether it converged, the case),\n"
     "DIR/converge.csv, DIR/converge.png and .svg (alpha against 1/h0), and each\n"
-    "size's run in DIR/layers_N/ as `netfrac run` writes it.\n"
+    "size's run in DIR/layers_N/ (the layout check: DIR/layers_N_wide/) as\n"
+    "`netfrac run` writes it.\n"
     "\n"
     "  --set section.key=value   override one key (repeatable); network.layers and\n"
     "                            network.coarse are set by converge\n"
@@ -41,10 +45,8 @@ static const char usage_converge[] =
     "  --to N                    largest size in layers (default 2560, <= 65536)\n"
     "  --tol T                   relative change of alpha over a doubling that\n"
     "                            counts as converged (default 0.005)\n"
-    "  --layout-check            run the largest size again with the coarse layout\n"
-    "                            twice as wide (fine radius and level width\n"
-    "                            doubled, the bands as used): the change of alpha\n"
-    "                            is the layout's error\n"
+    "  --no-layout-check         leave the layout check out (its error is then\n"
+    "                            not in the error bar: layout_err null)\n"
     "  --resume                  take the sizes already in DIR whose case.ini is\n"
     "                            this size's case from their results.json\n"
     "  -h, --help                this help\n"
@@ -55,14 +57,29 @@ static const char usage_converge[] =
 
 #define MAX_SIZES 14 /* 8 * 2^13 = 65536 layers */
 
+/* What converge keeps of each size's run: fields of the results schema
+ * (results.h), under their own names in converge.json and converge.csv. */
+static const nf_result_id size_fields[] = {
+    NF_RESULT_H0,          NF_RESULT_ALPHA,
+    NF_RESULT_H_C_OVER_H0, NF_RESULT_GAMMA0_OVER_M,
+    NF_RESULT_NODES,       NF_RESULT_LOAD_STEPS,
+    NF_RESULT_FACTORIZATIONS, NF_RESULT_COARSE_FINE_RADIUS,
+    NF_RESULT_COARSE_LEVEL_WIDTH, NF_RESULT_COARSE_BAND_ALONG,
+    NF_RESULT_COARSE_BAND_ACROSS, NF_RESULT_WALL_TIME_S};
+#define N_SIZE_FIELDS (int)(sizeof size_fields / sizeof size_fields[0])
+
 typedef struct size_run {
     long long layers;
     char dir[NF_PATH_MAX];
-    int reused; /* read back from DIR/layers_N (--resume) */
-    double h0, alpha, h_c_over_h0, gamma0_over_M, wall_s;
-    double fine_radius, level_width, band_along, band_across;
-    long long nodes, factorizations, load_steps;
+    int reused;     /* read back from DIR/layers_N (--resume) */
+    cJSON *fields;  /* size_fields of its run; NULL until run or read */
 } size_run;
+
+/* Field id of size z (NAN if missing or null). */
+static double field(const size_run *z, nf_result_id id) {
+    const cJSON *v = cJSON_GetObjectItemCaseSensitive(z->fields, nf_result_name(id));
+    return cJSON_IsNumber(v) ? v->valuedouble : NAN;
+}
 
 typedef struct converge_job {
     const char *dir;
@@ -73,7 +90,7 @@ typedef struct converge_job {
     nf_case base; /* the case as given (echoed in converge.json) */
     size_run size[MAX_SIZES];
     int n;
-    size_run layout; /* --layout-check: the largest size, twice as wide */
+    size_run layout; /* the layout check: the largest size, twice as wide */
     int have_layout;
     nf_converge_limit limit;
     double layout_err;
@@ -88,13 +105,13 @@ static int size_case(const converge_job *j, long long layers, const size_run *wi
     snprintf(extra[n++], sizeof extra[0], "network.layers=%lld", layers);
     if (wide) { /* the layout that size used, twice as wide */
         snprintf(extra[n++], sizeof extra[0], "network.coarse_fine_radius=%.17g",
-                 2.0 * wide->fine_radius);
+                 2.0 * field(wide, NF_RESULT_COARSE_FINE_RADIUS));
         snprintf(extra[n++], sizeof extra[0], "network.coarse_level_width=%.17g",
-                 2.0 * wide->level_width);
+                 2.0 * field(wide, NF_RESULT_COARSE_LEVEL_WIDTH));
         snprintf(extra[n++], sizeof extra[0], "network.coarse_band_along=%.17g",
-                 wide->band_along);
+                 field(wide, NF_RESULT_COARSE_BAND_ALONG));
         snprintf(extra[n++], sizeof extra[0], "network.coarse_band_across=%.17g",
-                 wide->band_across);
+                 field(wide, NF_RESULT_COARSE_BAND_ACROSS));
     }
     const char **sets = malloc(sizeof *sets * (size_t)(j->a->n_sets + n));
     if (!sets) return nf_error(NF_ENOMEM, "converge: out of memory");
@@ -109,15 +126,13 @@ static int size_case(const converge_job *j, long long layers, const size_run *wi
     return rc;
 }
 
-/* The numbers converge keeps of a run. */
-static void keep(size_run *z, const nf_puretest_result *r) {
-    z->h0 = r->h0, z->alpha = r->alpha, z->h_c_over_h0 = r->h_c_over_h0;
-    z->gamma0_over_M = r->gamma0_over_M, z->wall_s = r->wall_time_s;
-    z->fine_radius = r->coarse_fine_radius, z->level_width = r->coarse_level_width;
-    z->band_along = r->coarse_band_along, z->band_across = r->coarse_band_across;
-    z->nodes = r->nodes, z->load_steps = r->notched_stats.load_steps +
-                                         r->unnotched_stats.load_steps;
-    z->factorizations = r->notched_stats.factorizations + r->unnotched_stats.factorizations;
+/* The fields converge keeps of run r of case c. */
+static int keep(size_run *z, const nf_case *c, const nf_puretest_result *r) {
+    int oom = 0;
+    z->fields = cJSON_CreateObject();
+    for (int i = 0; i < N_SIZE_FIELDS; i++)
+        nf_results_add(z->fields, size_fields[i], c, r, &oom);
+    return oom ? nf_error(NF_ENOMEM, "converge: out of memory") : NF_OK;
 }
 
 /* --resume: z from DIR/layers_N/results.json if DIR/layers_N/case.ini is c's
@@ -153,20 +168,16 @@ static int read_back(size_run *z, const nf_case *c) {
         }
         if (jf) fclose(jf);
         free(text);
-        const cJSON *r = cJSON_GetObjectItemCaseSensitive(root, "results");
-#define NUM(name) cJSON_GetNumberValue(cJSON_GetObjectItemCaseSensitive(r, name))
-        if (cJSON_IsObject(r) && isfinite(NUM("alpha")) && isfinite(NUM("h0"))) {
-            z->h0 = NUM("h0"), z->alpha = NUM("alpha"), z->h_c_over_h0 = NUM("h_c_over_h0");
-            z->gamma0_over_M = NUM("gamma0_over_M"), z->wall_s = NUM("wall_time_s");
-            z->fine_radius = NUM("coarse_fine_radius");
-            z->level_width = NUM("coarse_level_width");
-            z->band_along = NUM("coarse_band_along");
-            z->band_across = NUM("coarse_band_across");
-            z->nodes = (long long)NUM("nodes"), z->load_steps = (long long)NUM("load_steps");
-            z->factorizations = (long long)NUM("factorizations");
-            taken = z->reused = 1;
+        const cJSON *r = cJSON_GetObjectItemCaseSensitive(root, NF_RESULTS_BLOCK);
+        z->fields = cJSON_CreateObject();
+        for (int i = 0; z->fields && cJSON_IsObject(r) && i < N_SIZE_FIELDS; i++) {
+            const char *name = nf_result_name(size_fields[i]);
+            cJSON *v = cJSON_Duplicate(cJSON_GetObjectItemCaseSensitive(r, name), 1);
+            if (v) cJSON_AddItemToObject(z->fields, name, v);
         }
-#undef NUM
+        taken = z->reused = isfinite(field(z, NF_RESULT_ALPHA)) &&
+                            field(z, NF_RESULT_H0) > 0.0;
+        if (!taken) cJSON_Delete(z->fields), z->fields = NULL;
         cJSON_Delete(root);
     }
     if (fp) fclose(fp);
@@ -199,8 +210,8 @@ static int run_size(converge_job *j, size_run *z, const size_run *wide) {
     if (code == EXIT_RESULT) {
         rc = nf_io_write_run(z->dir, &c, s, &r, c.write_curves ? &notched : NULL,
                              c.write_curves ? &unnotched : NULL, NULL);
+        if (rc >= 0) rc = keep(z, &c, &r);
         if (rc < 0) code = fail(rc);
-        keep(z, &r);
     }
     nf_curve_free(&notched);
     nf_curve_free(&unnotched);
@@ -218,18 +229,10 @@ static void json_size(cJSON *arr, const size_run *z, int *oom) {
     nf_io_json_int(o, "layers", z->layers, oom);
     const char *slash = strrchr(z->dir, '/');
     nf_io_json_str(o, "dir", slash ? slash + 1 : z->dir, oom);
-    nf_io_json_num(o, "h0", z->h0, oom);
-    nf_io_json_num(o, "alpha", z->alpha, oom);
-    nf_io_json_num(o, "h_c_over_h0", z->h_c_over_h0, oom);
-    nf_io_json_num(o, "gamma0_over_M", z->gamma0_over_M, oom);
-    nf_io_json_int(o, "nodes", z->nodes, oom);
-    nf_io_json_int(o, "load_steps", z->load_steps, oom);
-    nf_io_json_int(o, "factorizations", z->factorizations, oom);
-    nf_io_json_num(o, "coarse_fine_radius", z->fine_radius, oom);
-    nf_io_json_num(o, "coarse_level_width", z->level_width, oom);
-    nf_io_json_num(o, "coarse_band_along", z->band_along, oom);
-    nf_io_json_num(o, "coarse_band_across", z->band_across, oom);
-    nf_io_json_num(o, "wall_time_s", z->wall_s, oom);
+    for (const cJSON *v = z->fields ? z->fields->child : NULL; v; v = v->next) {
+        cJSON *d = cJSON_Duplicate(v, 1);
+        if (!d || !cJSON_AddItemToObject(o, v->string, d)) cJSON_Delete(d), *oom = 1;
+    }
     if (!cJSON_AddBoolToObject(o, "reused", z->reused)) *oom = 1;
 }
 
@@ -273,13 +276,15 @@ static int write_json(const converge_job *j, FILE *fp) {
 }
 
 static void write_csv(const converge_job *j, FILE *fp) {
-    fprintf(fp, "layers,h0,alpha,h_c_over_h0,gamma0_over_M,nodes,load_steps,"
-                "factorizations,wall_time_s\n");
+    fprintf(fp, "layers");
+    for (int k = 0; k < N_SIZE_FIELDS; k++)
+        fprintf(fp, ",%s", nf_result_name(size_fields[k]));
+    fputc('\n', fp);
     for (int i = 0; i < j->n; i++) {
-        const size_run *z = &j->size[i];
-        fprintf(fp, "%lld,%.17g,%.17g,%.17g,%.17g,%lld,%lld,%lld,%.6g\n", z->layers, z->h0,
-                z->alpha, z->h_c_over_h0, z->gamma0_over_M, z->nodes, z->load_steps,
-                z->factorizations, z->wall_s);
+        fprintf(fp, "%lld", j->size[i].layers);
+        for (int k = 0; k < N_SIZE_FIELDS; k++)
+            fprintf(fp, ",%.17g", field(&j->size[i], size_fields[k]));
+        fputc('\n', fp);
     }
 }
 
@@ -292,7 +297,8 @@ static int write_plot(const converge_job *j, const char *path) {
                             "#ga = #gG#d0#u/(M f#df#u L#df#u)", NF_PLOT_LOG, NF_PLOT_LINEAR,
                             &p);
     for (int i = 0; rc >= 0 && i < j->n; i++)
-        x[i] = 1.0 / j->size[i].h0, y[i] = j->size[i].alpha;
+        x[i] = 1.0 / field(&j->size[i], NF_RESULT_H0),
+        y[i] = field(&j->size[i], NF_RESULT_ALPHA);
     const nf_converge_limit *L = &j->limit;
     if (rc >= 0 && j->n > 0 && isfinite(L->alpha_limit)) {
         double xe[2] = {0.7 * x[j->n - 1], 1.4 * x[0]};
@@ -343,7 +349,8 @@ static int write_files(const char *stage, void *ctx) {
 static int update_limit(converge_job *j) {
     double h0[MAX_SIZES], alpha[MAX_SIZES];
     for (int i = 0; i < j->n; i++)
-        h0[i] = j->size[i].h0, alpha[i] = j->size[i].alpha;
+        h0[i] = field(&j->size[i], NF_RESULT_H0),
+        alpha[i] = field(&j->size[i], NF_RESULT_ALPHA);
     return nf_converge_limit_of(h0, alpha, j->n, j->tol, j->have_layout ? j->layout_err : 0.0,
                                 &j->limit);
 }
@@ -361,21 +368,23 @@ static int run_sizes(converge_job *j) {
         j->n++;
         int rc = update_limit(j);
         if (rc < 0) return fail(rc);
-        fprintf(stderr, "netfrac converge: %lld layers: alpha %.6f", layers, z->alpha);
+        fprintf(stderr, "netfrac converge: %lld layers: alpha %.6f", layers,
+                field(z, NF_RESULT_ALPHA));
         if (j->n > 1) fprintf(stderr, " (%+.2f %% over the doubling)",
                               100.0 * j->limit.last_change);
-        fprintf(stderr, ", %lld nodes, %lld factorisations\n", z->nodes, z->factorizations);
+        fprintf(stderr, ", %.0f nodes, %.0f factorisations\n", field(z, NF_RESULT_NODES),
+                field(z, NF_RESULT_FACTORIZATIONS));
         if (j->limit.converged && j->n >= 3) break;
     }
     if (j->layout_check && j->n > 0) {
         const size_run *big = &j->size[j->n - 1];
-        j->layout = *big;
-        j->layout.reused = 0;
+        j->layout.layers = big->layers;
         snprintf(j->layout.dir, sizeof j->layout.dir, "%s/layers_%lld_wide", j->dir,
                  big->layers);
         if ((code = run_size(j, &j->layout, big)) != EXIT_RESULT) return code;
         j->have_layout = 1;
-        j->layout_err = fabs(j->layout.alpha - big->alpha);
+        j->layout_err =
+            fabs(field(&j->layout, NF_RESULT_ALPHA) - field(big, NF_RESULT_ALPHA));
         int rc = update_limit(j);
         if (rc < 0) return fail(rc);
     }
@@ -385,13 +394,13 @@ static int run_sizes(converge_job *j) {
 int cmd_converge(int argc, char **argv) {
     const char *dir = "converge", *tol_text = NULL;
     long long from = 40, to = 2560;
-    int layout_check = 0, resume = 0, code = EXIT_RESULT;
+    int no_layout_check = 0, resume = 0, code = EXIT_RESULT;
     const cli_opt opts[] = {CLI_OPT_SET,
                             CLI_OPT_OUT(&dir),
                             CLI_OPT_INT("--from", &from, 8, 65536, NULL),
                             CLI_OPT_INT("--to", &to, 8, 65536, NULL),
                             CLI_OPT_TEXT("--tol", &tol_text, NULL),
-                            CLI_OPT_FLAG("--layout-check", &layout_check),
+                            CLI_OPT_FLAG("--no-layout-check", &no_layout_check),
                             CLI_OPT_FLAG("--resume", &resume),
                             CLI_OPT_END};
     const cli_spec spec = {"converge", usage_converge, opts, 1, CLI_CASE};
@@ -401,7 +410,7 @@ int cmd_converge(int argc, char **argv) {
     if (!j) return out_of_memory();
     if (!cli_parse(&spec, argc, argv, &a, &code)) goto done;
     j->dir = dir, j->from = from, j->to = to, j->tol = 0.005, j->a = &a;
-    j->layout_check = layout_check, j->resume = resume;
+    j->layout_check = !no_layout_check, j->resume = resume;
     if ((code = number_opt("converge", "--tol", tol_text, &j->tol))) goto done;
     if (to < from) {
         code = usage_error("converge", "--to %lld is below --from %lld", to, from);
@@ -429,11 +438,12 @@ int cmd_converge(int argc, char **argv) {
     const nf_converge_limit *L = &j->limit;
     printf("netfrac %s: converge, %d sizes from %lld layers\n", NF_VERSION, j->n, from);
     for (int i = 0; i < j->n; i++)
-        printf("  %6lld layers  alpha %.6f  h_c/h0 %.6f  %lld nodes\n", j->size[i].layers,
-               j->size[i].alpha, j->size[i].h_c_over_h0, j->size[i].nodes);
+        printf("  %6lld layers  alpha %.6f  h_c/h0 %.6f  %.0f nodes\n", j->size[i].layers,
+               field(&j->size[i], NF_RESULT_ALPHA), field(&j->size[i], NF_RESULT_H_C_OVER_H0),
+               field(&j->size[i], NF_RESULT_NODES));
     if (j->have_layout)
         printf("  layout twice as wide at %lld layers: alpha %.6f\n", j->layout.layers,
-               j->layout.alpha);
+               field(&j->layout, NF_RESULT_ALPHA));
     printf("  alpha_limit        %.6f +- %.2g  (%s%s)\n", L->alpha_limit,
            L->alpha_limit_err, nf_converge_model_name(L->model),
            L->converged ? "" : "; NOT converged to --tol");
@@ -446,6 +456,9 @@ int cmd_converge(int argc, char **argv) {
 done:
     code = end_out(&out, code);
     cli_args_free(&a);
+    for (int i = 0; i < MAX_SIZES; i++)
+        cJSON_Delete(j->size[i].fields);
+    cJSON_Delete(j->layout.fields);
     free(j);
     return code;
 }

@@ -34,7 +34,8 @@ int nf_converge_limit_of(const double *h0, const double *alpha, int64_t n, doubl
     if (n < 2) return NF_OK;
     const double a3 = alpha[n - 1], a2 = alpha[n - 2], d2 = a3 - a2;
     out->last_change = d2 / a3;
-    out->converged = fabs(d2) <= tol * fabs(a3);
+    out->converged = n >= 3 && fabs(d2) <= tol * fabs(a3) &&
+                     fabs(a2 - alpha[n - 3]) <= tol * fabs(a2);
     out->model = NF_CONVERGE_LAST;
     out->alpha_limit = a3;
     out->extrapolation_err = fabs(d2);
@@ -46,7 +47,7 @@ int nf_converge_limit_of(const double *h0, const double *alpha, int64_t n, doubl
             out->model = NF_CONVERGE_RICHARDSON;
             out->order = -log(r) / log(q);
             out->alpha_limit = a3 + d2 * r / (1.0 - r);
-            out->extrapolation_err = fabs(out->alpha_limit - a3);
+            out->extrapolation_err = fmax(fabs(out->alpha_limit - a3), fabs(d2));
         }
     }
     out->alpha_limit_err = out->extrapolation_err + layout_err;

@@ -11,7 +11,7 @@ NF=${1:?usage: converge.sh NETFRAC DATA_DIR}
 . "$(dirname "$0")/lib/check.sh"
 
 CASE=(--set solver.threads=1 --set strand.nonlinearity=10)
-exits0 "converge 8 to 32" converge "${CASE[@]}" --from 8 --to 32 --tol 0.9 --layout-check \
+exits0 "converge 8 to 32" converge "${CASE[@]}" --from 8 --to 32 --tol 0.9 \
     --out "$tmp/cv"
 for f in converge.json converge.csv converge.png converge.svg layers_8/results.json \
     layers_16/results.json layers_32/results.json layers_32_wide/results.json; do
@@ -45,17 +45,28 @@ else:
     assert lim["model"] == "last size", lim
     A = a3
 assert abs(lim["alpha_limit"] - A) <= 1e-14, (lim, A)
-assert abs(lim["alpha_limit_err"] - (abs(A - a3) + layout)) <= 1e-14, lim
+assert abs(lim["alpha_limit_err"] - (max(abs(A - a3), abs(d2)) + layout)) <= 1e-14, lim
 assert abs(lim["layout_err"] - layout) <= 1e-15, lim
-assert lim["converged"] == (abs(d2) <= 0.9 * abs(a3)), lim
+assert lim["converged"] == (abs(d2) <= 0.9 * abs(a3) and abs(d1) <= 0.9 * abs(a2)), lim
 rows = open(sys.argv[1] + "/converge.csv").read().split()
 assert rows[0].startswith("layers,h0,alpha") and len(rows) == 4, rows
 PY
 )
 verdict "converge.json: sizes, the run's numbers, the limit" "$why"
+# --no-layout-check: no wide run, layout_err null
+exits0 "converge --no-layout-check" converge "${CASE[@]}" --from 8 --to 16 --no-layout-check \
+    --out "$tmp/nolayout"
+why=$(python3 - "$tmp/nolayout/converge.json" <<'PY' 2>&1
+import json, sys
+cv = json.load(open(sys.argv[1]))
+assert cv["limit"]["layout_err"] is None and "layout_check" not in cv, cv["limit"]
+assert cv["limit"]["converged"] is False and len(cv["sizes"]) == 2, cv["limit"]
+PY
+)
+verdict "--no-layout-check: no layout error" "$why$([ -e "$tmp/nolayout/layers_16_wide" ] && echo ", ran the wide layout")"
 # --resume: every size (and the wide layout) taken back, the same limit
 cp "$tmp/cv/converge.json" "$tmp/first.json"
-exits0 "converge --resume" converge "${CASE[@]}" --from 8 --to 32 --tol 0.9 --layout-check \
+exits0 "converge --resume" converge "${CASE[@]}" --from 8 --to 32 --tol 0.9 \
     --resume --out "$tmp/cv"
 n=$(grep -c "taken from" "$tmp/stderr")
 verdict "--resume takes the 4 runs back" "$([ "$n" -eq 4 ] || echo "$n taken")" "$tmp/stderr"
