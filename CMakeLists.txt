@@ -65,6 +65,8 @@ add_library(netfrac_core STATIC
   src/solve/petsc_backend.c
   src/solve/newton.c
   # protocol
+  src/protocol/loading.c
+  src/protocol/checkpoint.c
   src/protocol/puretest.c
   src/protocol/decay.c
   # app
