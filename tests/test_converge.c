@@ -56,6 +56,7 @@ static void test_convergence_test(void **state) {
                      NF_OK);
     assert_int_equal(L.converged, 1);
     assert_true(fabs(L.last_change - change) <= 1e-15);
+    assert_true(fabs(L.previous_change - before) <= 1e-15);
     assert_int_equal(nf_converge_limit_of(h0, alpha, 3, 0.99 * fabs(before), 0.0, &L),
                      NF_OK);
     assert_int_equal(L.converged, 0); /* the last change alone would pass */

@@ -22,19 +22,20 @@
 #include <stdint.h>
 
 typedef enum nf_converge_model {
-    NF_CONVERGE_NONE = 0,       /* fewer than two sizes: no limit */
-    NF_CONVERGE_LAST = 1,       /* the largest size's value, not extrapolated */
-    NF_CONVERGE_RICHARDSON = 2  /* extrapolated in 1/h0 with the fitted order */
+    NF_CONVERGE_NONE = 0,      /* fewer than two sizes: no limit */
+    NF_CONVERGE_LAST = 1,      /* the largest size's value, not extrapolated */
+    NF_CONVERGE_RICHARDSON = 2 /* extrapolated in 1/h0 with the fitted order */
 } nf_converge_model;
 
 typedef struct nf_converge_limit {
     nf_converge_model model;
-    double alpha_limit;     /* NAN with NF_CONVERGE_NONE */
-    double alpha_limit_err; /* extrapolation + layout; NAN with NF_CONVERGE_NONE */
+    double alpha_limit;       /* NAN with NF_CONVERGE_NONE */
+    double alpha_limit_err;   /* extrapolation + layout; NAN with NF_CONVERGE_NONE */
     double extrapolation_err; /* the extrapolation's part of it */
-    double order;           /* p (NF_CONVERGE_RICHARDSON), else NAN */
-    double last_change;     /* (a_n - a_{n-1}) / a_n, NAN with one size */
-    int converged;          /* the last two changes <= tol (n >= 3) */
+    double order;             /* p (NF_CONVERGE_RICHARDSON), else NAN */
+    double last_change;       /* (a_n - a_{n-1}) / a_n, NAN with one size */
+    double previous_change;   /* (a_{n-1} - a_{n-2}) / a_{n-1}, NAN with two or fewer */
+    int converged;            /* the last two changes <= tol (n >= 3) */
 } nf_converge_limit;
 
 /* The limit of alpha[0..n) at heights h0[0..n) (increasing, each size's

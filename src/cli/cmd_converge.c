@@ -9,6 +9,7 @@
 
 #include "netfrac/converge.h"
 #include "netfrac/io.h"
+#include "netfrac/petsc_backend.h"
 #include "netfrac/plot.h"
 #include "netfrac/results.h"
 #include "netfrac/status.h"
@@ -59,20 +60,25 @@ static const char usage_converge[] =
 
 /* What converge keeps of each size's run: fields of the results schema
  * (results.h), under their own names in converge.json and converge.csv. */
-static const nf_result_id size_fields[] = {
-    NF_RESULT_H0,          NF_RESULT_ALPHA,
-    NF_RESULT_H_C_OVER_H0, NF_RESULT_GAMMA0_OVER_M,
-    NF_RESULT_NODES,       NF_RESULT_LOAD_STEPS,
-    NF_RESULT_FACTORIZATIONS, NF_RESULT_COARSE_FINE_RADIUS,
-    NF_RESULT_COARSE_LEVEL_WIDTH, NF_RESULT_COARSE_BAND_ALONG,
-    NF_RESULT_COARSE_BAND_ACROSS, NF_RESULT_WALL_TIME_S};
+static const nf_result_id size_fields[] = {NF_RESULT_H0,
+                                           NF_RESULT_ALPHA,
+                                           NF_RESULT_H_C_OVER_H0,
+                                           NF_RESULT_GAMMA0_OVER_M,
+                                           NF_RESULT_NODES,
+                                           NF_RESULT_LOAD_STEPS,
+                                           NF_RESULT_FACTORIZATIONS,
+                                           NF_RESULT_COARSE_FINE_RADIUS,
+                                           NF_RESULT_COARSE_LEVEL_WIDTH,
+                                           NF_RESULT_COARSE_BAND_ALONG,
+                                           NF_RESULT_COARSE_BAND_ACROSS,
+                                           NF_RESULT_WALL_TIME_S};
 #define N_SIZE_FIELDS (int)(sizeof size_fields / sizeof size_fields[0])
 
 typedef struct size_run {
     long long layers;
     char dir[NF_PATH_MAX];
-    int reused;     /* read back from DIR/layers_N (--resume) */
-    cJSON *fields;  /* size_fields of its run; NULL until run or read */
+    int reused;    /* read back from DIR/layers_N (--resume) */
+    cJSON *fields; /* size_fields of its run; NULL until run or read */
 } size_run;
 
 /* Field id of size z (NAN if missing or null). */
@@ -150,8 +156,8 @@ static int read_back(size_run *z, const nf_case *c) {
     FILE *fp = rc >= 0 ? fopen(path, "rb") : NULL;
     if (fp && fseek(fp, 0, SEEK_END) == 0 && (n_have = ftell(fp)) >= 0 &&
         (size_t)n_have == n_want && fseek(fp, 0, SEEK_SET) == 0 &&
-        (have = malloc((size_t)n_have + 1)) && fread(have, 1, (size_t)n_have, fp) ==
-                                                    (size_t)n_have &&
+        (have = malloc((size_t)n_have + 1)) &&
+        fread(have, 1, (size_t)n_have, fp) == (size_t)n_have &&
         memcmp(have, want, n_want) == 0) {
         fclose(fp);
         fp = NULL;
@@ -175,8 +181,11 @@ static int read_back(size_run *z, const nf_case *c) {
             cJSON *v = cJSON_Duplicate(cJSON_GetObjectItemCaseSensitive(r, name), 1);
             if (v) cJSON_AddItemToObject(z->fields, name, v);
         }
+        const cJSON *outcome = cJSON_GetObjectItemCaseSensitive(r, "outcome");
         taken = z->reused = isfinite(field(z, NF_RESULT_ALPHA)) &&
-                            field(z, NF_RESULT_H0) > 0.0;
+                            field(z, NF_RESULT_H0) > 0.0 && cJSON_IsString(outcome) &&
+                            strcmp(outcome->valuestring,
+                                   nf_outcome_name(NF_OUTCOME_RUPTURE)) == 0;
         if (!taken) cJSON_Delete(z->fields), z->fields = NULL;
         cJSON_Delete(root);
     }
@@ -200,13 +209,16 @@ static int run_size(converge_job *j, size_run *z, const size_run *wide) {
                 wide ? " (layout twice as wide)" : "", z->dir);
         return EXIT_RESULT;
     }
-    if ((rc = make_strand(&c, &s)) < 0 ||
-        (rc = nf_io_mkdir_p(z->dir)) < 0 || (rc = nf_io_set_adopt(z->dir, "run")) < 0) {
-        nf_strand_destroy(&s);
-        return fail(rc);
-    }
+    if ((rc = make_strand(&c, &s)) < 0) return fail(rc);
     code = run_test(&c, s, &r, c.write_curves ? &notched : NULL,
                     c.write_curves ? &unnotched : NULL, NULL, NULL);
+    if (code == EXIT_RESULT && r.outcome != NF_OUTCOME_RUPTURE) {
+        /* a prestressed sample broken at h0: no alpha to converge */
+        fprintf(stderr, "netfrac converge: %lld layers%s: %s: %s\n", z->layers,
+                wide ? " (layout twice as wide)" : "", nf_outcome_name(r.outcome),
+                r.message);
+        code = EXIT_NO_ANSWER;
+    }
     if (code == EXIT_RESULT) {
         rc = nf_io_write_run(z->dir, &c, s, &r, c.write_curves ? &notched : NULL,
                              c.write_curves ? &unnotched : NULL, NULL);
@@ -236,27 +248,26 @@ static void json_size(cJSON *arr, const size_run *z, int *oom) {
     if (!cJSON_AddBoolToObject(o, "reused", z->reused)) *oom = 1;
 }
 
-/* converge.json: the case, the settings, every size, the limit. */
+/* converge.json: the case, the settings, every size, the limit. (A NULL
+ * object, out of memory, makes every add to it set oom.) */
 static int write_json(const converge_job *j, FILE *fp) {
     int oom = 0;
     cJSON *root = nf_io_json_document("converge", &j->base, &oom);
-    cJSON *set = cJSON_CreateObject(), *sizes = cJSON_CreateArray(), *lim = NULL;
-    if (!root || !cJSON_AddItemToObject(root, "converge", set)) cJSON_Delete(set), oom = 1;
+    if (!root) oom = 1;
+    cJSON *set = cJSON_AddObjectToObject(root, "converge");
     nf_io_json_int(set, "from", j->from, &oom);
     nf_io_json_int(set, "to", j->to, &oom);
     nf_io_json_num(set, "tol", j->tol, &oom);
     if (!cJSON_AddBoolToObject(set, "layout_check", j->layout_check)) oom = 1;
-    if (!root || !cJSON_AddItemToObject(root, "sizes", sizes)) cJSON_Delete(sizes), oom = 1;
+    /* the keys converge sets on the case above, for every size */
+    nf_io_json_str(set, "network.coarse", "auto", &oom);
+    nf_io_json_str(set, "network.layers", "each size's layers", &oom);
+    cJSON *sizes = cJSON_AddArrayToObject(root, "sizes");
     for (int i = 0; i < j->n; i++)
         json_size(sizes, &j->size[i], &oom);
-    if (j->have_layout) {
-        cJSON *arr = cJSON_CreateArray();
-        if (!root || !cJSON_AddItemToObject(root, "layout_check", arr))
-            cJSON_Delete(arr), oom = 1;
-        json_size(arr, &j->layout, &oom);
-    }
-    lim = cJSON_CreateObject();
-    if (!root || !cJSON_AddItemToObject(root, "limit", lim)) cJSON_Delete(lim), oom = 1;
+    if (j->have_layout)
+        json_size(cJSON_AddArrayToObject(root, "layout_check"), &j->layout, &oom);
+    cJSON *lim = cJSON_AddObjectToObject(root, "limit");
     const nf_converge_limit *L = &j->limit;
     nf_io_json_num(lim, "alpha_limit", L->alpha_limit, &oom);
     nf_io_json_num(lim, "alpha_limit_err", L->alpha_limit_err, &oom);
@@ -264,6 +275,7 @@ static int write_json(const converge_job *j, FILE *fp) {
     nf_io_json_num(lim, "layout_err", j->have_layout ? j->layout_err : NAN, &oom);
     nf_io_json_str(lim, "model", nf_converge_model_name(L->model), &oom);
     nf_io_json_num(lim, "order", L->order, &oom);
+    nf_io_json_num(lim, "previous_change", L->previous_change, &oom);
     nf_io_json_num(lim, "last_change", L->last_change, &oom);
     if (!cJSON_AddBoolToObject(lim, "converged", L->converged)) oom = 1;
     char *text = oom ? NULL : cJSON_Print(root);
@@ -294,8 +306,8 @@ static int write_plot(const converge_job *j, const char *path) {
     double x[MAX_SIZES], y[MAX_SIZES];
     nf_plot *p = NULL;
     int rc = nf_plot_create("alpha at doubling sizes", "1/h#d0#u [1/length]",
-                            "#ga = #gG#d0#u/(M f#df#u L#df#u)", NF_PLOT_LOG, NF_PLOT_LINEAR,
-                            &p);
+                            "#ga = #gG#d0#u/(M f#df#u L#df#u)", NF_PLOT_LOG,
+                            NF_PLOT_LINEAR, &p);
     for (int i = 0; rc >= 0 && i < j->n; i++)
         x[i] = 1.0 / field(&j->size[i], NF_RESULT_H0),
         y[i] = field(&j->size[i], NF_RESULT_ALPHA);
@@ -351,8 +363,8 @@ static int update_limit(converge_job *j) {
     for (int i = 0; i < j->n; i++)
         h0[i] = field(&j->size[i], NF_RESULT_H0),
         alpha[i] = field(&j->size[i], NF_RESULT_ALPHA);
-    return nf_converge_limit_of(h0, alpha, j->n, j->tol, j->have_layout ? j->layout_err : 0.0,
-                                &j->limit);
+    return nf_converge_limit_of(h0, alpha, j->n, j->tol,
+                                j->have_layout ? j->layout_err : 0.0, &j->limit);
 }
 
 /* The sizes, doubling from --from, until converged with three sizes or past
@@ -363,15 +375,20 @@ static int run_sizes(converge_job *j) {
         size_run *z = &j->size[j->n];
         memset(z, 0, sizeof *z);
         z->layers = layers;
-        snprintf(z->dir, sizeof z->dir, "%s/layers_%lld", j->dir, layers);
+        if (snprintf(z->dir, sizeof z->dir, "%s/layers_%lld", j->dir, layers) >=
+            (int)sizeof z->dir)
+            return fail(nf_error(NF_EINVAL, "--out '%s': the path is too long", j->dir));
         if ((code = run_size(j, z, NULL)) != EXIT_RESULT) return code;
         j->n++;
-        int rc = update_limit(j);
-        if (rc < 0) return fail(rc);
+        if (update_limit(j) < 0) { /* a run's alpha or h0 not finite: a bug */
+            fail(NF_EINTERNAL);
+            return EXIT_ERROR;
+        }
         fprintf(stderr, "netfrac converge: %lld layers: alpha %.6f", layers,
                 field(z, NF_RESULT_ALPHA));
-        if (j->n > 1) fprintf(stderr, " (%+.2f %% over the doubling)",
-                              100.0 * j->limit.last_change);
+        if (j->n > 1)
+            fprintf(stderr, " (%+.2f %% over the doubling)",
+                    100.0 * j->limit.last_change);
         fprintf(stderr, ", %.0f nodes, %.0f factorisations\n", field(z, NF_RESULT_NODES),
                 field(z, NF_RESULT_FACTORIZATIONS));
         if (j->limit.converged && j->n >= 3) break;
@@ -379,14 +396,23 @@ static int run_sizes(converge_job *j) {
     if (j->layout_check && j->n > 0) {
         const size_run *big = &j->size[j->n - 1];
         j->layout.layers = big->layers;
-        snprintf(j->layout.dir, sizeof j->layout.dir, "%s/layers_%lld_wide", j->dir,
-                 big->layers);
-        if ((code = run_size(j, &j->layout, big)) != EXIT_RESULT) return code;
+        if (snprintf(j->layout.dir, sizeof j->layout.dir, "%s/layers_%lld_wide", j->dir,
+                     big->layers) >= (int)sizeof j->layout.dir)
+            return fail(nf_error(NF_EINVAL, "--out '%s': the path is too long", j->dir));
+        code = run_size(j, &j->layout, big);
+        if (code == EXIT_NO_ANSWER) { /* the sizes stand; the layout's error unknown */
+            fprintf(stderr, "netfrac converge: the layout check gave no answer: "
+                            "layout_err is null, not in the error bar\n");
+            return EXIT_RESULT;
+        }
+        if (code != EXIT_RESULT) return code;
         j->have_layout = 1;
         j->layout_err =
             fabs(field(&j->layout, NF_RESULT_ALPHA) - field(big, NF_RESULT_ALPHA));
-        int rc = update_limit(j);
-        if (rc < 0) return fail(rc);
+        if (update_limit(j) < 0) { /* a run's alpha or h0 not finite: a bug */
+            fail(NF_EINTERNAL);
+            return EXIT_ERROR;
+        }
     }
     return EXIT_RESULT;
 }
@@ -412,8 +438,15 @@ int cmd_converge(int argc, char **argv) {
     j->dir = dir, j->from = from, j->to = to, j->tol = 0.005, j->a = &a;
     j->layout_check = !no_layout_check, j->resume = resume;
     if ((code = number_opt("converge", "--tol", tol_text, &j->tol))) goto done;
-    if (to < from) {
-        code = usage_error("converge", "--to %lld is below --from %lld", to, from);
+    if (to < 4 * from) {
+        code = usage_error("converge",
+                           "--to %lld is below 4 x --from %lld: converging takes three "
+                           "sizes at least (--from, twice, four times)",
+                           to, from);
+        goto done;
+    }
+    if (strlen(dir) > NF_PATH_MAX - 32) {
+        code = usage_error("converge", "--out '%.40s...': the path is too long", dir);
         goto done;
     }
     if (!(j->tol < 1.0)) {
@@ -422,6 +455,14 @@ int cmd_converge(int argc, char **argv) {
         goto done;
     }
     int rc = load_case(a.pos[0], &a, &j->base);
+    if (rc >= 0 && nf_petsc_size() > 1)
+        rc = nf_error(NF_EINVAL, "converge runs in one process (%d MPI ranks): run it "
+                                 "without mpirun",
+                      nf_petsc_size());
+    /* the first size's case, validated before anything is written (converge
+       sets network.coarse and network.layers) */
+    nf_case first;
+    if (rc >= 0) rc = size_case(j, from, NULL, &first);
     if (rc >= 0) rc = nf_io_set_claim(&out, dir, "converge");
     if (rc < 0) {
         code = fail(rc);
@@ -439,7 +480,8 @@ int cmd_converge(int argc, char **argv) {
     printf("netfrac %s: converge, %d sizes from %lld layers\n", NF_VERSION, j->n, from);
     for (int i = 0; i < j->n; i++)
         printf("  %6lld layers  alpha %.6f  h_c/h0 %.6f  %.0f nodes\n", j->size[i].layers,
-               field(&j->size[i], NF_RESULT_ALPHA), field(&j->size[i], NF_RESULT_H_C_OVER_H0),
+               field(&j->size[i], NF_RESULT_ALPHA),
+               field(&j->size[i], NF_RESULT_H_C_OVER_H0),
                field(&j->size[i], NF_RESULT_NODES));
     if (j->have_layout)
         printf("  layout twice as wide at %lld layers: alpha %.6f\n", j->layout.layers,
@@ -448,11 +490,14 @@ int cmd_converge(int argc, char **argv) {
            L->alpha_limit_err, nf_converge_model_name(L->model),
            L->converged ? "" : "; NOT converged to --tol");
     printf("outputs: %s/converge.json, %s/converge.csv, %s/converge.png, "
-           "%s/converge.svg\n", dir, dir, dir, dir);
+           "%s/converge.svg\n",
+           dir, dir, dir, dir);
     if (!L->converged)
-        fprintf(stderr, "netfrac converge: the last doubling changed alpha by %.2g %%, "
-                        "more than --tol %g: raise --to\n",
-                100.0 * fabs(L->last_change), j->tol);
+        fprintf(stderr,
+                "netfrac converge: not converged: the last two doublings changed alpha "
+                "by %.2g %% and %.2g %%, --tol is %.2g %% for each: raise --to\n",
+                100.0 * fabs(L->previous_change), 100.0 * fabs(L->last_change),
+                100.0 * j->tol);
 done:
     code = end_out(&out, code);
     cli_args_free(&a);

@@ -19,10 +19,15 @@ const char *nf_converge_model_name(nf_converge_model m) {
 
 int nf_converge_limit_of(const double *h0, const double *alpha, int64_t n, double tol,
                          double layout_err, nf_converge_limit *out) {
-    *out = (nf_converge_limit){NF_CONVERGE_NONE, NAN, NAN, NAN, NAN, NAN, 0};
+    *out = (nf_converge_limit){.model = NF_CONVERGE_NONE, .alpha_limit = NAN,
+                               .alpha_limit_err = NAN, .extrapolation_err = NAN,
+                               .order = NAN, .last_change = NAN,
+                               .previous_change = NAN, .converged = 0};
     if (!(tol > 0.0) || !(layout_err >= 0.0) || !isfinite(layout_err))
-        return nf_error(NF_EINVAL, "converge: tol = %g, layout error = %g (expected > 0, "
-                                   ">= 0)", tol, layout_err);
+        return nf_error(NF_EINVAL,
+                        "converge: tol = %g, layout error = %g (expected > 0, "
+                        ">= 0)",
+                        tol, layout_err);
     for (int64_t i = 0; i < n; i++) {
         if (!isfinite(h0[i]) || !(h0[i] > 0.0) || !isfinite(alpha[i]) ||
             (i > 0 && !(h0[i] > h0[i - 1])))
@@ -34,8 +39,9 @@ int nf_converge_limit_of(const double *h0, const double *alpha, int64_t n, doubl
     if (n < 2) return NF_OK;
     const double a3 = alpha[n - 1], a2 = alpha[n - 2], d2 = a3 - a2;
     out->last_change = d2 / a3;
-    out->converged = n >= 3 && fabs(d2) <= tol * fabs(a3) &&
-                     fabs(a2 - alpha[n - 3]) <= tol * fabs(a2);
+    if (n >= 3) out->previous_change = (a2 - alpha[n - 3]) / a2;
+    out->converged =
+        n >= 3 && fabs(d2) <= tol * fabs(a3) && fabs(a2 - alpha[n - 3]) <= tol * fabs(a2);
     out->model = NF_CONVERGE_LAST;
     out->alpha_limit = a3;
     out->extrapolation_err = fabs(d2);

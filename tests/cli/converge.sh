@@ -54,16 +54,30 @@ PY
 )
 verdict "converge.json: sizes, the run's numbers, the limit" "$why"
 # --no-layout-check: no wide run, layout_err null
-exits0 "converge --no-layout-check" converge "${CASE[@]}" --from 8 --to 16 --no-layout-check \
+exits0 "converge --no-layout-check" converge "${CASE[@]}" --from 8 --to 32 --no-layout-check \
     --out "$tmp/nolayout"
 why=$(python3 - "$tmp/nolayout/converge.json" <<'PY' 2>&1
 import json, sys
 cv = json.load(open(sys.argv[1]))
 assert cv["limit"]["layout_err"] is None and "layout_check" not in cv, cv["limit"]
-assert cv["limit"]["converged"] is False and len(cv["sizes"]) == 2, cv["limit"]
+assert len(cv["sizes"]) == 3, cv["sizes"]
 PY
 )
-verdict "--no-layout-check: no layout error" "$why$([ -e "$tmp/nolayout/layers_16_wide" ] && echo ", ran the wide layout")"
+verdict "--no-layout-check: no layout error" "$why$([ -e "$tmp/nolayout/layers_32_wide" ] && echo ", ran the wide layout")"
+# a rerun replaces each size's run as a set: a file of an earlier set goes
+exits0 "converge again, curves off" converge "${CASE[@]}" --from 8 --to 32 --tol 0.9 \
+    --set output.curves=false --out "$tmp/cv2"
+exits0 "converge again, curves on" converge "${CASE[@]}" --from 8 --to 32 --tol 0.9 \
+    --out "$tmp/cv2"
+exits0 "converge again, curves off once more" converge "${CASE[@]}" --from 8 --to 32 \
+    --tol 0.9 --set output.curves=false --out "$tmp/cv2"
+verdict "a rerun leaves no file of the earlier set" \
+    "$([ -e "$tmp/cv2/layers_16/notched.csv" ] && echo "layers_16/notched.csv stayed")"
+# a prestressed sample that breaks at h0 is no answer (exit 3), not an alpha of 0
+"$NF" converge --set strand.reference=prestressed --set strand.stretch_f=1.01 \
+    --from 8 --to 32 --out "$tmp/broken" >/dev/null 2>"$tmp/err"
+rc=$?
+verdict "a size broken at h0 ends converge with exit 3" "$([ "$rc" -eq 3 ] || echo "exit $rc")" "$tmp/err"
 # --resume: every size (and the wide layout) taken back, the same limit
 cp "$tmp/cv/converge.json" "$tmp/first.json"
 exits0 "converge --resume" converge "${CASE[@]}" --from 8 --to 32 --tol 0.9 \
@@ -84,7 +98,8 @@ PY
 )
 verdict "--resume gives the same limit" "$why"
 # refused options: exit 2, nothing written
-for args in "--from 4" "--to 16 --from 32" "--tol 0" "--tol 1.5" "--tol x" "--from 8x"; do
+for args in "--from 4" "--to 16 --from 32" "--to 31 --from 8" "--tol 0" "--tol 1.5" \
+    "--tol x" "--from 8x" "--set network.coarse_fine_radius=12"; do
     # shellcheck disable=SC2086
     "$NF" converge $args --out "$tmp/bad" >/dev/null 2>"$tmp/err"
     rc=$?
