@@ -419,11 +419,10 @@ static void test_convex_hessian(void **state) {
  * large sample does: the energy the saddle's neighbourhood releases per
  * step is then below 1e3 round-offs. Started off centre, far from
  * convergence (so the convexified Hessian is used), the solve must find
- * the convex model stalled and go on with the exact Hessian, whose shifted
- * step leaves the saddle, to the minimum (0, sqrt(L^2 - 1)), L = 2.4 / (2 +
- * W_HOLD): there the compressed pair's push 2 (L - 1.2) y / L balances D's
- * pull W_HOLD y. Without that the convex model creeps off the saddle: 63
- * iterations. */
+ * the convex model stalled and leave the saddle along its mode to the
+ * minimum (0, sqrt(L^2 - 1)), L = 2.4 / (2 + W_HOLD): there the compressed
+ * pair's push 2 (L - 1.2) y / L balances D's pull W_HOLD y. Without the
+ * stall test the convex model creeps off the saddle: 63 iterations. */
 #define W_HOLD   0.39
 #define W_LOADED 1e4
 
@@ -448,7 +447,10 @@ static void test_convex_stall(void **state) {
     const double U = (L - BUCKLE_L0) * (L - BUCKLE_L0) + 0.5 * W_HOLD * y_min * y_min +
                      0.5 * W_LOADED * (2.0 - BUCKLE_L0) * (2.0 - BUCKLE_L0);
     assert_true(fabs(f.rep.energy - U) <= 1e-12 * U);
-    assert_true(f.rep.iterations <= 20);
+    /* the stall is found and the saddle, |lambda| = 0.01 of the diagonal, left
+       along its mode: 22 iterations (63 without the stall test) */
+    assert_int_equal(f.st.saddle_escapes, 1);
+    assert_true(f.rep.iterations <= 30);
     assert_stable(&f);
     teardown(&f);
 }

@@ -44,7 +44,10 @@
  * iterations count as indefinite ones (the snap-through budget, the
  * expansion of a step while the energy falls), and a ladder climb on the
  * convexified Hessian (rare: it is positive semidefinite) also sets the
- * remembered climb shift.
+ * remembered climb shift. Where the convex model stalls on a saddle it
+ * cannot see (convex_stalled), the exact Hessian decides: a saddle of
+ * bracketed curvature above STALL_ESCAPE is left along its mode, else by
+ * the shifted step; a positive definite one lets the convex model go on.
  *
  * A state with a residual below tolerance that is not a minimum (the
  * neutral shift does not factorise) is left along its mode of negative
@@ -67,60 +70,9 @@
 #include <string.h>
 
 #include "solve/backend.h"
+#include "solve/newton_state.h"
 #include "netfrac/clock.h"
 #include "netfrac/status.h"
-
-#define NEUTRAL_SHIFT   1e-10 /* relative to the mean diagonal: "zero" stiffness */
-#define FIRST_SHIFT     1e-6  /* first shift tried when H is indefinite (relative) */
-#define MAX_SHIFT_TRIES 24    /* x10 each: from 1e-6 to 1e18 of the diagonal */
-#define ARMIJO          1e-4  /* sufficient decrease constant */
-#define MAX_BACKTRACK   40
-#define ENERGY_ROUNDOFF 1e-13 /* energy changes below this (relative) are noise */
-#define NEAR_CONVERGED  1e3   /* residual within this factor of tol: test stability */
-/* A residual this far below tol is round-off: the step it still asks for
- * lies along modes softer than residual/tol_step (near-mechanisms of a
- * stress-free honeycomb next to a coarse region, ~1e-4 of the diagonal) and
- * changes the energy by ~residual^2/stiffness, nothing. */
-#define ROUNDOFF_RESIDUAL 1e-5
-/* Trust region: the largest change of a strand's end-to-end vector in one
- * step, relative to its rest length (chosen by measurement, methods.md §4). */
-#define STRAND_STEP_MAX 0.5
-/* A step whose Rayleigh quotient dx'H dx / |dx|^2 is below this fraction of
-   the mean diagonal lies in floppy modes (measured: the steps of triangular,
-   square and honeycomb samples stay above 2e-5, diamond's slack-strand tail
-   lies at 1e-9 - 1e-5; methods.md §4). */
-#define FLOPPY_STEP 1e-5
-/* Leaving a saddle along its mode of negative curvature: bisections of the
-   shift (in log scale) between the largest that failed and the first that
-   factorised, inverse iterations on H + sigma I, and the energy fall (in
-   units of its round-off) that the quadratic model predicts for the first
-   trial displacement along the mode. */
-#define MODE_BISECTIONS 6
-#define MODE_ITERATIONS 30
-#define MODE_FIRST_FALL 1e3
-/* The convex model has stalled when two iterations in a row lower the
-   energy by less than STALL_FALL (relative: 1e3 round-offs) and the
-   residual by less than half; its saddle is left along its mode if the shift
-   ladder brackets a curvature above STALL_ESCAPE of the mean diagonal
-   (measured: the honeycomb's buckling flanks, 2e-3 - 5e-3; a simple cubic
-   slab's slack columns, 1e-10 - 3e-7, whose escapes cost more than they
-   save; methods.md §4). */
-#define STALL_FALL   (1e3 * ENERGY_ROUNDOFF)
-#define STALL_ESCAPE 1e-4
-
-struct nf_newton {
-    nf_system *sys;
-    nf_backend be;      /* evaluation, factorisation and solves (backend.h) */
-    double *gf;         /* gradient over free coordinates, size n_free */
-    double *dx;         /* Newton step, size n_free */
-    double *x_kept;     /* a stable state with a small residual, size n_full */
-    double *x_probe;    /* the state with the grip moved, for the tangent, n_full */
-    double *v, *w;      /* negative-curvature mode and its inverse iterate, n_free */
-    double climb_shift; /* sigma / mean diagonal that ended the last climb from
-                           the neutral shift, 0 if none yet */
-    double failed_shift; /* the largest sigma / mean diagonal of the last
-                            shifted_step whose factorisation failed, 0 if none */
-};
 
 const char *nf_newton_reason_name(int reason) {
     switch (reason) {
@@ -236,15 +188,6 @@ void nf_newton_memory_set(nf_newton *nw, double memory) {
     nw->climb_shift = memory;
 }
 
-/* Factor H + sigma I with the backend, counted and timed in st. */
-static int factor_counted(nf_newton *nw, double sigma, nf_solver_stats *st, int *posdef) {
-    double t0 = nf_clock();
-    int rc = nw->be.ops->factor(nw->be.ctx, sigma, posdef);
-    st->factorizations++;
-    st->t_factor += nf_clock() - t0;
-    return rc;
-}
-
 /* The Newton step dx = -(H + sigma I)^{-1} g with the first sigma of the
  * ladder whose factorisation and solve work: start (the neutral shift, or a
  * guess from the previous iteration), then FIRST_SHIFT*d or 10x start, and
@@ -264,7 +207,7 @@ static int shifted_step(nf_newton *nw, double dscale, double start, double *sigm
     nw->failed_shift = 0.0;
     for (int tries = 0; tries <= MAX_SHIFT_TRIES; tries++) {
         int posdef = 0;
-        int rc = factor_counted(nw, s, st, &posdef);
+        int rc = nf__newton_factor(nw, s, st, &posdef);
         if (rc < 0) return rc;
         solve_failed = 0;
         if (!posdef) nw->failed_shift = s / dscale;
@@ -295,137 +238,6 @@ static int shifted_step(nf_newton *nw, double dscale, double start, double *sigm
     *sigma = s;
     *solved = 1;
     return NF_OK;
-}
-
-/* The mode of most negative curvature of the Hessian held by the backend (at
- * x, whose energy is U, mean diagonal dscale), where the shift sigma_failed
- * (or the neutral one) does not factorise and sigma_ok (both relative to
- * dscale) does: the shift is
- * bisected (log scale) down towards the lowest eigenvalue's magnitude, then
- * inverse iteration on H + sigma I, whose largest eigenvalue 1/(sigma +
- * lambda_min) belongs to that mode, gives v in nw->v and *lambda (relative
- * to dscale; >= 0 if the iteration did not find negative curvature). The
- * energy is then followed along +v and -v from the displacement where the
- * quadratic model falls by MODE_FIRST_FALL round-offs, halved while the
- * energy rises, then doubled while it does not, up to the trust region (its
- * longest step is STRAND_STEP_MAX). *moved = 1 and x moved if that
- * lowers U by more than round-off; otherwise U is the lowest energy within
- * reach along the mode (the state is marginally stable: the negative
- * curvature is too weak to lower the energy measurably before the quartic
- * terms stop it). */
-static int curvature_escape(nf_newton *nw, double *x, double U, double dscale,
-                            double sigma_failed, double sigma_ok, nf_solver_stats *st,
-                            double *lambda, int *moved) {
-    const nf_backend_ops *ops = nw->be.ops;
-    void *be = nw->be.ctx;
-    nf_system *sys = nw->sys;
-    const int64_t n = sys->n_free;
-    double *v = nw->v, *w = nw->w;
-    *moved = 0;
-    *lambda = 0.0;
-    double lo = log10(fmax(NEUTRAL_SHIFT, sigma_failed)), hi = log10(sigma_ok);
-    for (int b = 0; b < MODE_BISECTIONS && hi - lo > 0.25; b++) {
-        double mid = 0.5 * (lo + hi);
-        int posdef = 0;
-        int rc = factor_counted(nw, pow(10.0, mid) * dscale, st, &posdef);
-        if (rc < 0) return rc;
-        if (posdef) hi = mid;
-        else lo = mid;
-    }
-    const double sigma = pow(10.0, hi) * dscale;
-    int posdef = 0;
-    int rc = factor_counted(nw, sigma, st, &posdef);
-    if (rc < 0) return rc;
-    if (!posdef) return NF_OK;
-    double t0;
-    /* a deterministic start with a component along every mode */
-    uint64_t r = 0x2545F4914F6CDD1Dull;
-    for (int64_t k = 0; k < n; k++) {
-        r = r * 6364136223846793005ull + 1442695040888963407ull;
-        v[k] = (double)(r >> 11) * (1.0 / 9007199254740992.0) - 0.5;
-    }
-    double mu = 0.0; /* 1 / (sigma + lambda_min), estimated */
-    for (int it = 0; it < MODE_ITERATIONS; it++) {
-        double vv = 0.0;
-        for (int64_t k = 0; k < n; k++)
-            vv += v[k] * v[k];
-        if (!(vv > 0.0)) return NF_OK;
-        double inv = 1.0 / sqrt(vv);
-        for (int64_t k = 0; k < n; k++)
-            v[k] *= inv;
-        int failed = 0;
-        t0 = nf_clock();
-        rc = ops->solve(be, v, w, &failed);
-        st->t_solve += nf_clock() - t0;
-        if (rc < 0) return rc;
-        if (failed) return NF_OK;
-        double vw = 0.0;
-        for (int64_t k = 0; k < n; k++)
-            vw += v[k] * w[k];
-        double mu_prev = mu;
-        mu = vw;
-        memcpy(v, w, (size_t)n * sizeof *v);
-        if (it > 2 && fabs(mu - mu_prev) <= 1e-3 * fabs(mu)) break;
-    }
-    double vv = 0.0;
-    for (int64_t k = 0; k < n; k++)
-        vv += v[k] * v[k];
-    if (!(vv > 0.0) || !(mu > 0.0)) return NF_OK;
-    for (int64_t k = 0; k < n; k++)
-        v[k] /= sqrt(vv);
-    *lambda = (1.0 / mu - sigma) / dscale;
-    if (!(*lambda < 0.0)) return NF_OK;
-    /* v scaled so that t = STRAND_STEP_MAX is the trust region's longest
-       step; the first trial t is where the quadratic model's fall
-       |lambda| d t^2 / 2 is MODE_FIRST_FALL times the energy's round-off */
-    double ss = ops->strand_step_max(be, v);
-    if (!(ss > 0.0 && isfinite(ss))) {
-        *lambda = 0.0; /* no mode to follow: not a marginal state (perturbed instead) */
-        return NF_OK;
-    }
-    for (int64_t k = 0; k < n; k++)
-        v[k] /= ss;
-    const double noise = ENERGY_ROUNDOFF * fabs(U) + 1e-300;
-    double t_first = sqrt(2.0 * MODE_FIRST_FALL * noise / (-*lambda * dscale)) * ss;
-    t_first = fmin(fmax(t_first, 1e-12 * STRAND_STEP_MAX), STRAND_STEP_MAX);
-    double best = U, t_best = 0.0;
-    t0 = nf_clock();
-    for (int sgn = -1; sgn <= 1; sgn += 2) {
-        /* from t_first: halve while the energy rises beyond round-off (the
-           quartic terms, or the rest of an inexact mode, already win), then
-           double while it does not */
-        double t = t_first, Ut = ops->energy_along(be, x, v, sgn * t);
-        for (int h = 0; h < 40 && !(Ut <= U + noise); h++) {
-            t *= 0.5;
-            Ut = ops->energy_along(be, x, v, sgn * t);
-        }
-        if (!(Ut <= U + noise)) continue;
-        if (Ut < best) best = Ut, t_best = sgn * t;
-        for (double Uprev = Ut; 2.0 * t <= STRAND_STEP_MAX * (1 + 1e-12);) {
-            t *= 2.0;
-            Ut = ops->energy_along(be, x, v, sgn * t);
-            if (!(Ut <= Uprev + noise)) break;
-            Uprev = fmin(Uprev, Ut);
-            if (Ut < best) best = Ut, t_best = sgn * t;
-        }
-    }
-    st->t_linesearch += nf_clock() - t0;
-    if (U - best > ENERGY_ROUNDOFF * fabs(U)) {
-        for (int64_t k = 0; k < n; k++)
-            x[sys->free_coord[k]] += t_best * v[k];
-        *moved = 1;
-    }
-    return NF_OK;
-}
-
-/* Deterministic pseudo-random perturbation of the free coordinates. */
-static void perturb(const nf_system *sys, double *x, double size, int64_t seed) {
-    uint64_t r = 0x9E3779B97F4A7C15ull ^ (uint64_t)seed;
-    for (int64_t k = 0; k < sys->n_free; k++) {
-        r = r * 6364136223846793005ull + 1442695040888963407ull;
-        double u = (double)(r >> 11) * (1.0 / 9007199254740992.0); /* [0,1) */
-        x[sys->free_coord[k]] += size * (2.0 * u - 1.0);
-    }
 }
 
 /* The step from a kept stable state (residual g_kept, energy U_kept) reached
@@ -514,7 +326,7 @@ static int leave_saddle(nf_newton *nw, double *x, const nf_newton_params *p,
     }
     double lambda = 0.0;
     int moved = 0;
-    NF_TRY(curvature_escape(nw, x, s->U, s->dscale, nw->failed_shift, s->sigma / s->dscale,
+    NF_TRY(nf__newton_curvature_escape(nw, x, s->U, s->dscale, nw->failed_shift, s->sigma / s->dscale,
                             st, &lambda, &moved));
     if (!moved && lambda < 0.0) {
         rep->step = 0.0;
@@ -528,13 +340,14 @@ static int leave_saddle(nf_newton *nw, double *x, const nf_newton_params *p,
     }
     rep->escapes++;
     st->saddle_escapes++;
-    if (!moved) perturb(nw->sys, x, p->escape_size, ++*perturbations);
+    if (!moved) nf__newton_perturb(nw->sys, x, p->escape_size, ++*perturbations);
     return NF_OK;
 }
 
 /* Watching the convexified iterations for a stall: the convex model has
  * converged onto a stationary point when two iterations in a row lowered
- * the energy by less than STALL_FALL and the residual by less than half. If
+ * the energy by less than STALL_FALL and the residual by less than half (a
+ * stall iteration counts as one of them for the next). If
  * that point is a saddle the convex model cannot see its mode (it leaves it
  * by a factor 1 + |lambda| / c a step, c the convexified curvature: 30 - 60
  * iterations on a buckling honeycomb flank); the exact Hessian decides. If
@@ -551,22 +364,36 @@ typedef struct stall_watch {
 static int convex_stalled(stall_watch *w, const iterate *s) {
     int slow = s->convex && w->convex && w->U - s->U <= STALL_FALL * fabs(s->U) &&
                s->gmax >= 0.5 * w->g;
+    /* the last one slow too; after a stall, that one may be the stall's own
+       (one slow iteration more then suffices: measured, waiting for two
+       again cost 20 % more on the simple cubic slab, 919 against 763
+       factorisations, and 9 % on the coarse diamond at 32 layers) */
     int stalled = slow && w->slow;
     w->slow = slow, w->g = s->gmax, w->U = s->U, w->convex = s->convex;
     return stalled;
 }
 
-/* At a stall whose exact Hessian is indefinite: if the shift ladder has
- * bracketed a curvature of at least STALL_ESCAPE of the mean diagonal, the
- * saddle is left along its mode (*moved = 1, counted as an iteration and an
- * escape); a weaker or unbracketed one is left by the shifted step. */
+/* At a stall whose exact Hessian is indefinite: a curvature of at least
+ * STALL_ESCAPE of the mean diagonal is left along its mode (*moved = 1,
+ * counted as an iteration and an escape); a weaker one by the shifted step.
+ * The shift ladder brackets |lambda| between the largest shift that failed
+ * and the one that factorised (a climb that started from the remembered
+ * rung may leave the bracket open below): where the bracket straddles
+ * STALL_ESCAPE, one factorisation there decides. */
 static int leave_stall(nf_newton *nw, double *x, const iterate *s, nf_solver_stats *st,
                        nf_newton_report *rep, int *moved) {
     *moved = 0;
-    if (nw->failed_shift < STALL_ESCAPE) return NF_OK;
+    double lo = nw->failed_shift;
+    const double hi = s->sigma / s->dscale;
+    if (!(hi > STALL_ESCAPE)) return NF_OK;
+    if (lo < STALL_ESCAPE) {
+        int posdef = 0;
+        NF_TRY(nf__newton_factor(nw, STALL_ESCAPE * s->dscale, st, &posdef));
+        if (posdef) return NF_OK; /* weaker than STALL_ESCAPE: the step stands */
+        lo = STALL_ESCAPE;
+    }
     double lambda = 0.0;
-    NF_TRY(curvature_escape(nw, x, s->U, s->dscale, nw->failed_shift, s->sigma / s->dscale,
-                            st, &lambda, moved));
+    NF_TRY(nf__newton_curvature_escape(nw, x, s->U, s->dscale, lo, hi, st, &lambda, moved));
     if (*moved) {
         st->newton_iterations++;
         rep->iterations++;
