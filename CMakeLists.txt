@@ -64,6 +64,7 @@ add_library(netfrac_core STATIC
   src/solve/petsc_runtime.c
   src/solve/petsc_backend.c
   src/solve/newton.c
+  src/solve/saddle.c
   # protocol
   src/protocol/loading.c
   src/protocol/checkpoint.c
