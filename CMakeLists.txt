@@ -43,6 +43,9 @@ add_library(netfrac_core STATIC
   # law
   src/law/mfjc.c
   src/law/strand.c
+  src/law/law_mfjc.c
+  src/law/law_linear.c
+  src/law/law_table.c
   src/law/measured.c
   # geom
   src/geom/network.c

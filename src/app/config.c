@@ -15,7 +15,8 @@
  * chosen parametrisation are dropped (NAN): K1/K2/Lx given -> no default
  * nonlinearity, Lx_over_Lf, L_f; L0 given -> no default stretch_f; law
  * linear -> no nonlinearity, Lx_over_Lf; law table -> no nonlinearity,
- * Lx_over_Lf, L_f, stretch_f, f_f. The resolution is recomputed from the
+ * Lx_over_Lf, L_f, stretch_f, f_f (the table of the laws, law/law.h:
+ * no_default and form->replaces). The resolution is recomputed from the
  * defaults after every assignment, so it does not depend on the order of
  * assignments, and c->strand always holds the resolved parameters.
  *
@@ -198,6 +199,26 @@ int nf__case_given_strand(const nf_case *c, const char *key) {
     return i >= 0 && nf__case_is_given_at(c, i);
 }
 
+/* strand.key back to "not given" (NAN) unless the user set it. */
+static void drop_default(const nf_case *c, nf_strand_params *p, const char *key) {
+    int i = nf__case_find_key("strand", key);
+    if (i < 0 || nf__case_keys[i].type != KT_DOUBLE || nf__case_is_given_at(c, i)) return;
+    *(double *)((char *)p + (nf__case_keys[i].offset - offsetof(nf_case, strand))) = NAN;
+}
+
+static void drop_defaults(const nf_case *c, nf_strand_params *p,
+                          const char *const *keys) {
+    for (int j = 0; keys && keys[j]; j++)
+        drop_default(c, p, keys[j]);
+}
+
+/* 1 if any of the strand keys was set by the user. */
+static int given_any(const nf_case *c, const char *const *keys) {
+    for (int j = 0; keys && keys[j]; j++)
+        if (nf__case_given_strand(c, keys[j])) return 1;
+    return 0;
+}
+
 int nf_case_strand_params(const nf_case *c, nf_strand_params *p) {
     *p = c->strand;
     for (int i = 0; i < nf__case_nkeys;
@@ -209,28 +230,13 @@ int nf_case_strand_params(const nf_case *c, nf_strand_params *p) {
         *(double *)((char *)p + (k->offset - offsetof(nf_case, strand))) =
             default_real(k);
     }
-#define DROP(m)                                                                          \
-    do {                                                                                 \
-        if (!nf__case_given_strand(c, #m)) p->m = NAN;                                   \
-    } while (0)
-    if (p->law == NF_LAW_MFJC &&
-        (nf__case_given_strand(c, "K1") || nf__case_given_strand(c, "K2") ||
-         nf__case_given_strand(c, "Lx"))) {
-        DROP(nonlinearity); /* direct parametrisation: L_f = L(f_f) follows */
-        DROP(Lx_over_Lf);
-        DROP(L_f);
-    } else if (p->law == NF_LAW_LINEAR) {
-        DROP(nonlinearity);
-        DROP(Lx_over_Lf);
-    } else if (p->law == NF_LAW_TABLE) {
-        DROP(nonlinearity);
-        DROP(Lx_over_Lf);
-        DROP(L_f);
-        DROP(stretch_f);
-        DROP(f_f); /* the table's last force */
+    const nf__law *law = nf__law_of((int)p->law);
+    if (law) { /* the defaults that do not belong to the law or its form given */
+        drop_defaults(c, p, law->no_default);
+        if (law->form && given_any(c, law->form->keys))
+            drop_defaults(c, p, law->form->replaces);
     }
-    if (nf__case_given_strand(c, "L0")) DROP(stretch_f);
-#undef DROP
+    if (nf__case_given_strand(c, "L0")) drop_default(c, p, "stretch_f");
     p->table = c->table_path[0] ? c->table_path : NULL;
     return NF_OK;
 }

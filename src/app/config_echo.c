@@ -57,8 +57,7 @@ static int write_ini(const nf_case *c, FILE *fp, int canonical_paths) {
             fprintf(fp, "; %s = (not given: chosen by the program)\n", k->key);
         else if (none)
             fprintf(fp, "; %s = (not given)\n", k->key);
-        else if (!strcmp(k->section, "strand") &&
-                 !nf__case_used_by_law(c->strand.law, k->key))
+        else if (!strcmp(k->section, "strand") && !nf__law_takes(c->strand.law, k->key))
             fprintf(fp, "; %s = %s   (not used by law = %s)\n", k->key, v,
                     nf_case_law_name(c->strand.law));
         else

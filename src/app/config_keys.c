@@ -1,7 +1,8 @@
 /* config_keys.c - the key table of the case: every {section, key, type,
  * offset into nf_case, default as text, unit, allowed range or choices,
  * meaning}, and how a key, its value and its range read as text (config.h,
- * config_keys.h). Which [strand] keys each law takes is nf__case_used_by_law.
+ * config_keys.h). Which [strand] keys each law takes is the table of the laws
+ * (law/law.h: nf__laws).
  */
 #include "app/config_keys.h"
 
@@ -20,7 +21,6 @@ _Static_assert(sizeof(nf_law_kind) == sizeof(int), "enum size");
 _Static_assert(sizeof(nf_reference) == sizeof(int), "enum size");
 _Static_assert(sizeof(nf_lattice_kind) == sizeof(int), "enum size");
 
-const char *const nf__case_law_names[] = {"mfjc", "linear", "table", NULL};
 static const char *const reference_names[] = {"stress-free", "prestressed", NULL};
 static const char *const lattice_names[] = {
     "triangular", "square", "hexagonal", "simple_cubic", "bcc", "diamond", NULL};
@@ -28,8 +28,7 @@ const char *const nf__case_z_faces_names[] = {"periodic", "free", NULL};
 static const char *const coarse_names[] = {"off", "auto", NULL};
 static const char *const backend_names[] = {"cholmod", "petsc", NULL};
 static const char *const petsc_solver_names[] = {"direct", "iterative", NULL};
-_Static_assert(NF_LAW_TABLE == 2 && NF_REF_PRESTRESSED == 1 && NF_LATTICE_DIAMOND == 5 &&
-                   NF_Z_FREE == 1,
+_Static_assert(NF_REF_PRESTRESSED == 1 && NF_LATTICE_DIAMOND == 5 && NF_Z_FREE == 1,
                "name tables follow the enums");
 
 #define ANY                                                                              \
@@ -86,7 +85,7 @@ _Static_assert(NF_LAW_TABLE == 2 && NF_REF_PRESTRESSED == 1 && NF_LATTICE_DIAMON
 const key_def nf__case_keys[] = {
     KS("case", "name", name, "default", 0, "label of the run in the outputs"),
 
-    KE("strand", "law", strand.law, "mfjc", nf__case_law_names,
+    KE("strand", "law", strand.law, "mfjc", nf__law_names,
        "force-length law: m-FJC, Hookean, or a tabulated curve"),
     KE("strand", "reference", strand.reference, "stress-free", reference_names,
        "force at L0: none (law in L - L0) or the raw law at L0"),
@@ -359,22 +358,6 @@ int nf__case_strand_member(const key_def *k) {
     return k->offset >= OFF(strand) && k->offset < OFF(strand) + sizeof(nf_strand_params);
 }
 
-/* Which [strand] keys each law uses (law and reference: always). */
-int nf__case_used_by_law(int law, const char *key) {
-    static const char *const mfjc[] = {"f_f", "L_f", "nonlinearity", "Lx_over_Lf", "K1",
-                                       "K2",  "Lx",  "stretch_f",    "L0",         NULL};
-    static const char *const linear[] = {"f_f", "L_f", "stretch_f", "L0", NULL};
-    static const char *const table[] = {
-        "f_f", "L0", "table", "table_length_unit", "table_force_unit", NULL};
-    const char *const *list = law == NF_LAW_MFJC     ? mfjc
-                              : law == NF_LAW_LINEAR ? linear
-                                                     : table;
-    if (!strcmp(key, "law") || !strcmp(key, "reference")) return 1;
-    for (int j = 0; list[j]; j++)
-        if (!strcmp(list[j], key)) return 1;
-    return 0;
-}
-
 const char *nf__case_value_text(const nf_case *c, int i, char *buf, size_t n) {
     const key_def *k = &nf__case_keys[i];
     const void *v = nf__case_cfield(c, k);
@@ -411,7 +394,8 @@ const char *nf__case_value_text(const nf_case *c, int i, char *buf, size_t n) {
 }
 
 const char *nf_case_law_name(int law) {
-    return law >= 0 && law <= NF_LAW_TABLE ? nf__case_law_names[law] : "?";
+    const nf__law *l = nf__law_of(law);
+    return l ? l->name : "?";
 }
 const char *nf_case_reference_name(int reference) {
     return reference >= 0 && reference <= NF_REF_PRESTRESSED ? reference_names[reference]

@@ -8,6 +8,7 @@
 
 #include <stddef.h>
 
+#include "law/law.h"
 #include "netfrac/config.h"
 
 /* KT_TRIPLE: three integers (Miller indices), stored as int[3]. */
@@ -47,8 +48,7 @@ typedef struct key_def {
 /* Every key, in echo order (nf__case_nkeys rows; c->given is indexed alike). */
 extern const key_def nf__case_keys[];
 extern const int nf__case_nkeys;
-/* The names of strand.law and network.z_faces, in enum order. */
-extern const char *const nf__case_law_names[];
+/* The names of network.z_faces, in enum order (strand.law's: nf__law_names). */
 extern const char *const nf__case_z_faces_names[];
 
 /* The value of key k inside case c. */
@@ -78,8 +78,6 @@ int nf__case_check_petsc(const key_def *k, const char *text);
 int nf__case_unknown_key(const char *section, const char *key);
 /* 1 if key k is a member of c->strand (nf_strand_params). */
 int nf__case_strand_member(const key_def *k);
-/* 1 if strand.key is used by law (law and reference: always). */
-int nf__case_used_by_law(int law, const char *key);
 /* The value of row i of c as text ("(not given)" for a NAN real): buf. */
 const char *nf__case_value_text(const nf_case *c, int i, char *buf, size_t n);
 

@@ -77,16 +77,30 @@ static int check_coarse_layout(const nf_case *c) {
     return NF_OK;
 }
 
+/* "strand.K1, strand.K2 and strand.Lx" (all = 1) or "strand.K1, K2, Lx". */
+static void key_list(const char *const *keys, int all, char *buf, size_t n) {
+    size_t used = 0;
+    buf[0] = '\0';
+    for (int j = 0; keys[j] && used < n; j++)
+        used += (size_t)snprintf(buf + used, n - used, "%s%s%s",
+                                 !j                    ? ""
+                                 : !all || keys[j + 1] ? ", "
+                                                       : " and ",
+                                 !j || all ? "strand." : "", keys[j]);
+}
+
 /* The [strand] keys given that law does not take (all in one message: one
- * edit fixes the file), and the m-FJC forms that exclude each other. */
+ * edit fixes the file), and the forms of a law that exclude each other (the
+ * table of the laws, law/law.h). */
 static int check_law_keys(const nf_case *c, const nf_strand_params *p) {
+    const nf__law *law = nf__law_of((int)p->law);
     char unused[768];
     size_t used = 0;
     unused[0] = '\0';
     for (int i = 0; i < nf__case_nkeys; i++) { /* all at once: one edit fixes the file */
         if (strcmp(nf__case_keys[i].section, "strand") || !nf__case_is_given_at(c, i))
             continue;
-        if (nf__case_used_by_law(p->law, nf__case_keys[i].key)) continue;
+        if (nf__law_takes(p->law, nf__case_keys[i].key)) continue;
         char v[NF_PATH_MAX];
         if (used < sizeof unused)
             used += (size_t)snprintf(unused + used, sizeof unused - used,
@@ -99,28 +113,32 @@ static int check_law_keys(const nf_case *c, const nf_strand_params *p) {
             NF_EINVAL,
             "strand.law = %s does not use %s (remove or comment out, or change "
             "the law)",
-            nf__case_law_names[p->law], unused);
-    if (p->law == NF_LAW_MFJC) {
-        int direct = nf__case_given_strand(c, "K1") + nf__case_given_strand(c, "K2") +
-                     nf__case_given_strand(c, "Lx");
-        if (direct > 0 && direct < 3)
-            return nf_error(NF_EINVAL,
-                            "strand.K1, strand.K2 and strand.Lx go together: missing %s",
-                            !nf__case_given_strand(c, "K1")   ? "strand.K1"
-                            : !nf__case_given_strand(c, "K2") ? "strand.K2"
-                                                              : "strand.Lx");
-        if (direct == 3) {
-            static const char *const rupture[] = {"nonlinearity", "Lx_over_Lf", "L_f"};
-            for (int j = 0; j < 3; j++) {
-                if (!nf__case_given_strand(c, rupture[j])) continue;
+            law->name, unused);
+    const nf__law_form *form = law->form;
+    if (form) {
+        int given = 0, all = 0;
+        const char *missing = NULL;
+        for (all = 0; form->keys[all]; all++) {
+            if (nf__case_given_strand(c, form->keys[all]))
+                given++;
+            else if (!missing)
+                missing = form->keys[all];
+        }
+        char keys[256];
+        if (given > 0 && given < all) {
+            key_list(form->keys, 1, keys, sizeof keys);
+            return nf_error(NF_EINVAL, "%s go together: missing strand.%s", keys,
+                            missing);
+        }
+        if (given == all) {
+            for (int j = 0; form->replaces[j]; j++) {
+                if (!nf__case_given_strand(c, form->replaces[j])) continue;
                 char v[64];
-                nf__case_value_text(c, nf__case_find_key("strand", rupture[j]), v,
+                nf__case_value_text(c, nf__case_find_key("strand", form->replaces[j]), v,
                                     sizeof v);
-                return nf_error(NF_EINVAL,
-                                "strand.%s = '%s' given together with strand.K1, K2, Lx: "
-                                "give either K1, K2, Lx (and f_f) or nonlinearity, "
-                                "Lx_over_Lf, L_f (and f_f)",
-                                rupture[j], v);
+                key_list(form->keys, 0, keys, sizeof keys);
+                return nf_error(NF_EINVAL, "strand.%s = '%s' given together with %s: %s",
+                                form->replaces[j], v, keys, form->either);
             }
         }
     }
@@ -137,10 +155,12 @@ static int check_strand_forms(const nf_strand_params *p) {
                         "one (L0 = L_f / stretch_f)",
                         a, b);
     }
-    if (p->law == NF_LAW_TABLE) {
+    if (nf__law_takes(p->law, "table")) {
         if (!p->table)
-            return nf_error(NF_EINVAL, "strand.table: required when strand.law = table "
-                                       "(a CSV file of length,force rows)");
+            return nf_error(NF_EINVAL,
+                            "strand.table: required when strand.law = %s "
+                            "(a CSV file of length,force rows)",
+                            nf_case_law_name(p->law));
         /* a regular file within the reader's size limit, checked before reading */
         NF_TRY(nf_measured_check_file(p->table, "strand.table"));
     }
@@ -208,7 +228,7 @@ static int check_each_key(const nf_case *c) {
 int nf_case_validate(const nf_case *c) {
     nf_strand_params p;
     nf_case_strand_params(c, &p);
-    if (p.law < NF_LAW_MFJC || p.law > NF_LAW_TABLE)
+    if (!nf__law_of((int)p.law))
         return nf_error(NF_EINVAL, "strand.law = %d: unknown law", (int)p.law);
     NF_TRY(check_2d_keys(c));
     NF_TRY(check_coarse_layout(c));

@@ -199,9 +199,7 @@ int nf_lammps_write_table(const nf_network *net, const nf_strand *s,
     fprintf(fp, "# netfrac %s: the strand law as LAMMPS bond tables (bond_style table)\n",
             NF_VERSION);
     fprintf(fp, "# law %s, reference %s, f_f = %.17g, L_f = %.17g, L0 = %.17g\n",
-            in.law == NF_LAW_MFJC     ? "mfjc"
-            : in.law == NF_LAW_LINEAR ? "linear"
-                                      : "table",
+            nf_case_law_name(in.law),
             in.reference == NF_REF_STRESS_FREE ? "stress-free" : "prestressed", in.f_f,
             in.L_f, in.L0);
     fprintf(fp, "# columns: index, r, E(r) = w m u(r/m), F(r) = -dE/dr = -w f(r/m)\n");
