@@ -78,6 +78,7 @@ add_library(netfrac_core STATIC
   src/app/io.c
   src/app/outset.c
   src/app/results.c
+  src/app/results_blocks.c
   src/app/decay_output.c
   src/app/plot_device.c
   src/app/plot.c

@@ -102,6 +102,12 @@ static void check_type(const char *name, const cJSON *it, nf_result_type type,
     case NF_RESULT_OBJECT:
         if (!cJSON_IsObject(it)) fail_msg("%s: not an object", name);
         break;
+    case NF_RESULT_BOOL:
+        if (!cJSON_IsBool(it)) fail_msg("%s: not a bool", name);
+        break;
+    case NF_RESULT_ARRAY:
+        if (!cJSON_IsArray(it)) fail_msg("%s: not an array", name);
+        break;
     }
 }
 

@@ -1,6 +1,6 @@
 /* results.h - the results schema of a pure-shear run, defined once.
  *
- * Three tables, each row a field: its JSON name, type, unit (as in the docs),
+ * Tables, each row a field: its JSON name, type, unit (as in the docs),
  * one-line meaning, and where its value is taken from.
  *   nf_result_fields   the "results" block of results.json (netfrac run; the
  *                      pure-shear summary of netfrac decay and the simulation
@@ -10,6 +10,10 @@
  *   nf_sweep_column    the columns of a sweep's table (results.jsonl and
  *                      results.csv); those read back from a case's results.json
  *                      are rows of nf_result_fields, not a second list
+ *   nf_field_block     the blocks of the other results: "derived" (every
+ *                      results.json), decay's "results", fit --json, identify's
+ *                      and predict's blocks; a field that is a run's field or a
+ *                      sweep's column refers to its row
  * doc/usage.md's tables are what `netfrac keys --results` prints
  * (nf_results_print); tests/cli/results_schema.sh holds the two together.
  * The writers add to a cJSON object passed as void * (as io.h); a NULL object
@@ -18,6 +22,7 @@
 #define NETFRAC_RESULTS_H
 
 #include <stddef.h>
+#include <stdint.h>
 #include <stdio.h>
 
 #include "netfrac/case.h"
@@ -28,7 +33,9 @@ typedef enum nf_result_type {
     NF_RESULT_NUMBER,  /* a double; null when not finite */
     NF_RESULT_INTEGER, /* a count or an index */
     NF_RESULT_STRING,
-    NF_RESULT_OBJECT /* a block of fields of its own (nf_solver_fields) */
+    NF_RESULT_OBJECT, /* a block of fields of its own (nf_solver_fields) */
+    NF_RESULT_BOOL,   /* true or false */
+    NF_RESULT_ARRAY   /* a list of objects (a block of its own) */
 } nf_result_type;
 const char *nf_result_type_name(nf_result_type t);
 
@@ -199,7 +206,258 @@ void nf_sweep_record_head(void *rec, const nf_sweep_outcome *o, int *oom);
 void nf_sweep_record_tail(void *rec, const nf_case *c, const nf_strand_info *in,
                           const void *res, const nf_sweep_outcome *o, int *oom);
 
-/* The three tables in Markdown (the tables of doc/usage.md). */
+/* ---- the blocks of the other results -----------------------------------------
+ * A block's field: its own name, type, unit, meaning and source, or (run >= 0,
+ * column >= 0) a run's field or a sweep's column whose name, unit and meaning
+ * it takes where its own are NULL. */
+typedef struct nf_block_field {
+    const char *name; /* NULL: the referred row's */
+    nf_result_type type;
+    const char *unit, *meaning; /* NULL: the referred row's */
+    const char *source;         /* where from, in words */
+    int run;                    /* nf_result_id, or -1 */
+    int column;                 /* nf_column_id, or -1 */
+    unsigned flags;             /* NF_RESULT_CLOCK */
+} nf_block_field;
+
+/* A block: its JSON key (NULL: keyed by the writer, e.g. by lattice), its
+ * heading in the docs, its n fields in the order written. */
+typedef struct nf_field_block {
+    const char *key;
+    const char *doc;
+    const nf_block_field *fields;
+    int n;
+} nf_field_block;
+
+/* Row j of block b with its references resolved. */
+nf_block_field nf_block_field_of(const nf_field_block *b, int j);
+/* The JSON name of row j of block b. */
+const char *nf_block_field_name(const nf_field_block *b, int j);
+
+/* A writer of one block's object: rows are written in table order (a row may
+ * be left out, never written before one above it) with the row's type; a
+ * row out of order or of another type sets *oom (a writer's bug, caught by
+ * the tests). */
+typedef struct nf_field_writer {
+    void *obj; /* the block's cJSON object (NULL: *oom set) */
+    const nf_field_block *b;
+    int next;
+    int *oom;
+} nf_field_writer;
+/* Write into obj (an object the caller made), or into a new object under
+ * b->key in parent (nf_fields_open). */
+nf_field_writer nf_fields_begin(void *obj, const nf_field_block *b, int *oom);
+nf_field_writer nf_fields_open(void *parent, const nf_field_block *b, int *oom);
+void nf_fields_num(nf_field_writer *w, int j, double v);
+void nf_fields_int(nf_field_writer *w, int j, int64_t v);
+void nf_fields_str(nf_field_writer *w, int j, const char *v);
+void nf_fields_bool(nf_field_writer *w, int j, int v);
+/* A row that is a run's field (run >= 0), from the run r of case c. */
+void nf_fields_run(nf_field_writer *w, int j, const nf_case *c,
+                   const nf_puretest_result *r);
+/* The name of row j of type t, checked as the writers above: for an object or
+ * an array the caller adds itself (NULL with *oom set if out of order). */
+const char *nf_fields_take(nf_field_writer *w, int j, nf_result_type t);
+
+typedef enum nf_derived_id {
+    NF_DERIVED_LAW,
+    NF_DERIVED_REFERENCE,
+    NF_DERIVED_F_F,
+    NF_DERIVED_L_F,
+    NF_DERIVED_L0,
+    NF_DERIVED_K1,
+    NF_DERIVED_K2,
+    NF_DERIVED_LX,
+    NF_DERIVED_K_LIN,
+    NF_DERIVED_K0,
+    NF_DERIVED_F_L0,
+    NF_DERIVED_U_STRAND,
+    NF_DERIVED_TABLE_POINTS,
+    NF_DERIVED_COUNT
+} nf_derived_id;
+extern const nf_field_block nf_derived_block;
+
+typedef enum nf_decay_result_id {
+    NF_DECAY_RESULT_U_STRAND,
+    NF_DECAY_RESULT_U_NONLOCAL,
+    NF_DECAY_RESULT_U_TOTAL,
+    NF_DECAY_RESULT_N_SPRINGS,
+    NF_DECAY_RESULT_EQUIVALENT_TOL_OVER_LF,
+    NF_DECAY_RESULT_DISTANCE_SPREAD_OVER_LF,
+    NF_DECAY_RESULT_GAMMA0_OVER_M,
+    NF_DECAY_RESULT_RELATIVE_DIFFERENCE,
+    NF_DECAY_RESULT_U_STRAND_OVER_FL,
+    NF_DECAY_RESULT_U_NONLOCAL_OVER_FL,
+    NF_DECAY_RESULT_U_TOTAL_OVER_FL,
+    NF_DECAY_RESULT_ALPHA,
+    NF_DECAY_RESULT_END_DISTANCE_OVER_LF,
+    NF_DECAY_RESULT_RELAXATION_LENGTH_OVER_LF,
+    NF_DECAY_RESULT_N_LOOP,
+    NF_DECAY_RESULT_N_LOOP_MINUS_2,
+    NF_DECAY_RESULT_END,
+    NF_DECAY_RESULT_END_CODE,
+    NF_DECAY_RESULT_MESSAGE,
+    NF_DECAY_RESULT_SPRING_STIFFNESS,
+    NF_DECAY_RESULT_SPRING_STIFFNESS_OVER_STRAND,
+    NF_DECAY_RESULT_STRAND_STIFFNESS,
+    NF_DECAY_RESULT_ENERGY_BALANCE_ERROR,
+    NF_DECAY_RESULT_ENERGY_BALANCE_TOL,
+    NF_DECAY_RESULT_ENERGY_BALANCE_OK,
+    NF_DECAY_RESULT_NETWORK_ENERGY_DROP,
+    NF_DECAY_RESULT_U_INTACT,
+    NF_DECAY_RESULT_U_CUT,
+    NF_DECAY_RESULT_U_RELEASE_DIRECT,
+    NF_DECAY_RESULT_U_STRAND_AT_H_C,
+    NF_DECAY_RESULT_L_START_OVER_LF,
+    NF_DECAY_RESULT_F_START_OVER_FF,
+    NF_DECAY_RESULT_DISTANCE_LAST_OVER_LF,
+    NF_DECAY_RESULT_FORCE_LAST_OVER_FF,
+    NF_DECAY_RESULT_STRETCH_MAX_OTHER,
+    NF_DECAY_RESULT_STEPS,
+    NF_DECAY_RESULT_REJECTED_STEPS,
+    NF_DECAY_RESULT_NEWTON_ITERATIONS,
+    NF_DECAY_RESULT_FACTORIZATIONS,
+    NF_DECAY_RESULT_DECAY_WALL_TIME_S,
+    NF_DECAY_RESULT_DECAY_SOLVER,
+    NF_DECAY_RESULT_CRITICAL_STRAND,
+    NF_DECAY_RESULT_GAMMA0,
+    NF_DECAY_RESULT_M,
+    NF_DECAY_RESULT_H_C_OVER_H0,
+    NF_DECAY_RESULT_LAKE_THOMAS_RATIO,
+    NF_DECAY_RESULT_NODES,
+    NF_DECAY_RESULT_STRANDS,
+    NF_DECAY_RESULT_PURETEST_WALL_TIME_S,
+    NF_DECAY_RESULT_COUNT
+} nf_decay_result_id;
+extern const nf_field_block nf_decay_block;
+
+typedef enum nf_fit_id {
+    NF_FIT_ALPHA,
+    NF_FIT_R2,
+    NF_FIT_N,
+    NF_FIT_MAX_REL_DEV,
+    NF_FIT_ALPHA_LS,
+    NF_FIT_R2_LS,
+    NF_FIT_SLOPE_LOG,
+    NF_FIT_R2_SLOPE,
+    NF_FIT_RATIO_MEAN,
+    NF_FIT_RATIO_SD,
+    NF_FIT_N_LOOP,
+    NF_FIT_ALPHA_OVER_N_LOOP_MINUS_2,
+    NF_FIT_LOOP_FIT_C,
+    NF_FIT_LOOP_FIT_R2,
+    NF_FIT_LAKE_THOMAS_RATIO_MIN,
+    NF_FIT_LAKE_THOMAS_RATIO_MEAN,
+    NF_FIT_LAKE_THOMAS_RATIO_MAX,
+    NF_FIT_K2_OVER_K1_MIN,
+    NF_FIT_K2_OVER_K1_MAX,
+    NF_FIT_CASES,
+    NF_FIT_COUNT
+} nf_fit_id;
+extern const nf_field_block nf_fit_block;
+
+typedef enum nf_fit_case_id {
+    NF_FIT_CASE_ID,
+    NF_FIT_CASE_F_F,
+    NF_FIT_CASE_L_F,
+    NF_FIT_CASE_K2_OVER_K1,
+    NF_FIT_CASE_GAMMA0_OVER_M,
+    NF_FIT_CASE_ALPHA,
+    NF_FIT_CASE_LAKE_THOMAS_RATIO,
+    NF_FIT_CASE_COUNT
+} nf_fit_case_id;
+extern const nf_field_block nf_fit_case_block;
+
+typedef enum nf_identify_input_id {
+    NF_IDENTIFY_INPUT_CURVE,
+    NF_IDENTIFY_INPUT_ROWS,
+    NF_IDENTIFY_INPUT_H0,
+    NF_IDENTIFY_INPUT_W0,
+    NF_IDENTIFY_INPUT_LENGTH_UNIT,
+    NF_IDENTIFY_INPUT_FORCE_UNIT,
+    NF_IDENTIFY_INPUT_LAMBDA_MAX,
+    NF_IDENTIFY_INPUT_MODEL,
+    NF_IDENTIFY_INPUT_COUNT
+} nf_identify_input_id;
+extern const nf_field_block nf_identify_input_block;
+
+typedef enum nf_identify_id {
+    NF_IDENTIFY_LAW,
+    NF_IDENTIFY_RESIDUAL,
+    NF_IDENTIFY_K1,
+    NF_IDENTIFY_K1_SD,
+    NF_IDENTIFY_K2,
+    NF_IDENTIFY_K2_SD,
+    NF_IDENTIFY_LX,
+    NF_IDENTIFY_LX_SD,
+    NF_IDENTIFY_K2_OVER_K1,
+    NF_IDENTIFY_RMS_REL,
+    NF_IDENTIFY_MAX_REL,
+    NF_IDENTIFY_R2,
+    NF_IDENTIFY_ITERATIONS,
+    NF_IDENTIFY_STARTS,
+    NF_IDENTIFY_COUNT
+} nf_identify_id;
+extern const nf_field_block nf_identify_block;
+
+typedef enum nf_identify_cell_id {
+    NF_IDENTIFY_CELL_K1,
+    NF_IDENTIFY_CELL_K2,
+    NF_IDENTIFY_CELL_LX,
+    NF_IDENTIFY_CELL_RMS_REL,
+    NF_IDENTIFY_CELL_COUNT
+} nf_identify_cell_id;
+extern const nf_field_block nf_identify_cell_block;
+
+typedef enum nf_identify_check_id {
+    NF_IDENTIFY_CHECK_LAYERS,
+    NF_IDENTIFY_CHECK_OUTCOME,
+    NF_IDENTIFY_CHECK_MESSAGE,
+    NF_IDENTIFY_CHECK_RMS_REL_VS_MEASURED,
+    NF_IDENTIFY_CHECK_MAX_REL_VS_MEASURED,
+    NF_IDENTIFY_CHECK_RMS_REL_VS_CELL,
+    NF_IDENTIFY_CHECK_COUNT
+} nf_identify_check_id;
+extern const nf_field_block nf_identify_check_block;
+
+typedef enum nf_prediction_id {
+    NF_PREDICTION_LATTICE,
+    NF_PREDICTION_M,
+    NF_PREDICTION_M_SOURCE,
+    NF_PREDICTION_K2_OVER_K1,
+    NF_PREDICTION_ALPHA,
+    NF_PREDICTION_ALPHA_SPREAD,
+    NF_PREDICTION_ALPHA_BASIS,
+    NF_PREDICTION_ALPHA_SOURCE,
+    NF_PREDICTION_TABLE_STRETCH_F,
+    NF_PREDICTION_TABLE_LX_OVER_LF,
+    NF_PREDICTION_STRAND_STRETCH_F,
+    NF_PREDICTION_STRAND_LX_OVER_LF,
+    NF_PREDICTION_OUTSIDE_TABLE_CONDITIONS,
+    NF_PREDICTION_GAMMA0,
+    NF_PREDICTION_GAMMA0_LO,
+    NF_PREDICTION_GAMMA0_HI,
+    NF_PREDICTION_GAMMA0_LAKE_THOMAS,
+    NF_PREDICTION_RATIO_TO_LAKE_THOMAS,
+    NF_PREDICTION_COUNT
+} nf_prediction_id;
+extern const nf_field_block nf_prediction_block;
+
+typedef enum nf_simulation_id {
+    NF_SIMULATION_GAMMA0,
+    NF_SIMULATION_ALPHA,
+    NF_SIMULATION_H_C_OVER_H0,
+    NF_SIMULATION_LAKE_THOMAS_RATIO,
+    NF_SIMULATION_LAYERS,
+    NF_SIMULATION_NODES,
+    NF_SIMULATION_WALL_TIME_S,
+    NF_SIMULATION_OUTCOME,
+    NF_SIMULATION_GAMMA0_OVER_PREDICTED,
+    NF_SIMULATION_COUNT
+} nf_simulation_id;
+extern const nf_field_block nf_simulation_block;
+
+/* Every table in Markdown (the tables of doc/usage.md). */
 void nf_results_print(FILE *fp);
 
 #endif

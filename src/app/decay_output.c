@@ -34,62 +34,60 @@ static cJSON *results_json(const nf_case *c, const nf_strand *law,
     if (!root) return NULL;
     nf_io_json_derived(root, law, &oom);
 
-    cJSON *o = cJSON_AddObjectToObject(root, NF_RESULTS_BLOCK);
-    if (!o) oom = 1;
+    nf_field_writer w = nf_fields_open(root, &nf_decay_block, &oom);
     const double U_total = r->U_strand + r->U_nonlocal;
-    nf_io_json_num(o, "U_strand", r->U_strand, &oom);
-    nf_io_json_num(o, "U_nonlocal", r->U_nonlocal, &oom);
-    nf_io_json_num(o, "U_total", U_total, &oom);
-    nf_io_json_int(o, "n_springs", r->n_springs, &oom);
-    nf_io_json_num(o, "equivalent_tol_over_Lf", NF_DECAY_EQUIVALENT_TOL, &oom);
-    nf_io_json_num(o, "distance_spread_over_Lf", r->D_spread / in.L_f, &oom);
-    nf_results_add(o, NF_RESULT_GAMMA0_OVER_M, c, pt, &oom);
-    nf_io_json_num(o, "relative_difference",
-                   (U_total - pt->gamma0_over_M) / pt->gamma0_over_M, &oom);
-    nf_io_json_num(o, "U_strand_over_fL", r->U_strand / fL, &oom);
-    nf_io_json_num(o, "U_nonlocal_over_fL", r->U_nonlocal / fL, &oom);
-    nf_io_json_num(o, "U_total_over_fL", U_total / fL, &oom);
-    nf_results_add(o, NF_RESULT_ALPHA, c, pt, &oom);
-    nf_io_json_num(o, "end_distance_over_Lf", r->end_distance / in.L_f, &oom);
-    nf_io_json_num(o, "relaxation_length_over_Lf", r->relaxation_length / in.L_f, &oom);
-    nf_io_json_int(o, "n_loop", n_loop, &oom);
-    nf_io_json_int(o, "n_loop_minus_2", n_loop - 2, &oom);
-    nf_io_json_str(o, "end", nf_decay_end_name(r->end), &oom);
-    nf_io_json_int(o, "end_code", r->end, &oom);
-    nf_io_json_str(o, "message", r->message, &oom);
-    nf_io_json_num(o, "spring_stiffness", r->k_spring, &oom);
-    nf_io_json_num(o, "spring_stiffness_over_strand", c->decay.stiffness, &oom);
-    nf_io_json_num(o, "strand_stiffness", r->k_strand, &oom);
-    nf_io_json_num(o, "energy_balance_error", r->balance_error, &oom);
-    nf_io_json_num(o, "energy_balance_tol", NF_DECAY_BALANCE_TOL, &oom);
-    if (!cJSON_AddBoolToObject(o, "energy_balance_ok",
-                               r->balance_error <= NF_DECAY_BALANCE_TOL))
-        oom = 1;
-    nf_io_json_num(o, "network_energy_drop", r->U_net_drop, &oom);
-    nf_io_json_num(o, "U_intact", r->U_intact, &oom);
-    nf_io_json_num(o, "U_cut", r->U_cut, &oom);
-    nf_io_json_num(o, "U_release_direct", r->U_release_direct, &oom);
-    nf_io_json_num(o, "u_strand_at_h_c", r->u_start, &oom);
-    nf_io_json_num(o, "L_start_over_Lf", r->L_start / in.L_f, &oom);
-    nf_io_json_num(o, "f_start_over_ff", r->f_start / in.f_f, &oom);
-    nf_io_json_num(o, "distance_last_over_Lf", r->D_last / in.L_f, &oom);
-    nf_io_json_num(o, "force_last_over_ff", r->F_last / in.f_f, &oom);
-    nf_io_json_num(o, "stretch_max_other", r->stretch_max_other, &oom);
-    nf_io_json_int(o, "steps", r->steps, &oom);
-    nf_io_json_int(o, "rejected_steps", r->rejected, &oom);
-    nf_io_json_int(o, "newton_iterations", r->stats.newton_iterations, &oom);
-    nf_io_json_int(o, "factorizations", r->stats.factorizations, &oom);
-    nf_io_json_num(o, "decay_wall_time_s", r->wall_time_s, &oom);
-    nf_results_add_solver(o, "decay_solver", &r->stats, 1, &oom);
-    nf_io_json_int(o, "critical_strand", r->strand, &oom);
+#define F(id) NF_DECAY_RESULT_##id
+    nf_fields_num(&w, F(U_STRAND), r->U_strand);
+    nf_fields_num(&w, F(U_NONLOCAL), r->U_nonlocal);
+    nf_fields_num(&w, F(U_TOTAL), U_total);
+    nf_fields_int(&w, F(N_SPRINGS), r->n_springs);
+    nf_fields_num(&w, F(EQUIVALENT_TOL_OVER_LF), NF_DECAY_EQUIVALENT_TOL);
+    nf_fields_num(&w, F(DISTANCE_SPREAD_OVER_LF), r->D_spread / in.L_f);
+    nf_fields_run(&w, F(GAMMA0_OVER_M), c, pt);
+    nf_fields_num(&w, F(RELATIVE_DIFFERENCE),
+                  (U_total - pt->gamma0_over_M) / pt->gamma0_over_M);
+    nf_fields_num(&w, F(U_STRAND_OVER_FL), r->U_strand / fL);
+    nf_fields_num(&w, F(U_NONLOCAL_OVER_FL), r->U_nonlocal / fL);
+    nf_fields_num(&w, F(U_TOTAL_OVER_FL), U_total / fL);
+    nf_fields_run(&w, F(ALPHA), c, pt);
+    nf_fields_num(&w, F(END_DISTANCE_OVER_LF), r->end_distance / in.L_f);
+    nf_fields_num(&w, F(RELAXATION_LENGTH_OVER_LF), r->relaxation_length / in.L_f);
+    nf_fields_int(&w, F(N_LOOP), n_loop);
+    nf_fields_int(&w, F(N_LOOP_MINUS_2), n_loop - 2);
+    nf_fields_str(&w, F(END), nf_decay_end_name(r->end));
+    nf_fields_int(&w, F(END_CODE), r->end);
+    nf_fields_str(&w, F(MESSAGE), r->message);
+    nf_fields_num(&w, F(SPRING_STIFFNESS), r->k_spring);
+    nf_fields_num(&w, F(SPRING_STIFFNESS_OVER_STRAND), c->decay.stiffness);
+    nf_fields_num(&w, F(STRAND_STIFFNESS), r->k_strand);
+    nf_fields_num(&w, F(ENERGY_BALANCE_ERROR), r->balance_error);
+    nf_fields_num(&w, F(ENERGY_BALANCE_TOL), NF_DECAY_BALANCE_TOL);
+    nf_fields_bool(&w, F(ENERGY_BALANCE_OK), r->balance_error <= NF_DECAY_BALANCE_TOL);
+    nf_fields_num(&w, F(NETWORK_ENERGY_DROP), r->U_net_drop);
+    nf_fields_num(&w, F(U_INTACT), r->U_intact);
+    nf_fields_num(&w, F(U_CUT), r->U_cut);
+    nf_fields_num(&w, F(U_RELEASE_DIRECT), r->U_release_direct);
+    nf_fields_num(&w, F(U_STRAND_AT_H_C), r->u_start);
+    nf_fields_num(&w, F(L_START_OVER_LF), r->L_start / in.L_f);
+    nf_fields_num(&w, F(F_START_OVER_FF), r->f_start / in.f_f);
+    nf_fields_num(&w, F(DISTANCE_LAST_OVER_LF), r->D_last / in.L_f);
+    nf_fields_num(&w, F(FORCE_LAST_OVER_FF), r->F_last / in.f_f);
+    nf_fields_num(&w, F(STRETCH_MAX_OTHER), r->stretch_max_other);
+    nf_fields_int(&w, F(STEPS), r->steps);
+    nf_fields_int(&w, F(REJECTED_STEPS), r->rejected);
+    nf_fields_int(&w, F(NEWTON_ITERATIONS), r->stats.newton_iterations);
+    nf_fields_int(&w, F(FACTORIZATIONS), r->stats.factorizations);
+    nf_fields_num(&w, F(DECAY_WALL_TIME_S), r->wall_time_s);
+    const char *solver = nf_fields_take(&w, F(DECAY_SOLVER), NF_RESULT_OBJECT);
+    if (solver && w.obj) nf_results_add_solver(w.obj, solver, &r->stats, 1, &oom);
+    nf_fields_int(&w, F(CRITICAL_STRAND), r->strand);
     /* the pure-shear test of the same case */
-    static const nf_result_id puretest[] = {
-        NF_RESULT_GAMMA0,      NF_RESULT_M,
-        NF_RESULT_H_C_OVER_H0, NF_RESULT_LAKE_THOMAS_RATIO,
-        NF_RESULT_NODES,       NF_RESULT_STRANDS};
+    static const int puretest[] = {
+        F(GAMMA0), F(M),       F(H_C_OVER_H0),         F(LAKE_THOMAS_RATIO),
+        F(NODES),  F(STRANDS), F(PURETEST_WALL_TIME_S)};
     for (size_t j = 0; j < sizeof puretest / sizeof *puretest; j++)
-        nf_results_add(o, puretest[j], c, pt, &oom);
-    nf_results_add_as(o, "puretest_wall_time_s", NF_RESULT_WALL_TIME_S, c, pt, &oom);
+        nf_fields_run(&w, puretest[j], c, pt);
+#undef F
     nf_io_json_str(root, "reference_state", nf_case_reference_name(in.reference), &oom);
     if (oom) {
         cJSON_Delete(root);

@@ -15,9 +15,9 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include "base/fault.h"
 #include "netfrac/atomic_file.h"
 #include "netfrac/results.h"
-#include "base/fault.h"
 #include "netfrac/status.h"
 #include "netfrac/version.h"
 
@@ -88,7 +88,7 @@ static cJSON *results_json(const nf_case *c, const nf_strand *s,
         nf_strand_get_info(s, &in);
         reference = in.reference;
         nf_io_json_derived(root, s, &oom);
-    } else if (!cJSON_AddNullToObject(root, "derived")) {
+    } else if (!cJSON_AddNullToObject(root, nf_derived_block.key)) {
         oom = 1;
     }
     cJSON *o = cJSON_AddObjectToObject(root, NF_RESULTS_BLOCK);
@@ -106,21 +106,20 @@ static cJSON *results_json(const nf_case *c, const nf_strand *s,
 void nf_io_json_derived(void *root, const nf_strand *s, int *oom) {
     nf_strand_info in;
     nf_strand_get_info(s, &in);
-    cJSON *d = cJSON_AddObjectToObject((cJSON *)root, "derived");
-    if (!d) *oom = 1;
-    nf_io_json_str(d, "law", nf_case_law_name(in.law), oom);
-    nf_io_json_str(d, "reference", nf_case_reference_name(in.reference), oom);
-    nf_io_json_num(d, "f_f", in.f_f, oom);
-    nf_io_json_num(d, "L_f", in.L_f, oom);
-    nf_io_json_num(d, "L0", in.L0, oom);
-    nf_io_json_num(d, "K1", in.K1, oom);
-    nf_io_json_num(d, "K2", in.K2, oom);
-    nf_io_json_num(d, "Lx", in.Lx, oom);
-    nf_io_json_num(d, "k_lin", in.k_lin, oom);
-    nf_io_json_num(d, "k0", in.k0, oom);
-    nf_io_json_num(d, "f_L0", in.f_L0, oom);
-    nf_io_json_num(d, "U_strand", in.U_strand, oom);
-    nf_io_json_int(d, "table_points", in.table_points, oom);
+    nf_field_writer w = nf_fields_open(root, &nf_derived_block, oom);
+    nf_fields_str(&w, NF_DERIVED_LAW, nf_case_law_name(in.law));
+    nf_fields_str(&w, NF_DERIVED_REFERENCE, nf_case_reference_name(in.reference));
+    nf_fields_num(&w, NF_DERIVED_F_F, in.f_f);
+    nf_fields_num(&w, NF_DERIVED_L_F, in.L_f);
+    nf_fields_num(&w, NF_DERIVED_L0, in.L0);
+    nf_fields_num(&w, NF_DERIVED_K1, in.K1);
+    nf_fields_num(&w, NF_DERIVED_K2, in.K2);
+    nf_fields_num(&w, NF_DERIVED_LX, in.Lx);
+    nf_fields_num(&w, NF_DERIVED_K_LIN, in.k_lin);
+    nf_fields_num(&w, NF_DERIVED_K0, in.k0);
+    nf_fields_num(&w, NF_DERIVED_F_L0, in.f_L0);
+    nf_fields_num(&w, NF_DERIVED_U_STRAND, in.U_strand);
+    nf_fields_int(&w, NF_DERIVED_TABLE_POINTS, in.table_points);
 }
 
 /* ---- the run ---------------------------------------------------------------- */

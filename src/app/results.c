@@ -220,8 +220,9 @@ static const nf_sweep_column columns[NF_COLUMN_COUNT] = {
 };
 
 const char *nf_result_type_name(nf_result_type t) {
-    static const char *const names[] = {"number", "integer", "text", "object"};
-    return t >= 0 && t <= NF_RESULT_OBJECT ? names[t] : "?";
+    static const char *const names[] = {"number", "integer", "text",
+                                        "object", "bool",    "array"};
+    return t >= 0 && t <= NF_RESULT_ARRAY ? names[t] : "?";
 }
 
 const char *nf_result_name(nf_result_id id) {
@@ -395,6 +396,8 @@ void nf_sweep_record_tail(void *rec, const nf_case *c, const nf_strand_info *in,
 
 /* ---- the tables for the docs -------------------------------------------------- */
 
+void nf__results_print_blocks(FILE *fp, const char *head);
+
 static void print_row(FILE *fp, const char *name, nf_result_type type, const char *unit,
                       const char *meaning, const char *source, unsigned flags) {
     fprintf(fp, "| `%s` | %s | %s | %s%s%s | %s |\n", name, nf_result_type_name(type),
@@ -434,4 +437,5 @@ void nf_results_print(FILE *fp) {
             snprintf(source, sizeof source, "%s: %s", from[col.from], col.source);
         print_row(fp, col.name, col.type, col.unit, col.meaning, source, 0);
     }
+    nf__results_print_blocks(fp, head); /* results_blocks.c */
 }

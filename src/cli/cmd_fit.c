@@ -44,30 +44,33 @@ static cJSON *fit_json(const nf_fit_data *d, const nf_fit_lattice *lat, int n_la
     for (int j = 0; root && j < n_lat; j++) {
         const nf_fit_lattice *L = &lat[j];
         const nf_fit_result *f = &L->fit;
-        cJSON *o = cJSON_AddObjectToObject(root, L->lattice);
-        if (!o) oom = 1;
-        nf_io_json_num(o, "alpha", f->alpha, &oom);
-        nf_io_json_num(o, "r2", f->r2, &oom);
-        nf_io_json_int(o, "n", f->n, &oom);
-        nf_io_json_num(o, "max_rel_dev", f->max_rel_dev, &oom);
-        nf_io_json_num(o, "alpha_ls", f->alpha_ls, &oom);
-        nf_io_json_num(o, "r2_ls", f->r2_ls, &oom);
-        nf_io_json_num(o, "slope_log", f->slope_log, &oom);
-        nf_io_json_num(o, "r2_slope", f->r2_slope, &oom);
-        nf_io_json_num(o, "ratio_mean", f->ratio_mean, &oom);
-        nf_io_json_num(o, "ratio_sd", f->ratio_sd, &oom);
-        nf_io_json_int(o, nf_sweep_column_name(NF_COLUMN_N_LOOP), L->n_loop, &oom);
-        nf_io_json_num(o, "alpha_over_n_loop_minus_2",
-                       L->n_loop > 2 ? f->alpha / (L->n_loop - 2.0) : NAN, &oom);
-        nf_io_json_num(o, "loop_fit_c", loop->c, &oom);
-        nf_io_json_num(o, "loop_fit_r2", loop->r2, &oom);
-        nf_io_json_num(o, "lake_thomas_ratio_min", L->lt_min, &oom);
-        nf_io_json_num(o, "lake_thomas_ratio_mean", L->lt_mean, &oom);
-        nf_io_json_num(o, "lake_thomas_ratio_max", L->lt_max, &oom);
-        nf_io_json_num(o, "K2_over_K1_min", L->K2_over_K1_min, &oom);
-        nf_io_json_num(o, "K2_over_K1_max", L->K2_over_K1_max, &oom);
-        cJSON *cases = cJSON_AddArrayToObject(o, "cases");
+        nf_field_writer w = nf_fields_begin(cJSON_AddObjectToObject(root, L->lattice),
+                                            &nf_fit_block, &oom);
+#define F(id) NF_FIT_##id
+        nf_fields_num(&w, F(ALPHA), f->alpha);
+        nf_fields_num(&w, F(R2), f->r2);
+        nf_fields_int(&w, F(N), f->n);
+        nf_fields_num(&w, F(MAX_REL_DEV), f->max_rel_dev);
+        nf_fields_num(&w, F(ALPHA_LS), f->alpha_ls);
+        nf_fields_num(&w, F(R2_LS), f->r2_ls);
+        nf_fields_num(&w, F(SLOPE_LOG), f->slope_log);
+        nf_fields_num(&w, F(R2_SLOPE), f->r2_slope);
+        nf_fields_num(&w, F(RATIO_MEAN), f->ratio_mean);
+        nf_fields_num(&w, F(RATIO_SD), f->ratio_sd);
+        nf_fields_int(&w, F(N_LOOP), L->n_loop);
+        nf_fields_num(&w, F(ALPHA_OVER_N_LOOP_MINUS_2),
+                      L->n_loop > 2 ? f->alpha / (L->n_loop - 2.0) : NAN);
+        nf_fields_num(&w, F(LOOP_FIT_C), loop->c);
+        nf_fields_num(&w, F(LOOP_FIT_R2), loop->r2);
+        nf_fields_num(&w, F(LAKE_THOMAS_RATIO_MIN), L->lt_min);
+        nf_fields_num(&w, F(LAKE_THOMAS_RATIO_MEAN), L->lt_mean);
+        nf_fields_num(&w, F(LAKE_THOMAS_RATIO_MAX), L->lt_max);
+        nf_fields_num(&w, F(K2_OVER_K1_MIN), L->K2_over_K1_min);
+        nf_fields_num(&w, F(K2_OVER_K1_MAX), L->K2_over_K1_max);
+        const char *name = nf_fields_take(&w, F(CASES), NF_RESULT_ARRAY);
+        cJSON *cases = name && w.obj ? cJSON_AddArrayToObject(w.obj, name) : NULL;
         if (!cases) oom = 1;
+#undef F
         for (int64_t i = 0; cases && i < d->n; i++) {
             const nf_fit_point *p = &d->p[i];
             if (strcmp(p->lattice, L->lattice)) continue;
@@ -77,17 +80,16 @@ static cJSON *fit_json(const nf_fit_data *d, const nf_fit_lattice *lat, int n_la
                 oom = 1;
                 break;
             }
-            nf_io_json_str(c, nf_sweep_column_name(NF_COLUMN_ID), p->id, &oom);
-            nf_io_json_num(c, nf_sweep_column_name(NF_COLUMN_F_F), p->f_f, &oom);
-            nf_io_json_num(c, nf_sweep_column_name(NF_COLUMN_L_F), p->L_f, &oom);
-            nf_io_json_num(c, nf_sweep_column_name(NF_COLUMN_K2_OVER_K1), p->K2_over_K1,
-                           &oom);
-            nf_io_json_num(c, nf_result_name(NF_RESULT_GAMMA0_OVER_M), p->gamma0_over_M,
-                           &oom);
-            nf_io_json_num(c, nf_result_name(NF_RESULT_ALPHA),
-                           p->gamma0_over_M / (p->f_f * p->L_f), &oom);
-            nf_io_json_num(c, nf_result_name(NF_RESULT_LAKE_THOMAS_RATIO),
-                           p->lake_thomas_ratio, &oom);
+            nf_field_writer wc = nf_fields_begin(c, &nf_fit_case_block, &oom);
+#define F(id) NF_FIT_CASE_##id
+            nf_fields_str(&wc, F(ID), p->id);
+            nf_fields_num(&wc, F(F_F), p->f_f);
+            nf_fields_num(&wc, F(L_F), p->L_f);
+            nf_fields_num(&wc, F(K2_OVER_K1), p->K2_over_K1);
+            nf_fields_num(&wc, F(GAMMA0_OVER_M), p->gamma0_over_M);
+            nf_fields_num(&wc, F(ALPHA), p->gamma0_over_M / (p->f_f * p->L_f));
+            nf_fields_num(&wc, F(LAKE_THOMAS_RATIO), p->lake_thomas_ratio);
+#undef F
         }
     }
     if (oom) {

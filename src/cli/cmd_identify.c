@@ -15,6 +15,7 @@
 #include "netfrac/measured.h"
 #include "netfrac/plot.h"
 #include "netfrac/puretest.h"
+#include "netfrac/results.h"
 #include "netfrac/status.h"
 #include "netfrac/strand.h"
 #include "netfrac/version.h"
@@ -189,51 +190,54 @@ static cJSON *identify_json(const identify_job *j) {
     int oom = 0;
     cJSON *root = nf_io_json_document("identify", &j->c, &oom);
     if (!root) return NULL;
-    cJSON *ji = cJSON_AddObjectToObject(root, "input");
-    nf_io_json_str(ji, "curve", j->curve_path, &oom);
-    nf_io_json_int(ji, "rows", j->m.n, &oom);
-    nf_io_json_num(ji, "h0", j->h0, &oom);
-    nf_io_json_num(ji, "w0", j->w0, &oom);
-    nf_io_json_num(ji, "length_unit", j->lu, &oom);
-    nf_io_json_num(ji, "force_unit", j->fu, &oom);
-    nf_io_json_num(ji, "lambda_max", j->lambda[j->m.n - 1], &oom);
-    nf_io_json_str(ji, "model",
-                   j->on_sample
-                       ? "finite un-notched sample (network.layers), from the unit "
-                         "cell's law"
-                       : "periodic unit cell (unitcell.h)",
-                   &oom);
-    cJSON *jf = cJSON_AddObjectToObject(root, "identified");
-    nf_io_json_str(jf, "law", "mfjc", &oom);
-    nf_io_json_str(jf, "residual", "(s_cell(lambda_i) - s_i) / max s", &oom);
-    nf_io_json_num(jf, "K1", j->r.K1, &oom);
-    nf_io_json_num(jf, "K1_sd", j->r.K1_sd, &oom);
-    nf_io_json_num(jf, "K2", j->r.K2, &oom);
-    nf_io_json_num(jf, "K2_sd", j->r.K2_sd, &oom);
-    nf_io_json_num(jf, "Lx", j->r.Lx, &oom);
-    nf_io_json_num(jf, "Lx_sd", j->r.Lx_sd, &oom);
-    nf_io_json_num(jf, "K2_over_K1", j->r.K2 / j->r.K1, &oom);
-    nf_io_json_num(jf, "rms_rel", j->r.rms_rel, &oom);
-    nf_io_json_num(jf, "max_rel", j->r.max_rel, &oom);
-    nf_io_json_num(jf, "r2", j->r.r2, &oom);
-    nf_io_json_int(jf, "iterations", j->r.lsq.iterations, &oom);
-    nf_io_json_int(jf, "starts", j->r.starts, &oom);
+    nf_field_writer w = nf_fields_open(root, &nf_identify_input_block, &oom);
+#define F(id) NF_IDENTIFY_INPUT_##id
+    nf_fields_str(&w, F(CURVE), j->curve_path);
+    nf_fields_int(&w, F(ROWS), j->m.n);
+    nf_fields_num(&w, F(H0), j->h0);
+    nf_fields_num(&w, F(W0), j->w0);
+    nf_fields_num(&w, F(LENGTH_UNIT), j->lu);
+    nf_fields_num(&w, F(FORCE_UNIT), j->fu);
+    nf_fields_num(&w, F(LAMBDA_MAX), j->lambda[j->m.n - 1]);
+    nf_fields_str(&w, F(MODEL),
+                  j->on_sample ? "finite un-notched sample (network.layers), from the "
+                                 "unit cell's law"
+                               : "periodic unit cell (unitcell.h)");
+#undef F
+    w = nf_fields_open(root, &nf_identify_block, &oom);
+#define F(id) NF_IDENTIFY_##id
+    nf_fields_str(&w, F(LAW), "mfjc");
+    nf_fields_str(&w, F(RESIDUAL), "(s_cell(lambda_i) - s_i) / max s");
+    nf_fields_num(&w, F(K1), j->r.K1);
+    nf_fields_num(&w, F(K1_SD), j->r.K1_sd);
+    nf_fields_num(&w, F(K2), j->r.K2);
+    nf_fields_num(&w, F(K2_SD), j->r.K2_sd);
+    nf_fields_num(&w, F(LX), j->r.Lx);
+    nf_fields_num(&w, F(LX_SD), j->r.Lx_sd);
+    nf_fields_num(&w, F(K2_OVER_K1), j->r.K2 / j->r.K1);
+    nf_fields_num(&w, F(RMS_REL), j->r.rms_rel);
+    nf_fields_num(&w, F(MAX_REL), j->r.max_rel);
+    nf_fields_num(&w, F(R2), j->r.r2);
+    nf_fields_int(&w, F(ITERATIONS), j->r.lsq.iterations);
+    nf_fields_int(&w, F(STARTS), j->r.starts);
+#undef F
     if (j->on_sample) {
-        cJSON *jc = cJSON_AddObjectToObject(root, "identified_on_unit_cell");
-        nf_io_json_num(jc, "K1", j->rcell.K1, &oom);
-        nf_io_json_num(jc, "K2", j->rcell.K2, &oom);
-        nf_io_json_num(jc, "Lx", j->rcell.Lx, &oom);
-        nf_io_json_num(jc, "rms_rel", j->rcell.rms_rel, &oom);
+        w = nf_fields_open(root, &nf_identify_cell_block, &oom);
+        nf_fields_num(&w, NF_IDENTIFY_CELL_K1, j->rcell.K1);
+        nf_fields_num(&w, NF_IDENTIFY_CELL_K2, j->rcell.K2);
+        nf_fields_num(&w, NF_IDENTIFY_CELL_LX, j->rcell.Lx);
+        nf_fields_num(&w, NF_IDENTIFY_CELL_RMS_REL, j->rcell.rms_rel);
     }
     if (j->check) {
-        cJSON *js = cJSON_AddObjectToObject(root, "sample_check");
-        nf_io_json_int(js, "layers", j->c.lattice.layers, &oom);
-        nf_io_json_str(js, "outcome", j->samp_outcome > 0 ? "reached" : "no answer",
-                       &oom);
-        nf_io_json_str(js, "message", j->samp_msg, &oom);
-        nf_io_json_num(js, "rms_rel_vs_measured", j->samp_rms, &oom);
-        nf_io_json_num(js, "max_rel_vs_measured", j->samp_max, &oom);
-        nf_io_json_num(js, "rms_rel_vs_cell", j->samp_vs_cell, &oom);
+        w = nf_fields_open(root, &nf_identify_check_block, &oom);
+#define F(id) NF_IDENTIFY_CHECK_##id
+        nf_fields_int(&w, F(LAYERS), j->c.lattice.layers);
+        nf_fields_str(&w, F(OUTCOME), j->samp_outcome > 0 ? "reached" : "no answer");
+        nf_fields_str(&w, F(MESSAGE), j->samp_msg);
+        nf_fields_num(&w, F(RMS_REL_VS_MEASURED), j->samp_rms);
+        nf_fields_num(&w, F(MAX_REL_VS_MEASURED), j->samp_max);
+        nf_fields_num(&w, F(RMS_REL_VS_CELL), j->samp_vs_cell);
+#undef F
     }
     nf_io_json_derived(root, j->law, &oom);
     if (oom) {

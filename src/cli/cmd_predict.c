@@ -94,39 +94,41 @@ static cJSON *predict_json(const predict_job *p) {
     cJSON *root = nf_io_json_document("predict", &p->c, &oom);
     if (!root) return NULL;
     nf_io_json_derived(root, p->law, &oom);
-    cJSON *jp = cJSON_AddObjectToObject(root, "prediction");
-    nf_io_json_str(jp, "lattice", nf_lattice_name(p->c.lattice.kind), &oom);
-    nf_io_json_num(jp, "M", pr->M, &oom);
-    nf_io_json_str(jp, "M_source", pr->M_given ? "--M" : "lattice closed form", &oom);
-    nf_io_json_num(jp, "K2_over_K1", pr->K2_over_K1, &oom);
-    nf_io_json_num(jp, "alpha", pr->alpha, &oom);
-    nf_io_json_num(jp, "alpha_spread", pr->alpha_spread, &oom);
-    nf_io_json_str(jp, "alpha_basis", nf_predict_basis_name(pr->basis), &oom);
-    nf_io_json_str(jp, "alpha_source", "src/study/predict.c table; methods.md §8", &oom);
-    nf_io_json_num(jp, "table_stretch_f", NF_PREDICT_TABLE_STRETCH_F, &oom);
-    nf_io_json_num(jp, "table_Lx_over_Lf", NF_PREDICT_TABLE_LX_OVER_LF, &oom);
-    nf_io_json_num(jp, "strand_stretch_f", p->stretch_f, &oom);
-    nf_io_json_num(jp, "strand_Lx_over_Lf", p->lx_ratio, &oom);
-    nf_io_json_str(jp, "outside_table_conditions", p->differs ? "true" : "false", &oom);
-    nf_io_json_num(jp, "gamma0", pr->gamma0, &oom);
-    nf_io_json_num(jp, "gamma0_lo", pr->gamma0_lo, &oom);
-    nf_io_json_num(jp, "gamma0_hi", pr->gamma0_hi, &oom);
-    nf_io_json_num(jp, "gamma0_lake_thomas", pr->gamma0_LT, &oom);
-    nf_io_json_num(jp, "ratio_to_lake_thomas", pr->ratio_to_LT, &oom);
+    nf_field_writer w = nf_fields_open(root, &nf_prediction_block, &oom);
+#define F(id) NF_PREDICTION_##id
+    nf_fields_str(&w, F(LATTICE), nf_lattice_name(p->c.lattice.kind));
+    nf_fields_num(&w, F(M), pr->M);
+    nf_fields_str(&w, F(M_SOURCE), pr->M_given ? "--M" : "lattice closed form");
+    nf_fields_num(&w, F(K2_OVER_K1), pr->K2_over_K1);
+    nf_fields_num(&w, F(ALPHA), pr->alpha);
+    nf_fields_num(&w, F(ALPHA_SPREAD), pr->alpha_spread);
+    nf_fields_str(&w, F(ALPHA_BASIS), nf_predict_basis_name(pr->basis));
+    nf_fields_str(&w, F(ALPHA_SOURCE), "src/study/predict.c table; methods.md §8");
+    nf_fields_num(&w, F(TABLE_STRETCH_F), NF_PREDICT_TABLE_STRETCH_F);
+    nf_fields_num(&w, F(TABLE_LX_OVER_LF), NF_PREDICT_TABLE_LX_OVER_LF);
+    nf_fields_num(&w, F(STRAND_STRETCH_F), p->stretch_f);
+    nf_fields_num(&w, F(STRAND_LX_OVER_LF), p->lx_ratio);
+    nf_fields_str(&w, F(OUTSIDE_TABLE_CONDITIONS), p->differs ? "true" : "false");
+    nf_fields_num(&w, F(GAMMA0), pr->gamma0);
+    nf_fields_num(&w, F(GAMMA0_LO), pr->gamma0_lo);
+    nf_fields_num(&w, F(GAMMA0_HI), pr->gamma0_hi);
+    nf_fields_num(&w, F(GAMMA0_LAKE_THOMAS), pr->gamma0_LT);
+    nf_fields_num(&w, F(RATIO_TO_LAKE_THOMAS), pr->ratio_to_LT);
+#undef F
     if (p->simulate) {
         /* the run's results (results.h), with the sample's layers */
-        static const nf_result_id before[] = {NF_RESULT_GAMMA0, NF_RESULT_ALPHA,
-                                              NF_RESULT_H_C_OVER_H0,
-                                              NF_RESULT_LAKE_THOMAS_RATIO};
-        static const nf_result_id after[] = {NF_RESULT_NODES, NF_RESULT_WALL_TIME_S,
-                                             NF_RESULT_OUTCOME};
-        cJSON *js = cJSON_AddObjectToObject(root, "simulation");
+        w = nf_fields_open(root, &nf_simulation_block, &oom);
+#define F(id) NF_SIMULATION_##id
+        static const int before[] = {F(GAMMA0), F(ALPHA), F(H_C_OVER_H0),
+                                     F(LAKE_THOMAS_RATIO)};
+        static const int after[] = {F(NODES), F(WALL_TIME_S), F(OUTCOME)};
         for (size_t k = 0; k < sizeof before / sizeof *before; k++)
-            nf_results_add(js, before[k], &p->c, &p->res, &oom);
-        nf_io_json_int(js, "layers", p->c.lattice.layers, &oom);
+            nf_fields_run(&w, before[k], &p->c, &p->res);
+        nf_fields_int(&w, F(LAYERS), p->c.lattice.layers);
         for (size_t k = 0; k < sizeof after / sizeof *after; k++)
-            nf_results_add(js, after[k], &p->c, &p->res, &oom);
-        nf_io_json_num(js, "gamma0_over_predicted", p->res.gamma0 / pr->gamma0, &oom);
+            nf_fields_run(&w, after[k], &p->c, &p->res);
+        nf_fields_num(&w, F(GAMMA0_OVER_PREDICTED), p->res.gamma0 / pr->gamma0);
+#undef F
     }
     if (oom) {
         cJSON_Delete(root);

@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # results_schema.sh - the results schema (results.h) and its documentation:
 # `netfrac keys --results` prints the tables that doc/usage.md holds between
-# its two markers, word for word; the fields of `results` of a small run's
-# results.json and the columns of a small sweep's results.csv are those of
-# the tables, in their order (t0 and section: 3D only).
+# its two markers, word for word; the fields of `results` and `derived` of a
+# small run's results.json, of `results` of a small decay's and the columns of
+# a small sweep's results.csv are those of the tables, in their order (t0 and
+# section: 3D only).
 # To update the doc after a change of the schema: replace the lines between
 # the markers with the output of `netfrac keys --results`.
 # usage: bash results_schema.sh PATH/TO/netfrac TESTS/DATA/DIR
@@ -37,6 +38,18 @@ else
     bad "results.json fields differ from the table:"
     diff "$tmp/table_fields" "$tmp/run_fields" | sed 's/^/      /'
 fi
+
+# derived (table 4) and decay's results (table 5)
+python3 -c "import json,sys; print('\n'.join(json.load(open(sys.argv[1]))['derived']))" \
+    "$tmp/run/results.json" >"$tmp/derived_fields"
+names 4 | cmp -s - "$tmp/derived_fields" && ok "derived: its fields are the table's, in order" ||
+    bad "derived fields differ from the table: $(paste -sd' ' "$tmp/derived_fields")"
+"$NF" decay --set network.layers=6 --set solver.threads=1 --out "$tmp/decay" >/dev/null 2>&1 ||
+    bad "the small decay"
+python3 -c "import json,sys; print('\n'.join(json.load(open(sys.argv[1]))['results']))" \
+    "$tmp/decay/results.json" >"$tmp/decay_fields"
+names 5 | cmp -s - "$tmp/decay_fields" && ok "decay results: its fields are the table's, in order" ||
+    { bad "decay results differ from the table:"; diff <(names 5) "$tmp/decay_fields" | sed 's/^/      /'; }
 
 printf '[network]\nlayers = 6\n[sweep]\nnetwork.lattice = square\n' >"$tmp/sweep.ini"
 "$NF" sweep "$tmp/sweep.ini" --jobs 1 --out "$tmp/sw" >/dev/null 2>&1 || bad "the small sweep"
