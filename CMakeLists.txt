@@ -43,6 +43,9 @@ add_library(netfrac_core STATIC
   # law
   src/law/mfjc.c
   src/law/strand.c
+  src/law/law_mfjc.c
+  src/law/law_linear.c
+  src/law/law_table.c
   src/law/measured.c
   # geom
   src/geom/network.c
@@ -78,6 +81,7 @@ add_library(netfrac_core STATIC
   src/app/io.c
   src/app/outset.c
   src/app/results.c
+  src/app/results_blocks.c
   src/app/decay_output.c
   src/app/plot_device.c
   src/app/plot.c
