@@ -474,11 +474,33 @@ static void finish(nf_newton *nw, double *x, nf_solver_stats *st, nf_newton_repo
     }
 }
 
+/* The iteration's step in nw->dx by the shift ladder: far from convergence
+ * after a shifted step it starts near the last shift *sigma; close to
+ * convergence, after a convexified or a stalled iteration, at the neutral
+ * shift, since only that proves a stable minimum. Sets s->dscale, s->sigma,
+ * s->stable (the exact Hessian factorised at the neutral shift) and counts
+ * an indefinite one in *escaping. *solved = 0: the backend's linear solver
+ * failed at every shift. */
+static int newton_step(nf_newton *nw, const nf_newton_params *p, int stalled,
+                       double *sigma, int64_t *escaping, nf_solver_stats *st, iterate *s,
+                       int *solved) {
+    s->dscale = nw->be.ops->diagonal_mean(nw->be.ctx);
+    if (!(isfinite(s->dscale) && s->dscale > 0)) s->dscale = 1.0; /* unloaded floppy */
+    const double start = (!s->convex && !stalled && *sigma > NEUTRAL_SHIFT * s->dscale &&
+                          s->gmax > NEAR_CONVERGED * p->tol_residual)
+                             ? 0.1 * *sigma
+                             : 0.0;
+    NF_TRY(shifted_step(nw, s->dscale, start, sigma, st, solved));
+    if (!*solved) return NF_OK;
+    s->sigma = *sigma;
+    s->stable = *sigma <= NEUTRAL_SHIFT * s->dscale && !s->convex;
+    if (!s->stable) ++*escaping;
+    return NF_OK;
+}
+
 int nf_newton_solve(nf_newton *nw, double *x, const nf_newton_params *p,
                     nf_solver_stats *st, nf_newton_report *rep) {
     nf_system *sys = nw->sys;
-    const nf_backend_ops *ops = nw->be.ops;
-    void *be = nw->be.ctx;
     const int64_t n = sys->n_free;
     memset(rep, 0, sizeof *rep);
     double t_start = nf_clock();
@@ -520,25 +542,12 @@ int nf_newton_solve(nf_newton *nw, double *x, const nf_newton_params *p,
             rep->reason = NF_NEWTON_MAX_ITER;
             break;
         }
-        /* far from convergence after a shifted step, start the ladder near
-           the last shift; close to it, always try the neutral shift first,
-           since only that proves a stable minimum */
-        s.dscale = ops->diagonal_mean(be);
-        if (!(isfinite(s.dscale) && s.dscale > 0)) s.dscale = 1.0; /* unloaded floppy */
-        double start = (!s.convex && !stalled && sigma > NEUTRAL_SHIFT * s.dscale &&
-                        s.gmax > NEAR_CONVERGED * p->tol_residual)
-                           ? 0.1 * sigma
-                           : 0.0;
         int solved = 0;
-        NF_TRY(shifted_step(nw, s.dscale, start, &sigma, st, &solved));
+        NF_TRY(newton_step(nw, p, stalled, &sigma, &escaping, st, &s, &solved));
         if (!solved) { /* the backend's linear solver failed at every shift */
             rep->reason = NF_NEWTON_NO_DESCENT;
             break;
         }
-        s.sigma = sigma;
-        /* stable: the exact Hessian factorised at the neutral shift */
-        s.stable = sigma <= NEUTRAL_SHIFT * s.dscale && !s.convex;
-        if (!s.stable) escaping++;
         if (stalled && !s.stable) {
             int moved = 0;
             NF_TRY(leave_stall(nw, x, &s, st, rep, &moved));
