@@ -83,6 +83,14 @@ static void test_not_extrapolated(void **state) {
         assert_true(fabs(L.alpha_limit_err - fabs(series[k][2] - series[k][1])) <= 1e-15);
         assert_true(isnan(L.order));
     }
+    /* contracting too slowly (r = 0.9): the last value, with what the
+       geometric series of the changes still holds as its error */
+    const double slow[] = {0.70, 0.71, 0.719};
+    nf_converge_limit S;
+    assert_int_equal(nf_converge_limit_of(h0, slow, 3, 1e-3, 0.0, &S), NF_OK);
+    assert_int_equal(S.model, NF_CONVERGE_LAST);
+    assert_true(S.alpha_limit == 0.719);
+    assert_true(fabs(S.alpha_limit_err - 0.009 * 0.9 / 0.1) <= 1e-12);
     /* sizes that do not double alike: no Richardson either */
     const double h0_uneven[] = {10.0, 20.0, 60.0}, alpha[] = {0.8, 0.75, 0.72};
     nf_converge_limit L;

@@ -4,13 +4,16 @@
  * last), approaches its large-sample value as alpha_inf + c h0^-p when the
  * sizes are in the asymptotic range. From the last three sizes, with
  * d1 = a2 - a1, d2 = a3 - a2 and r = d2 / d1:
- *   0 < r < 1 (monotone, contracting): Richardson extrapolation with the
+ *   0 < r <= 0.75 (monotone, contracting): Richardson extrapolation with the
  *     order estimated from the data, p = -ln r / ln q (q = h0_3 / h0_2),
  *     alpha_inf = a3 + d2 r / (1 - r); its error is the larger of the
  *     correction |alpha_inf - a3| (a wrong p moves the limit by about that
  *     much) and the last change |d2| (the sizes also scatter: the coarse
  *     layout changes with the size, and Richardson amplifies that scatter),
  *     plus the layout's;
+ *   0.75 < r < 1 (contracting too slowly to extrapolate): alpha_inf = a3,
+ *     error |d2| r / (1 - r), what the geometric series of the changes still
+ *     holds, plus the layout's;
  *   otherwise (oscillating, or not contracting: not in the asymptotic range)
  *     no extrapolation: alpha_inf = a3, error |d2| plus the layout's.
  * With two sizes: the last value, error |a2 - a1|. Converged: each of the

@@ -6,6 +6,13 @@
 
 #include "netfrac/status.h"
 
+/* The largest ratio of successive changes that is extrapolated: 0.75, an
+ * order of 0.42 over doublings (a correction of order 1/h0 gives 0.5).
+ * Nearer 1 the correction d2 r / (1 - r) grows without bound while the
+ * changes themselves hardly shrink: the sizes are not in the asymptotic
+ * range, and a Richardson limit from them is a guess. */
+#define RICHARDSON_MAX_RATIO 0.75
+
 const char *nf_converge_model_name(nf_converge_model m) {
     switch (m) {
     case NF_CONVERGE_LAST:
@@ -49,11 +56,15 @@ int nf_converge_limit_of(const double *h0, const double *alpha, int64_t n, doubl
         const double d1 = a2 - alpha[n - 3];
         const double q = h0[n - 1] / h0[n - 2], q1 = h0[n - 2] / h0[n - 3];
         const double r = d1 != 0.0 ? d2 / d1 : NAN;
-        if (fabs(q - q1) <= 1e-9 * q && r > 0.0 && r < 1.0) {
+        if (fabs(q - q1) <= 1e-9 * q && r > 0.0 && r <= RICHARDSON_MAX_RATIO) {
             out->model = NF_CONVERGE_RICHARDSON;
             out->order = -log(r) / log(q);
             out->alpha_limit = a3 + d2 * r / (1.0 - r);
             out->extrapolation_err = fmax(fabs(out->alpha_limit - a3), fabs(d2));
+        } else if (r > RICHARDSON_MAX_RATIO && r < 1.0) {
+            /* contracting too slowly to extrapolate: what the geometric series
+               of the changes still holds is the error */
+            out->extrapolation_err = fabs(d2) * r / (1.0 - r);
         }
     }
     out->alpha_limit_err = out->extrapolation_err + layout_err;

@@ -37,15 +37,17 @@ wide = cv["layout_check"][0]
 layout = abs(wide["alpha"] - a3)
 assert wide["coarse_fine_radius"] == 2 * sizes[2]["coarse_fine_radius"], wide
 r = d2 / d1
-if 0 < r < 1:
+if 0 < r <= 0.75:
     assert lim["model"] == "Richardson in 1/h0", lim
     A = a3 + d2 * r / (1 - r)
     assert abs(lim["order"] - (-math.log(r) / math.log(2))) <= 1e-12, lim
+    err = max(abs(A - a3), abs(d2))
 else:
     assert lim["model"] == "last size", lim
     A = a3
+    err = abs(d2) * r / (1 - r) if 0.75 < r < 1 else abs(d2)
 assert abs(lim["alpha_limit"] - A) <= 1e-14, (lim, A)
-assert abs(lim["alpha_limit_err"] - (max(abs(A - a3), abs(d2)) + layout)) <= 1e-14, lim
+assert abs(lim["alpha_limit_err"] - (err + layout)) <= 1e-14, lim
 assert abs(lim["layout_err"] - layout) <= 1e-15, lim
 assert lim["converged"] == (abs(d2) <= 0.9 * abs(a3) and abs(d1) <= 0.9 * abs(a2)), lim
 rows = open(sys.argv[1] + "/converge.csv").read().split()
