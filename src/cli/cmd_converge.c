@@ -185,10 +185,10 @@ static int read_back(size_run *z, const nf_case *c) {
             if (v) cJSON_AddItemToObject(z->fields, name, v);
         }
         const cJSON *outcome = cJSON_GetObjectItemCaseSensitive(r, "outcome");
-        taken = z->reused = isfinite(field(z, NF_RESULT_ALPHA)) &&
-                            field(z, NF_RESULT_H0) > 0.0 && cJSON_IsString(outcome) &&
-                            strcmp(outcome->valuestring,
-                                   nf_outcome_name(NF_OUTCOME_RUPTURE)) == 0;
+        taken = z->reused =
+            isfinite(field(z, NF_RESULT_ALPHA)) && field(z, NF_RESULT_H0) > 0.0 &&
+            cJSON_IsString(outcome) &&
+            strcmp(outcome->valuestring, nf_outcome_name(NF_OUTCOME_RUPTURE)) == 0;
         if (!taken) cJSON_Delete(z->fields), z->fields = NULL;
         cJSON_Delete(root);
     }
@@ -392,9 +392,20 @@ static int run_sizes(converge_job *j) {
         if (j->n > 1)
             fprintf(stderr, " (%+.2f %% over the doubling)",
                     100.0 * j->limit.last_change);
-        fprintf(stderr, ", %.0f nodes, %.0f factorisations\n", field(z, NF_RESULT_NODES),
-                field(z, NF_RESULT_FACTORIZATIONS));
-        if (j->limit.converged && j->n >= 3) break;
+        const double t = field(z, NF_RESULT_WALL_TIME_S);
+        fprintf(stderr, ", %.0f nodes, %.0f factorisations, %.3g s",
+                field(z, NF_RESULT_NODES), field(z, NF_RESULT_FACTORIZATIONS), t);
+        if (j->limit.converged && j->n >= 3) {
+            fputc('\n', stderr);
+            break;
+        }
+        /* the next doubling's time, if it costs what the last one did more */
+        const double t_prev =
+            j->n > 1 ? field(&j->size[j->n - 2], NF_RESULT_WALL_TIME_S) : NAN;
+        if (2 * layers <= j->to && t_prev > 0 && t > 0)
+            fprintf(stderr, "; next, %lld layers: about %.2g s", 2 * layers,
+                    t * t / t_prev);
+        fputc('\n', stderr);
     }
     if (j->layout_check && j->n > 0) {
         const size_run *big = &j->size[j->n - 1];
@@ -459,8 +470,9 @@ int cmd_converge(int argc, char **argv) {
     }
     int rc = load_case(a.pos[0], &a, &j->base);
     if (rc >= 0 && nf_petsc_size() > 1)
-        rc = nf_error(NF_EINVAL, "converge runs in one process (%d MPI ranks): run it "
-                                 "without mpirun",
+        rc = nf_error(NF_EINVAL,
+                      "converge runs in one process (%d MPI ranks): run it "
+                      "without mpirun",
                       nf_petsc_size());
     /* the first size's case, validated before anything is written (converge
        sets network.coarse and network.layers) */
