@@ -93,6 +93,7 @@ add_library(netfrac_core STATIC
   src/study/predict.c
   src/study/fit.c
   src/study/converge.c
+  src/study/converge_output.c
   src/study/sweep_spec.c
   src/study/sweep_store.c
   src/study/sweep_pool.c

@@ -24,6 +24,11 @@
 
 #include <stdint.h>
 
+#include "netfrac/case.h"
+#include "netfrac/path.h"
+#include "netfrac/puretest.h"
+#include "netfrac/results.h"
+
 typedef enum nf_converge_model {
     NF_CONVERGE_NONE = 0,      /* fewer than two sizes: no limit */
     NF_CONVERGE_LAST = 1,      /* the largest size's value, not extrapolated */
@@ -51,5 +56,46 @@ int nf_converge_limit_of(const double *h0, const double *alpha, int64_t n, doubl
 
 /* "none", "last size", "Richardson in 1/h0". */
 const char *nf_converge_model_name(nf_converge_model m);
+
+/* ---- a size study (converge_output.c): the records of `netfrac converge` --- */
+
+#define NF_CONVERGE_MAX_SIZES 14 /* 8 * 2^13 = 65536 layers */
+
+/* One size: its run's folder and the fields of the results schema that a
+ * study keeps of it (h0, alpha, h_c/h0, gamma0/M, nodes, load steps,
+ * factorisations, the coarse layout, the wall time). */
+typedef struct nf_converge_size {
+    long long layers;
+    char dir[NF_PATH_MAX];
+    int reused;   /* read back from dir (--resume), not run */
+    void *fields; /* a cJSON object of those fields; NULL until run or read */
+} nf_converge_size;
+
+typedef struct nf_converge_study {
+    long long from, to; /* first and largest size [layers] */
+    double tol;         /* the relative change that counts as converged */
+    int layout_check;   /* the largest size run again, its layout twice as wide */
+    nf_converge_size size[NF_CONVERGE_MAX_SIZES];
+    int n;
+    nf_converge_size layout; /* the layout check's run */
+    int have_layout;
+    double layout_err; /* |alpha(layout) - alpha(largest size)| */
+    nf_converge_limit limit;
+} nf_converge_study;
+
+/* Field id of size z (NAN if missing or null). */
+double nf_converge_field(const nf_converge_size *z, nf_result_id id);
+/* The fields kept of run r of case c into z. */
+int nf_converge_keep(nf_converge_size *z, const nf_case *c, const nf_puretest_result *r);
+/* --resume: z's fields from z->dir/results.json when z->dir/case.ini is c's
+ * echo byte for byte and the run reached a rupture. 1 if taken, 0 if not. */
+int nf_converge_read_back(nf_converge_size *z, const nf_case *c);
+/* s->limit from its sizes (with the layout's error once measured). */
+int nf_converge_update(nf_converge_study *s);
+/* stage/converge.json (the case base, the settings, every size, the limit),
+ * converge.csv and converge.png/.svg (alpha against 1/h0 with the limit). */
+int nf_converge_write(const char *stage, const nf_case *base, const nf_converge_study *s);
+/* The fields of every size. */
+void nf_converge_study_free(nf_converge_study *s);
 
 #endif
