@@ -15,6 +15,8 @@
 #include "netfrac/plot.h"
 #include "netfrac/status.h"
 
+#include "base/text.h"
+
 /* What converge keeps of each size's run: fields of the results schema
  * (results.h), under their own names in converge.json and converge.csv. */
 static const nf_result_id size_fields[] = {NF_RESULT_H0,
@@ -50,54 +52,38 @@ int nf_converge_keep(nf_converge_size *z, const nf_case *c, const nf_puretest_re
 /* --resume: z from DIR/layers_N/results.json if DIR/layers_N/case.ini is c's
  * echo byte for byte. 1 if taken. */
 int nf_converge_read_back(nf_converge_size *z, const nf_case *c) {
-    char path[NF_PATH_MAX + 16], *want = NULL, *have = NULL;
-    size_t n_want = 0;
-    int taken = 0;
+    char path[NF_PATH_MAX + 16], *want = NULL;
+    size_t n_want = 0, n_have = 0;
     FILE *m = open_memstream(&want, &n_want);
     if (!m) return 0;
     int rc = nf_case_write_ini(c, m);
     fclose(m);
     snprintf(path, sizeof path, "%s/case.ini", z->dir);
-    long n_have = 0;
-    FILE *fp = rc >= 0 ? fopen(path, "rb") : NULL;
-    if (fp && fseek(fp, 0, SEEK_END) == 0 && (n_have = ftell(fp)) >= 0 &&
-        (size_t)n_have == n_want && fseek(fp, 0, SEEK_SET) == 0 &&
-        (have = malloc((size_t)n_have + 1)) &&
-        fread(have, 1, (size_t)n_have, fp) == (size_t)n_have &&
-        memcmp(have, want, n_want) == 0) {
-        fclose(fp);
-        fp = NULL;
-        snprintf(path, sizeof path, "%s/results.json", z->dir);
-        cJSON *root = NULL;
-        char *text = NULL;
-        FILE *jf = fopen(path, "rb");
-        long n_text = -1;
-        if (jf && fseek(jf, 0, SEEK_END) == 0 && (n_text = ftell(jf)) > 0 &&
-            fseek(jf, 0, SEEK_SET) == 0 && (text = malloc((size_t)n_text + 1)) &&
-            fread(text, 1, (size_t)n_text, jf) == (size_t)n_text) {
-            text[n_text] = '\0';
-            root = cJSON_Parse(text);
-        }
-        if (jf) fclose(jf);
-        free(text);
-        const cJSON *r = cJSON_GetObjectItemCaseSensitive(root, NF_RESULTS_BLOCK);
-        z->fields = cJSON_CreateObject();
-        for (int i = 0; z->fields && cJSON_IsObject(r) && i < N_SIZE_FIELDS; i++) {
-            const char *name = nf_result_name(size_fields[i]);
-            cJSON *v = cJSON_Duplicate(cJSON_GetObjectItemCaseSensitive(r, name), 1);
-            if (v) cJSON_AddItemToObject((cJSON *)z->fields, name, v);
-        }
-        const cJSON *outcome = cJSON_GetObjectItemCaseSensitive(r, "outcome");
-        taken = z->reused =
-            isfinite(nf_converge_field(z, NF_RESULT_ALPHA)) &&
-            nf_converge_field(z, NF_RESULT_H0) > 0.0 && cJSON_IsString(outcome) &&
-            strcmp(outcome->valuestring, nf_outcome_name(NF_OUTCOME_RUPTURE)) == 0;
-        if (!taken) cJSON_Delete((cJSON *)z->fields), z->fields = NULL;
-        cJSON_Delete(root);
-    }
-    if (fp) fclose(fp);
+    char *have = rc >= 0 ? nf_text_read_file(path, &n_have) : NULL;
+    const int same = have && n_have == n_want && memcmp(have, want, n_want) == 0;
     free(have);
     free(want);
+    if (!same) return 0;
+    snprintf(path, sizeof path, "%s/results.json", z->dir);
+    char *text = nf_text_read_file(path, NULL);
+    cJSON *root = text ? cJSON_Parse(text) : NULL;
+    free(text);
+    const cJSON *r = cJSON_GetObjectItemCaseSensitive(root, NF_RESULTS_BLOCK);
+    z->fields = cJSON_CreateObject();
+    for (int i = 0; z->fields && cJSON_IsObject(r) && i < N_SIZE_FIELDS; i++) {
+        const char *name = nf_result_name(size_fields[i]);
+        cJSON *v = cJSON_Duplicate(cJSON_GetObjectItemCaseSensitive(r, name), 1);
+        if (v) cJSON_AddItemToObject((cJSON *)z->fields, name, v);
+    }
+    const cJSON *outcome =
+        cJSON_GetObjectItemCaseSensitive(r, nf_result_name(NF_RESULT_OUTCOME));
+    const int taken =
+        isfinite(nf_converge_field(z, NF_RESULT_ALPHA)) &&
+        nf_converge_field(z, NF_RESULT_H0) > 0.0 && cJSON_IsString(outcome) &&
+        strcmp(outcome->valuestring, nf_outcome_name(NF_OUTCOME_RUPTURE)) == 0;
+    z->reused = taken;
+    if (!taken) cJSON_Delete((cJSON *)z->fields), z->fields = NULL;
+    cJSON_Delete(root);
     return taken;
 }
 

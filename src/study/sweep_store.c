@@ -17,6 +17,8 @@
 #define _GNU_SOURCE
 #include "study/sweep_store.h"
 
+#include "base/text.h"
+
 #include <errno.h>
 #include <fcntl.h>
 #include <math.h>
@@ -42,50 +44,9 @@ int nf__sweep_join(char *out, size_t size, const char *a, const char *b) {
 
 /* ---- records ------------------------------------------------------------------ */
 
-/* Read a whole file into a NUL-terminated buffer; NULL if unreadable. */
-/* The whole file (NUL-terminated), or NULL with errno set. A symbolic link is
- * not followed (ELOOP). */
-static char *slurp(const char *path, size_t *size) {
-    int fd = open(path, O_RDONLY | O_NOFOLLOW | O_CLOEXEC);
-    if (fd < 0) return NULL;
-    FILE *fp = fdopen(fd, "rb");
-    if (!fp) {
-        int e = errno;
-        close(fd);
-        errno = e;
-        return NULL;
-    }
-    char *buf = NULL;
-    size_t n = 0, cap = 0;
-    for (;;) {
-        if (cap - n < 4096) {
-            size_t nc = cap ? 2 * cap : 65536;
-            char *b = realloc(buf, nc + 1);
-            if (!b) {
-                free(buf);
-                fclose(fp);
-                return NULL;
-            }
-            buf = b, cap = nc;
-        }
-        size_t got = fread(buf + n, 1, cap - n, fp);
-        n += got;
-        if (got == 0) break;
-    }
-    int bad = ferror(fp);
-    fclose(fp);
-    if (bad) {
-        free(buf);
-        return NULL;
-    }
-    buf[n] = '\0';
-    if (size) *size = n;
-    return buf;
-}
-
 /* The last non-empty line of a log, without the "netfrac: " prefixes. */
 static void last_line(const char *path, char *out, size_t size) {
-    char *text = slurp(path, NULL);
+    char *text = nf_text_read_file(path, NULL);
     out[0] = '\0';
     if (!text) return;
     char *end = text + strlen(text);
@@ -131,7 +92,7 @@ cJSON *nf__sweep_record(const nf_sweep *sw, int64_t index, const char *case_dir,
     int status_ok = 0;
     if (WIFEXITED(exit_status) && WEXITSTATUS(exit_status) == 0) {
         char *text = nf__sweep_join(path, sizeof path, case_dir, "/results.json")
-                         ? slurp(path, NULL)
+                         ? nf_text_read_file(path, NULL)
                          : NULL;
         res_root = text ? cJSON_Parse(text) : NULL;
         free(text);
@@ -401,7 +362,7 @@ int nf__sweep_load_records(const nf_sweep *sw, const char *jsonl, const char *cs
     int64_t n_last = 0, cap_last = 0;
     int rc = NF_OK, changed = 0;
     *ignored = *retried = 0;
-    char *text = slurp(jsonl, &size);
+    char *text = nf_text_read_file(jsonl, &size);
     if (!text && errno != ENOENT)
         return nf_error(NF_EIO, "cannot read '%s': %s", jsonl, strerror(errno));
     if (text && size > 0 && text[size - 1] != '\n') { /* torn by a kill */
